@@ -18,16 +18,31 @@ OPT     ?= -O2
 CFLAGS  ?= $(OPT) -g
 # Determinism: no FMA contraction, no -march=native.
 CFLAGS  += -std=c11 -Wall -Wextra -ffp-contract=off -fopenmp -D_DEFAULT_SOURCE
-CPPFLAGS := -Isrc/lib -Ibuild $(shell pkg-config --cflags gsl hdf5 cairo)
-LDLIBS  := $(shell pkg-config --libs gsl hdf5 cairo) -lm
+# The layers (the include scan tests/check_layers.sh keeps them apart):
+#   src/core    the physics: includes only core headers, GSL, OpenMP and libc
+#   src/io      parameters and CLI, HDF5 readers/writers, atomic files
+#   src/report  claims ledger, plots, trade-off study, Zenodo import
+#   src/bin     thin stage mains
+LAYERS   := core io report
+CPPFLAGS := $(addprefix -Isrc/,$(LAYERS)) -Ibuild $(shell pkg-config --cflags gsl hdf5 cairo)
+# --as-needed: a program records only the shared libraries it calls (the
+# stages that draw nothing do not load cairo).
+LIBS_CORE := $(shell pkg-config --libs gsl) -lm
+LDLIBS  := -Wl,--as-needed $(shell pkg-config --libs gsl hdf5 cairo) -lm
 LDFLAGS += -fopenmp
 BUILD   ?= build
 # Where the programs go (the -O0 and sanitizer builds put theirs elsewhere).
 BINDIR  ?= bin
 
-LIB_SRC  := $(wildcard src/lib/*.c)
-LIB_OBJ  := $(patsubst src/lib/%.c,$(BUILD)/lib/%.o,$(LIB_SRC))
-LIB      := $(BUILD)/libelastosync.a
+# One static library a layer; $(LIB) is all three in link order.
+es_layer_src = $(wildcard src/$(1)/*.c)
+es_layer_obj = $(patsubst src/$(1)/%.c,$(BUILD)/$(1)/%.o,$(call es_layer_src,$(1)))
+LIB_SRC  := $(foreach l,$(LAYERS),$(call es_layer_src,$(l)))
+LIB_OBJ  := $(foreach l,$(LAYERS),$(call es_layer_obj,$(l)))
+LIB_CORE := $(BUILD)/libelastosync-core.a
+LIB_IO   := $(BUILD)/libelastosync-io.a
+LIB_REPORT := $(BUILD)/libelastosync-report.a
+LIB      := $(LIB_REPORT) $(LIB_IO) $(LIB_CORE)
 BIN_SRC  := $(wildcard src/bin/*.c)
 BINS     := $(patsubst src/bin/%.c,$(BINDIR)/%,$(BIN_SRC))
 TEST_SRC := $(wildcard tests/test_*.c)
@@ -43,15 +58,19 @@ $(shell mkdir -p $(BUILD) && echo '#define ES_GIT_REVISION "$(GIT_REV)"' > $(BUI
 
 programs: $(BINS)
 
-$(BUILD)/lib/%.o: src/lib/%.c | $(BUILD)/lib
+$(BUILD)/%.o: src/%.c
+	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -MMD -MP -c $< -o $@
-$(BUILD)/lib/es_params.o: $(BUILD)/revision.h
-$(BUILD)/lib $(BUILD)/bin $(BUILD)/tests $(sort bin $(BINDIR)):
+$(BUILD)/io/es_params.o: $(BUILD)/revision.h
+$(BUILD)/bin $(BUILD)/tests $(sort bin $(BINDIR)):
 	mkdir -p $@
 # objects of the programs are not intermediate files: keep them
 .SECONDARY: $(patsubst src/bin/%.c,$(BUILD)/bin/%.o,$(BIN_SRC))
 
-$(LIB): $(LIB_OBJ)
+$(LIB_CORE): $(call es_layer_obj,core)
+$(LIB_IO): $(call es_layer_obj,io)
+$(LIB_REPORT): $(call es_layer_obj,report)
+$(LIB):
 	rm -f $@ && ar rcs $@ $^
 
 $(BUILD)/bin/%.o: src/bin/%.c | $(BUILD)/bin
@@ -69,7 +88,7 @@ clean:
 	rm -rf $(BUILD) bin figures/*.pdf figures/*.png
 	find data -mindepth 1 -maxdepth 1 ! -name params -exec rm -rf {} +
 
--include $(wildcard $(BUILD)/lib/*.d $(BUILD)/bin/*.d $(BUILD)/tests/*.d)
+-include $(wildcard $(foreach l,$(LAYERS) bin tests,$(BUILD)/$(l)/*.d))
 
 # ---- the figure pipeline -----------------------------------------------------
 include figures/pipeline.mk

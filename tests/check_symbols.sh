@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# Every symbol the library exports carries the project prefix es_ (nm scan).
+# Every symbol the libraries export carries the project prefix es_ (nm scan).
 set -u
 BUILD=${BUILD:-build}
-lib=$BUILD/libelastosync.a
-[ -f "$lib" ] || { echo "not ok - $lib is missing"; exit 1; }
-bad=$(nm -g --defined-only "$lib" | awk 'NF==3 {print $3}' | grep -v '^es_' | grep -v '^__odr_asan\.' | sort -u)
-if [ -z "$bad" ]; then
-  echo "ok - every exported symbol of $lib starts with es_ ($(nm -g --defined-only "$lib" | awk 'NF==3' | wc -l) symbols)"
-else
-  echo "not ok - exported symbols without the es_ prefix:"; echo "$bad" | sed 's/^/#   /'
-fi
+for lib in "$BUILD"/libelastosync-core.a "$BUILD"/libelastosync-io.a "$BUILD"/libelastosync-report.a; do
+  [ -f "$lib" ] || { echo "not ok - $lib is missing"; continue; }
+  bad=$(nm -g --defined-only "$lib" | awk 'NF==3 {print $3}' | grep -v '^es_' | grep -v '^__odr_asan\.' | sort -u)
+  if [ -z "$bad" ]; then
+    echo "ok - every exported symbol of $lib starts with es_ ($(nm -g --defined-only "$lib" | awk 'NF==3' | wc -l) symbols)"
+  else
+    echo "not ok - exported symbols of $lib without the es_ prefix:"; echo "$bad" | sed 's/^/#   /'
+  fi
+done

@@ -30,7 +30,7 @@ static es_pair paper_pair(double theta1, double theta2, double d_over_l) {
   es_params p;
   es_params_default(&p);
   es_pair g;
-  es_compliance_pair(&g, &p);
+  es_params_pair(&g, &p);
   es_compliance_pair_set(&g, theta1, theta2, d_over_l * p.l);
   return g;
 }

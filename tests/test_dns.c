@@ -13,11 +13,12 @@
 #include "es_limitcycle.h"
 #include "es_params.h"
 #include "es_prc.h"
+#include "es_selfcycle.h"
 
 static es_params P;
 static es_limitcycle LC, LCS; /* bare cycle; cycle with the self-response */
 static es_prc Z, ZS;
-static es_gamma_self SELF;
+static es_selfcycle SELF;
 
 static int setup(void **state) {
   (void)state;
@@ -27,9 +28,9 @@ static int setup(void **state) {
   if (es_limitcycle_compute(&LC, P.mu, P.n, P.rtol, NULL, NULL, &err) != ES_OK) return -1;
   if (es_prc_adjoint(&LC, P.rtol, &Z, &err) != ES_OK) return -1;
   es_pair g;
-  es_compliance_pair(&g, &P);
-  es_gamma_self_init(&SELF, &g, es_params_stiffness(&P), ES_GEOMETRY_DYNAMIC);
-  if (es_gamma_self_cycle(&SELF, P.mu, P.n, P.rtol, &LCS, &ZS, &err) != ES_OK) return -1;
+  es_params_pair(&g, &P);
+  es_selfcycle_init(&SELF, &g, es_params_stiffness(&P), ES_GEOMETRY_DYNAMIC);
+  if (es_selfcycle_compute(&SELF, P.mu, P.n, P.rtol, &LCS, &ZS, &err) != ES_OK) return -1;
   return 0;
 }
 
@@ -50,7 +51,7 @@ typedef struct {
 
 static void simulate_on(run *x, const es_limitcycle *lc, const es_prc *z, double t1, double t2,
                         double d, double scale, double dphi0, double tmax, es_dns_method method) {
-  es_compliance_pair(&x->g, &P);
+  es_params_pair(&x->g, &P);
   es_compliance_pair_set(&x->g, t1, t2, d);
   es_err err;
   double k = es_params_stiffness(&P);
@@ -215,7 +216,7 @@ static void test_coupled_period(void **state) {
   double k = es_params_stiffness(&P), om_exact;
   es_err err;
   assert_int_equal(
-      es_gamma_self_exact(&x.g, k, ES_GEOMETRY_DYNAMIC, P.mu, P.n, P.rtol, &om_exact, &err), ES_OK);
+      es_selfcycle_exact_frequency(&x.g, k, ES_GEOMETRY_DYNAMIC, P.mu, P.n, P.rtol, &om_exact, &err), ES_OK);
   double g1 = es_gamma_eval(g, 1, g->dphi_star, NULL);
   double dns = x.r.period / LC.T0;
   double first = Z.Omega0 / (g->Omega + g1), exact = Z.Omega0 / (om_exact + g1);

@@ -25,6 +25,7 @@
 #include "es_weak.h"
 
 #include "es_test_cycle.h"
+#include "es_selfcycle.h"
 
 static void ok_or_fail(es_status s, const es_err *err) {
   if (s != ES_OK) {
@@ -42,7 +43,7 @@ static es_gamma_workspace *workspace(const es_limitcycle *lc, const es_prc *z) {
 
 static es_pair pair_of(const es_params *p, double t1, double t2, double d) {
   es_pair g;
-  es_compliance_pair(&g, p);
+  es_params_pair(&g, p);
   es_compliance_pair_set(&g, t1, t2, d);
   return g;
 }
@@ -67,7 +68,7 @@ static int all_finite(const es_gamma_result *r) {
  * fades); es_weak_check accepts the paper's σ = 5, warns in between and
  * refuses σ = 1e-3 µm, saying by how much (κ = 177, 177x the limit 1); the
  * refusals agree with the measured failure of the first-order frequency
- * (es_gamma_self_exact). Up to σ comparable to d everything stays finite,
+ * (es_selfcycle_exact_frequency). Up to σ comparable to d everything stays finite,
  * the closed form still matches quadrature, and cells whose poles would
  * overlap are refused by the separation check, naming --d. */
 static void test_sigma_range(void **state) {
@@ -103,7 +104,7 @@ static void test_sigma_range(void **state) {
     const es_gamma_result *r = gamma_at(ws, &p, M_PI / 2, M_PI / 2, 40.0, ES_GEOMETRY_FROZEN, 1);
     assert_true(all_finite(r));
     double Om_exact;
-    ok_or_fail(es_gamma_self_exact(&g, k, ES_GEOMETRY_FROZEN, P.mu, P.n, P.rtol, &Om_exact, &err),
+    ok_or_fail(es_selfcycle_exact_frequency(&g, k, ES_GEOMETRY_FROZEN, P.mu, P.n, P.rtol, &Om_exact, &err),
                &err);
     double om_err = fabs(r->Omega - Om_exact) / Om_exact;
     if (w.verdict == ES_WEAK_FAIL) assert_true(om_err > 0.1);
@@ -147,7 +148,10 @@ static void test_far_distance(void **state) {
     double t1, t2, C;
     es_decay_scene_angles(s, &t1, &t2);
     es_err err;
-    ok_or_fail(es_decay_far_constant(&P, &LC, &Z, t1, t2, &C, &err), &err);
+    es_pair pair;
+    es_params_pair(&pair, &P);
+    es_gamma_config coupling = es_params_gamma_config(&P);
+    ok_or_fail(es_decay_far_constant(&pair, &coupling, &LC, &Z, t1, t2, &C, &err), &err);
     es_state near_state = gamma_at(ws, &P, t1, t2, 2.5 * P.l, P.geometry, 1)->state;
     for (int i = 0; i < 6; i++) {
       double d = dl[i] * P.l;

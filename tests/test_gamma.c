@@ -28,7 +28,7 @@ static es_gamma_workspace *workspace(const es_limitcycle *lc, const es_prc *z, i
 static const es_gamma_result *scene(es_gamma_workspace *ws, double t1, double t2, double d,
                                     es_geometry geom) {
   es_pair g;
-  es_compliance_pair(&g, &P);
+  es_params_pair(&g, &P);
   es_compliance_pair_set(&g, t1, t2, d);
   es_err err;
   if (es_gamma_compute(ws, &g, es_params_stiffness(&P), geom, 1.0, &err) != ES_OK) {
@@ -147,7 +147,7 @@ static void test_nodal_agreement(void **state) {
   (void)state;
   es_gamma_workspace *ws = workspace(&LC, &Z, P.cheb);
   es_pair g;
-  es_compliance_pair(&g, &P);
+  es_params_pair(&g, &P);
   double k = es_params_stiffness(&P);
   double cells[][3] = {{M_PI / 2, M_PI / 2, 40}, {0.7, 2.1, 50}, {M_PI / 2, 0, 40}};
   for (int c = 0; c < 3; c++) {
@@ -228,7 +228,7 @@ static void test_coupling_scale_is_linear(void **state) {
   (void)state;
   es_gamma_workspace *ws = workspace(&LC, &Z, P.cheb);
   es_pair g;
-  es_compliance_pair(&g, &P);
+  es_params_pair(&g, &P);
   es_err err;
   double k = es_params_stiffness(&P);
   assert_int_equal(es_gamma_compute(ws, &g, k, ES_GEOMETRY_DYNAMIC, 1, &err), ES_OK);
@@ -259,7 +259,7 @@ static void test_self_frequency(void **state) {
     es_params p = P;
     p.kprime = pass == 0 ? 1.0 : 10.0;
     self_ctx c;
-    es_compliance_pair(&c.g, &p);
+    es_params_pair(&c.g, &p);
     c.k = es_params_stiffness(&p);
     es_gamma_workspace *ws = workspace(&LC, &Z, p.cheb);
     es_err err;

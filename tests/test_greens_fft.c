@@ -64,7 +64,7 @@ static void test_compliance_convergence(void **state) {
   es_params p;
   es_params_default(&p);
   es_pair g;
-  es_compliance_pair(&g, &p);
+  es_params_pair(&g, &p);
   es_compliance_pair_set(&g, 0.3, 1.2, 50.0);
   double ref = es_compliance_cross_direct(&g, 0, 0), e[2];
   const double Ls[2] = {256, 512};

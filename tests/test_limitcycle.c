@@ -13,6 +13,7 @@
 
 #include "es_h5.h"
 #include "es_limitcycle.h"
+#include "es_store.h"
 
 static double now(void) {
   struct timespec ts;
@@ -336,9 +337,9 @@ static void test_h5_round_trip(void **state) {
   es_err err;
   es_h5 *h;
   assert_int_equal(es_h5_create(&h, path, "limitcycle", NULL, &err), ES_OK);
-  assert_int_equal(es_limitcycle_write(h, &lc, &err), ES_OK);
+  assert_int_equal(es_store_write_cycle(h, &lc, &err), ES_OK);
   assert_int_equal(es_h5_commit(h, &err), ES_OK);
-  assert_int_equal(es_limitcycle_read(&back, path, 1e-12, &err), ES_OK);
+  assert_int_equal(es_store_read_cycle(&back, path, 1e-12, &err), ES_OK);
   assert_int_equal(back.n, 32);
   ES_ASSERT_REL(back.T0, lc.T0, 0);
   ES_ASSERT_REL(back.mu, 2.0, 0);
@@ -347,9 +348,9 @@ static void test_h5_round_trip(void **state) {
   es_limitcycle_free(&back);
   /* Wrong schema is refused with the option named. */
   assert_int_equal(es_h5_create(&h, path, "prc", NULL, &err), ES_OK);
-  assert_int_equal(es_limitcycle_write(h, &lc, &err), ES_OK);
+  assert_int_equal(es_store_write_cycle(h, &lc, &err), ES_OK);
   assert_int_equal(es_h5_commit(h, &err), ES_OK);
-  assert_int_equal(es_limitcycle_read(&back, path, 1e-12, &err), ES_EINVAL);
+  assert_int_equal(es_store_read_cycle(&back, path, 1e-12, &err), ES_EINVAL);
   assert_non_null(strstr(err.msg, "-i/--input"));
   unlink(path);
   es_limitcycle_free(&lc);

@@ -37,7 +37,7 @@ static void test_auto_meets_declared_error(void **state) {
   long cheap = 0;
   for (int c = 0; c < ncell; c++) {
     es_pair g;
-    es_compliance_pair(&g, &P);
+    es_params_pair(&g, &P);
     es_compliance_pair_set(&g, cells[c][0], cells[c][1], cells[c][2] * P.l);
     es_model_choice ch;
     assert_int_equal(es_model_compute(ref, &g, k, ES_MODEL_DYNAMIC, 0, 1, &ch, &err), ES_OK);

@@ -13,6 +13,8 @@
 #include "es_limitcycle.h"
 #include "es_params.h"
 #include "es_prc.h"
+#include "es_stage.h"
+#include "es_store.h"
 
 static double now(void) {
   struct timespec ts;
@@ -244,7 +246,7 @@ static void test_prepare(void **state) {
   es_limitcycle lc;
   es_prc z;
   es_err err;
-  assert_int_equal(es_prc_prepare(&p, &lc, &z, &err), ES_OK);
+  assert_int_equal(es_stage_prepare_cycle(&p, &lc, &z, &err), ES_OK);
   assert_int_equal(lc.n, 32);
   assert_int_equal(z.n, 32);
   assert_true(z.residual <= 1e-10);
@@ -256,7 +258,7 @@ static void test_prepare(void **state) {
   es_h5 *h;
   size_t dims[1] = {32};
   assert_int_equal(es_h5_create(&h, path, "prc", &p, &err), ES_OK);
-  assert_int_equal(es_limitcycle_write(h, &lc, &err), ES_OK);
+  assert_int_equal(es_store_write_cycle(h, &lc, &err), ES_OK);
   assert_int_equal(es_h5_write_double(h, "/Zx", z.Zx, 1, dims, "rad/um", &err), ES_OK);
   assert_int_equal(es_h5_write_double(h, "/Zy", z.Zy, 1, dims, "rad/(um*omega)", &err), ES_OK);
   assert_int_equal(es_h5_attr_double(h, "/", "Omega0", z.Omega0, &err), ES_OK);
@@ -269,7 +271,7 @@ static void test_prepare(void **state) {
   snprintf(q.input, sizeof q.input, "%s", path);
   es_limitcycle l2;
   es_prc z2;
-  assert_int_equal(es_prc_prepare(&q, &l2, &z2, &err), ES_OK);
+  assert_int_equal(es_stage_prepare_cycle(&q, &l2, &z2, &err), ES_OK);
   assert_int_equal(l2.n, 32);
   ES_ASSERT_REL(l2.mu, 1.5, 0);
   ES_ASSERT_REL(l2.T0, lc.T0, 0);
@@ -287,18 +289,18 @@ static void test_prepare(void **state) {
   es_prc_free(&z2);
   /* Inconsistent files: Omega0 not 2π/T0, then a limitcycle-schema file. */
   assert_int_equal(es_h5_create(&h, path, "prc", &p, &err), ES_OK);
-  assert_int_equal(es_limitcycle_write(h, &lc, &err), ES_OK);
+  assert_int_equal(es_store_write_cycle(h, &lc, &err), ES_OK);
   assert_int_equal(es_h5_write_double(h, "/Zx", z.Zx, 1, dims, "rad/um", &err), ES_OK);
   assert_int_equal(es_h5_write_double(h, "/Zy", z.Zy, 1, dims, "rad/(um*omega)", &err), ES_OK);
   assert_int_equal(es_h5_attr_double(h, "/", "Omega0", 1.01 * z.Omega0, &err), ES_OK);
   assert_int_equal(es_h5_attr_double(h, "/", "normalization_residual", z.residual, &err), ES_OK);
   assert_int_equal(es_h5_commit(h, &err), ES_OK);
-  assert_int_equal(es_prc_prepare(&q, &l2, &z2, &err), ES_EINVAL);
+  assert_int_equal(es_stage_prepare_cycle(&q, &l2, &z2, &err), ES_EINVAL);
   assert_non_null(strstr(err.msg, "Omega0"));
   assert_int_equal(es_h5_create(&h, path, "limitcycle", &p, &err), ES_OK);
-  assert_int_equal(es_limitcycle_write(h, &lc, &err), ES_OK);
+  assert_int_equal(es_store_write_cycle(h, &lc, &err), ES_OK);
   assert_int_equal(es_h5_commit(h, &err), ES_OK);
-  assert_int_equal(es_prc_prepare(&q, &l2, &z2, &err), ES_EINVAL);
+  assert_int_equal(es_stage_prepare_cycle(&q, &l2, &z2, &err), ES_EINVAL);
   assert_non_null(strstr(err.msg, "bin/prc"));
   unlink(path);
   es_prc_free(&z);

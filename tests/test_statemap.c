@@ -10,6 +10,7 @@
 #include "es_limitcycle.h"
 #include "es_params.h"
 #include "es_prc.h"
+#include "es_stage.h"
 #include "es_statemap.h"
 
 #include "es_test_cycle.h"
@@ -18,7 +19,9 @@ static void map(es_statemap *m, es_geometry geom, double d_over_l, int n1, int n
   es_params p = P;
   p.geometry = geom;
   es_err err;
-  if (es_statemap_compute(&p, &LC, &Z, d_over_l * p.l, n1, n2, NULL, NULL, m, &err) != ES_OK) {
+  es_statemap_config cfg;
+  if (es_stage_statemap_config(&p, &cfg, &err) != ES_OK ||
+      es_statemap_compute(&cfg, &LC, &Z, d_over_l * p.l, n1, n2, NULL, NULL, m, &err) != ES_OK) {
     print_error("%s\n", err.msg);
     fail();
   }
@@ -103,7 +106,11 @@ static void test_decay_far_field(void **state) {
   (void)state;
   es_decay o;
   es_err err;
-  assert_int_equal(es_decay_compute(&P, &LC, &Z, 2 * P.l, 1e4 * P.l, 9, &o, &err), ES_OK);
+  es_pair pair;
+  es_params_pair(&pair, &P);
+  es_gamma_config coupling = es_params_gamma_config(&P);
+  assert_int_equal(es_decay_compute(&pair, &coupling, &LC, &Z, 2 * P.l, 1e4 * P.l, 9, &o, &err),
+                   ES_OK);
   for (int s = 0; s < ES_DECAY_SCENES; s++) {
     double prev = INFINITY;
     for (int i = 0; i < o.nd; i++) {

@@ -5,6 +5,7 @@
 #include "es_cli.h"
 #include "es_compliance.h"
 #include "es_h5.h"
+#include "es_params.h"
 
 static const char *const opts[] = {"x1", "x2", "far-switch", NULL};
 static const es_stage stage = {
@@ -36,7 +37,6 @@ int main(int argc, char **argv) {
   es_err err;
   es_err_clear(&err);
   if (es_params_check_separation(&p, p.theta1, p.theta2, p.d, &err) != ES_OK) {
-    es_err_chain(&err, stage.prog);
     return es_cli_fail(stage.prog, &err);
   }
   es_h5 *h = NULL;
@@ -44,7 +44,7 @@ int main(int argc, char **argv) {
     return es_cli_fail(stage.prog, &err);
   double t0 = es_cli_clock();
   es_pair g;
-  es_compliance_pair(&g, &p);
+  es_params_pair(&g, &p);
   /* frozen geometry: the poles do not move, X = 0 inside M */
   int frozen = p.geometry == ES_GEOMETRY_FROZEN;
   double X1 = frozen ? 0.0 : p.x1, X2 = frozen ? 0.0 : p.x2;
@@ -59,7 +59,6 @@ int main(int argc, char **argv) {
   }
   if (s != ES_OK) {
     es_h5_discard(h);
-    es_err_chain(&err, stage.prog);
     return es_cli_fail(stage.prog, &err);
   }
   char what[160];

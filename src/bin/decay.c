@@ -8,6 +8,9 @@
 #include "es_h5.h"
 #include "es_prc.h"
 #include "es_weak.h"
+#include "es_stage.h"
+#include "es_selfcycle.h"
+#include "es_params.h"
 
 static const char *const opts[] = {"input", "n", "cheb", "d-min", "d-max", "n-d",
                                    "coupling-scale", "far-switch", "rtol", "cycle", NULL};
@@ -46,24 +49,28 @@ int main(int argc, char **argv) {
   double t0 = es_cli_clock();
   es_limitcycle lc = {0};
   es_prc z = {0};
-  es_gamma_self self;
+  es_selfcycle self;
   double T0 = 0;
   es_decay o = {0};
   es_h5 *h = NULL;
   es_status s = ES_OK;
   if (p.output[0]) s = es_h5_create(&h, p.output, stage.prog, &p, &err);
-  if (s == ES_OK) s = es_gamma_prepare(&p, &self, &lc, &z, &T0, &err);
+  if (s == ES_OK) s = es_stage_prepare_gamma(&p, &self, &lc, &z, &T0, &err);
   for (int sc = 0; s == ES_OK && sc < ES_DECAY_SCENES; sc++) { /* strongest at d_min */
     es_pair g;
     double t1, t2;
-    es_compliance_pair(&g, &p);
+    es_params_pair(&g, &p);
     es_decay_scene_angles(sc, &t1, &t2);
     es_compliance_pair_set(&g, t1, t2, p.d_min);
     s = es_params_check_separation(&p, t1, t2, p.d_min, &err);
-    if (s != ES_OK) es_err_chain(&err, "--d-min"); /* the distance checked is d_min */
-    if (s == ES_OK) s = es_weak_stage_check(&p, &g, lc.x_max, stage.prog, 1, &err);
+    if (s != ES_OK) es_err_context(&err, "--d-min"); /* the distance checked is d_min */
+    if (s == ES_OK) s = es_stage_weak_check(&p, &g, lc.x_max, stage.prog, 1, &err);
   }
-  if (s == ES_OK) s = es_decay_compute(&p, &lc, &z, p.d_min, p.d_max, p.n_d, &o, &err);
+  es_pair pair;
+  es_params_pair(&pair, &p);
+  es_gamma_config coupling = es_params_gamma_config(&p);
+  if (s == ES_OK)
+    s = es_decay_compute(&pair, &coupling, &lc, &z, p.d_min, p.d_max, p.n_d, &o, &err);
   if (s == ES_OK && h) s = write_output(h, &o, &err);
   if (s == ES_OK && h) {
     s = es_h5_commit(h, &err);

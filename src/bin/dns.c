@@ -10,6 +10,9 @@
 #include "es_h5.h"
 #include "es_prc.h"
 #include "es_weak.h"
+#include "es_stage.h"
+#include "es_selfcycle.h"
+#include "es_params.h"
 
 static const char *const opts[] = {"input", "scene", "dphi0", "tmax", "dt", "rtol", "method",
                                    "coupling-scale", "n", "cheb", "far-switch", "cycle", NULL};
@@ -41,7 +44,7 @@ int main(int argc, char **argv) {
   double t0 = es_cli_clock();
   es_limitcycle lc = {0};
   es_prc z = {0};
-  es_gamma_self self;
+  es_selfcycle self;
   double T0 = 0;
   es_gamma_workspace *ws = NULL;
   es_dns_result r = {0};
@@ -49,11 +52,11 @@ int main(int argc, char **argv) {
   size_t np = 0;
   es_h5 *h = NULL;
   es_pair g;
-  es_compliance_pair(&g, &p);
+  es_params_pair(&g, &p);
   double k = es_params_stiffness(&p);
   es_status s = es_params_check_separation(&p, p.theta1, p.theta2, p.d, &err);
   if (s == ES_OK && p.output[0]) s = es_h5_create(&h, p.output, stage.prog, &p, &err);
-  if (s == ES_OK) s = es_gamma_prepare(&p, &self, &lc, &z, &T0, &err);
+  if (s == ES_OK) s = es_stage_prepare_gamma(&p, &self, &lc, &z, &T0, &err);
   if (s == ES_OK && !(p.dt <= lc.T0 / 4))
     s = es_err_set(&err, ES_EINVAL, stage.prog, "--dt: %g exceeds T0/4 = %g", p.dt, lc.T0 / 4);
   /* per-beat records and phase-model samples: 32 bytes a period */
@@ -63,7 +66,7 @@ int main(int argc, char **argv) {
                    "--tmax: %g (%.3g periods) would need %.3g MB for the per-beat records "
                    "(limit 1024 MB)", p.tmax, p.tmax / lc.T0, mb);
   /* the simulation is exact at any coupling; only its phase model is not */
-  if (s == ES_OK) s = es_weak_stage_check(&p, &g, lc.x_max, stage.prog, 0, &err);
+  if (s == ES_OK) s = es_stage_weak_check(&p, &g, lc.x_max, stage.prog, 0, &err);
   if (s == ES_OK) s = es_gamma_workspace_alloc(&ws, &lc, &z, p.cheb, &err);
   if (s == ES_OK) s = es_gamma_compute(ws, &g, k, p.geometry, p.coupling_scale, &err);
   if (s == ES_OK) {
@@ -77,7 +80,7 @@ int main(int argc, char **argv) {
   const es_gamma_result *gr = ws ? es_gamma_workspace_result(ws) : NULL;
   if (s == ES_OK) s = es_dns_phase_model(gr, p.dphi0, p.tmax, T0, &pt, &pd, &np, &err);
   double attr[7] = {0}, om_exact = 0;
-  if (s == ES_OK) s = es_gamma_self_exact(&g, k, p.geometry, lc.mu, lc.n, p.rtol, &om_exact, &err);
+  if (s == ES_OK) s = es_selfcycle_exact_frequency(&g, k, p.geometry, lc.mu, lc.n, p.rtol, &om_exact, &err);
   if (s == ES_OK) {
     double star = isnan(gr->dphi_star) ? 0 : gr->dphi_star;
     double Om0 = 2 * M_PI / T0; /* the bare cycle's, whichever cycle Γ is built on */

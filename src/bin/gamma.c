@@ -11,6 +11,9 @@
 #include "es_model.h"
 #include "es_weak.h"
 #include "es_prc.h"
+#include "es_stage.h"
+#include "es_selfcycle.h"
+#include "es_params.h"
 
 static const char *const opts[] = {"input", "n", "cheb", "scene", "coupling-scale", "method",
                                    "rtol", "far-switch", "cycle", "model", "tolerance", NULL};
@@ -67,7 +70,7 @@ int main(int argc, char **argv) {
   double t0 = es_cli_clock();
   es_limitcycle lc = {0};
   es_prc z = {0};
-  es_gamma_self self;
+  es_selfcycle self;
   double T0 = 0;
   es_gamma_workspace *ws = NULL;
   es_model_workspace *mw = NULL;
@@ -76,11 +79,11 @@ int main(int argc, char **argv) {
   double om_exact = 0;
   es_status s = es_params_check_separation(&p, p.theta1, p.theta2, p.d, &err);
   if (s == ES_OK && p.output[0]) s = es_h5_create(&h, p.output, stage.prog, &p, &err);
-  if (s == ES_OK) s = es_gamma_prepare(&p, &self, &lc, &z, &T0, &err);
+  if (s == ES_OK) s = es_stage_prepare_gamma(&p, &self, &lc, &z, &T0, &err);
   es_pair g;
-  es_compliance_pair(&g, &p);
+  es_params_pair(&g, &p);
   double k = es_params_stiffness(&p);
-  if (s == ES_OK) s = es_weak_stage_check(&p, &g, lc.x_max, stage.prog, 1, &err);
+  if (s == ES_OK) s = es_stage_weak_check(&p, &g, lc.x_max, stage.prog, 1, &err);
   if (s == ES_OK) s = es_gamma_workspace_alloc(&ws, &lc, &z, p.cheb, &err);
   if (s == ES_OK && p.model[0]) { /* a model tier: its own workspace and result */
     es_model tier;
@@ -93,7 +96,7 @@ int main(int argc, char **argv) {
     else
       s = es_gamma_compute(ws, &g, k, p.geometry, p.coupling_scale, &err);
   }
-  if (s == ES_OK) s = es_gamma_self_exact(&g, k, p.geometry, lc.mu, lc.n, p.rtol, &om_exact, &err);
+  if (s == ES_OK) s = es_selfcycle_exact_frequency(&g, k, p.geometry, lc.mu, lc.n, p.rtol, &om_exact, &err);
   const es_gamma_result *r = mw ? es_model_result(mw) : ws ? es_gamma_workspace_result(ws) : NULL;
   if (s == ES_OK && h) s = write_output(&p, r, om_exact, h, &err);
   if (s == ES_OK && h && mw) s = es_h5_attr_text(h, "/", "model_used", es_model_name(ch.used), &err);

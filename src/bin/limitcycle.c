@@ -5,6 +5,7 @@
 #include "es_cli.h"
 #include "es_h5.h"
 #include "es_limitcycle.h"
+#include "es_store.h"
 
 static const char *const opts[] = {"n", "rtol", NULL};
 static const es_stage stage = {
@@ -25,7 +26,7 @@ int main(int argc, char **argv) {
   double t0 = es_cli_clock();
   es_status s = es_limitcycle_compute(&lc, p.mu, p.n, p.rtol, NULL, NULL, &err);
   double t1 = es_cli_clock();
-  if (s == ES_OK) s = es_limitcycle_write(h, &lc, &err);
+  if (s == ES_OK) s = es_store_write_cycle(h, &lc, &err);
   if (s == ES_OK) {
     s = es_h5_commit(h, &err);
     h = NULL;

@@ -7,6 +7,7 @@
 #include "es_h5.h"
 #include "es_limitcycle.h"
 #include "es_prc.h"
+#include "es_store.h"
 
 /* Kick of the direct method: its O(eps^2) error and the O(rtol/eps)
  * integration noise balance near rtol^(1/3) = 1e-4 at rtol 1e-12. */
@@ -31,7 +32,7 @@ int main(int argc, char **argv) {
   es_prc z = {0};
   es_status s = ES_OK;
   /* Read the input before creating the output: a bad -i must leave -o alone. */
-  if (p.input[0]) s = es_limitcycle_read(&lc, p.input, p.rtol, &err);
+  if (p.input[0]) s = es_store_read_cycle(&lc, p.input, p.rtol, &err);
   /* The file's cycle wins over --mu/-n; record what was really used. */
   if (s == ES_OK && p.input[0]) p.mu = lc.mu, p.n = lc.n;
   if (s == ES_OK) s = es_h5_create(&h, p.output, stage.prog, &p, &err);
@@ -41,7 +42,7 @@ int main(int argc, char **argv) {
   if (s == ES_OK)
     s = direct ? es_prc_direct(&lc, DIRECT_EPS, p.rtol, &z, &err) : es_prc_adjoint(&lc, p.rtol, &z, &err);
   double t1 = es_cli_clock();
-  if (s == ES_OK) s = es_limitcycle_write(h, &lc, &err);
+  if (s == ES_OK) s = es_store_write_cycle(h, &lc, &err);
   size_t dims[1] = {(size_t)z.n};
   if (s == ES_OK) s = es_h5_write_double(h, "/Zx", z.Zx, 1, dims, "rad/um", &err);
   if (s == ES_OK) s = es_h5_write_double(h, "/Zy", z.Zy, 1, dims, "rad/(um*omega)", &err);

@@ -10,6 +10,9 @@
 #include "es_prc.h"
 #include "es_statemap.h"
 #include "es_weak.h"
+#include "es_stage.h"
+#include "es_selfcycle.h"
+#include "es_params.h"
 
 static const char *const opts[] = {"input", "n", "cheb", "n-theta1", "n-theta2",
                                    "coupling-scale", "far-switch", "rtol", "cycle", "model", "tolerance", NULL};
@@ -62,7 +65,7 @@ int main(int argc, char **argv) {
   double t0 = es_cli_clock();
   es_limitcycle lc = {0};
   es_prc z = {0};
-  es_gamma_self self;
+  es_selfcycle self;
   double T0 = 0;
   es_statemap m = {0};
   es_h5 *h = NULL;
@@ -70,19 +73,21 @@ int main(int argc, char **argv) {
   int show = !p.quiet && isatty(STDERR_FILENO);
   es_status s = es_params_check_separation(&p, 0.0, 0.0, p.d, &err);
   if (s == ES_OK && p.output[0]) s = es_h5_create(&h, p.output, stage.prog, &p, &err);
-  if (s == ES_OK) s = es_gamma_prepare(&p, &self, &lc, &z, &T0, &err);
+  if (s == ES_OK) s = es_stage_prepare_gamma(&p, &self, &lc, &z, &T0, &err);
   /* premises over a coarse set of orientations of the map */
   for (int a = 0; s == ES_OK && a < 3; a++)
     for (int b = 0; s == ES_OK && b < 5; b++) {
       es_pair g;
       es_params q = p;
       q.quiet = p.quiet || a + b > 0; /* one warning is enough */
-      es_compliance_pair(&g, &p);
+      es_params_pair(&g, &p);
       es_compliance_pair_set(&g, a * M_PI / 4, b * M_PI / 4, p.d);
-      s = es_weak_stage_check(&q, &g, lc.x_max, stage.prog, 1, &err);
+      s = es_stage_weak_check(&q, &g, lc.x_max, stage.prog, 1, &err);
     }
+  es_statemap_config cfg;
+  if (s == ES_OK) s = es_stage_statemap_config(&p, &cfg, &err);
   if (s == ES_OK)
-    s = es_statemap_compute(&p, &lc, &z, p.d, p.n_theta1, p.n_theta2, show ? progress : NULL,
+    s = es_statemap_compute(&cfg, &lc, &z, p.d, p.n_theta1, p.n_theta2, show ? progress : NULL,
                             &ps, &m, &err);
   if (show && ps.last > t0) fprintf(stderr, "\r\033[K");
   if (s == ES_OK && h) s = write_output(h, &m, &err);

@@ -27,6 +27,8 @@
 #include "es_h5.h"
 #include "es_prc.h"
 #include "es_statemap.h"
+#include "es_stage.h"
+#include "es_params.h"
 
 #define MAXSTAGES 32
 #define NMAPS 2
@@ -81,7 +83,9 @@ static es_status maps(const es_params *p, const es_limitcycle *lc, const es_prc 
     for (int r = 0; r < 3; r++) {
       es_statemap map;
       double t0 = es_cli_clock();
-      es_status s = es_statemap_compute(p, lc, z, dls[m] * p->l, p->n_theta1, p->n_theta2, NULL,
+      es_statemap_config cfg;
+      es_status s = es_stage_statemap_config(p, &cfg, err);
+      if (s == ES_OK) s = es_statemap_compute(&cfg, lc, z, dls[m] * p->l, p->n_theta1, p->n_theta2, NULL,
                                         NULL, &map, err);
       double dt = es_cli_clock() - t0;
       if (s != ES_OK) return s;
@@ -117,7 +121,7 @@ static es_status subset(const es_params *p, const es_limitcycle *lc, const es_pr
   es_gamma_workspace *ws = NULL;
   es_status s = es_gamma_workspace_alloc(&ws, lc, z, p->cheb, err);
   es_pair g;
-  es_compliance_pair(&g, p);
+  es_params_pair(&g, p);
   double k = es_params_stiffness(p), best = INFINITY;
   for (int r = 0; r < 3 && s == ES_OK; r++) {
     double t0 = es_cli_clock();
@@ -138,7 +142,7 @@ static es_status subset(const es_params *p, const es_limitcycle *lc, const es_pr
 
 static es_status dns_rates(const es_params *p, const es_limitcycle *lc, bench *b, es_err *err) {
   es_pair g;
-  es_compliance_pair(&g, p);
+  es_params_pair(&g, p);
   es_compliance_pair_set(&g, 0, 0, 2.5 * p->l); /* scene B */
   double tmax = 25000;
   for (int v = 0; v < 3; v++) {
@@ -385,7 +389,7 @@ int main(int argc, char **argv) {
     if (!b->state_ours || !b->state_peer) s = fail(&err, "out of memory");
   }
   if (s == ES_OK) s = read_stages(stages, b, &err);
-  if (s == ES_OK) s = es_prc_prepare(&p, &lc, &z, &err);
+  if (s == ES_OK) s = es_stage_prepare_cycle(&p, &lc, &z, &err);
   if (s == ES_OK) fprintf(stderr, "[bench] state maps ...\n");
   if (s == ES_OK) s = maps(&p, &lc, &z, b, mp, &err);
   if (s == ES_OK) s = subset(&p, &lc, &z, mp, b, &err);

@@ -21,12 +21,12 @@ FUZZ_TARGETS := params h5 h5content
 # UBSan findings abort (they count as crashes); leaks are reported too.
 FUZZ_SAN     := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 FUZZ_CFLAGS  := -O1 -g -std=c11 -ffp-contract=off -fopenmp -D_DEFAULT_SOURCE $(FUZZ_SAN)
-FUZZ_LIB_OBJ := $(patsubst src/lib/%.c,$(FUZZ_BUILD)/lib/%.o,$(LIB_SRC))
+FUZZ_LIB_OBJ := $(patsubst src/%.c,$(FUZZ_BUILD)/%.o,$(LIB_SRC))
 
 fuzz-deps:
 	@tests/fuzz/deps.sh
 
-$(FUZZ_BUILD)/lib/%.o: src/lib/%.c | fuzz-deps
+$(FUZZ_BUILD)/%.o: src/%.c | fuzz-deps
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(CPPFLAGS) $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link -MMD -MP -c $< -o $@
 
@@ -35,7 +35,7 @@ $(FUZZ_BUILD)/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_LIB_OBJ)
 
 .SECONDARY: $(FUZZ_LIB_OBJ)
 fuzz-build: $(addprefix $(FUZZ_BUILD)/fuzz_,$(FUZZ_TARGETS))
--include $(wildcard $(FUZZ_BUILD)/lib/*.d)
+-include $(wildcard $(foreach l,$(LAYERS),$(FUZZ_BUILD)/$(l)/*.d))
 
 # Seeds: the parameter files in tests/fuzz/seeds/params and, for the HDF5
 # readers, real (small) outputs of the stages plus the stored regressions.

@@ -18,6 +18,8 @@
 #include "es_limitcycle.h"
 #include "es_params.h"
 #include "es_prc.h"
+#include "es_stage.h"
+#include "es_store.h"
 
 /* The temporary file the input is written to (one per process). */
 static char es_fuzz_h5_tmp[80];
@@ -46,7 +48,7 @@ static int es_fuzz_h5_one(const uint8_t *data, size_t size, es_status *status, c
   es_err_clear(&err);
   es_limitcycle lc;
   es_prc z;
-  es_status s = es_prc_prepare(&p, &lc, &z, &err);
+  es_status s = es_stage_prepare_cycle(&p, &lc, &z, &err);
   if (s == ES_OK) {
     es_prc_free(&z);
     es_limitcycle_free(&lc);
@@ -55,7 +57,7 @@ static int es_fuzz_h5_one(const uint8_t *data, size_t size, es_status *status, c
   if (msg) snprintf(msg, msglen, "%s", s == ES_OK ? "" : err.msg);
 
   es_err_clear(&err);
-  if (es_limitcycle_read(&lc, path, p.rtol, &err) == ES_OK) es_limitcycle_free(&lc);
+  if (es_store_read_cycle(&lc, path, p.rtol, &err) == ES_OK) es_limitcycle_free(&lc);
 
   es_h5 *h = NULL;
   es_err_clear(&err);

@@ -19,6 +19,8 @@
 #include "es_limitcycle.h"
 #include "es_params.h"
 #include "es_prc.h"
+#include "es_stage.h"
+#include "es_store.h"
 
 #define ES_FUZZ_NB 8   /* points of the base cycle */
 #define ES_FUZZ_MAXN 64 /* longest fuzzed dataset (x 3 columns) */
@@ -192,7 +194,7 @@ static int es_fuzz_h5content_one(const uint8_t *data, size_t size, es_status *st
   es_limitcycle lc;
   es_prc z;
   es_err_clear(&err);
-  s = es_prc_prepare(&p, &lc, &z, &err);
+  s = es_stage_prepare_cycle(&p, &lc, &z, &err);
   if (s == ES_OK) {
     /* what the stages then rely on */
     if (lc.n < 8 || z.n != lc.n || !isfinite(lc.T0) || !(lc.T0 > 0)) abort();
@@ -204,7 +206,7 @@ static int es_fuzz_h5content_one(const uint8_t *data, size_t size, es_status *st
   if (status) *status = s;
   if (msg) snprintf(msg, msglen, "%s", s == ES_OK ? "" : err.msg);
   es_err_clear(&err);
-  if (es_limitcycle_read(&lc, path, p.rtol, &err) == ES_OK) es_limitcycle_free(&lc);
+  if (es_store_read_cycle(&lc, path, p.rtol, &err) == ES_OK) es_limitcycle_free(&lc);
   return 0;
 }
 

@@ -12,7 +12,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "es_h5.h"
 
 void es_prc_free(es_prc *z) {
   if (!z) return;
@@ -34,6 +33,10 @@ static es_status prc_alloc(es_prc *z, int n, const char *fn, es_err *err) {
   }
   for (int k = 0; k < n; k++) z->phase[k] = 2.0 * M_PI * k / n;
   return ES_OK;
+}
+
+es_status es_prc_alloc(es_prc *z, int n, es_err *err) {
+  return prc_alloc(z, n, "es_prc_alloc", err);
 }
 
 static es_status check_cycle(const es_limitcycle *lc, const char *fn, es_err *err) {
@@ -188,62 +191,5 @@ es_status es_prc_direct(const es_limitcycle *lc, double eps, double rtol, es_prc
   }
   z->Omega0 = 2.0 * M_PI / lc->T0;
   z->residual = residual(lc, z);
-  return ES_OK;
-}
-
-es_status es_prc_prepare(const es_params *p, es_limitcycle *lc, es_prc *z, es_err *err) {
-  const char *fn = "es_prc_prepare";
-  memset(lc, 0, sizeof *lc);
-  memset(z, 0, sizeof *z);
-  if (!p->input[0]) {
-    es_status s = es_limitcycle_compute(lc, p->mu, p->n, p->rtol, NULL, NULL, err);
-    if (s == ES_OK) s = es_prc_adjoint(lc, p->rtol, z, err);
-    if (s != ES_OK) {
-      es_limitcycle_free(lc);
-      return es_err_chain(err, fn);
-    }
-    return ES_OK;
-  }
-  /* The file's μ and n win over the command line (they define the cycle). */
-  es_h5 *h = NULL;
-  es_status s = es_h5_open(&h, p->input, "prc", err);
-  if (s != ES_OK) return es_err_chain(err, fn);
-  const char *path = es_h5_path(h);
-  s = es_limitcycle_read_h5(lc, h, p->rtol, err);
-  double Om = NAN, res = NAN, *zx = NULL, *zy = NULL;
-  size_t dx[2] = {0, 0}, dy[2] = {0, 0};
-  int rx = 0, ry = 0;
-  if (s == ES_OK) s = es_h5_read_attr_double(h, "/", "Omega0", &Om, err);
-  if (s == ES_OK) s = es_h5_read_attr_double(h, "/", "normalization_residual", &res, err);
-  if (s == ES_OK) s = es_h5_read_double(h, "/Zx", &zx, dx, &rx, err);
-  if (s == ES_OK) s = es_h5_read_double(h, "/Zy", &zy, dy, &ry, err);
-  if (s == ES_OK && (rx != 1 || ry != 1 || dx[0] != (size_t)lc->n || dy[0] != (size_t)lc->n))
-    s = es_err_set(err, ES_EINVAL, fn,
-                   "-i/--input: '%s': /Zx, /Zy have %zu, %zu points, /phase %d", path, dx[0],
-                   dy[0], lc->n);
-  if (s == ES_OK && !(fabs(Om * lc->T0 - 2.0 * M_PI) <= 1e-12 * 2.0 * M_PI))
-    s = es_err_set(err, ES_EINVAL, fn, "-i/--input: '%s': Omega0 = %.17g is not 2 pi/T0", path,
-                   Om);
-  if (s == ES_OK && !(res >= 0 && isfinite(res)))
-    s = es_err_set(err, ES_EINVAL, fn, "-i/--input: '%s': normalization_residual = %g is not a "
-                   "finite non-negative number", path, res);
-  for (int k = 0; s == ES_OK && k < lc->n; k++)
-    if (!isfinite(zx[k]) || !isfinite(zy[k]))
-      s = es_err_set(err, ES_EINVAL, fn, "-i/--input: '%s': Z[%d] is not finite", path, k);
-  if (s == ES_OK) s = prc_alloc(z, lc->n, fn, err);
-  if (s == ES_OK) {
-    memcpy(z->Zx, zx, sizeof(double) * (size_t)lc->n);
-    memcpy(z->Zy, zy, sizeof(double) * (size_t)lc->n);
-    z->Omega0 = Om;
-    z->residual = res;
-  }
-  free(zx);
-  free(zy);
-  es_h5_close(h);
-  if (s != ES_OK) {
-    es_limitcycle_free(lc);
-    es_prc_free(z);
-    return es_err_chain(err, fn);
-  }
   return ES_OK;
 }

@@ -6,12 +6,12 @@
 
 #include <stdio.h>
 
+#include "es_compliance.h"
 #include "es_error.h"
+#include "es_gamma.h"
 
 #define ES_PATH_LEN 1024
 #define ES_NAME_LEN 32
-
-typedef enum { ES_GEOMETRY_DYNAMIC = 0, ES_GEOMETRY_FROZEN = 1 } es_geometry;
 
 typedef struct {
   /* physical */
@@ -75,12 +75,16 @@ es_status es_params_set(es_params *p, const char *key, const char *value,
                         es_err *err);
 /* Physical and numerical range checks, naming the offending option. */
 es_status es_params_validate(const es_params *p, es_err *err);
-/* Cells must not overlap: closest approach of the two pole segments must
- * exceed 2σ (the width of a pole) for these angles and distance. */
+/* es_compliance_check_separation for the parameters' cells, the message
+ * naming --d. */
 es_status es_params_check_separation(const es_params *p, double theta1,
                                      double theta2, double d, es_err *err);
 /* k = 2πσ²k' [nN/µm]. */
 double es_params_stiffness(const es_params *p);
+/* The core's view of the parameters: the pair (medium, l, far switch,
+ * θ1, θ2, d) and the coupling (k, geometry, coupling scale, degree). */
+void es_params_pair(es_pair *g, const es_params *p);
+es_gamma_config es_params_gamma_config(const es_params *p);
 
 /* Iterates over every parameter with its resolved value: numeric ones get
  * value and unit, text ones get text. Used to record parameters in outputs. */

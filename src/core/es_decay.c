@@ -35,43 +35,42 @@ static es_status far_coefficient(void *ctx, double X1, double X2, double *m, es_
   return ES_OK;
 }
 
-static es_status far_constant(es_gamma_workspace *ws, const es_params *p, double theta1,
-                              double theta2, double *C, es_err *err) {
-  es_pair g;
-  es_compliance_pair(&g, p);
-  es_compliance_pair_set(&g, theta1, theta2, 1e3 * p->l);
-  es_status s = es_gamma_compute_custom(ws, &g, far_coefficient, &g, es_params_stiffness(p),
-                                        p->geometry, p->coupling_scale, err);
+static es_status far_constant(es_gamma_workspace *ws, const es_pair *pair,
+                              const es_gamma_config *cp, double theta1, double theta2,
+                              double *C, es_err *err) {
+  es_pair g = *pair;
+  es_compliance_pair_set(&g, theta1, theta2, 1e3 * pair->l);
+  es_status s = es_gamma_compute_custom(ws, &g, far_coefficient, &g, cp->k, cp->geometry,
+                                        cp->coupling_scale, err);
   if (s != ES_OK) return es_err_chain(err, "es_decay_far_constant");
   *C = es_gamma_workspace_result(ws)->dGamma;
   return ES_OK;
 }
 
-es_status es_decay_far_constant(const es_params *p, const es_limitcycle *lc, const es_prc *z,
-                                double theta1, double theta2, double *C, es_err *err) {
+es_status es_decay_far_constant(const es_pair *pair, const es_gamma_config *cp,
+                                const es_limitcycle *lc, const es_prc *z, double theta1,
+                                double theta2, double *C, es_err *err) {
   es_gamma_workspace *ws = NULL;
-  es_status s = es_gamma_workspace_alloc(&ws, lc, z, p->cheb, err);
-  if (s == ES_OK) s = far_constant(ws, p, theta1, theta2, C, err);
+  es_status s = es_gamma_workspace_alloc(&ws, lc, z, cp->cheb, err);
+  if (s == ES_OK) s = far_constant(ws, pair, cp, theta1, theta2, C, err);
   es_gamma_workspace_free(ws);
   return s;
 }
 
-es_status es_decay_compute(const es_params *p, const es_limitcycle *lc, const es_prc *z,
-                           double d_min, double d_max, int nd, es_decay *o, es_err *err) {
+es_status es_decay_compute(const es_pair *pair, const es_gamma_config *cp,
+                           const es_limitcycle *lc, const es_prc *z, double d_min,
+                           double d_max, int nd, es_decay *o, es_err *err) {
   const char *fn = "es_decay_compute";
   memset(o, 0, sizeof *o);
   if (!(d_min > 0) || !(d_max > d_min) || nd < 2)
-    return es_err_set(err, ES_EINVAL, fn, "--d-min/--d-max/--n-d: need 0 < d_min < d_max, n >= 2");
+    return es_err_set(err, ES_EINVAL, fn, "distances d_min = %g um, d_max = %g um, %d points: need 0 < d_min < d_max and at least 2 points", d_min, d_max, nd);
   es_status s = ES_OK;
   for (int sc = 0; sc < ES_DECAY_SCENES && s == ES_OK; sc++) {
     double t1, t2;
     es_decay_scene_angles(sc, &t1, &t2);
-    s = es_params_check_separation(p, t1, t2, d_min, err);
+    s = es_compliance_check_separation(pair, t1, t2, d_min, err);
   }
-  if (s != ES_OK) {
-    es_err_chain(err, "--d-min"); /* the distance checked is the smallest of the range */
-    return es_err_chain(err, fn);
-  }
+  if (s != ES_OK) return es_err_chain(err, fn); /* the distance checked is d_min */
   o->nd = nd;
   o->d = malloc(sizeof(double) * (size_t)nd);
   int ok = o->d != NULL;
@@ -90,17 +89,16 @@ es_status es_decay_compute(const es_params *p, const es_limitcycle *lc, const es
   o->d[0] = d_min;
   o->d[nd - 1] = d_max;
   es_gamma_workspace *ws = NULL;
-  s = es_gamma_workspace_alloc(&ws, lc, z, p->cheb, err);
-  double k = es_params_stiffness(p);
-  es_pair g;
-  es_compliance_pair(&g, p);
+  s = es_gamma_workspace_alloc(&ws, lc, z, cp->cheb, err);
+  double k = cp->k;
+  es_pair g = *pair;
   for (int sc = 0; sc < ES_DECAY_SCENES && s == ES_OK; sc++) {
     double t1, t2;
     es_decay_scene_angles(sc, &t1, &t2);
-    s = far_constant(ws, p, t1, t2, &o->far_constant[sc], err);
+    s = far_constant(ws, pair, cp, t1, t2, &o->far_constant[sc], err);
     for (int i = 0; i < nd && s == ES_OK; i++) {
       es_compliance_pair_set(&g, t1, t2, o->d[i]);
-      s = es_gamma_compute(ws, &g, k, p->geometry, p->coupling_scale, err);
+      s = es_gamma_compute(ws, &g, k, cp->geometry, cp->coupling_scale, err);
       if (s != ES_OK) break;
       o->dGamma[sc][i] = es_gamma_workspace_result(ws)->dGamma;
       o->far_field[sc][i] = o->far_constant[sc] / (o->d[i] * o->d[i] * o->d[i]);

@@ -9,27 +9,30 @@ es_status es_err_set(es_err *err, es_status status, const char *func,
                      const char *fmt, ...) {
   if (!err) return status;
   err->status = status;
-  int n = snprintf(err->msg, sizeof err->msg, "%s: ", func);
-  if (n < 0 || (size_t)n >= sizeof err->msg) n = 0;
+  snprintf(err->trace, sizeof err->trace, "%s", func);
   va_list ap;
   va_start(ap, fmt);
-  vsnprintf(err->msg + n, sizeof err->msg - (size_t)n, fmt, ap);
+  vsnprintf(err->msg, sizeof err->msg, fmt, ap);
   va_end(ap);
   return status;
 }
 
+/* buf = head + sep + buf, truncated to size (the tail is what is lost). */
+static void prepend(char *buf, size_t size, const char *head, const char *sep) {
+  char tmp[ES_ERR_LEN];
+  snprintf(tmp, sizeof tmp, "%s%s%s", head, sep, buf);
+  snprintf(buf, size, "%s", tmp);
+}
+
 es_status es_err_chain(es_err *err, const char *func) {
   if (!err) return ES_EFAIL;
-  char tmp[ES_ERR_LEN];
-  size_t nf = strlen(func);
-  if (nf + 2 >= sizeof tmp) return err->status;
-  memcpy(tmp, func, nf);
-  memcpy(tmp + nf, ": ", 2);
-  size_t rest = sizeof tmp - nf - 3, nm = strlen(err->msg);
-  if (nm > rest) nm = rest;
-  memcpy(tmp + nf + 2, err->msg, nm);
-  tmp[nf + 2 + nm] = '\0';
-  memcpy(err->msg, tmp, sizeof tmp);
+  prepend(err->trace, sizeof err->trace, func, " < ");
+  return err->status;
+}
+
+es_status es_err_context(es_err *err, const char *context) {
+  if (!err) return ES_EFAIL;
+  prepend(err->msg, sizeof err->msg, context, ": ");
   return err->status;
 }
 
@@ -37,6 +40,7 @@ void es_err_clear(es_err *err) {
   if (!err) return;
   err->status = ES_OK;
   err->msg[0] = '\0';
+  err->trace[0] = '\0';
 }
 
 int es_err_exit_code(es_status status) {

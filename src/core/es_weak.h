@@ -23,7 +23,6 @@
 
 #include "es_compliance.h"
 #include "es_error.h"
-#include "es_params.h"
 
 #define ES_WEAK_SELF_WARN 0.2
 #define ES_WEAK_SELF_FAIL 1.0
@@ -50,11 +49,5 @@ typedef struct {
  * ES_WEAK_WARN). */
 es_status es_weak_check(const es_pair *g, double k, double x_max, es_geometry geometry,
                         double scale, es_weak_report *rep, es_err *err);
-
-/* For the stages: es_weak_check on the stage's parameters; a warning (or,
- * with refuse = 0, a failure) is printed on stderr unless p->quiet; with
- * refuse != 0 a failure is returned as ES_EINVAL. */
-es_status es_weak_stage_check(const es_params *p, const es_pair *g, double x_max,
-                              const char *prog, int refuse, es_err *err);
 
 #endif

@@ -1,6 +1,7 @@
 #include "es_cli.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <time.h>
 
 int es_cli_start(es_params *p, const es_stage *st, int argc, char **argv) {
@@ -15,6 +16,10 @@ int es_cli_start(es_params *p, const es_stage *st, int argc, char **argv) {
 
 int es_cli_fail(const char *prog, const es_err *err) {
   fprintf(stderr, "%s: error: %s\n", prog, err->msg);
+  /* the chain of functions, for bug reports (ES_DEBUG=1 in the environment) */
+  const char *dbg = getenv("ES_DEBUG");
+  if (dbg && *dbg && *dbg != '0' && err->trace[0])
+    fprintf(stderr, "%s: trace: %s\n", prog, err->trace);
   int code = es_err_exit_code(err->status);
   return code ? code : 1;
 }

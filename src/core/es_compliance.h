@@ -7,7 +7,9 @@
 
 #include "es_error.h"
 #include "es_greens.h"
-#include "es_params.h"
+
+/* Dynamic: the poles move with the extensions X; frozen: M at X = 0. */
+typedef enum { ES_GEOMETRY_DYNAMIC = 0, ES_GEOMETRY_FROZEN = 1 } es_geometry;
 
 typedef struct {
   es_elastic medium;
@@ -18,8 +20,18 @@ typedef struct {
   double e1[2], e2[2];
 } es_pair;
 
-/* Fills a pair from the parameters (θ1, θ2, d, l, σ, ν, E, far_switch). */
-void es_compliance_pair(es_pair *g, const es_params *p);
+/* Fills a pair: medium (σ [µm], ν, E [kPa]), resting cell length l [µm],
+ * far_switch (d/l of the far-field path), orientations θ1, θ2 [rad] and
+ * centre distance d [µm]. No checks: see es_compliance_check_separation. */
+void es_compliance_pair_init(es_pair *g, const es_elastic *medium, double l, double far_switch,
+                             double theta1, double theta2, double d);
+/* Cell stiffness k = 2πσ²k' [nN/µm] from σ [µm] and k' [nN/µm³]. */
+double es_compliance_stiffness(double sigma, double kprime);
+/* The cells of g placed at θ1, θ2 [rad] and distance d [µm] must not
+ * overlap: the closest approach of the two pole segments (length l) must
+ * exceed 2σ. ES_EINVAL naming d, the angles and the gap otherwise. */
+es_status es_compliance_check_separation(const es_pair *g, double theta1, double theta2,
+                                         double d, es_err *err);
 /* Same medium and cells at other angles/distance. */
 void es_compliance_pair_set(es_pair *g, double theta1, double theta2, double d);
 

@@ -22,13 +22,14 @@ void es_statemap_free(es_statemap *m) {
   memset(m, 0, sizeof *m);
 }
 
-es_status es_statemap_compute(const es_params *p, const es_limitcycle *lc, const es_prc *z,
-                              double d, int n1, int n2, es_progress_fn progress, void *ctx,
-                              es_statemap *m, es_err *err) {
+es_status es_statemap_compute(const es_statemap_config *cfg, const es_limitcycle *lc,
+                              const es_prc *z, double d, int n1, int n2,
+                              es_progress_fn progress, void *ctx, es_statemap *m,
+                              es_err *err) {
   const char *fn = "es_statemap_compute";
   memset(m, 0, sizeof *m);
   if (n1 < 2 || n2 < 2)
-    return es_err_set(err, ES_EINVAL, fn, "--n-theta1/--n-theta2: need at least 2 points each");
+    return es_err_set(err, ES_EINVAL, fn, "angle grid %d x %d: need at least 2 points each", n1, n2);
   size_t cells = (size_t)n1 * (size_t)n2;
   m->n1 = n1;
   m->n2 = n2;
@@ -38,15 +39,12 @@ es_status es_statemap_compute(const es_params *p, const es_limitcycle *lc, const
   m->state = malloc(cells);
   m->dGamma = malloc(sizeof(double) * cells);
   m->dphi_star = malloc(sizeof(double) * cells);
-  int tiers = p->model[0] != '\0';
-  es_model model = ES_MODEL_DYNAMIC;
+  int tiers = cfg->use_model;
+  es_model model = cfg->model;
+  const es_gamma_config *cp = &cfg->coupling;
   if (tiers) {
     m->model = malloc(cells);
     m->model_error = malloc(sizeof(double) * cells);
-    if (es_model_parse(p->model, &model, err) != ES_OK) {
-      es_statemap_free(m);
-      return es_err_chain(err, fn);
-    }
   }
   if (!m->theta1 || !m->theta2 || !m->state || !m->dGamma || !m->dphi_star ||
       (tiers && (!m->model || !m->model_error))) {
@@ -57,12 +55,12 @@ es_status es_statemap_compute(const es_params *p, const es_limitcycle *lc, const
   for (int i = 0; i < n1; i++) m->theta1[i] = 0.5 * M_PI * i / (n1 - 1);
   for (int j = 0; j < n2; j++) m->theta2[j] = M_PI * j / (n2 - 1);
   /* the closest approach over all orientations is the collinear one */
-  es_status s = es_params_check_separation(p, 0.0, 0.0, d, err);
+  es_status s = es_compliance_check_separation(&cfg->pair, 0.0, 0.0, d, err);
   if (s != ES_OK) {
     es_statemap_free(m);
     return es_err_chain(err, fn);
   }
-  double k = es_params_stiffness(p);
+  double k = cp->k;
   es_status shared = ES_OK;
   es_err first;
   es_err_clear(&first);
@@ -73,10 +71,9 @@ es_status es_statemap_compute(const es_params *p, const es_limitcycle *lc, const
     es_err_clear(&e);
     es_gamma_workspace *ws = NULL;
     es_model_workspace *mw = NULL;
-    es_status ls = tiers ? es_model_workspace_alloc(&mw, lc, z, p->cheb, &e)
-                         : es_gamma_workspace_alloc(&ws, lc, z, p->cheb, &e);
-    es_pair g;
-    es_compliance_pair(&g, p);
+    es_status ls = tiers ? es_model_workspace_alloc(&mw, lc, z, cp->cheb, &e)
+                         : es_gamma_workspace_alloc(&ws, lc, z, cp->cheb, &e);
+    es_pair g = cfg->pair;
 #pragma omp for schedule(dynamic, 8)
     for (long c = 0; c < (long)cells; c++) {
       if (ls != ES_OK) continue;
@@ -84,9 +81,9 @@ es_status es_statemap_compute(const es_params *p, const es_limitcycle *lc, const
       es_compliance_pair_set(&g, m->theta1[i], m->theta2[j], d);
       es_model_choice ch;
       if (tiers)
-        ls = es_model_compute(mw, &g, k, model, p->tolerance, p->coupling_scale, &ch, &e);
+        ls = es_model_compute(mw, &g, k, model, cfg->tolerance, cp->coupling_scale, &ch, &e);
       else
-        ls = es_gamma_compute(ws, &g, k, p->geometry, p->coupling_scale, &e);
+        ls = es_gamma_compute(ws, &g, k, cp->geometry, cp->coupling_scale, &e);
       if (ls == ES_OK) {
         const es_gamma_result *r = tiers ? es_model_result(mw) : es_gamma_workspace_result(ws);
         if (tiers) {

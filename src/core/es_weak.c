@@ -75,20 +75,3 @@ es_status es_weak_check(const es_pair *g, double k, double x_max, es_geometry ge
   }
   return ES_OK;
 }
-
-es_status es_weak_stage_check(const es_params *p, const es_pair *g, double x_max,
-                              const char *prog, int refuse, es_err *err) {
-  es_weak_report rep;
-  es_err e;
-  es_err_clear(&e);
-  es_status s = es_weak_check(g, es_params_stiffness(p), x_max, p->geometry,
-                              p->coupling_scale, &rep, &e);
-  if (s != ES_OK && refuse) {
-    *err = e;
-    return s;
-  }
-  if (rep.verdict != ES_WEAK_OK && !p->quiet)
-    fprintf(stderr, "%s: %s%s\n", prog, rep.verdict == ES_WEAK_FAIL ? "warning: " : "",
-            rep.message);
-  return ES_OK;
-}

@@ -8,7 +8,6 @@
 #define ES_LIMITCYCLE_H
 
 #include "es_error.h"
-#include "es_h5.h"
 
 typedef double (*es_force_fn)(double x, void *ctx);
 
@@ -69,16 +68,5 @@ es_status es_limitcycle_flow_to_section(es_limitcycle_flow *w, double q[2], doub
                                         double tmax, double *elapsed, es_err *err);
 /* Right-hand side F(q) = (y, μ(1 - y²)y - x - f(x)) of the oscillator of lc. */
 void es_limitcycle_field(const es_limitcycle *lc, const double q[2], double F[2]);
-
-/* HDF5 I/O of the cycle (schema of bin/limitcycle; bin/prc repeats it):
- * datasets /phase [rad], /x [um], /y [um*omega], root attributes T0, mu,
- * x_max, floquet_exponent, n, closure. */
-es_status es_limitcycle_write(es_h5 *h, const es_limitcycle *lc, es_err *err);
-/* Reads and checks (lengths, finiteness, the phase grid, x(0) = x_max) the
- * cycle from an open file of either schema; rtol is stored for the flow. No
- * force: files hold the bare oscillator. */
-es_status es_limitcycle_read_h5(es_limitcycle *lc, es_h5 *h, double rtol, es_err *err);
-/* Opens path as an output of bin/limitcycle and reads it. */
-es_status es_limitcycle_read(es_limitcycle *lc, const char *path, double rtol, es_err *err);
 
 #endif

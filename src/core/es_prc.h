@@ -5,7 +5,6 @@
 
 #include "es_error.h"
 #include "es_limitcycle.h"
-#include "es_params.h"
 
 typedef struct {
   int n;
@@ -23,10 +22,8 @@ es_status es_prc_direct(const es_limitcycle *lc, double eps, double rtol,
                         es_prc *z, es_err *err);
 void es_prc_free(es_prc *z);
 
-/* Obtains the cycle and Z for a stage: reads p->input (an output of bin/prc,
- * checking its schema) if given, otherwise computes both in memory from
- * p->mu, p->n and p->rtol. */
-es_status es_prc_prepare(const es_params *p, es_limitcycle *lc, es_prc *z,
-                         es_err *err);
+/* Zeroes z and allocates Z for n phase points (phase grid 2πk/n filled;
+ * Zx, Zy left for the caller, e.g. a reader). */
+es_status es_prc_alloc(es_prc *z, int n, es_err *err);
 
 #endif

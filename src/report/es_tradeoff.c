@@ -20,6 +20,8 @@
 #include "es_limitcycle.h"
 #include "es_prc.h"
 #include "es_statemap.h"
+#include "es_params.h"
+#include "es_stage.h"
 
 #define NSCENES 3
 #define EVAL_POINTS 1024
@@ -115,7 +117,7 @@ static void study_scenes(study *S, const es_params *p) {
   /* the paper's scenes: A (π/2, π/2, d/l = 2), B (0, 0, 2.5), C (π/2, 0, 2) */
   static const double a[NSCENES][3] = {{M_PI / 2, M_PI / 2, 2.0}, {0, 0, 2.5}, {M_PI / 2, 0, 2.0}};
   for (int s = 0; s < NSCENES; s++) {
-    es_compliance_pair(&S->scene[s], p);
+    es_params_pair(&S->scene[s], p);
     es_compliance_pair_set(&S->scene[s], a[s][0], a[s][1], a[s][2] * p->l);
   }
 }
@@ -388,7 +390,7 @@ static es_status knob_far_switch(study *S, es_tradeoff *t, es_err *err) {
     double dl = 2.0 * pow(5e3, (double)a / (SW_ND - 1)); /* d/l from 2 to 1e4 */
     for (int o = 0; o < SW_NA; o++)
       for (int x = 0; x < SW_NX; x++, i++) {
-        es_compliance_pair(&c->g[i], p);
+        es_params_pair(&c->g[i], p);
         es_compliance_pair_set(&c->g[i], ang[o][0], ang[o][1], dl * p->l);
         c->X1[i] = x ? 1.25 : 0;
         c->X2[i] = x ? -1.25 : 0;
@@ -702,7 +704,10 @@ typedef struct {
 static es_status map_task(void *vc, es_err *err) {
   map_ctx *c = vc;
   es_statemap_free(&c->m);
-  return es_statemap_compute(c->p, c->lc, c->z, c->d, c->n1, c->n2, NULL, NULL, &c->m, err);
+  es_statemap_config cfg;
+  es_status s = es_stage_statemap_config(c->p, &cfg, err);
+  if (s != ES_OK) return s;
+  return es_statemap_compute(&cfg, c->lc, c->z, c->d, c->n1, c->n2, NULL, NULL, &c->m, err);
 }
 
 /* Fraction of the reference cells whose state differs from that of the

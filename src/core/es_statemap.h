@@ -7,7 +7,9 @@
 
 #include "es_error.h"
 #include "es_limitcycle.h"
-#include "es_params.h"
+#include "es_compliance.h"
+#include "es_gamma.h"
+#include "es_model.h"
 #include "es_prc.h"
 
 typedef struct {
@@ -24,9 +26,22 @@ typedef struct {
 /* progress: called from one thread with the fraction done (may be NULL). */
 typedef void (*es_progress_fn)(void *ctx, double fraction);
 
-es_status es_statemap_compute(const es_params *p, const es_limitcycle *lc, const es_prc *z,
-                              double d, int n1, int n2, es_progress_fn progress, void *ctx,
-                              es_statemap *map, es_err *err);
+/* What a map is computed with. */
+typedef struct {
+  es_pair pair;             /* medium, cell length, far switch (angles, d set per cell) */
+  es_gamma_config coupling;
+  int use_model;            /* 1: the model tier below chooses per cell (es_model) */
+  es_model model;
+  double tolerance;         /* declared relative error of the auto tier */
+} es_statemap_config;
+
+/* The map at distance d [µm] on n1 x n2 >= 2 x 2 angles for the cycle lc
+ * and its Z. ES_EINVAL if the grid is too small or the cells overlap at d
+ * (collinear, the closest approach); ES_ENOMEM naming the size. */
+es_status es_statemap_compute(const es_statemap_config *cfg, const es_limitcycle *lc,
+                              const es_prc *z, double d, int n1, int n2,
+                              es_progress_fn progress, void *ctx, es_statemap *map,
+                              es_err *err);
 void es_statemap_free(es_statemap *map);
 
 #endif

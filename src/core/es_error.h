@@ -1,7 +1,10 @@
 /* es_error: status codes and chained error messages.
  * Every library function that can fail returns an es_status and fills an
- * es_err; callers prepend their own name with es_err_chain so that main
- * prints "outer: inner: reason". */
+ * es_err with two texts: msg, what the user reads (the quantity, option or
+ * file and the problem), and trace, the chain of functions it came through
+ * ("outer < inner"), shown only on request (--debug). Callers add their name
+ * to the trace with es_err_chain and user-facing context (an option name, a
+ * file) to the message with es_err_context. */
 #ifndef ES_ERROR_H
 #define ES_ERROR_H
 
@@ -16,17 +19,24 @@ typedef enum {
 
 #define ES_ERR_LEN 2048
 
+#define ES_TRACE_LEN 512
+
 typedef struct {
   es_status status;
-  char msg[ES_ERR_LEN];
+  char msg[ES_ERR_LEN];     /* for the user */
+  char trace[ES_TRACE_LEN]; /* functions, outermost first */
 } es_err;
 
-/* Record a failure; returns status so that "return es_err_set(...)" works. */
+/* Records a failure raised in func; returns status so that
+ * "return es_err_set(...)" works. */
 es_status es_err_set(es_err *err, es_status status, const char *func,
                      const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
-/* Prepend "func: " to the message already in err; returns err->status. */
+/* Adds func to the front of the trace; returns err->status. */
 es_status es_err_chain(es_err *err, const char *func);
+/* Prepends "context: " to the user message (an option name, a file name);
+ * returns err->status. */
+es_status es_err_context(es_err *err, const char *context);
 void es_err_clear(es_err *err);
 /* Exit code for a status: 0, 1 (runtime) or 2 (usage/input). */
 int es_err_exit_code(es_status status);

@@ -17,12 +17,20 @@
 #include "es_compliance.h"
 #include "es_error.h"
 #include "es_limitcycle.h"
-#include "es_params.h"
 #include "es_prc.h"
 
 typedef enum { ES_STATE_IN_PHASE = 0, ES_STATE_ANTI_PHASE = 1, ES_STATE_INTERMEDIATE = 2 } es_state;
 
 typedef struct es_gamma_workspace es_gamma_workspace;
+
+/* The coupling of a pair, for the modules that evaluate Γ over many
+ * configurations (state maps, distance sweeps). */
+typedef struct {
+  double k;              /* cell stiffness k = 2πσ²k' [nN/µm] */
+  es_geometry geometry;  /* dynamic or frozen poles */
+  double coupling_scale; /* multiplies the interaction force (1: the model) */
+  int cheb;              /* Chebyshev degree in X (dynamic geometry) */
+} es_gamma_config;
 
 typedef struct {
   int nmodes;                  /* Fourier modes m = 0..nmodes-1 */
@@ -66,31 +74,6 @@ es_status es_gamma_compute_nodal(es_gamma_workspace *ws, const es_pair *g, doubl
 /* Recomputes Γ = Γ2 - Γ1, ΔΓ, the roots and the state from the Γ1, Γ2
  * coefficients in the workspace's result (tests set them by hand). */
 es_status es_gamma_analyse(es_gamma_workspace *ws, es_err *err);
-/* The self-response of one cell, f(X) = X/(M11(X) k), as a force on the
- * oscillator (frozen geometry: M11(0)). */
-typedef struct {
-  es_pair g;
-  double k, M0;
-  es_geometry geometry;
-} es_gamma_self;
-void es_gamma_self_init(es_gamma_self *c, const es_pair *g, double k, es_geometry geometry);
-double es_gamma_self_force(const es_gamma_self *c, double x, double *deriv);
-/* The limit cycle with the self-response and its Z (adjoint, exact f'):
- * a phase reduction built on it leaves out only the interaction. c must
- * outlive lc. */
-es_status es_gamma_self_cycle(es_gamma_self *c, double mu, int n, double rtol, es_limitcycle *lc,
-                              es_prc *z, es_err *err);
-/* es_prc_prepare, then, with p->cycle = "self", the self-response cycle in
- * place of the bare one (c holds its force and must outlive lc); T0_bare
- * (may be NULL) receives the bare period. With a self cycle, Ω is that
- * cycle's frequency (the self part is not added twice). */
-es_status es_gamma_prepare(const es_params *p, es_gamma_self *c, es_limitcycle *lc, es_prc *z,
-                           double *T0_bare, es_err *err);
-/* The exact frequency of one cell with its self-response (the limit cycle
- * of x'' - μ(1-x'²)x' + x = -X/(M11(X) k)), against which the first-order Ω
- * of the phase reduction errs by O(κ²), κ = 1/(M11 k). */
-es_status es_gamma_self_exact(const es_pair *g, double k, es_geometry geometry, double mu, int n,
-                              double rtol, double *Omega, es_err *err);
 /* Evaluates a series of the result: which = 0 (Γ), 1 (Γ1), 2 (Γ2). */
 double es_gamma_eval(const es_gamma_result *r, int which, double dphi, double *deriv);
 /* The paper's rule: in-phase |Δφ*| < 0.1, anti-phase |π - |Δφ*|| < 0.1. */

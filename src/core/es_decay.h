@@ -6,7 +6,8 @@
 
 #include "es_error.h"
 #include "es_limitcycle.h"
-#include "es_params.h"
+#include "es_compliance.h"
+#include "es_gamma.h"
 #include "es_prc.h"
 
 #define ES_DECAY_SCENES 3
@@ -23,11 +24,17 @@ typedef struct {
 
 /* The orientations of scene s (0, 1, 2 for A, B, C). */
 void es_decay_scene_angles(int s, double *theta1, double *theta2);
-es_status es_decay_compute(const es_params *p, const es_limitcycle *lc, const es_prc *z,
-                           double d_min, double d_max, int nd, es_decay *out, es_err *err);
-/* C_s alone: ΔΓ of the far-field coupling scaled by d³. */
-es_status es_decay_far_constant(const es_params *p, const es_limitcycle *lc, const es_prc *z,
-                                double theta1, double theta2, double *C, es_err *err);
+/* ΔΓ of the three scenes at nd >= 2 log-spaced distances from d_min to
+ * d_max [µm] (0 < d_min < d_max) for the pair's medium and cell length and
+ * the given coupling; ES_EINVAL if the range is empty or the cells overlap
+ * at d_min. */
+es_status es_decay_compute(const es_pair *pair, const es_gamma_config *coupling,
+                           const es_limitcycle *lc, const es_prc *z, double d_min,
+                           double d_max, int nd, es_decay *out, es_err *err);
+/* C_s alone: ΔΓ of the far-field coupling scaled by d³ [µm³]. */
+es_status es_decay_far_constant(const es_pair *pair, const es_gamma_config *coupling,
+                                const es_limitcycle *lc, const es_prc *z, double theta1,
+                                double theta2, double *C, es_err *err);
 void es_decay_free(es_decay *out);
 
 #endif

@@ -16,13 +16,55 @@ void es_compliance_pair_set(es_pair *g, double theta1, double theta2, double d) 
   g->e2[1] = sin(theta2);
 }
 
-void es_compliance_pair(es_pair *g, const es_params *p) {
-  g->medium.sigma = p->sigma;
-  g->medium.nu = p->nu;
-  g->medium.E = p->E;
-  g->l = p->l;
-  g->far_switch = p->far_switch;
-  es_compliance_pair_set(g, p->theta1, p->theta2, p->d);
+void es_compliance_pair_init(es_pair *g, const es_elastic *medium, double l, double far_switch,
+                             double theta1, double theta2, double d) {
+  g->medium = *medium;
+  g->l = l;
+  g->far_switch = far_switch;
+  es_compliance_pair_set(g, theta1, theta2, d);
+}
+
+double es_compliance_stiffness(double sigma, double kprime) {
+  return 2.0 * M_PI * sigma * sigma * kprime;
+}
+
+static double point_segment(const double q[2], const double a[2], const double b[2]) {
+  double ux = b[0] - a[0], uy = b[1] - a[1];
+  double len2 = ux * ux + uy * uy;
+  double t = len2 > 0 ? ((q[0] - a[0]) * ux + (q[1] - a[1]) * uy) / len2 : 0;
+  if (t < 0) t = 0;
+  if (t > 1) t = 1;
+  return hypot(q[0] - a[0] - t * ux, q[1] - a[1] - t * uy);
+}
+
+static double segment_distance(const double a0[2], const double a1[2], const double b0[2],
+                               const double b1[2]) {
+  /* proper crossing: endpoints on opposite sides for both segments */
+  double d1 = (a1[0] - a0[0]) * (b0[1] - a0[1]) - (a1[1] - a0[1]) * (b0[0] - a0[0]);
+  double d2 = (a1[0] - a0[0]) * (b1[1] - a0[1]) - (a1[1] - a0[1]) * (b1[0] - a0[0]);
+  double d3 = (b1[0] - b0[0]) * (a0[1] - b0[1]) - (b1[1] - b0[1]) * (a0[0] - b0[0]);
+  double d4 = (b1[0] - b0[0]) * (a1[1] - b0[1]) - (b1[1] - b0[1]) * (a1[0] - b0[0]);
+  if (d1 * d2 < 0 && d3 * d4 < 0) return 0.0;
+  double m = point_segment(a0, b0, b1);
+  double t;
+  if ((t = point_segment(a1, b0, b1)) < m) m = t;
+  if ((t = point_segment(b0, a0, a1)) < m) m = t;
+  if ((t = point_segment(b1, a0, a1)) < m) m = t;
+  return m;
+}
+
+es_status es_compliance_check_separation(const es_pair *g, double theta1, double theta2,
+                                         double d, es_err *err) {
+  double h = g->l / 2;
+  double a0[2] = {-h * cos(theta1), -h * sin(theta1)}, a1[2] = {h * cos(theta1), h * sin(theta1)};
+  double b0[2] = {d - h * cos(theta2), -h * sin(theta2)}, b1[2] = {d + h * cos(theta2), h * sin(theta2)};
+  double gap = segment_distance(a0, a1, b0, b1);
+  if (!(gap > 2 * g->medium.sigma))
+    return es_err_set(err, ES_EINVAL, "es_compliance_check_separation",
+                      "cells overlap at d = %g um (theta1 = %g, theta2 = %g): their closest "
+                      "approach %g um is not larger than 2 sigma = %g um",
+                      d, theta1, theta2, gap, 2 * g->medium.sigma);
+  return ES_OK;
 }
 
 double es_compliance_self(const es_pair *g, double X) {

@@ -116,7 +116,7 @@ void es_params_default(es_params *p) {
 }
 
 double es_params_stiffness(const es_params *p) {
-  return 2.0 * M_PI * p->sigma * p->sigma * p->kprime;
+  return es_compliance_stiffness(p->sigma, p->kprime);
 }
 
 /* '-' and '_' are the same in keys; case matters (E vs e). */
@@ -314,7 +314,7 @@ static es_status read_file(es_params *p, const es_stage *st, const char *path,
     if ((s = set_index(p, i, val, err)) != ES_OK) {
       char where[ES_PATH_LEN + 32];
       snprintf(where, sizeof where, "%s:%d", path, lineno);
-      es_err_chain(err, where);
+      es_err_context(err, where);
       break;
     }
     level[i] = LV_FILE;
@@ -549,43 +549,23 @@ es_status es_params_validate(const es_params *p, es_err *err) {
 }
 
 /* Distance between segments [a0,a1] and [b0,b1] in the plane. */
-static double point_segment(const double q[2], const double a[2], const double b[2]) {
-  double ux = b[0] - a[0], uy = b[1] - a[1];
-  double len2 = ux * ux + uy * uy;
-  double t = len2 > 0 ? ((q[0] - a[0]) * ux + (q[1] - a[1]) * uy) / len2 : 0;
-  if (t < 0) t = 0;
-  if (t > 1) t = 1;
-  return hypot(q[0] - a[0] - t * ux, q[1] - a[1] - t * uy);
-}
-
-static double segment_distance(const double a0[2], const double a1[2], const double b0[2],
-                               const double b1[2]) {
-  /* proper crossing: endpoints on opposite sides for both segments */
-  double d1 = (a1[0] - a0[0]) * (b0[1] - a0[1]) - (a1[1] - a0[1]) * (b0[0] - a0[0]);
-  double d2 = (a1[0] - a0[0]) * (b1[1] - a0[1]) - (a1[1] - a0[1]) * (b1[0] - a0[0]);
-  double d3 = (b1[0] - b0[0]) * (a0[1] - b0[1]) - (b1[1] - b0[1]) * (a0[0] - b0[0]);
-  double d4 = (b1[0] - b0[0]) * (a1[1] - b0[1]) - (b1[1] - b0[1]) * (a1[0] - b0[0]);
-  if (d1 * d2 < 0 && d3 * d4 < 0) return 0.0;
-  double m = point_segment(a0, b0, b1);
-  double t;
-  if ((t = point_segment(a1, b0, b1)) < m) m = t;
-  if ((t = point_segment(b0, a0, a1)) < m) m = t;
-  if ((t = point_segment(b1, a0, a1)) < m) m = t;
-  return m;
-}
-
 es_status es_params_check_separation(const es_params *p, double theta1, double theta2,
                                      double d, es_err *err) {
-  const char *fn = "es_params_check_separation";
-  double h = p->l / 2;
-  double a0[2] = {-h * cos(theta1), -h * sin(theta1)}, a1[2] = {h * cos(theta1), h * sin(theta1)};
-  double b0[2] = {d - h * cos(theta2), -h * sin(theta2)}, b1[2] = {d + h * cos(theta2), h * sin(theta2)};
-  double gap = segment_distance(a0, a1, b0, b1);
-  CHECK(gap > 2 * p->sigma,
-        "--d: cells overlap at d = %g um (theta1 = %g, theta2 = %g): their closest approach "
-        "%g um is not larger than 2 sigma = %g um",
-        d, theta1, theta2, gap, 2 * p->sigma);
+  es_pair g;
+  es_params_pair(&g, p);
+  if (es_compliance_check_separation(&g, theta1, theta2, d, err) != ES_OK)
+    return es_err_context(err, "--d");
   return ES_OK;
+}
+
+void es_params_pair(es_pair *g, const es_params *p) {
+  es_elastic m = {p->sigma, p->nu, p->E};
+  es_compliance_pair_init(g, &m, p->l, p->far_switch, p->theta1, p->theta2, p->d);
+}
+
+es_gamma_config es_params_gamma_config(const es_params *p) {
+  es_gamma_config c = {es_params_stiffness(p), p->geometry, p->coupling_scale, p->cheb};
+  return c;
 }
 
 static void visit_key(const es_params *p, const key_def *k, es_params_visitor f, void *ctx) {
