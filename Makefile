@@ -6,7 +6,8 @@ SHELL := /bin/bash
 
 # ---- dependencies: probe once per make run, install when missing ----------
 DEPS_PROBE := pkg-config --exists gsl hdf5 cairo cmocka && command -v gnuplot >/dev/null \
-              && command -v h5dump >/dev/null && command -v cc >/dev/null
+              && command -v h5dump >/dev/null && command -v cc >/dev/null \
+              && command -v jq >/dev/null && command -v help2man >/dev/null
 ifneq ($(shell $(DEPS_PROBE) && echo ok),ok)
   ifneq ($(shell src/deps.sh >&2 && echo ok),ok)
     $(error missing Debian packages (see the message above))
@@ -96,3 +97,5 @@ include figures/pipeline.mk
 -include paper/paper.mk
 # make fuzz, make check-asan
 -include tests/fuzz/fuzz.mk
+# make install / uninstall, the pkg-config file, man pages, the example
+-include src/install.mk
