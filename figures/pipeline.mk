@@ -69,8 +69,9 @@ $(DATA)/decay.h5: $(ES_BIN)/decay $(DATA)/prc.h5 $(PARAMS)/paper.conf $(PARAMS)/
 	$(Q)$(ES_BIN)/decay $(PAPER) -i $(DATA)/prc.h5 $(call es_conf_args,fig4) -o $@ >/dev/null
 
 # ---- text columns for gnuplot ------------------------------------------------------
-# Written to a temporary file and renamed, like the stages' outputs.
-es_cols = $(ES_BIN)/h5cols $(1) > $@.tmp.$$$$ && mv $@.tmp.$$$$ $@
+# Written to a temporary file and renamed by h5cols -o, like the stages'
+# outputs (an interrupted make leaves nothing behind).
+es_cols = $(ES_BIN)/h5cols -o $@ $(1)
 $(DATA)/gamma_%.txt: $(DATA)/gamma_%.h5 $(ES_BIN)/h5cols
 	$(Q)$(call es_cols,--schema gamma $< /dphi /Gamma /Gamma1 /Gamma2)
 $(DATA)/stable_%.txt: $(DATA)/gamma_%.h5 $(ES_BIN)/h5cols
@@ -94,7 +95,7 @@ $(DATA)/decay.txt: $(DATA)/decay.h5 $(ES_BIN)/h5cols
 # gnuplot's pdfcairo stamps the current time into /CreationDate (cairo 1.16
 # ignores SOURCE_DATE_EPOCH): bin/pdfdate overwrites it in place with a fixed
 # date of the same length. TZ=UTC keeps the zone field the same length.
-es_gnuplot = mkdir -p $(FIGDIR) && \
+es_gnuplot = mkdir -p $(FIGDIR) && trap 'rm -f $@.tmp.$$$$' INT TERM HUP && \
   { TZ=UTC gnuplot -e "fmt='$(1)'; out='$@.tmp.$$$$'; dir='$(DATA)'; $(2)" $< \
     && $(if $(filter pdf,$(1)),$(ES_BIN)/pdfdate $@.tmp.$$$$ &&) mv $@.tmp.$$$$ $@ \
     || { rm -f $@.tmp.$$$$; false; }; } && echo "[gnuplot] $@" >&2

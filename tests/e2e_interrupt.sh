@@ -2,7 +2,7 @@
 # Interruption: bin/statemap killed with SIGKILL while it computes, and while
 # it writes its output, leaves the previous output at that path intact (or,
 # if the rename had already happened, the complete new output: never a mix),
-# and the temporary file it leaves behind (<out>.tmp.<pid>) does not trip a
+# and the temporary file it leaves behind (.<out>.tmp.<pid>.XXXXXX) does not trip a
 # later run: the next es_h5_create removes temporaries of dead writers, the
 # run succeeds and no temporary file is left.
 set -u
@@ -15,7 +15,7 @@ ok() { echo "ok - $*"; }
 nok() { echo "not ok - $*"; }
 check() { local what=$1; shift; if "$@"; then ok "$what"; else nok "$what"; fi; }
 sum() { md5sum < "$1" | cut -d' ' -f1; }
-temps() { find "$tmp" -maxdepth 1 -name 'out.h5.tmp.*' | wc -l; }
+temps() { find "$tmp" -maxdepth 1 -name '.out.h5.tmp.*' | wc -l; }
 
 [ -x bin/statemap ] && [ -x bin/prc ] || { nok "bin/statemap or bin/prc is not built"; exit 1; }
 export OMP_NUM_THREADS=1
@@ -37,7 +37,8 @@ wait "$pid" 2>/dev/null
 rc=$?
 check "killed while computing (exit $rc = 128 + SIGKILL)" [ "$rc" -eq 137 ]
 check "killed while computing: previous output byte-identical" [ "$(sum "$tmp/out.h5")" = "$prev" ]
-check "killed while computing: its temporary file is left (out.h5.tmp.$pid)" [ -e "$tmp/out.h5.tmp.$pid" ]
+check "killed while computing: its temporary file is left (.out.h5.tmp.$pid.*)" \
+  sh -c "ls '$tmp'/.out.h5.tmp.$pid.* > /dev/null 2>&1"
 
 # --- 2. killed while writing ------------------------------------------------------
 # SIGKILL delivered by strace on entry to a chosen system call of the write

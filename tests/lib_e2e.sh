@@ -29,6 +29,6 @@ bad_input() {
   "$prog" "$@" -o "$tmp/keep.h5" > /dev/null 2>&1
   if cmp -s "$ref" "$tmp/keep.h5"; then ok "$name: existing output left byte-identical"
   else nok "$name: existing output left byte-identical"; fi
-  if ! ls "$tmp"/new.h5.tmp.* "$tmp"/keep.h5.tmp.* > /dev/null 2>&1; then ok "$name: no temporary file left"
+  if ! ls "$tmp"/.new.h5.tmp.* "$tmp"/.keep.h5.tmp.* > /dev/null 2>&1; then ok "$name: no temporary file left"
   else nok "$name: no temporary file left"; fi
 }

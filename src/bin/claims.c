@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "es_claims.h"
+#include "es_atomic.h"
 
 static void usage(FILE *f) {
   fprintf(f,
@@ -35,15 +36,12 @@ typedef es_status (*writer_fn)(const es_claims *, FILE *, es_err *);
 /* Temporary file beside the target, renamed on success ("-" is stdout). */
 static es_status write_atomic(const char *path, writer_fn w, const es_claims *c, es_err *err) {
   if (!strcmp(path, "-")) return w(c, stdout, err);
-  char tmp[4096];
-  snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
-  FILE *f = fopen(tmp, "w");
-  if (!f) return es_err_set(err, ES_EINVAL, "claims", "cannot write '%s'", path);
-  es_status s = w(c, f, err);
-  if (fclose(f) != 0 && s == ES_OK) s = es_err_set(err, ES_EFAIL, "claims", "write error on '%s'", path);
-  if (s == ES_OK && rename(tmp, path) != 0)
-    s = es_err_set(err, ES_EFAIL, "claims", "cannot rename '%s' to '%s'", tmp, path);
-  if (s != ES_OK) remove(tmp);
+  es_atomic out;
+  FILE *f;
+  es_status s = es_atomic_begin_stream(&out, path, "-o", NULL, &f, err);
+  if (s == ES_OK) s = w(c, f, err);
+  if (s == ES_OK) s = es_atomic_commit(&out, err);
+  es_atomic_abort(&out);
   return s;
 }
 

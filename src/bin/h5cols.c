@@ -3,12 +3,14 @@
  *   h5cols --grid FILE /x /y /z    "x y z" lines of a 2-D z over x, y
  *   h5cols --attr NAME FILE        one numeric root attribute
  *   h5cols --statemap-rgb FILE     bin/statemap output as gnuplot rgbimage
- * Reads through es_h5 only. Exit status 0, 2 bad input, 1 runtime failure. */
+ * -o OUT writes the text atomically (temporary file, rename) instead of to
+ * stdout, as the pipeline's rules do. Reads through es_h5 only. Exit status 0, 2 bad input, 1 runtime failure. */
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "es_atomic.h"
 #include "es_plot.h"
 
 static void usage(FILE *f) {
@@ -18,6 +20,7 @@ static void usage(FILE *f) {
           "       h5cols [--schema PROG] --attr NAME FILE\n"
           "       h5cols --statemap-rgb [--dgamma-max X] [--decades D] FILE\n"
           "Prints HDF5 datasets as text columns (%%.17g) for gnuplot.\n"
+          "  -o OUT          write to OUT (atomically) instead of stdout\n"
           "  --schema PROG   require a file written by bin/PROG\n"
           "  --grid          2-D /z (n1 x n2) over /x (n1), /y (n2): 'x y z' lines,\n"
           "                  a blank line after each x row\n"
@@ -39,17 +42,19 @@ int main(int argc, char **argv) {
       {"schema", required_argument, 0, 's'}, {"grid", no_argument, 0, 'g'},
       {"attr", required_argument, 0, 'a'},   {"statemap-rgb", no_argument, 0, 'r'},
       {"dgamma-max", required_argument, 0, 'm'}, {"decades", required_argument, 0, 'd'},
-      {"help", no_argument, 0, 'h'},         {0, 0, 0, 0}};
-  const char *schema = NULL, *attr = NULL;
+      {"help", no_argument, 0, 'h'},         {"output", required_argument, 0, 'o'},
+      {0, 0, 0, 0}};
+  const char *schema = NULL, *attr = NULL, *outpath = NULL;
   int grid = 0, rgb = 0, c;
   double dg_max = 0, decades = 2;
   es_err err;
   es_err_clear(&err);
   opterr = 0;
-  while ((c = getopt_long(argc, argv, ":h", lo, NULL)) != -1) {
+  while ((c = getopt_long(argc, argv, ":ho:", lo, NULL)) != -1) {
     char *end = NULL;
     switch (c) {
       case 's': schema = optarg; break;
+      case 'o': outpath = optarg; break;
       case 'g': grid = 1; break;
       case 'a': attr = optarg; break;
       case 'r': rgb = 1; break;
@@ -82,12 +87,18 @@ int main(int argc, char **argv) {
   es_status s = es_init(&err);
   if (s == ES_OK) s = schema ? es_h5_open(&h, file, schema, &err) : es_h5_open_any(&h, file, &err);
   const char *const *names = (const char *const *)argv + optind + 1;
+  es_atomic out;
+  FILE *f = stdout;
+  const char *inputs[] = {file, NULL};
+  if (s == ES_OK && outpath) s = es_atomic_begin_stream(&out, outpath, "-o", inputs, &f, &err);
   if (s == ES_OK) {
-    if (grid) s = es_plot_grid(stdout, h, names[0], names[1], names[2], &err);
-    else if (attr) s = es_plot_attr(stdout, h, attr, &err);
-    else if (rgb) s = es_plot_statemap_rgb(stdout, h, dg_max, decades, 128, &err);
-    else s = es_plot_columns(stdout, h, names, npos - 1, &err);
+    if (grid) s = es_plot_grid(f, h, names[0], names[1], names[2], &err);
+    else if (attr) s = es_plot_attr(f, h, attr, &err);
+    else if (rgb) s = es_plot_statemap_rgb(f, h, dg_max, decades, 128, &err);
+    else s = es_plot_columns(f, h, names, npos - 1, &err);
   }
+  if (outpath && s == ES_OK) s = es_atomic_commit(&out, &err);
+  if (outpath) es_atomic_abort(&out);
   es_h5_close(h);
   return s == ES_OK ? 0 : fail(&err);
 }

@@ -9,6 +9,7 @@
 #include "es_cli.h"
 #include "es_h5.h"
 #include "es_tradeoff.h"
+#include "es_atomic.h"
 
 static const char *const opts[] = {NULL};
 static const es_stage stage = {
@@ -24,16 +25,14 @@ static es_status write_table(const char *h5path, const es_tradeoff *t, char *md,
   if (len < 4 || strcmp(h5path + len - 3, ".h5") || len + 8 > n)
     return es_err_set(err, ES_EINVAL, "tradeoff", "-o/--output: '%s' must end in .h5", h5path);
   snprintf(md, n, "%.*s.md", (int)(len - 3), h5path);
-  char tmp[ES_PATH_LEN + 32];
-  snprintf(tmp, sizeof tmp, "%s.tmp.%ld", md, (long)getpid());
-  FILE *f = fopen(tmp, "w");
-  if (!f) return es_err_set(err, ES_EFAIL, "tradeoff", "cannot write '%s'", tmp);
+  es_atomic out;
+  FILE *f;
+  es_status s = es_atomic_begin_stream(&out, md, "-o/--output (the table)", NULL, &f, err);
+  if (s != ES_OK) return s;
   es_tradeoff_markdown(f, t);
-  if (fclose(f) != 0 || rename(tmp, md) != 0) {
-    remove(tmp);
-    return es_err_set(err, ES_EFAIL, "tradeoff", "cannot write '%s'", md);
-  }
-  return ES_OK;
+  s = es_atomic_commit(&out, err);
+  es_atomic_abort(&out);
+  return s;
 }
 
 int main(int argc, char **argv) {

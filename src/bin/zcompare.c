@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "es_import.h"
+#include "es_atomic.h"
 
 static void usage(FILE *f) {
   fprintf(f,
@@ -84,12 +85,10 @@ int main(int argc, char **argv) {
     return fail(&err);
   }
   FILE *rep = NULL;
-  char rtmp[4096] = "";
+  es_atomic out;
   if (md) {
-    snprintf(rtmp, sizeof rtmp, "%s.tmp.%ld", md, (long)getpid());
-    if (!(rep = fopen(rtmp, "w"))) {
+    if (es_atomic_begin_stream(&out, md, "-o", NULL, &rep, &err) != ES_OK) {
       free(e);
-      es_err_set(&err, ES_EINVAL, "zcompare", "-o: cannot write '%s'", md);
       return fail(&err);
     }
     fprintf(rep, "# Comparison with the record\n\nManifest `%s`, record `%s`, ours `%s/`.\n\n",
@@ -100,10 +99,8 @@ int main(int argc, char **argv) {
   es_status s = es_import_compare_record(e, ne, rec_dir, data, rep, ov, sum, sizeof sum, &rc, &err);
   if (rep) {
     fprintf(rep, "\n%s\n", sum);
-    int bad = fclose(rep) != 0;
-    if (s == ES_OK && (bad || rename(rtmp, md) != 0))
-      s = es_err_set(&err, ES_EFAIL, "zcompare", "write error on '%s'", md);
-    if (s != ES_OK) remove(rtmp);
+    if (s == ES_OK) s = es_atomic_commit(&out, &err);
+    es_atomic_abort(&out);
   }
   free(e);
   return s != ES_OK ? fail(&err) : rc;

@@ -1,5 +1,7 @@
 #include "es_h5.h"
 
+#include "es_atomic.h"
+
 #include <hdf5.h>
 #include <dirent.h>
 #include <errno.h>
@@ -15,43 +17,20 @@ struct es_h5 {
   hid_t file;
   int writing;
   char path[ES_PATH_LEN];
-  char tmp[ES_PATH_LEN + 32];
+  es_atomic out; /* writing: the temporary file and its target */
 };
 
-static void quiet_hdf5(void) { H5Eset_auto2(H5E_DEFAULT, NULL, NULL); }
+/* No automatic error printing, and no library shutdown at exit: after a
+ * failed H5Fclose (a full disk) HDF5 1.10 crashes in its exit handler while
+ * closing the file a second time. The process ends anyway. */
+static void quiet_hdf5(void) {
+  static int done = 0;
+  if (!done) H5dont_atexit();
+  done = 1;
+  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+}
 
 const char *es_h5_path(const es_h5 *h) { return h->path; }
-
-/* Temporary files of writers that were killed carry a dead pid: remove
- * them so that they neither accumulate nor confuse a later run. */
-static void remove_stale_temporaries(const char *path) {
-  char dir[ES_PATH_LEN];
-  const char *slash = strrchr(path, '/');
-  const char *base = slash ? slash + 1 : path;
-  if (slash) {
-    size_t n = (size_t)(slash - path);
-    if (n == 0) n = 1;
-    memcpy(dir, path, n);
-    dir[n] = '\0';
-  } else {
-    strcpy(dir, ".");
-  }
-  DIR *dp = opendir(dir);
-  if (!dp) return;
-  size_t nb = strlen(base);
-  struct dirent *e;
-  while ((e = readdir(dp))) {
-    if (strncmp(e->d_name, base, nb) || strncmp(e->d_name + nb, ".tmp.", 5)) continue;
-    char *end;
-    long pid = strtol(e->d_name + nb + 5, &end, 10);
-    if (*end || pid <= 0) continue;
-    if (kill((pid_t)pid, 0) == 0 || errno == EPERM) continue;
-    char full[2 * ES_PATH_LEN + 2];
-    snprintf(full, sizeof full, "%s/%s", dir, e->d_name);
-    unlink(full);
-  }
-  closedir(dp);
-}
 
 static hid_t dcpl_stable(void) {
   hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
@@ -144,28 +123,33 @@ es_status es_h5_create(es_h5 **out, const char *path, const char *program,
     return es_err_set(err, ES_EINVAL, fn, "-o/--output: no output file given");
   if (strlen(path) >= ES_PATH_LEN)
     return es_err_set(err, ES_EINVAL, fn, "-o/--output: path too long");
-  struct stat sb;
-  if (stat(path, &sb) == 0 && S_ISDIR(sb.st_mode))
-    return es_err_set(err, ES_EINVAL, fn, "-o/--output: '%s' is a directory", path);
   es_h5 *h = calloc(1, sizeof *h);
   if (!h) return es_err_set(err, ES_ENOMEM, fn, "out of memory");
   strcpy(h->path, path);
-  snprintf(h->tmp, sizeof h->tmp, "%s.tmp.%ld", path, (long)getpid());
-  remove_stale_temporaries(path);
+  h->file = -1;
+  const char *inputs[] = {p ? p->input : NULL, p ? p->params_file : NULL, NULL};
+  if (!p) inputs[0] = NULL;
+  es_status as = es_atomic_begin(&h->out, path, "-o/--output", inputs, err);
+  if (as != ES_OK) {
+    free(h);
+    return as;
+  }
   hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
   H5Pset_obj_track_times(fcpl, 0);
   /* The 1.8 file format checksums all metadata (superblock v2, object
    * headers v2): readers then detect a damaged file instead of parsing it. */
   hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
   H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18);
-  h->file = H5Fcreate(h->tmp, H5F_ACC_TRUNC, fcpl, fapl);
+  errno = 0;
+  h->file = H5Fcreate(h->out.tmp, H5F_ACC_TRUNC, fcpl, fapl);
+  int e = errno;
   H5Pclose(fapl);
   H5Pclose(fcpl);
   if (h->file < 0) {
+    es_atomic_write_error(&h->out, e, err);
+    es_atomic_abort(&h->out);
     free(h);
-    return es_err_set(err, ES_EINVAL, fn,
-                      "-o/--output: cannot create '%s' (is the directory missing or read-only?)",
-                      path);
+    return ES_EFAIL;
   }
   h->writing = 1;
   es_status s = ES_OK;
@@ -214,10 +198,12 @@ static es_status write_data(es_h5 *h, const char *name, hid_t type, const void *
   hid_t dcpl = dcpl_stable();
   hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
   H5Pset_create_intermediate_group(lcpl, 1);
+  errno = 0;
   hid_t ds = H5Dcreate2(h->file, name, type, space, lcpl, dcpl, H5P_DEFAULT);
   herr_t st = ds >= 0 ? H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) : -1;
   es_status s = ES_OK;
-  if (st < 0) s = es_err_set(err, ES_EFAIL, fn, "cannot write dataset '%s'", name);
+  if (st < 0 && errno) s = es_atomic_write_error(&h->out, errno, err);
+  else if (st < 0) s = es_err_set(err, ES_EFAIL, fn, "cannot write dataset '%s'", name);
   else s = text_attr(ds, "units", units ? units : "1", err);
   if (ds >= 0) H5Dclose(ds);
   H5Pclose(lcpl);
@@ -237,29 +223,21 @@ es_status es_h5_write_int8(es_h5 *h, const char *name, const signed char *data, 
 }
 
 es_status es_h5_commit(es_h5 *h, es_err *err) {
-  const char *fn = "es_h5_commit";
+  /* HDF5 writes most data when the file is closed: a full disk shows here */
+  errno = 0;
   herr_t st = H5Fclose(h->file);
+  int e = errno;
   h->file = -1;
-  if (st < 0) {
-    unlink(h->tmp);
-    free(h);
-    return es_err_set(err, ES_EFAIL, fn, "cannot close '%s'", h->tmp);
-  }
-  if (rename(h->tmp, h->path) != 0) {
-    int e = errno;
-    unlink(h->tmp);
-    es_err_set(err, ES_EFAIL, fn, "cannot rename into '%s': %s", h->path, strerror(e));
-    free(h);
-    return ES_EFAIL;
-  }
+  es_status s = st < 0 ? es_atomic_write_error(&h->out, e, err) : es_atomic_commit(&h->out, err);
+  es_atomic_abort(&h->out); /* nothing left after a failure */
   free(h);
-  return ES_OK;
+  return s;
 }
 
 void es_h5_discard(es_h5 *h) {
   if (!h) return;
   if (h->file >= 0) H5Fclose(h->file);
-  if (h->writing) unlink(h->tmp);
+  if (h->writing) es_atomic_abort(&h->out);
   free(h);
 }
 

@@ -1,4 +1,5 @@
 #include "es_plot.h"
+#include "es_atomic.h"
 
 #include <cairo-pdf.h>
 #include <cairo.h>
@@ -278,19 +279,14 @@ es_status es_plot_pdf_set_date(const char *path, const char *pdf16, int *count, 
   if (s == ES_OK) s = replace_dates(buf, n, "/ModDate", pdf16, count, err);
   if (s == ES_OK && *count == 0)
     s = es_err_set(err, ES_EFAIL, fn, "'%s' has no /CreationDate or /ModDate string", path);
+  es_atomic out;
+  FILE *o = NULL;
+  if (s == ES_OK) s = es_atomic_begin_stream(&out, path, "PDF file", NULL, &o, err);
   if (s == ES_OK) {
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
-    FILE *o = fopen(tmp, "wb");
-    if (!o) s = es_err_set(err, ES_EFAIL, fn, "cannot create '%s': %s", tmp, strerror(errno));
-    else {
-      int wbad = fwrite(buf, 1, n, o) != n;
-      wbad |= fclose(o) != 0;
-      if (wbad || rename(tmp, path) != 0) {
-        unlink(tmp);
-        s = es_err_set(err, ES_EFAIL, fn, "cannot rewrite '%s'", path);
-      }
-    }
+    errno = 0;
+    if (fwrite(buf, 1, n, o) != n) s = es_atomic_write_error(&out, errno, err);
+    if (s == ES_OK) s = es_atomic_commit(&out, err);
+    es_atomic_abort(&out);
   }
   free(buf);
   return s;
@@ -492,13 +488,6 @@ static es_status cairo_check(cairo_status_t st, const char *what, es_err *err) {
                     cairo_status_to_string(st));
 }
 
-static es_status commit(const char *tmp, const char *path, es_err *err) {
-  if (rename(tmp, path) == 0) return ES_OK;
-  int e = errno;
-  unlink(tmp);
-  return es_err_set(err, ES_EFAIL, "es_plot_fig1", "cannot rename into '%s': %s", path,
-                    strerror(e));
-}
 
 es_status es_plot_fig1(const es_plot_geometry *g, const char *pdf_path, const char *png_path,
                        double dpi, es_err *err) {
@@ -514,10 +503,10 @@ es_status es_plot_fig1(const es_plot_geometry *g, const char *pdf_path, const ch
   char iso[32], pdfd[32];
   es_status s = es_plot_source_date(iso, pdfd, err);
   (void)iso;
-  char tmp[4096];
+  es_atomic out;
+  if (s == ES_OK && pdf_path) s = es_atomic_begin(&out, pdf_path, "-o/--output", NULL, err);
   if (s == ES_OK && pdf_path) {
-    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", pdf_path, (long)getpid());
-    cairo_surface_t *sf = cairo_pdf_surface_create(tmp, w, h);
+    cairo_surface_t *sf = cairo_pdf_surface_create(out.tmp, w, h);
     /* Not CAIRO_PDF_METADATA_CREATE_DATE: cairo 1.16 writes that one without
      * the "D:" prefix a PDF date needs ("(20260101000000Z)"). Its own
      * stamp (the current time, "D:...Z" or "D:...+HH'mm'") is overwritten
@@ -532,9 +521,9 @@ es_status es_plot_fig1(const es_plot_geometry *g, const char *pdf_path, const ch
     if (s == ES_OK) s = cairo_check(cairo_surface_status(sf), pdf_path, err);
     cairo_surface_destroy(sf);
     int n;
-    if (s == ES_OK) s = es_plot_pdf_set_date(tmp, pdfd, &n, err);
-    if (s == ES_OK) s = commit(tmp, pdf_path, err);
-    else unlink(tmp);
+    if (s == ES_OK) s = es_plot_pdf_set_date(out.tmp, pdfd, &n, err);
+    if (s == ES_OK) s = es_atomic_commit(&out, err);
+    es_atomic_abort(&out);
   }
   if (s == ES_OK && png_path) {
     double z = dpi / 72.0;
@@ -545,11 +534,13 @@ es_status es_plot_fig1(const es_plot_geometry *g, const char *pdf_path, const ch
     draw_fig1(cr, g, w, h, scale, x0, y1);
     s = cairo_check(cairo_status(cr), "drawing", err);
     cairo_destroy(cr);
-    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", png_path, (long)getpid());
-    if (s == ES_OK) s = cairo_check(cairo_surface_write_to_png(sf, tmp), png_path, err);
+    if (s == ES_OK) s = es_atomic_begin(&out, png_path, "-o/--output", NULL, err);
+    if (s == ES_OK) {
+      s = cairo_check(cairo_surface_write_to_png(sf, out.tmp), png_path, err);
+      if (s == ES_OK) s = es_atomic_commit(&out, err);
+      es_atomic_abort(&out);
+    }
     cairo_surface_destroy(sf);
-    if (s == ES_OK) s = commit(tmp, png_path, err);
-    else unlink(tmp);
   }
   return s;
 }

@@ -1,0 +1,257 @@
+#include "es_atomic.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* ---- removal on signals ------------------------------------------------------
+ * A fixed table, so that the handler only reads memory and calls unlink and
+ * raise (async-signal-safe). */
+#define SLOTS 16
+static char slot_path[SLOTS][ES_ATOMIC_PATH];
+static volatile sig_atomic_t slot_used[SLOTS];
+static const int caught[] = {SIGINT, SIGTERM, SIGHUP};
+
+static void on_signal(int sig) {
+  for (int i = 0; i < SLOTS; i++)
+    if (slot_used[i]) unlink(slot_path[i]);
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+static void install_handlers(void) {
+  static int done = 0;
+  if (done) return;
+  done = 1;
+  for (size_t i = 0; i < sizeof caught / sizeof caught[0]; i++) {
+    struct sigaction old;
+    if (sigaction(caught[i], NULL, &old) != 0 || old.sa_handler != SIG_DFL) continue; /* nohup */
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(caught[i], &sa, NULL);
+  }
+}
+
+static void slot_add(const char *path) {
+  install_handlers();
+  for (int i = 0; i < SLOTS; i++)
+    if (!slot_used[i]) {
+      snprintf(slot_path[i], ES_ATOMIC_PATH, "%s", path);
+      slot_used[i] = 1;
+      return;
+    }
+}
+
+static void slot_remove(const char *path) {
+  for (int i = 0; i < SLOTS; i++)
+    if (slot_used[i] && !strcmp(slot_path[i], path)) slot_used[i] = 0;
+}
+
+/* ---- the target ----------------------------------------------------------------- */
+/* Follows symbolic links (also dangling ones) to the file that is replaced. */
+static es_status resolve(const char *path, char *out, const char *opt, es_err *err) {
+  const char *fn = "es_atomic_begin";
+  if (strlen(path) >= ES_ATOMIC_PATH)
+    return es_err_set(err, ES_EINVAL, fn, "%s: path too long", opt);
+  char cur[ES_ATOMIC_PATH];
+  snprintf(cur, sizeof cur, "%s", path);
+  for (int hop = 0; hop < 40; hop++) {
+    struct stat sb;
+    if (lstat(cur, &sb) != 0 || !S_ISLNK(sb.st_mode)) {
+      snprintf(out, ES_ATOMIC_PATH, "%s", cur);
+      return ES_OK;
+    }
+    char link[ES_ATOMIC_PATH];
+    ssize_t n = readlink(cur, link, sizeof link - 1);
+    if (n < 0) return es_err_set(err, ES_EFAIL, fn, "%s: '%s': %s", opt, cur, strerror(errno));
+    link[n] = '\0';
+    char next[2 * ES_ATOMIC_PATH + 2];
+    const char *slash = strrchr(cur, '/');
+    if (link[0] == '/' || !slash) snprintf(next, sizeof next, "%s", link);
+    else snprintf(next, sizeof next, "%.*s/%s", (int)(slash - cur), cur, link);
+    if (strlen(next) >= sizeof cur)
+      return es_err_set(err, ES_EINVAL, fn, "%s: '%s': link target path too long", opt, path);
+    memcpy(cur, next, sizeof cur);
+  }
+  return es_err_set(err, ES_EINVAL, fn, "%s: '%s': too many levels of symbolic links", opt, path);
+}
+
+static void split(const char *target, char *dir, const char **base) {
+  const char *slash = strrchr(target, '/');
+  if (!slash) {
+    strcpy(dir, ".");
+    *base = target;
+    return;
+  }
+  size_t n = (size_t)(slash - target);
+  if (n == 0) n = 1; /* "/file" */
+  memcpy(dir, target, n);
+  dir[n] = '\0';
+  *base = slash + 1;
+}
+
+#define PREFIX_BYTES 24
+
+/* ".<prefix>.tmp.": the part of a temporary name that names its target. */
+static void tmp_stem(const char *base, char *stem, size_t size) {
+  snprintf(stem, size, ".%.*s.tmp.", PREFIX_BYTES, base);
+}
+
+/* Temporaries of writers of this target that died (killed with SIGKILL). */
+static void remove_stale(const char *dir, const char *base) {
+  char stem[PREFIX_BYTES + 8];
+  tmp_stem(base, stem, sizeof stem);
+  size_t ns = strlen(stem);
+  DIR *dp = opendir(dir);
+  if (!dp) return;
+  struct dirent *e;
+  while ((e = readdir(dp))) {
+    if (strncmp(e->d_name, stem, ns)) continue;
+    char *end;
+    long pid = strtol(e->d_name + ns, &end, 10);
+    if (*end != '.' || pid <= 0 || pid == (long)getpid()) continue;
+    if (kill((pid_t)pid, 0) == 0 || errno == EPERM) continue; /* alive */
+    char full[2 * ES_ATOMIC_PATH];
+    snprintf(full, sizeof full, "%s/%s", dir, e->d_name);
+    unlink(full);
+  }
+  closedir(dp);
+}
+
+es_status es_atomic_write_error(const es_atomic *a, int e, es_err *err) {
+  return es_err_set(err, ES_EFAIL, "es_atomic_write", "%s: cannot write '%s': %s", a->option,
+                    a->target, e ? strerror(e) : "write error");
+}
+
+es_status es_atomic_begin(es_atomic *a, const char *path, const char *option,
+                          const char *const *inputs, es_err *err) {
+  const char *fn = "es_atomic_begin";
+  memset(a, 0, sizeof *a);
+  snprintf(a->option, sizeof a->option, "%s", option ? option : "output");
+  const char *opt = a->option;
+  if (!path || !*path) return es_err_set(err, ES_EINVAL, fn, "%s: no file given", opt);
+  es_status s = resolve(path, a->target, opt, err);
+  if (s != ES_OK) return s;
+  struct stat tb;
+  int exists = stat(a->target, &tb) == 0;
+  if (exists && S_ISDIR(tb.st_mode))
+    return es_err_set(err, ES_EINVAL, fn, "%s: '%s' is a directory", opt, path);
+  if (exists && !S_ISREG(tb.st_mode))
+    return es_err_set(err, ES_EINVAL, fn,
+                      "%s: '%s' is not a regular file (a device, FIFO or socket); "
+                      "it is left as it is", opt, path);
+  for (int i = 0; exists && inputs && inputs[i]; i++) {
+    struct stat ib;
+    if (inputs[i][0] && stat(inputs[i], &ib) == 0 && ib.st_dev == tb.st_dev &&
+        ib.st_ino == tb.st_ino)
+      return es_err_set(err, ES_EINVAL, fn,
+                        "%s: '%s' is the input file '%s': writing it would destroy the input",
+                        opt, path, inputs[i]);
+  }
+  char dir[ES_ATOMIC_PATH];
+  const char *base;
+  split(a->target, dir, &base);
+  if (!*base) return es_err_set(err, ES_EINVAL, fn, "%s: '%s' names a directory", opt, path);
+  remove_stale(dir, base);
+  char stem[PREFIX_BYTES + 8];
+  tmp_stem(base, stem, sizeof stem);
+  if (strlen(dir) + strlen(stem) + 32 >= sizeof a->tmp)
+    return es_err_set(err, ES_EINVAL, fn, "%s: path too long", opt);
+  snprintf(a->tmp, sizeof a->tmp, "%s/%s%ld.XXXXXX", dir, stem, (long)getpid());
+  int fd = mkstemp(a->tmp);
+  if (fd < 0) {
+    int e = errno;
+    a->tmp[0] = '\0';
+    struct stat db;
+    int dir_ok = stat(dir, &db) == 0 && S_ISDIR(db.st_mode);
+    if ((e == ENOENT || e == ENOTDIR) && dir_ok) /* e.g. /proc */
+      return es_err_set(err, ES_EINVAL, fn, "%s: cannot create '%s': the directory '%s' is "
+                        "read-only or does not take new files (%s)", opt, path, dir, strerror(e));
+    if (e == ENOENT || e == ENOTDIR)
+      return es_err_set(err, ES_EINVAL, fn, "%s: cannot create '%s': the directory '%s' does "
+                        "not exist", opt, path, dir);
+    if (e == EACCES || e == EROFS || e == EPERM)
+      return es_err_set(err, ES_EINVAL, fn, "%s: cannot create '%s' in '%s': %s", opt, path, dir,
+                        strerror(e));
+    return es_err_set(err, ES_EFAIL, fn, "%s: cannot create '%s': %s", opt, path, strerror(e));
+  }
+  slot_add(a->tmp);
+  /* mkstemp makes 0600; an output gets the usual 0666 less the umask */
+  mode_t mask = umask(0);
+  umask(mask);
+  int ok = fchmod(fd, 0666 & ~mask) == 0;
+  int e = errno;
+  if (close(fd) != 0 && ok) {
+    ok = 0;
+    e = errno;
+  }
+  if (!ok) {
+    es_atomic_write_error(a, e, err);
+    es_atomic_abort(a);
+    return ES_EFAIL;
+  }
+  return ES_OK;
+}
+
+es_status es_atomic_begin_stream(es_atomic *a, const char *path, const char *option,
+                                 const char *const *inputs, FILE **out, es_err *err) {
+  *out = NULL;
+  es_status s = es_atomic_begin(a, path, option, inputs, err);
+  if (s != ES_OK) return s;
+  a->stream = fopen(a->tmp, "wb");
+  if (!a->stream) {
+    es_atomic_write_error(a, errno, err);
+    es_atomic_abort(a);
+    return ES_EFAIL;
+  }
+  *out = a->stream;
+  return ES_OK;
+}
+
+es_status es_atomic_commit(es_atomic *a, es_err *err) {
+  if (!a->tmp[0]) return es_err_set(err, ES_EFAIL, "es_atomic_commit", "nothing to commit");
+  if (a->stream) {
+    FILE *f = a->stream;
+    a->stream = NULL;
+    errno = 0;
+    int bad = fflush(f) != 0 || ferror(f);
+    int e = errno;
+    if (fclose(f) != 0 && !bad) {
+      bad = 1;
+      e = errno;
+    }
+    if (bad) {
+      es_atomic_write_error(a, e, err);
+      es_atomic_abort(a);
+      return ES_EFAIL;
+    }
+  }
+  if (rename(a->tmp, a->target) != 0) {
+    int e = errno;
+    es_err_set(err, ES_EFAIL, "es_atomic_commit", "%s: cannot rename into '%s': %s", a->option,
+               a->target, strerror(e));
+    es_atomic_abort(a);
+    return ES_EFAIL;
+  }
+  slot_remove(a->tmp);
+  a->tmp[0] = '\0';
+  return ES_OK;
+}
+
+void es_atomic_abort(es_atomic *a) {
+  if (!a) return;
+  if (a->stream) fclose(a->stream);
+  a->stream = NULL;
+  if (a->tmp[0]) {
+    unlink(a->tmp);
+    slot_remove(a->tmp);
+  }
+  a->tmp[0] = '\0';
+}
