@@ -1,0 +1,32 @@
+/* dgamma: ΔΓ of the paper's scene A (θ1 = θ2 = π/2, d = 2l) through the core
+ * library only, with the defaults of bin/gamma (so the two agree bit for bit).
+ * Build: cc examples/dgamma.c $(pkg-config --cflags --libs elastosync) -o dgamma */
+#include <stdio.h>
+
+#include "es_compliance.h"
+#include "es_gamma.h"
+
+#define PI 3.14159265358979323846 /* M_PI is not ISO C */
+
+int main(void) {
+  es_err err;
+  es_limitcycle lc = {0};
+  es_prc z = {0};
+  es_gamma_workspace *ws = NULL;
+  es_elastic medium = {5.0, 0.49, 1.0}; /* σ [µm], ν, E [kPa] */
+  double l = 20.0, k = es_compliance_stiffness(5.0, 1.0); /* k' = 1 nN/µm³ */
+  es_pair g;
+  es_compliance_pair_init(&g, &medium, l, 8.0, PI / 2, PI / 2, 2 * l); /* far switch 8l */
+  es_err_clear(&err);
+  es_status s = es_init(&err);
+  if (s == ES_OK) s = es_limitcycle_compute(&lc, 1.0, 128, 1e-12, NULL, NULL, &err); /* μ, n, rtol */
+  if (s == ES_OK) s = es_prc_adjoint(&lc, 1e-12, &z, &err);
+  if (s == ES_OK) s = es_gamma_workspace_alloc(&ws, &lc, &z, 8, &err); /* Chebyshev degree */
+  if (s == ES_OK) s = es_gamma_compute(ws, &g, k, ES_GEOMETRY_DYNAMIC, 1.0, &err);
+  if (s == ES_OK) printf("dGamma = %.17g\n", es_gamma_workspace_result(ws)->dGamma);
+  else fprintf(stderr, "dgamma: %s\n", err.msg);
+  es_gamma_workspace_free(ws);
+  es_prc_free(&z);
+  es_limitcycle_free(&lc);
+  return s == ES_OK ? 0 : 1;
+}
