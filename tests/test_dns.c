@@ -127,12 +127,12 @@ static double model_error(run *x, double *drift) {
     double u = (r->t[i] - t0) / 0.5;
     size_t j = (size_t)u;
     if (j + 1 >= np) break;
-    double a = pd[j], b = a + es_gamma_wrap(pd[j + 1] - a);
+    double a = pd[j], b = a + es_phase_wrap(pd[j + 1] - a);
     double model = a + (u - j) * (b - a);
-    double e = fabs(es_gamma_wrap(r->dphi[i] - model));
+    double e = fabs(es_phase_wrap(r->dphi[i] - model));
     if (e > worst) worst = e;
   }
-  *drift = fabs(es_gamma_wrap(r->dphi[0] - pd[np - 1]));
+  *drift = fabs(es_phase_wrap(r->dphi[0] - pd[np - 1]));
   free(pt);
   free(pd);
   return worst;
@@ -232,7 +232,7 @@ static void test_rk4_against_adaptive(void **state) {
   run a, b;
   simulate(&a, M_PI / 2, 0, 40, 1.0, 1.5708, 2.5e4, ES_DNS_RK4);
   simulate(&b, M_PI / 2, 0, 40, 1.0, 1.5708, 2.5e4, ES_DNS_ADAPTIVE);
-  double dl = fabs(es_gamma_wrap(a.r.final_dphi - b.r.final_dphi));
+  double dl = fabs(es_phase_wrap(a.r.final_dphi - b.r.final_dphi));
   double dsync = fabs(a.r.sync_time - b.r.sync_time) / b.r.sync_time;
   ES_LOG("RK4 dt = 0.1 (%zu steps) against rk8pd rtol 1e-11 (%zu steps): locked dphi differs by "
          "%.2e rad, sync time by %.2e relative, period by %.2e",

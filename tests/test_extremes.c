@@ -367,7 +367,7 @@ static void check_roots(const es_gamma_result *r) {
     double d;
     double v = es_gamma_eval(r, 0, all[i], &d);
     ES_ASSERT_ABS(v, 0.0, 1e-9 * r->dGamma);
-    for (int j = 0; j < i; j++) assert_true(fabs(es_gamma_wrap(all[i] - all[j])) > 1e-9);
+    for (int j = 0; j < i; j++) assert_true(fabs(es_phase_wrap(all[i] - all[j])) > 1e-9);
   }
   for (int i = 0; i < r->nstable; i++) assert_true(r->slope_stable[i] < 0);
   for (int i = 0; i < r->nunstable; i++) assert_true(r->slope_unstable[i] > 0);
@@ -531,7 +531,7 @@ static void test_angles_wrapped(void **state) {
       ES_ASSERT_REL(r->dGamma, dG, 1e-12);
       assert_int_equal(r->state, st);
       assert_int_equal(r->nstable, ns);
-      ES_ASSERT_ABS(es_gamma_wrap(r->dphi_star - star), 0.0, 1e-10);
+      ES_ASSERT_ABS(es_phase_wrap(r->dphi_star - star), 0.0, 1e-10);
     }
   }
   es_params p;

@@ -95,8 +95,8 @@ static void test_classify(void **state) {
   assert_int_equal(es_gamma_classify(M_PI - 0.0999), ES_STATE_ANTI_PHASE);
   assert_int_equal(es_gamma_classify(-M_PI + 0.05), ES_STATE_ANTI_PHASE);
   assert_int_equal(es_gamma_classify(NAN), ES_STATE_INTERMEDIATE);
-  ES_ASSERT_ABS(es_gamma_wrap(-M_PI), M_PI, 0);
-  ES_ASSERT_ABS(es_gamma_wrap(3 * M_PI), M_PI, 4 * ES_EPS);
+  ES_ASSERT_ABS(es_phase_wrap(-M_PI), M_PI, 0);
+  ES_ASSERT_ABS(es_phase_wrap(3 * M_PI), M_PI, 4 * ES_EPS);
 }
 
 /* Frozen geometry: F̂^int = m X_j/k with constant m, so Γ1(Δ) = Γ2(-Δ) and Γ is

@@ -153,23 +153,23 @@ static void test_strength_and_colours(void **state) {
   ES_ASSERT_ABS(es_plot_strength(0.0, 1e-2, 2), 0.0, 0.0);
   ES_ASSERT_ABS(es_plot_strength(NAN, 1e-2, 2), 0.0, 0.0);
   unsigned char c[3], w[3];
-  es_plot_state_rgb(ES_PLOT_INPHASE, 1e-2, 1e-2, 2, c);
+  es_plot_state_rgb(ES_STATE_IN_PHASE, 1e-2, 1e-2, 2, c);
   assert_true(c[2] > 150 && c[0] < 40 && c[1] < 90); /* full blue */
-  es_plot_state_rgb(ES_PLOT_INPHASE, 1e-6, 1e-2, 2, w);
+  es_plot_state_rgb(ES_STATE_IN_PHASE, 1e-6, 1e-2, 2, w);
   assert_true(w[0] > 200 && w[1] > 200 && w[2] > 200); /* weak: nearly white */
   assert_true(w[2] > w[0]);                             /* ... but still bluish */
-  es_plot_state_rgb(ES_PLOT_ANTIPHASE, 1e-2, 1e-2, 2, c);
+  es_plot_state_rgb(ES_STATE_ANTI_PHASE, 1e-2, 1e-2, 2, c);
   assert_true(c[0] > 150 && c[1] < 40 && c[2] < 40);
-  es_plot_state_rgb(ES_PLOT_ANTIPHASE, 1e-6, 1e-2, 2, w);
+  es_plot_state_rgb(ES_STATE_ANTI_PHASE, 1e-6, 1e-2, 2, w);
   assert_true(w[0] > w[2]);
-  es_plot_state_rgb(ES_PLOT_INTERMEDIATE, 1e-2, 1e-2, 2, c);
+  es_plot_state_rgb(ES_STATE_INTERMEDIATE, 1e-2, 1e-2, 2, c);
   assert_true(c[0] == 0 && c[1] == 0 && c[2] == 0);
   es_plot_state_rgb(7, 1e-2, 1e-2, 2, c);
   assert_true(c[0] == 160 && c[1] == 160 && c[2] == 160);
   /* lighter = weaker: every channel grows as ΔΓ falls */
   unsigned char prev[3] = {0, 0, 0};
   for (int k = 0; k <= 20; k++) {
-    es_plot_state_rgb(ES_PLOT_ANTIPHASE, 1e-2 * pow(10.0, -0.1 * k), 1e-2, 2, c);
+    es_plot_state_rgb(ES_STATE_ANTI_PHASE, 1e-2 * pow(10.0, -0.1 * k), 1e-2, 2, c);
     for (int i = 0; i < 3; i++) assert_true(c[i] >= prev[i]);
     memcpy(prev, c, 3);
   }

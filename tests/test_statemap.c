@@ -40,7 +40,7 @@ static void same_cell(const es_statemap *m, int i, int j, int i2, int j2, int fl
   ES_ASSERT_REL(m->dGamma[b], m->dGamma[a], 1e-9);
   if (m->state[a] != ES_STATE_INTERMEDIATE) {
     double want = flip ? -m->dphi_star[a] : m->dphi_star[a];
-    ES_ASSERT_ABS(fabs(es_gamma_wrap(m->dphi_star[b] - want)), 0, 1e-9);
+    ES_ASSERT_ABS(fabs(es_phase_wrap(m->dphi_star[b] - want)), 0, 1e-9);
   }
 }
 

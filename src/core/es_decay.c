@@ -6,11 +6,12 @@
 
 #include "es_compliance.h"
 #include "es_gamma.h"
+#include "es_scene.h"
 
 void es_decay_scene_angles(int s, double *theta1, double *theta2) {
-  static const double a[3][2] = {{M_PI / 2, M_PI / 2}, {0, 0}, {M_PI / 2, 0}};
-  *theta1 = a[s][0];
-  *theta2 = a[s][1];
+  const es_scene *sc = es_scene_get(s);
+  *theta1 = sc->theta1;
+  *theta2 = sc->theta2;
 }
 
 void es_decay_free(es_decay *o) {

@@ -83,7 +83,7 @@ static es_status on_crossing(beats *b, int cell, double tc, es_dns_result *r, es
     if (!isnan(b->last1) && !isnan(b->pending2)) {
       double T = tc - b->last1;
       /* cell 2 peaks (t2 - t1)/T of a cycle after cell 1, so it lags */
-      double dphi = es_gamma_wrap(-2 * M_PI * (b->pending2 - b->last1) / T);
+      double dphi = es_phase_wrap(-2 * M_PI * (b->pending2 - b->last1) / T);
       es_status s = push(r, b->last1, dphi, err);
       if (s != ES_OK) return s;
     }
@@ -234,9 +234,9 @@ double es_dns_sync_time(const double *t, const double *dphi, size_t n, double to
   double fin = dphi[n - 1];
   size_t tail = n / 10 > 0 ? n / 10 : 1;
   for (size_t i = n - tail; i < n; i++)
-    if (fabs(es_gamma_wrap(dphi[i] - fin)) >= tol) return INFINITY;
+    if (fabs(es_phase_wrap(dphi[i] - fin)) >= tol) return INFINITY;
   size_t i = n;
-  while (i > 0 && fabs(es_gamma_wrap(dphi[i - 1] - fin)) < tol) i--;
+  while (i > 0 && fabs(es_phase_wrap(dphi[i - 1] - fin)) < tol) i--;
   return i == 0 ? t[0] : t[i];
 }
 
@@ -256,7 +256,7 @@ es_status es_dns_phase_model(const es_gamma_result *g, double dphi0, double tmax
   int sub = 4;
   double h = every / sub, x = dphi0;
   t[0] = 0;
-  d[0] = es_gamma_wrap(x);
+  d[0] = es_phase_wrap(x);
   for (size_t i = 1; i < n; i++) {
     for (int k = 0; k < sub; k++) {
       double k1 = es_gamma_eval(g, 0, x, NULL);
@@ -266,7 +266,7 @@ es_status es_dns_phase_model(const es_gamma_result *g, double dphi0, double tmax
       x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
     }
     t[i] = (double)i * every;
-    d[i] = es_gamma_wrap(x);
+    d[i] = es_phase_wrap(x);
   }
   *tout = t;
   *dout = d;

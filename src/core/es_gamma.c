@@ -36,15 +36,10 @@ struct es_gamma_workspace {
   double ms_key[4];
 };
 
-double es_gamma_wrap(double phi) {
-  double x = fmod(phi + M_PI, 2 * M_PI);
-  if (x <= 0) x += 2 * M_PI;
-  return x - M_PI;
-}
 
 es_state es_gamma_classify(double dphi_star) {
   if (isnan(dphi_star)) return ES_STATE_INTERMEDIATE;
-  double a = fabs(es_gamma_wrap(dphi_star));
+  double a = fabs(es_phase_wrap(dphi_star));
   if (a < 0.1) return ES_STATE_IN_PHASE;
   if (fabs(M_PI - a) < 0.1) return ES_STATE_ANTI_PHASE;
   return ES_STATE_INTERMEDIATE;
@@ -417,7 +412,7 @@ es_status es_gamma_analyse(es_gamma_workspace *ws, es_err *err) {
     if (a == 0) series_eval(r->gre, r->gim, na, x = xa, &c, &d, NULL);
     else if ((a < 0 && c > 0) || (a > 0 && c < 0)) x = polish_root(r, na, xa, xa + h, &d);
     else continue;
-    x = es_gamma_wrap(x);
+    x = es_phase_wrap(x);
     /* a root at the seam is π: -π + rounding must not stand for it */
     if (x < -M_PI + 16 * 2.2e-16 * M_PI) x = M_PI;
     all[nroot] = x;

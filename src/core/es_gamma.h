@@ -17,6 +17,7 @@
 #include "es_compliance.h"
 #include "es_error.h"
 #include "es_limitcycle.h"
+#include "es_phase.h"
 #include "es_prc.h"
 
 typedef enum { ES_STATE_IN_PHASE = 0, ES_STATE_ANTI_PHASE = 1, ES_STATE_INTERMEDIATE = 2 } es_state;
@@ -79,7 +80,5 @@ double es_gamma_eval(const es_gamma_result *r, int which, double dphi, double *d
 /* The paper's rule: in-phase |Δφ*| < 0.1, anti-phase |π - |Δφ*|| < 0.1. */
 es_state es_gamma_classify(double dphi_star);
 const char *es_gamma_state_name(es_state s);
-/* Wraps an angle to (-π, π]. */
-double es_gamma_wrap(double phi);
 
 #endif

@@ -8,6 +8,8 @@
  * crossing times. */
 #include "es_prc.h"
 
+#include "es_phase.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -120,13 +122,6 @@ es_status es_prc_adjoint(const es_limitcycle *lc, double rtol, es_prc *z, es_err
   return ES_OK;
 }
 
-/* Wraps an angle to (-π, π]. */
-static double wrap(double a) {
-  a = fmod(a, 2.0 * M_PI);
-  if (a > M_PI) a -= 2.0 * M_PI;
-  if (a <= -M_PI) a += 2.0 * M_PI;
-  return a;
-}
 
 /* Asymptotic phase shift of the state q (at phase phi on the cycle before
  * the kick). Crossings j = M, M+1 after relaxing; their shifts differ by the
@@ -141,11 +136,11 @@ static es_status phase_shift(es_limitcycle_flow *w, const es_limitcycle *lc, dou
   s = es_limitcycle_flow_to_section(w, q, NULL, T0, &e, err);
   if (s != ES_OK) return s;
   t += e;
-  double d1 = wrap(-phi - Om * t);
+  double d1 = es_phase_wrap(-phi - Om * t);
   s = es_limitcycle_flow_to_section(w, q, NULL, 2.0 * T0, &e, err);
   if (s != ES_OK) return s;
   t += e;
-  double d2 = wrap(-phi - Om * t);
+  double d2 = es_phase_wrap(-phi - Om * t);
   *dtheta = (d2 - rho * d1) / (1.0 - rho);
   return ES_OK;
 }

@@ -326,7 +326,7 @@ static int call(px *x, const char *fn, val *args, int na, val *out) {
         case 5: z = sin(a); break;
         case 6: z = cos(a); break;
         case 7: z = tan(a); break;
-        case 8: z = es_gamma_wrap(a); break;
+        case 8: z = es_phase_wrap(a); break;
         default: z = a == 0; break;
       }
       out->v[i] = z;
@@ -744,8 +744,8 @@ es_status es_claims_judge(const char *criterion, const double *v, size_t n, es_v
       case 4: ok = x <= a[0]; break;
       case 5: ok = x > a[0]; break;
       case 6: ok = x >= a[0]; break;
-      case 7: dev = fabs(es_gamma_wrap(x)); ok = dev < 0.1; break;
-      case 8: dev = fabs(M_PI - fabs(es_gamma_wrap(x))); ok = dev < 0.1; break;
+      case 7: dev = fabs(es_phase_wrap(x)); ok = dev < 0.1; break;
+      case 8: dev = fabs(M_PI - fabs(es_phase_wrap(x))); ok = dev < 0.1; break;
       case 9: ok = x >= a[0] * pow(10, -a[2]) && x <= a[1] * pow(10, a[2]); break;
       default: ok = x != 0; break;
     }

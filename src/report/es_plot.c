@@ -127,10 +127,10 @@ void es_plot_state_rgb(int state, double dg, double dg_max, double decades,
    * printed in grey (different luminance). */
   static const double blue[3] = {0.05, 0.25, 0.80}, red[3] = {0.85, 0.08, 0.06};
   const double *c;
-  if (state == ES_PLOT_INPHASE) c = blue;
-  else if (state == ES_PLOT_ANTIPHASE) c = red;
+  if (state == ES_STATE_IN_PHASE) c = blue;
+  else if (state == ES_STATE_ANTI_PHASE) c = red;
   else {
-    unsigned char v = state == ES_PLOT_INTERMEDIATE ? 0 : 160;
+    unsigned char v = state == ES_STATE_INTERMEDIATE ? 0 : 160;
     rgb[0] = rgb[1] = rgb[2] = v;
     return;
   }
@@ -157,7 +157,7 @@ es_status es_plot_statemap_rgb(FILE *out, es_h5 *h, double dg_max, double decade
     for (size_t k = 0; k < n1 * n2; k++) {
       int state = (int)st[k];
       count[state >= 0 && state <= 2 ? state : 3]++;
-      if (state <= ES_PLOT_ANTIPHASE && state >= 0 && dg[k] > file_max) file_max = dg[k];
+      if (state <= ES_STATE_ANTI_PHASE && state >= 0 && dg[k] > file_max) file_max = dg[k];
     }
     if (!(dg_max > 0)) dg_max = file_max;
     fprintf(out,

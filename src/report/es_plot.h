@@ -7,6 +7,7 @@
 #include <stdio.h>
 
 #include "es_error.h"
+#include "es_gamma.h"
 #include "es_h5.h"
 
 /* ---- text columns (gnuplot input) ---------------------------------------- */
@@ -23,9 +24,6 @@ es_status es_plot_grid(FILE *out, es_h5 *h, const char *x, const char *y, const 
 es_status es_plot_attr(FILE *out, es_h5 *h, const char *name, es_err *err);
 
 /* ---- Fig. 3 colours ------------------------------------------------------- */
-
-/* States as bin/statemap writes them. */
-enum { ES_PLOT_INPHASE = 0, ES_PLOT_ANTIPHASE = 1, ES_PLOT_INTERMEDIATE = 2 };
 
 /* Colour strength s in [0, 1] of a coupling amplitude on a logarithmic scale
  * spanning `decades` below dg_max: s = 1 + log10(dg/dg_max)/decades, clamped

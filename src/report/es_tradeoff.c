@@ -21,9 +21,10 @@
 #include "es_prc.h"
 #include "es_statemap.h"
 #include "es_params.h"
+#include "es_scene.h"
 #include "es_stage.h"
 
-#define NSCENES 3
+#define NSCENES ES_SCENE_COUNT
 #define EVAL_POINTS 1024
 
 /* ---- timing -----------------------------------------------------------------
@@ -114,11 +115,11 @@ typedef struct {
 } study;
 
 static void study_scenes(study *S, const es_params *p) {
-  /* the paper's scenes: A (π/2, π/2, d/l = 2), B (0, 0, 2.5), C (π/2, 0, 2) */
-  static const double a[NSCENES][3] = {{M_PI / 2, M_PI / 2, 2.0}, {0, 0, 2.5}, {M_PI / 2, 0, 2.0}};
+  /* the paper's scenes A, B, C */
   for (int s = 0; s < NSCENES; s++) {
     es_params_pair(&S->scene[s], p);
-    es_compliance_pair_set(&S->scene[s], a[s][0], a[s][1], a[s][2] * p->l);
+    const es_scene *sc = es_scene_get(s);
+    es_compliance_pair_set(&S->scene[s], sc->theta1, sc->theta2, sc->d_over_l * p->l);
   }
 }
 
@@ -616,7 +617,7 @@ static es_status dns_task(void *vc, es_err *err) {
 static double dns_error(const es_dns_result *a, const es_dns_result *ref) {
   size_t n = a->nbeats < ref->nbeats ? a->nbeats : ref->nbeats;
   double e = 0;
-  for (size_t i = 0; i < n; i++) e = fmax(e, fabs(es_gamma_wrap(a->dphi[i] - ref->dphi[i])));
+  for (size_t i = 0; i < n; i++) e = fmax(e, fabs(es_phase_wrap(a->dphi[i] - ref->dphi[i])));
   /* a lost or extra beat is a phase error of a whole beat */
   if (a->nbeats != ref->nbeats) e = fmax(e, 2 * M_PI);
   return e;

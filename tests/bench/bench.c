@@ -199,7 +199,7 @@ static es_status run_peer(const char *cmd, const char *scratch, const char *prc,
     b->states_agree += b->state_peer[q] == b->state_ours[q];
     if (isfinite(b->star_ours[q]) && isfinite(b->star_peer[q]))
       b->max_star_diff =
-          fmax(b->max_star_diff, fabs(es_gamma_wrap(b->star_peer[q] - b->star_ours[q])));
+          fmax(b->max_star_diff, fabs(es_phase_wrap(b->star_peer[q] - b->star_ours[q])));
   }
   return ES_OK;
 }
