@@ -577,104 +577,81 @@ static int parse_primary(px *x, val *out) {
   return ok;
 }
 
-static int parse_unary(px *x, val *out);
+/* The binary operators, tightest last. Precedence climbing (parse_binary)
+ * replaces one function a level: a level is a row here. Comparisons do not
+ * chain (a < b < c is refused, not read as (a < b) < c); '^' is right
+ * associative and binds tighter than unary minus (-2^2 = -4, 2^-1 = 0.5). */
+enum { CL_LEFT, CL_RIGHT, CL_NONASSOC };
+#define CL_PREC_POW 4
+static const struct {
+  const char *tok; /* longest tokens first within a shared prefix */
+  int op;          /* code for binop() */
+  int prec, assoc;
+} cl_ops[] = {
+    {"<=", 'l', 1, CL_NONASSOC}, {">=", 'g', 1, CL_NONASSOC}, {"==", '=', 1, CL_NONASSOC},
+    {"!=", '!', 1, CL_NONASSOC}, {"<", '<', 1, CL_NONASSOC},  {">", '>', 1, CL_NONASSOC},
+    {"+", '+', 2, CL_LEFT},      {"-", '-', 2, CL_LEFT},      {"*", '*', 3, CL_LEFT},
+    {"/", '/', 3, CL_LEFT},      {"^", '^', CL_PREC_POW, CL_RIGHT},
+};
 
-static int parse_pow(px *x, val *out) {
-  if (!parse_primary(x, out)) return 0;
+/* The operator at the cursor (not consumed), or -1. */
+static int peek_op(px *x) {
   skip(x);
-  if (*x->p == '^') {
-    x->p++;
-    val b;
-    if (!parse_unary(x, &b)) {
-      val_free(out);
-      return 0;
-    }
-    int ok = binop(x, out, &b, '^');
-    val_free(&b);
-    if (!ok) val_free(out);
-    return ok;
-  }
-  return 1;
+  for (int i = 0; i < (int)(sizeof cl_ops / sizeof cl_ops[0]); i++)
+    if (!strncmp(x->p, cl_ops[i].tok, strlen(cl_ops[i].tok))) return i;
+  return -1;
 }
 
+static int parse_binary(px *x, val *out, int min_prec);
+
+/* Unary minus and plus: the operand binds everything tighter than unary
+ * ('^' only). */
 static int parse_unary(px *x, val *out) {
   skip(x);
-  if (*x->p == '-') {
+  if (*x->p == '-' || *x->p == '+') {
+    int neg = *x->p == '-';
     x->p++;
-    if (!parse_unary(x, out)) return 0;
-    for (size_t i = 0; i < out->n; i++) out->v[i] = -out->v[i];
-    return 1;
+    if (++x->depth > CL_MAX_DEPTH) return fail(x, "expression nested too deeply");
+    int ok = parse_binary(x, out, CL_PREC_POW);
+    x->depth--;
+    if (ok && neg)
+      for (size_t i = 0; i < out->n; i++) out->v[i] = -out->v[i];
+    return ok;
   }
-  if (*x->p == '+') x->p++;
-  return parse_pow(x, out);
+  return parse_primary(x, out);
 }
 
-static int parse_mul(px *x, val *out) {
+/* An operand followed by operators of precedence >= min_prec. */
+static int parse_binary(px *x, val *out, int min_prec) {
   if (!parse_unary(x, out)) return 0;
+  int max_prec = CL_PREC_POW; /* lowered after a non-associative operator */
   for (;;) {
-    skip(x);
-    int op = *x->p;
-    if (op != '*' && op != '/') return 1;
-    x->p++;
+    int i = peek_op(x);
+    if (i < 0 || cl_ops[i].prec < min_prec) return 1;
+    if (cl_ops[i].prec > max_prec) {
+      val_free(out);
+      return fail(x, "comparisons do not chain: write and(a < b, b < c)");
+    }
+    x->p += strlen(cl_ops[i].tok);
     val b;
-    if (!parse_unary(x, &b)) {
+    int next = cl_ops[i].assoc == CL_RIGHT ? cl_ops[i].prec : cl_ops[i].prec + 1;
+    if (!parse_binary(x, &b, next)) {
       val_free(out);
       return 0;
     }
-    int ok = binop(x, out, &b, op);
+    int ok = binop(x, out, &b, cl_ops[i].op);
     val_free(&b);
     if (!ok) {
       val_free(out);
       return 0;
     }
-  }
-}
-
-static int parse_add(px *x, val *out) {
-  if (!parse_mul(x, out)) return 0;
-  for (;;) {
-    skip(x);
-    int op = *x->p;
-    if (op != '+' && op != '-') return 1;
-    x->p++;
-    val b;
-    if (!parse_mul(x, &b)) {
-      val_free(out);
-      return 0;
-    }
-    int ok = binop(x, out, &b, op);
-    val_free(&b);
-    if (!ok) {
-      val_free(out);
-      return 0;
-    }
+    if (cl_ops[i].assoc == CL_NONASSOC) max_prec = cl_ops[i].prec - 1;
   }
 }
 
 static int parse_expr(px *x, val *out) {
   if (++x->depth > CL_MAX_DEPTH) return fail(x, "expression nested too deeply");
-  int ok = parse_add(x, out);
-  if (ok) {
-    skip(x);
-    const char *p = x->p;
-    int op = 0, len = 1;
-    if (p[0] == '<' && p[1] == '=') op = 'l', len = 2;
-    else if (p[0] == '>' && p[1] == '=') op = 'g', len = 2;
-    else if (p[0] == '=' && p[1] == '=') op = '=', len = 2;
-    else if (p[0] == '!' && p[1] == '=') op = '!', len = 2;
-    else if (p[0] == '<') op = '<';
-    else if (p[0] == '>') op = '>';
-    if (op) {
-      x->p += len;
-      val b;
-      ok = parse_add(x, &b);
-      if (ok) {
-        ok = binop(x, out, &b, op);
-        val_free(&b);
-      }
-      if (!ok) val_free(out);
-    }
-  }
+  int ok = parse_binary(x, out, 1);
   x->depth--;
   return ok;
 }

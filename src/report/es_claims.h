@@ -10,13 +10,18 @@
  *   number NAME = EXPR [; FMT]    a value for the report (TeX macro only)
  *   [ID]                          starts a claim; its keys follow as KEY = VALUE:
  *     claim, paper, criterion, value, format, geometry, note
- * Expressions: numbers, pi, + - * / ^, comparisons (< <= > >= == !=, giving
- * 0/1), ALIAS@attr (root attribute), ALIAS@/obj/attr, ALIAS:/dataset, NAME of
- * a def, and functions (see es_claims.c: min max sum mean median count len
- * first last at where cat abs log log10 exp sqrt sin cos tan wrap not and or
- * fmin fmax all any seq periodic sinefrac square transpose edge near).
+ * Expressions: numbers, pi, inf, + - * / ^, comparisons (< <= > >= == !=,
+ * giving 0/1), ALIAS@attr (root attribute), ALIAS@/obj/attr, ALIAS:/dataset,
+ * NAME of a def, and functions (see es_claims.c: min max sum mean median count
+ * len first last at where cat abs log log10 exp sqrt sin cos tan wrap not and
+ * or fmin fmax all any seq periodic sinefrac square transpose edge near).
+ * Precedence, loosest first: comparisons (do not chain: a < b < c is an
+ * error), + -, * /, unary - +, ^ (right associative: 2^3^2 = 2^9, -2^2 = -4,
+ * 2^-1 = 0.5); + - * / are left associative.
  * Values are vectors (2-D datasets keep their shape); arithmetic broadcasts
- * scalars.
+ * scalars. Arithmetic is IEEE: 1/0 = inf, 0/0 and log(-1) = nan; a criterion
+ * is never met by nan. Errors name the expression and the offset of the
+ * cursor, unknown names and aliases by name.
  * Criteria: approx P TOL | rel P RTOL | between LO HI | lt X | le X | gt X |
  * ge X | inphase | antiphase | decades LO HI TOL | true | none REASON.
  * Every element of the value must meet the criterion; an empty value is
