@@ -15,18 +15,57 @@
 
 /* ---- CSV / TXT tables ---------------------------------------------------------------- */
 
-static char *trim(char *s) {
-  while (isspace((unsigned char)*s)) s++;
-  char *e = s + strlen(s);
-  while (e > s && isspace((unsigned char)e[-1])) *--e = 0;
-  if (e - s >= 2 && ((*s == '"' && e[-1] == '"') || (*s == '\'' && e[-1] == '\''))) {
-    e[-1] = 0;
-    s++;
-  }
-  return s;
+/* A blank around a field: space, tab (unless it delimits), line ends. */
+static int blank(char ch, char delim) {
+  return ch != delim && (ch == ' ' || ch == '\t' || ch == '\r' || ch == '\n');
 }
 
-/* Splits line in place into at most max fields; returns the count. */
+/* The record ends inside a quoted field (RFC 4180: a field that starts with
+ * '"' runs to the next '"' not doubled, across delimiters and line breaks).
+ * delim 0: not yet known, any of , ; tab ends a field. */
+static int quote_open(const char *s, char delim) {
+  int at_start = 1, inq = 0;
+  for (; *s; s++) {
+    if (inq) {
+      if (*s == '"') {
+        if (s[1] == '"') s++;
+        else inq = 0;
+      }
+    } else if (delim ? *s == delim : strchr(",;\t", *s) != NULL) {
+      at_start = 1;
+    } else if (at_start && *s == '"') {
+      inq = 1;
+      at_start = 0;
+    } else if (!blank(*s, delim)) {
+      at_start = 0;
+    }
+  }
+  return inq;
+}
+
+/* The first of ',' ';' tab outside quoted fields; else ',' for a record
+ * with quotes (a one-column CSV), ' ' (blanks) without. */
+static char detect_delim(const char *s) {
+  static const char cand[] = {',', ';', '\t'};
+  for (int k = 0; k < 3; k++) {
+    int inq = 0;
+    for (const char *p = s; *p; p++) {
+      if (*p == '"') inq = !inq; /* a doubled quote toggles twice */
+      else if (!inq && *p == cand[k]) return cand[k];
+    }
+  }
+  return strchr(s, '"') ? ',' : ' ';
+}
+
+#define SPLIT_OPEN (-1)  /* a quoted field is not closed */
+#define SPLIT_JUNK (-2)  /* text between a closing quote and the delimiter */
+#define SPLIT_MANY (-3)  /* more than max fields */
+
+/* Splits a record in place into at most max fields; returns the count or a
+ * SPLIT_ code. delim ' ': fields are runs of non-blanks, no quoting.
+ * Otherwise RFC 4180: a field may be quoted ("a,b", "say ""x""" for
+ * say "x", line breaks kept); blanks around a field are dropped, and an
+ * unquoted field in single quotes loses them (tables written by hand). */
 static int split(char *line, char delim, char **f, int max) {
   int n = 0;
   char *p = line;
@@ -40,14 +79,38 @@ static int split(char *line, char delim, char **f, int max) {
     }
     return n;
   }
-  f[n++] = p;
-  for (; *p && n < max; p++)
-    if (*p == delim) {
-      *p = 0;
-      f[n++] = p + 1;
+  for (;;) {
+    if (n == max) return SPLIT_MANY;
+    while (blank(*p, delim)) p++;
+    char *start = p, *w;
+    if (*p == '"') {
+      w = start;
+      for (p++;; p++) {
+        if (!*p) return SPLIT_OPEN;
+        if (*p == '"') {
+          if (p[1] != '"') break;
+          p++;
+        }
+        *w++ = *p;
+      }
+      p++;
+      while (blank(*p, delim)) p++;
+      if (*p && *p != delim) return SPLIT_JUNK;
+    } else {
+      while (*p && *p != delim) p++;
+      w = p;
+      while (w > start && blank(w[-1], delim)) w--;
+      if (w - start >= 2 && *start == '\'' && w[-1] == '\'') {
+        start++;
+        w--;
+      }
     }
-  for (int i = 0; i < n; i++) f[i] = trim(f[i]);
-  return n;
+    char end = *p; /* *w = 0 may overwrite the delimiter */
+    *w = 0;
+    f[n++] = start;
+    if (!end) return n;
+    p++;
+  }
 }
 
 static int parse_num(const char *s, double *v) {
@@ -83,8 +146,45 @@ es_status es_import_table(const char *path, const char *column, es_array *a, es_
     char *t = line;
     while (isspace((unsigned char)*t)) t++;
     if (!*t || *t == '#') continue;
-    if (!delim) delim = strchr(t, ',') ? ',' : strchr(t, ';') ? ';' : strchr(t, '\t') ? '\t' : ' ';
+    /* a quoted field may span lines: append them to the record (before the
+     * delimiter is known, any of , ; tab may end a field) */
+    int rec_ln = ln;
+    size_t off = (size_t)(t - line);
+    while (delim != ' ' && quote_open(line + off, delim)) {
+      char *more = NULL;
+      size_t mcap = 0;
+      ssize_t mg = getline(&more, &mcap, f);
+      if (mg < 0) {
+        free(more);
+        break; /* split reports the open quote */
+      }
+      ln++;
+      size_t have = strlen(line);
+      char *nl = realloc(line, have + (size_t)mg + 1);
+      if (!nl) {
+        free(more);
+        s = es_err_set(err, ES_ENOMEM, fn, "out of memory");
+        break;
+      }
+      memcpy(nl + have, more, (size_t)mg + 1);
+      free(more);
+      line = nl;
+      cap = have + (size_t)mg + 1;
+    }
+    if (s != ES_OK) break;
+    t = line + off;
+    if (!delim) delim = detect_delim(t);
     int nf = split(t, delim, fld, TAB_MAXCOL);
+    if (nf < 0) {
+      if (nf == SPLIT_MANY)
+        s = es_err_set(err, ES_EINVAL, fn, "%s:%d: more than %d fields", path, rec_ln, TAB_MAXCOL);
+      else
+        s = es_err_set(err, ES_EINVAL, fn, "%s:%d: %s", path, rec_ln,
+                       nf == SPLIT_OPEN ? "a quoted field is not closed by the end of the file"
+                                        : "text between the closing quote of a field and the "
+                                          "delimiter");
+      break;
+    }
     if (ncol < 0) {
       /* first data line: a header if any field is not a number */
       int header = 0;
@@ -102,7 +202,7 @@ es_status es_import_table(const char *path, const char *column, es_array *a, es_
       }
     }
     if (nf != ncol) {
-      s = es_err_set(err, ES_EINVAL, fn, "%s:%d: %d fields, the table has %d", path, ln, nf, ncol);
+      s = es_err_set(err, ES_EINVAL, fn, "%s:%d: %d fields, the table has %d", path, rec_ln, nf, ncol);
       break;
     }
     if (nrow * (size_t)ncol + (size_t)ncol > vcap) {
@@ -118,7 +218,7 @@ es_status es_import_table(const char *path, const char *column, es_array *a, es_
     }
     for (int i = 0; i < nf; i++)
       if (!parse_num(fld[i], &vals[nrow * (size_t)ncol + (size_t)i])) {
-        s = es_err_set(err, ES_EINVAL, fn, "%s:%d: field %d '%s' is not a number", path, ln,
+        s = es_err_set(err, ES_EINVAL, fn, "%s:%d: field %d '%s' is not a number", path, rec_ln,
                        i + 1, fld[i]);
         break;
       }

@@ -21,8 +21,11 @@
 #include "es_npy.h"
 
 /* A column (or the whole table) of a CSV/TXT file: delimiter ',', ';', tab or
- * blanks (detected from the first data line), '#' comment lines, an optional
- * header line of names; empty fields and nan read as NaN. */
+ * blanks (detected from the first data line, outside quotes), '#' comment
+ * lines, an optional header line of names; empty fields and nan read as NaN.
+ * With ',', ';' or tab fields may be quoted as in RFC 4180 ("a,b", doubled
+ * quotes for a quote, line breaks inside quotes); error messages give the
+ * first line of the record. */
 es_status es_import_table(const char *path, const char *column, es_array *a, es_err *err);
 /* A record spec resolved against dir. */
 es_status es_import_record(const char *dir, const char *spec, es_array *a, es_err *err);
