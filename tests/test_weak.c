@@ -1,0 +1,214 @@
+/* Unit tests of es_weak_check, the premises of the phase reduction: the
+ * coefficients against an independent evaluation of M⁻¹ (frozen: X = 0;
+ * dynamic: the 9 x 9 grid over [-x_max, x_max]²), the verdicts OK / WARN /
+ * FAIL on either side of every threshold, the stretch refusal x_max >= l of
+ * the dynamic geometry (not of the frozen one), and bad arguments. The pair
+ * is built from physical quantities (es_compliance_pair_init,
+ * es_compliance_stiffness), the cycle amplitude from the shared fixture. */
+#include <string.h>
+
+#include "es_test.h"
+
+#include "es_compliance.h"
+#include "es_weak.h"
+
+#include "es_test_cycle.h"
+
+/* The paper's pair (defaults of es_params) and its stiffness k. */
+static es_pair paper_pair(double *k) {
+  es_elastic m = {P.sigma, P.nu, P.E};
+  es_pair g;
+  es_compliance_pair_init(&g, &m, P.l, P.far_switch, P.theta1, P.theta2, P.d);
+  *k = es_compliance_stiffness(P.sigma, P.kprime);
+  return g;
+}
+
+/* M⁻¹ at (X1, X2), asserted to exist. */
+static void minv(const es_pair *g, double X1, double X2, double Mi[4]) {
+  double M[4];
+  es_err err;
+  es_compliance_matrix(g, X1, X2, M);
+  assert_int_equal(es_compliance_inverse(M, Mi, &err), ES_OK);
+}
+
+/* Expected: the paper's parameters pass (κ_self ~ 0.05, κ_inter ~ 1e-3:
+ * the header's calibration); frozen κ are (M⁻¹)11/k and s|(M⁻¹)12|/k at
+ * X = 0, bit for bit (the same operations); stretch = x_max/l. */
+static void test_paper_frozen(void **state) {
+  (void)state;
+  double k;
+  es_pair g = paper_pair(&k);
+  es_weak_report w;
+  es_err err;
+  es_err_clear(&err);
+  assert_int_equal(es_weak_check(&g, k, LC.x_max, ES_GEOMETRY_FROZEN, 1.0, &w, &err), ES_OK);
+  assert_int_equal(w.verdict, ES_WEAK_OK);
+  assert_string_equal(w.message, "");
+  double Mi[4];
+  minv(&g, 0, 0, Mi);
+  assert_true(w.kappa_self == fmax(Mi[0], Mi[3]) / k);
+  assert_true(w.kappa_inter == fmax(fabs(Mi[1]), fabs(Mi[2])) / k);
+  assert_true(w.stretch == LC.x_max / P.l);
+  assert_true(w.excess ==
+              fmax(w.kappa_self / ES_WEAK_SELF_FAIL, w.kappa_inter / ES_WEAK_INTER_FAIL));
+  ES_LOG("paper: kappa_self = %.4g, kappa_inter = %.4g, stretch = %.4g", w.kappa_self,
+         w.kappa_inter, w.stretch);
+  /* the calibration of the header: 0.048 and <= 1.5e-3 (two digits) */
+  assert_true(w.kappa_self > 0.04 && w.kappa_self < 0.06);
+  assert_true(w.kappa_inter > 0 && w.kappa_inter <= 1.5e-3);
+  /* the interaction scales with the coupling scale, exactly (one product) */
+  es_weak_report w2;
+  assert_int_equal(es_weak_check(&g, k, LC.x_max, ES_GEOMETRY_FROZEN, 2.0, &w2, &err), ES_OK);
+  assert_true(w2.kappa_inter == 2.0 * fmax(fabs(Mi[1]), fabs(Mi[2])) / k);
+  assert_true(w2.kappa_self == w.kappa_self);
+}
+
+/* Expected: the dynamic κ are the maxima over the 9 x 9 grid of X, which
+ * contains X = 0 exactly (-x + 2x·4/8 = 0 in binary), so they are >= the
+ * frozen ones; the independent grid maximum here is bit-identical. */
+static void test_paper_dynamic(void **state) {
+  (void)state;
+  double k;
+  es_pair g = paper_pair(&k);
+  es_weak_report wd, wf;
+  es_err err;
+  assert_int_equal(es_weak_check(&g, k, LC.x_max, ES_GEOMETRY_DYNAMIC, 1.0, &wd, &err), ES_OK);
+  assert_int_equal(es_weak_check(&g, k, LC.x_max, ES_GEOMETRY_FROZEN, 1.0, &wf, &err), ES_OK);
+  assert_int_equal(wd.verdict, ES_WEAK_OK);
+  double ks = 0, ki = 0, x = LC.x_max;
+  for (int a = 0; a < 9; a++)
+    for (int b = 0; b < 9; b++) {
+      double Mi[4];
+      minv(&g, -x + 2 * x * a / 8, -x + 2 * x * b / 8, Mi);
+      ks = fmax(ks, fmax(Mi[0], Mi[3]) / k);
+      ki = fmax(ki, fmax(fabs(Mi[1]), fabs(Mi[2])) / k);
+    }
+  assert_true(wd.kappa_self == ks);
+  assert_true(wd.kappa_inter == ki);
+  assert_true(wd.kappa_self >= wf.kappa_self && wd.kappa_inter >= wf.kappa_inter);
+  /* the poles move, so the coefficients do change over the cycle */
+  assert_true(wd.kappa_self > wf.kappa_self);
+  ES_LOG("dynamic: kappa_self = %.4g (frozen %.4g), kappa_inter = %.4g (frozen %.4g)",
+         wd.kappa_self, wf.kappa_self, wd.kappa_inter, wf.kappa_inter);
+}
+
+/* Runs the frozen check with κ_self set to ks_target (through k) and κ_inter
+ * to ki_target (through the coupling scale). */
+static es_status check_at(double ks_target, double ki_target, es_weak_report *w, es_err *err) {
+  double k0;
+  es_pair g = paper_pair(&k0);
+  double Mi[4];
+  minv(&g, 0, 0, Mi);
+  double k = fmax(Mi[0], Mi[3]) / ks_target;
+  double s = ki_target * k / fmax(fabs(Mi[1]), fabs(Mi[2]));
+  es_err_clear(err);
+  es_status st = es_weak_check(&g, k, LC.x_max, ES_GEOMETRY_FROZEN, s, w, err);
+  /* the targets are met to rounding (a few divisions: 8 eps) */
+  ES_ASSERT_REL(w->kappa_self, ks_target, 8 * ES_EPS);
+  ES_ASSERT_REL(w->kappa_inter, ki_target, 8 * ES_EPS);
+  return st;
+}
+
+/* Expected: a threshold is crossed at 10% either side of it (far above the
+ * rounding of the targets): κ_self 0.18 OK, 0.22 WARN, 0.9 WARN, 1.1 FAIL;
+ * κ_inter 0.0225 OK, 0.0275 WARN, 0.09 WARN, 0.11 FAIL. WARN is ES_OK with a
+ * message naming the coefficient; FAIL is ES_EINVAL with the message in
+ * both the report and err, and excess = κ / limit. */
+static void test_thresholds(void **state) {
+  (void)state;
+  es_weak_report w;
+  es_err err;
+  const double lo = 0.9, hi = 1.1, tiny = 1e-9;
+  /* self-response */
+  assert_int_equal(check_at(lo * ES_WEAK_SELF_WARN, tiny, &w, &err), ES_OK);
+  assert_int_equal(w.verdict, ES_WEAK_OK);
+  assert_int_equal(check_at(hi * ES_WEAK_SELF_WARN, tiny, &w, &err), ES_OK);
+  assert_int_equal(w.verdict, ES_WEAK_WARN);
+  assert_non_null(strstr(w.message, "warning: weak coupling is marginal: self-response"));
+  assert_int_equal(check_at(lo * ES_WEAK_SELF_FAIL, tiny, &w, &err), ES_OK);
+  assert_int_equal(w.verdict, ES_WEAK_WARN);
+  assert_int_equal(check_at(hi * ES_WEAK_SELF_FAIL, tiny, &w, &err), ES_EINVAL);
+  assert_int_equal(w.verdict, ES_WEAK_FAIL);
+  assert_non_null(strstr(w.message, "weak-coupling premise fails: self-response"));
+  assert_string_equal(err.msg, w.message);
+  ES_ASSERT_REL(w.excess, hi, 8 * ES_EPS);
+  /* interaction */
+  assert_int_equal(check_at(tiny, lo * ES_WEAK_INTER_WARN, &w, &err), ES_OK);
+  assert_int_equal(w.verdict, ES_WEAK_OK);
+  assert_int_equal(check_at(tiny, hi * ES_WEAK_INTER_WARN, &w, &err), ES_OK);
+  assert_int_equal(w.verdict, ES_WEAK_WARN);
+  assert_non_null(strstr(w.message, "marginal: interaction s|(M^-1)_12|/k"));
+  assert_int_equal(check_at(tiny, lo * ES_WEAK_INTER_FAIL, &w, &err), ES_OK);
+  assert_int_equal(w.verdict, ES_WEAK_WARN);
+  assert_int_equal(check_at(tiny, hi * ES_WEAK_INTER_FAIL, &w, &err), ES_EINVAL);
+  assert_int_equal(w.verdict, ES_WEAK_FAIL);
+  assert_non_null(strstr(w.message, "premise fails: interaction"));
+  ES_ASSERT_REL(w.excess, hi, 8 * ES_EPS);
+  /* both over: the message names the worse one relative to its limit */
+  assert_int_equal(check_at(2 * ES_WEAK_SELF_FAIL, 3 * ES_WEAK_INTER_FAIL, &w, &err), ES_EINVAL);
+  assert_non_null(strstr(w.message, "interaction"));
+  ES_ASSERT_REL(w.excess, 3, 8 * ES_EPS);
+  assert_int_equal(check_at(3 * ES_WEAK_SELF_FAIL, 2 * ES_WEAK_INTER_FAIL, &w, &err), ES_EINVAL);
+  assert_non_null(strstr(w.message, "self-response"));
+  /* the warning's error estimate is 0.55 κ_self + 4 κ_inter (in %) */
+  assert_int_equal(check_at(0.5, 0.05, &w, &err), ES_OK);
+  assert_non_null(strstr(w.message, "may err by ~48%"));
+}
+
+/* Expected: the dynamic geometry refuses x_max >= l (the poles of a cell
+ * would cross) with stretch = excess = x_max/l, before any matrix; the
+ * frozen geometry never moves the poles and accepts the same x_max. */
+static void test_stretch(void **state) {
+  (void)state;
+  double k;
+  es_pair g = paper_pair(&k);
+  es_weak_report w;
+  es_err err;
+  const double xs[] = {P.l, 1.94 * P.l};
+  for (int i = 0; i < 2; i++) {
+    es_err_clear(&err);
+    assert_int_equal(es_weak_check(&g, k, xs[i], ES_GEOMETRY_DYNAMIC, 1.0, &w, &err), ES_EINVAL);
+    assert_int_equal(w.verdict, ES_WEAK_FAIL);
+    assert_true(w.stretch == xs[i] / P.l && w.excess == w.stretch);
+    assert_non_null(strstr(err.msg, "reaches the cell length"));
+    assert_non_null(strstr(err.msg, "--geometry frozen"));
+    assert_int_equal(es_weak_check(&g, k, xs[i], ES_GEOMETRY_FROZEN, 1.0, &w, &err), ES_OK);
+    assert_int_equal(w.verdict, ES_WEAK_OK);
+    assert_true(w.stretch == xs[i] / P.l);
+  }
+  /* below l the dynamic check samples the grid (whatever its verdict) */
+  es_err_clear(&err);
+  es_weak_check(&g, k, 0.5 * P.l, ES_GEOMETRY_DYNAMIC, 1.0, &w, &err);
+  assert_true(w.stretch == 0.5);
+  assert_true(w.kappa_self > 0);
+  assert_null(strstr(w.message, "reaches the cell length"));
+}
+
+/* Expected: non-positive or non-finite k, negative or non-finite x_max and
+ * a negative scale are refused before anything is computed. */
+static void test_bad_arguments(void **state) {
+  (void)state;
+  double k;
+  es_pair g = paper_pair(&k);
+  es_weak_report w;
+  es_err err;
+  const struct {
+    double k, x, s;
+  } bad[] = {{0, 1, 1}, {-1, 1, 1}, {NAN, 1, 1}, {INFINITY, 1, 1},
+             {1, -1, 1}, {1, NAN, 1}, {1, INFINITY, 1}, {1, 1, -1}, {1, 1, NAN}};
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    es_err_clear(&err);
+    assert_int_equal(es_weak_check(&g, bad[i].k, bad[i].x, ES_GEOMETRY_FROZEN, bad[i].s, &w, &err),
+                     ES_EINVAL);
+    assert_non_null(strstr(err.msg, "bad arguments"));
+  }
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_paper_frozen), cmocka_unit_test(test_paper_dynamic),
+      cmocka_unit_test(test_thresholds),   cmocka_unit_test(test_stretch),
+      cmocka_unit_test(test_bad_arguments),
+  };
+  return cmocka_run_group_tests(tests, setup, teardown);
+}
