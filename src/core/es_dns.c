@@ -273,3 +273,18 @@ es_status es_dns_phase_model(const es_gamma_result *g, double dphi0, double tmax
   *nout = n;
   return ES_OK;
 }
+
+void es_dns_summarize(const es_dns_result *r, const es_gamma_result *g, const double *pt,
+                      const double *pd, size_t n, double T0, double Omega_exact,
+                      es_dns_summary *s) {
+  double star = isnan(g->dphi_star) ? 0 : g->dphi_star;
+  double Om0 = 2 * M_PI / T0; /* the bare cycle's, whichever cycle Γ is built on */
+  s->T_over_T0 = r->period / T0;
+  s->final_dphi = r->final_dphi;
+  s->sync_time = r->sync_time;
+  s->phase_model_sync_time = es_dns_sync_time(pt, pd, n, 0.1);
+  s->phase_model_final_dphi = pd[n - 1];
+  s->T_over_T0_phase_model = Om0 / (g->Omega + es_gamma_eval(g, 1, star, NULL));
+  s->T_over_T0_self_exact = Om0 / (Omega_exact + es_gamma_eval(g, 1, star, NULL));
+  s->steps = (double)r->steps;
+}

@@ -50,4 +50,24 @@ double es_dns_sync_time(const double *t, const double *dphi, size_t n, double to
 es_status es_dns_phase_model(const es_gamma_result *g, double dphi0, double tmax, double every,
                              double **t, double **dphi, size_t *n, es_err *err);
 
+/* What a direct simulation and its phase model say together. */
+typedef struct {
+  double T_over_T0;             /* locked period of the simulation / bare T0 */
+  double final_dphi;            /* Δφ of the last beat [rad] */
+  double sync_time;             /* of the simulation (es_dns_sync_time, 0.1 rad) [1/ω] */
+  double phase_model_sync_time; /* the same for the phase model's Δφ(t) [1/ω] */
+  double phase_model_final_dphi;/* the phase model's last Δφ [rad] */
+  double T_over_T0_phase_model; /* Ω0/(Ω + Γ1(Δφ*)): first-order locked period */
+  double T_over_T0_self_exact;  /* the same with the exact single-cell frequency */
+  double steps;                 /* integrator steps */
+} es_dns_summary;
+
+/* Fills s from a simulation r, the coupling function g it is compared
+ * with, the phase model's record (pt, pd, n >= 1 samples), the bare period
+ * T0 [1/ω] and the exact frequency of one cell with its self-response
+ * Omega_exact [ω]. Δφ* is g's selected root (0 when there is none). */
+void es_dns_summarize(const es_dns_result *r, const es_gamma_result *g, const double *pt,
+                      const double *pd, size_t n, double T0, double Omega_exact,
+                      es_dns_summary *s);
+
 #endif

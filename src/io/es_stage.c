@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "es_cli.h"
 #include "es_store.h"
 
 es_status es_stage_prepare_cycle(const es_params *p, es_limitcycle *lc, es_prc *z, es_err *err) {
@@ -65,4 +66,41 @@ es_status es_stage_weak_check(const es_params *p, const es_pair *g, double x_max
     fprintf(stderr, "%s: %s%s\n", prog, rep.verdict == ES_WEAK_FAIL ? "warning: " : "",
             rep.message);
   return ES_OK;
+}
+
+int es_stage_run_begin(es_stage_run *r, const es_stage *st, int argc, char **argv) {
+  memset(r, 0, sizeof *r);
+  r->stage = st;
+  int rc = es_cli_start(&r->p, st, argc, argv);
+  es_err_clear(&r->err);
+  r->t0 = es_cli_clock();
+  return rc;
+}
+
+es_status es_stage_run_output(es_stage_run *r) {
+  if (!r->p.output[0]) return ES_OK;
+  return es_h5_create(&r->out, r->p.output, r->stage->prog, &r->p, &r->err);
+}
+
+es_status es_stage_run_cycle(es_stage_run *r) {
+  return es_stage_prepare_gamma(&r->p, &r->self, &r->lc, &r->z, &r->T0_bare, &r->err);
+}
+
+es_status es_stage_run_commit(es_stage_run *r) {
+  if (!r->out) return ES_OK;
+  es_status s = es_h5_commit(r->out, &r->err);
+  r->out = NULL;
+  return s;
+}
+
+void es_stage_run_announce(const es_stage_run *r, const char *what) {
+  es_cli_announce(&r->p, r->stage->prog, what, es_cli_clock() - r->t0);
+}
+
+int es_stage_run_end(es_stage_run *r, es_status s) {
+  es_h5_discard(r->out);
+  r->out = NULL;
+  es_prc_free(&r->z);
+  es_limitcycle_free(&r->lc);
+  return s == ES_OK ? 0 : es_cli_fail(r->stage->prog, &r->err);
 }
