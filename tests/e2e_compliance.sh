@@ -28,13 +28,13 @@ check '[ "$(val far_field_path "$tmp/a.txt")" = 0 ]' "d/l = 2 uses the direct su
 "$BIN" -q --theta1 90deg --theta2 0 --d-over-l 2 > "$tmp/c.txt" 2>&1
 check '[ $? -eq 0 ] && [[ "$(val M12 "$tmp/c.txt")" =~ $num ]]' "angles in degrees are accepted"
 
-# far field: the automatic path and the NOTES formula at d/l = 1000
+# far field: the automatic path and the point-dipole formula (doc/model.md §5) at d/l = 1000
 "$BIN" -q --theta1 0.3 --theta2 1.1 --d-over-l 1000 > "$tmp/f.txt" 2>&1
 check '[ "$(val far_field_path "$tmp/f.txt")" = 1 ]' "d/l = 1000 uses the far-field path"
 check "awk -v m=$(val M12 "$tmp/f.txt") 'BEGIN {nu = 0.49; t1 = 0.3; t2 = 1.1; d = 20000; \
   br = 2*(1-nu) + 6*(1-nu)*(cos(2*t1) + cos(2*t2)) + 15*nu*cos(2*(t1+t2)) + (2-nu)*cos(2*(t1-t2)); \
   f = -400 * (1+nu) / (8 * 3.14159265358979324 * d^3) * br; e = m/f - 1; exit !(e < 1e-5 && e > -1e-5)}'" \
-  "far-field M12 matches the NOTES formula to (l/d)^2"
+  "far-field M12 matches the point-dipole formula (doc/model.md §5) to (l/d)^2"
 "$BIN" -q --d-over-l 10 --far-switch 20 > "$tmp/s.txt" 2>&1
 check '[ "$(val far_field_path "$tmp/s.txt")" = 0 ]' "--far-switch moves the switch"
 

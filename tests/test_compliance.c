@@ -124,7 +124,7 @@ static void test_self_isotropy(void **state) {
   }
 }
 
-/* M12 -> NOTES far-field formula with relative error falling like (l/d)²:
+/* M12 -> the point-dipole formula (doc/model.md §5) with relative error falling like (l/d)²:
  * the error ratio between successive doublings of d approaches 4. */
 static void test_far_formula(void **state) {
   (void)state;
@@ -271,7 +271,7 @@ static void test_paper_self(void **state) {
   ES_LOG("self part as a harmonic term x'' + (1 + %.4f) x: frequency shift sqrt(1 + c) - 1 = "
          "%.2f %%",
          cs, 100 * (sqrt(1 + cs) - 1));
-  /* NOTES: about 0.048; a wide band, this only guards units and factors 2 */
+  /* doc/model.md §12: about 0.048; a wide band, this only guards units and factors 2 */
   assert_true(cs > 0.04 && cs < 0.056);
   assert_true(fabs(ci) < 0.1 * cs);
 }

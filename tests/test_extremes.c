@@ -279,7 +279,7 @@ static void test_mu_large(void **state) {
  * Expected: ν = 0 makes K isotropic (Kxy = 0, Kxx = Kyy exactly), ν = 0.5
  * (incompressible) is accepted and ν just above 0.5 is refused naming
  * --nu; at both the closed form matches quadrature (1e-12), M is positive
- * definite, the far path approaches the point-dipole formula of NOTES as
+ * definite, the far path approaches the point-dipole formula (doc/model.md §5) as
  * O((l/d)²), and Γ is finite. At ν = 0 perpendicular cells (scene C)
  * decouple exactly (M12 = 0, ΔΓ at rounding level). */
 static void test_poisson_limits(void **state) {

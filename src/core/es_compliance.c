@@ -1,4 +1,4 @@
-/* es_compliance: compliance matrix of two Gaussian force dipoles (NOTES).
+/* es_compliance: compliance matrix of two Gaussian force dipoles (doc/model.md §4-§6).
  * M_ij = Σ_{s,t} s t e_i·K(r_i^s - r_j^t)·e_j with r_i^± = r_ic ± a_i e_i,
  * a_i = (l + X_i)/2, r_2c - r_1c = D = (d, 0). */
 #include "es_compliance.h"

@@ -43,7 +43,7 @@ double es_compliance_cross(const es_pair *g, double X1, double X2);
 double es_compliance_cross_direct(const es_pair *g, double X1, double X2);
 /* The far-field path: accurate for d >> l where the direct sum cancels. */
 double es_compliance_cross_far(const es_pair *g, double X1, double X2);
-/* Leading far-field term of NOTES (point dipoles of length l+X_i). */
+/* Leading far-field term, doc/model.md §5 (point dipoles of length l+X_i). */
 double es_compliance_cross_asymptotic(const es_pair *g, double X1, double X2);
 /* M(X1, X2) as M[0..3] = {M11, M12, M21, M22}. */
 void es_compliance_matrix(const es_pair *g, double X1, double X2, double M[4]);

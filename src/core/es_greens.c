@@ -2,7 +2,7 @@
  * form, the second directional derivatives of K (for the far-field
  * compliance path) and an independent quadrature of G*S.
  *
- * Closed form (NOTES): with X = r²/(4σ²), C = (1+ν)/(√(2π) E σ),
+ * Closed form (doc/model.md §3): with X = r²/(4σ²), C = (1+ν)/(√(2π) E σ),
  *   K = C [ A(X) δ + ν j(X)/(4σ²) r r ],  A = (1-ν/2) ĩ0 - (ν/2) ĩ1,
  * where ĩn = e^{-X} In(X) and j = ĩ1/X (entire, j(0) = 1/2). Radially:
  *   Kperp = C A,  Kpar = C [(1-ν/2) ĩ0 + (ν/2) ĩ1]. */
