@@ -38,11 +38,7 @@ struct es_limitcycle_flow {
   double hmax;           /* cap on the first step of a fresh start */
 };
 
-/* Selection override for the measurement scripts (0 = automatic). */
-static const gsl_odeiv2_step_type *stepper_override = NULL;
-
 static const gsl_odeiv2_step_type *choose_stepper(double mu) {
-  if (stepper_override) return stepper_override;
   /* Measured at rtol 1e-12 against rtol 1e-14 runs (period, x_max):
    * rk8pd is the most accurate of rk8pd/bsimp/msbdf/rk4imp for all μ <= 100
    * (relative period error <= 2e-14) and about as fast as bsimp there (22 ms
