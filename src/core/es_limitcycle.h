@@ -18,8 +18,8 @@ typedef struct {
   double floquet;  /* nontrivial Floquet exponent (1/T0)∫ tr J dt */
   int n;
   double *phase, *x, *y; /* n points each */
-  /* Added by es_limitcycle: what the flow of this cycle needs (set by
-   * es_limitcycle_compute*, es_limitcycle_alloc). ctx must outlive lc. */
+  /* What the flow of this cycle needs (set by es_limitcycle_compute*;
+   * es_limitcycle_alloc leaves force, dforce, ctx NULL). ctx must outlive lc. */
   es_force_fn force;  /* f(x), NULL for the bare oscillator */
   es_force_fn dforce; /* f'(x), NULL if unknown (then no adjoint PRC) */
   void *ctx;

@@ -1,9 +1,10 @@
 /* es_model: model tiers for Γ. Each computation declares the accuracy it
  * needs; `auto` picks the cheapest tier that meets it and records an error
  * estimate, measured as max_Δφ |Γ_tier - Γ_dynamic| / ΔΓ.
- *   far-field: frozen geometry with the point-dipole M12 (∝ d⁻³), no Bessel
- *              sums for the interaction (a priori error from the multipole
- *              remainder, ~((l + 2x)² + 4σ²)/d²);
+ *   far-field: dynamic geometry with the point-dipole M12(X1, X2) (∝ d⁻³) and
+ *              the full self-compliances, no Bessel sums for the interaction
+ *              (a priori error from the multipole remainder,
+ *              ~((l + 2x_max)² + 4σ²)/d²);
  *   frozen:    M at X = 0 (1 evaluation of M);
  *   dynamic:   the full model, M(X1, X2) (Chebyshev degree p: (p+1)² of M).
  * The dynamic correction of a cheaper tier is estimated with a degree-2

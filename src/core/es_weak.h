@@ -6,7 +6,7 @@
  *   κ_inter = s |(M⁻¹)12|/k    (interaction, s = coupling scale)
  * measure the perturbation. Calibration (μ = 1, measured by the extremes
  * tests' development runs: locking rate of the direct simulation against
- * Γ'(Δφ*) of the phase model, and Ω against es_gamma_self_exact):
+ * Γ'(Δφ*) of the phase model, and Ω against es_selfcycle_exact_frequency):
  *  - the self-response costs the phase model ~0.55 κ_self in its locking
  *    rates (3% at the paper's σ = 5 µm, κ_self = 0.048; 10% at σ = 1 µm,
  *    κ_self = 0.19; 35% at σ = 0.25 µm, κ_self = 0.72) and O(κ²) in Ω
