@@ -1,7 +1,10 @@
 /* es_compliance: the 2x2 compliance matrix M of two Gaussian force dipoles,
  * X_i = Σ_j M_ij F_j, its inverse and the reaction force F̂ = M⁻¹X/k split into
- * self and interaction parts. Poles r_i^± = r_ic ± ((l + X_i)/2) e_i,
- * r_2c - r_1c = (d, 0). Dynamic geometry: M = M(X1, X2); frozen: X = 0. */
+ * self and interaction parts (doc/model.md §4-§6). Poles
+ * r_i^± = r_ic ± ((l + X_i)/2) e_i, r_2c - r_1c = (d, 0). Dynamic geometry:
+ * M = M(X1, X2); frozen: X = 0. Units: lengths and extensions X in µm,
+ * compliances in µm/nN, k in nN/µm. The evaluations of M do no checks (see
+ * es_compliance_check_separation) and propagate NaN. */
 #ifndef ES_COMPLIANCE_H
 #define ES_COMPLIANCE_H
 
@@ -32,35 +35,50 @@ double es_compliance_stiffness(double sigma, double kprime);
  * exceed 2σ. ES_EINVAL naming d, the angles and the gap otherwise. */
 es_status es_compliance_check_separation(const es_pair *g, double theta1, double theta2,
                                          double d, es_err *err);
-/* Same medium and cells at other angles/distance. */
+/* Same medium and cells at other angles θ1, θ2 [rad] and distance d [µm]
+ * (sets the unit vectors e1, e2). */
 void es_compliance_pair_set(es_pair *g, double theta1, double theta2, double d);
 
-/* Self-compliance M_ii = 2 e·[K(0) - K((l+X) e)]·e: depends on X_i only. */
+/* Self-compliance M_ii = 2 e·[K(0) - K((l+X) e)]·e [µm/nN] at extension
+ * X [µm] of cell i: depends on X only (doc/model.md §4). */
 double es_compliance_self(const es_pair *g, double X);
-/* M12 = M21, automatic choice of path (continuous across the switch). */
+/* M12 = M21 [µm/nN] at extensions X1, X2 [µm]: the four-term sum below
+ * d = far_switch l, the far-field path at and beyond (the two agree to
+ * rounding at the switch). */
 double es_compliance_cross(const es_pair *g, double X1, double X2);
-/* The four-term sum Σ s t e1·K(r1^s - r2^t)·e2 (cancels for d >> l). */
+/* The four-term sum Σ s t e1·K(r1^s - r2^t)·e2 [µm/nN] (loses about
+ * 2 log10(d/l) digits to cancellation for d >> l, doc/model.md §5). */
 double es_compliance_cross_direct(const es_pair *g, double X1, double X2);
-/* The far-field path: accurate for d >> l where the direct sum cancels. */
+/* The far-field path [µm/nN]: the mixed second difference as a Gauss-Legendre
+ * integral of ∂∂K (doc/model.md §5), free of cancellation; meant for
+ * d >~ 5 (l + X) (the default switch d/l = 8). */
 double es_compliance_cross_far(const es_pair *g, double X1, double X2);
-/* Leading far-field term, doc/model.md §5 (point dipoles of length l+X_i). */
+/* Leading far-field term [µm/nN], doc/model.md (5.1): point dipoles of
+ * length l + X_i, exactly ∝ d⁻³; relative error ~((l+X)² + σ²)/d². */
 double es_compliance_cross_asymptotic(const es_pair *g, double X1, double X2);
-/* M(X1, X2) as M[0..3] = {M11, M12, M21, M22}. */
+/* M(X1, X2) [µm/nN] as M[0..3] = {M11, M12, M21, M22}, M12 = M21 by
+ * construction; X1, X2 in µm (0, 0 for the frozen geometry). */
 void es_compliance_matrix(const es_pair *g, double X1, double X2, double M[4]);
-/* Inverse of a 2x2 matrix; ES_EINVAL ("singular compliance matrix ... (cells
- * too close?)") if it is singular or not finite: a geometry problem. */
+/* Inverse of a 2x2 matrix M (row-major) into Minv [nN/µm for a compliance].
+ * ES_EINVAL ("singular compliance matrix ... (cells too close?)") if an
+ * entry is not finite or |det| is at the rounding level of its products: a
+ * geometry problem. Minv is untouched on error. */
 es_status es_compliance_inverse(const double M[4], double Minv[4], es_err *err);
-/* Dimensionless reaction force F̂ = M⁻¹X/k (k = 2πσ²k' [nN/µm], L0 = 1 µm):
- * self[i] = (M⁻¹)_ii X_i / k, inter[i] = (M⁻¹)_ij X_j / k (j != i). */
+/* Dimensionless reaction force F̂ = M⁻¹X/k (k = 2πσ²k' [nN/µm], L0 = 1 µm)
+ * with the dynamic M(X1, X2), extensions in µm:
+ * self[i] = (M⁻¹)_ii X_i / k, inter[i] = (M⁻¹)_ij X_j / k (j != i).
+ * ES_EINVAL if k is not positive and finite or M is singular
+ * (es_compliance_inverse). */
 es_status es_compliance_force(const es_pair *g, double k, double X1, double X2,
                               double self[2], double inter[2], es_err *err);
 
-/* Added: */
-/* 1 when es_compliance_cross takes the far-field path (|d| >= far_switch l). */
+/* 1 when es_compliance_cross takes the far-field path (|d| >= far_switch l),
+ * else 0. */
 int es_compliance_uses_far(const es_pair *g);
-/* es_compliance_force for a given matrix M (e.g. the frozen M(0, 0), computed
- * once): self[i] = (M⁻¹)_ii X_i / k, inter[i] = (M⁻¹)_ij X_j / k. The plain
- * es_compliance_force uses the dynamic M(X1, X2). */
+/* es_compliance_force for a given matrix M [µm/nN] (e.g. the frozen M(0, 0),
+ * computed once): self[i] = (M⁻¹)_ii X_i / k, inter[i] = (M⁻¹)_ij X_j / k.
+ * Same errors as es_compliance_force. The plain es_compliance_force uses
+ * the dynamic M(X1, X2). */
 es_status es_compliance_force_matrix(const double M[4], double k, double X1,
                                      double X2, double self[2], double inter[2],
                                      es_err *err);

@@ -1,6 +1,7 @@
 /* es_decay: ΔΓ against the distance d for the orientations of the paper's
  * scenes A, B, C, with the exact far-field asymptote C/d³ obtained from the
- * far-field (point-dipole) compliance, and local log-slopes. */
+ * far-field (point-dipole) compliance, and local log-slopes
+ * (doc/model.md §14). */
 #ifndef ES_DECAY_H
 #define ES_DECAY_H
 
@@ -22,19 +23,26 @@ typedef struct {
   double fit_slope[ES_DECAY_SCENES];      /* least-squares slope, upper third */
 } es_decay;
 
-/* The orientations of scene s (0, 1, 2 for A, B, C). */
+/* The orientations θ1, θ2 [rad] of scene s (0, 1, 2 for A, B, C; no other
+ * value). */
 void es_decay_scene_angles(int s, double *theta1, double *theta2);
 /* ΔΓ of the three scenes at nd >= 2 log-spaced distances from d_min to
- * d_max [µm] (0 < d_min < d_max) for the pair's medium and cell length and
- * the given coupling; ES_EINVAL if the range is empty or the cells overlap
- * at d_min. */
+ * d_max [µm] (0 < d_min < d_max, both endpoints exact) for the pair's medium
+ * and cell length and the given coupling, with C_s, local and fitted
+ * slopes. Fills out (free with es_decay_free). ES_EINVAL if the range is
+ * empty or the cells overlap at d_min; ES_ENOMEM; errors of
+ * es_gamma_compute(_custom). out is zeroed on error. */
 es_status es_decay_compute(const es_pair *pair, const es_gamma_config *coupling,
                            const es_limitcycle *lc, const es_prc *z, double d_min,
                            double d_max, int nd, es_decay *out, es_err *err);
-/* C_s alone: ΔΓ of the far-field coupling scaled by d³ [µm³]. */
+/* C_s alone for orientations θ1, θ2 [rad]: ΔΓ of the far-field coupling
+ * scaled by d³ [µm³ per unit time]. Errors of es_gamma_workspace_alloc and
+ * es_gamma_compute_custom (ES_EFAIL if a self-compliance is not
+ * positive). */
 es_status es_decay_far_constant(const es_pair *pair, const es_gamma_config *coupling,
                                 const es_limitcycle *lc, const es_prc *z, double theta1,
                                 double theta2, double *C, es_err *err);
+/* Frees the arrays and zeroes out. */
 void es_decay_free(es_decay *out);
 
 #endif

@@ -1,7 +1,8 @@
 /* es_dns: direct simulation of two elastically coupled Rayleigh cells,
  *   x_i' = y_i,  y_i' = μ(1 - y_i²) y_i - x_i - F̂_i(X1, X2),  F̂ = M⁻¹X/k,
  * with fixed-step RK4 (the paper's) or an adaptive GSL rk8pd stepper, and
- * the per-beat phase read-out; plus the phase model dΔφ/dτ = Γ(Δφ). */
+ * the per-beat phase read-out; plus the phase model dΔφ/dτ = Γ(Δφ)
+ * (doc/model.md §13). Units: x in µm, time in 1/ω, phases in rad. */
 #ifndef ES_DNS_H
 #define ES_DNS_H
 
@@ -37,16 +38,28 @@ typedef struct {
   size_t steps;      /* integrator steps taken */
 } es_dns_result;
 
+/* Runs c from cell 1 at phase 0 and cell 2 at phase c->dphi0 of the bare
+ * cycle lc (used for the initial state and T0 only) up to c->tmax, and reads
+ * Δφ at every beat of cell 1. Fills r (free with es_dns_result_free).
+ * ES_EINVAL if tmax <= 0, an RK4 dt is outside (0, T0/4], the frozen M is
+ * singular, or the run gives fewer than 4 beats; ES_EFAIL if the state
+ * stops being finite, M becomes singular during the run or the adaptive
+ * integration fails; ES_ENOMEM. r holds no arrays on error. */
 es_status es_dns_run(const es_dns_config *c, const es_limitcycle *lc, es_dns_result *r,
                      es_err *err);
+/* Frees the beat arrays of r (counts reset; the scalars are kept). */
 void es_dns_result_free(es_dns_result *r);
 
-/* First time after which Δφ stays within tol of the final value; INFINITY if
- * the last tenth of the record is not itself locked to within tol. */
+/* First beat time t[i] from which Δφ stays within tol [rad] of the final
+ * value (t[0] if it always does); INFINITY if n = 0 or the last tenth of
+ * the record is not itself locked to within tol. */
 double es_dns_sync_time(const double *t, const double *dphi, size_t n, double tol);
 
-/* Integrates dΔφ/dτ = Γ(Δφ) (RK4 on the series, step h) from dphi0 to tmax,
- * storing one value every `every` time units (arrays allocated). */
+/* Integrates dΔφ/dτ = Γ(Δφ) of g (RK4 on the series, four steps per output
+ * interval) from Δφ = dphi0 [rad] at τ = 0 to tmax, storing floor(tmax/every)
+ * + 1 samples one every `every` time units, Δφ wrapped to (-π, π]. *t and
+ * *dphi are allocated (caller frees), *n their length. ES_EINVAL if tmax
+ * or every is not positive; ES_ENOMEM. */
 es_status es_dns_phase_model(const es_gamma_result *g, double dphi0, double tmax, double every,
                              double **t, double **dphi, size_t *n, es_err *err);
 

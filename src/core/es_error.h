@@ -27,25 +27,33 @@ typedef struct {
   char trace[ES_TRACE_LEN]; /* functions, outermost first */
 } es_err;
 
-/* Records a failure raised in func; returns status so that
+/* Records a failure raised in func: err->status = status, the trace = func,
+ * the message formatted from fmt (truncated to ES_ERR_LEN). err may be NULL
+ * (then nothing is recorded). Returns status, so that
  * "return es_err_set(...)" works. */
 es_status es_err_set(es_err *err, es_status status, const char *func,
                      const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
-/* Adds func to the front of the trace; returns err->status. */
+/* Adds func to the front of the trace ("func < ..."); the message is left
+ * alone. Returns err->status, or ES_EFAIL if err is NULL. */
 es_status es_err_chain(es_err *err, const char *func);
-/* Prepends "context: " to the user message (an option name, a file name);
- * returns err->status. */
+/* Prepends "context: " to the user message (an option name, a file name).
+ * Returns err->status, or ES_EFAIL if err is NULL. */
 es_status es_err_context(es_err *err, const char *context);
+/* Resets err to ES_OK with empty texts (NULL: no-op). */
 void es_err_clear(es_err *err);
-/* Exit code for a status: 0, 1 (runtime) or 2 (usage/input). */
+/* Exit code for a status: 0 (ES_OK), 2 (ES_EINVAL: usage/input) or 1
+ * (ES_EFAIL, ES_ENOMEM: runtime). */
 int es_err_exit_code(es_status status);
 
 /* Process-wide set-up every program calls first: switches GSL's aborting
  * error handler off and verifies at run time that the compiler did not
- * contract a*b+c into an FMA (results must not depend on the machine). */
+ * contract a*b+c into an FMA (results must not depend on the machine).
+ * ES_OK, or ES_EFAIL if contraction is active (build with
+ * -ffp-contract=off). */
 es_status es_init(es_err *err);
-/* Maps a GSL status to an es_status with the GSL reason in the message. */
+/* Maps a GSL status to an es_status: ES_OK for GSL_SUCCESS (err untouched),
+ * otherwise ES_EFAIL recorded in func with "what: GSL error N (reason)". */
 es_status es_err_gsl(es_err *err, int gsl_status, const char *func,
                      const char *what);
 

@@ -10,7 +10,8 @@
  * of cycle-only functions, Zy·T_a(X0) and T_b(X0), whose Fourier spectra the
  * workspace computes once. Per configuration the cost is (p+1)² evaluations
  * of M plus (p+1)²·n/2 complex products; Γ comes out as a trigonometric
- * series, the spectral interpolant on which roots are polished. */
+ * series, the spectral interpolant on which roots are polished
+ * (doc/model.md §8-§10). Γ, Γ1, Γ2 and Ω are in rad per unit time (1/ω). */
 #ifndef ES_GAMMA_H
 #define ES_GAMMA_H
 
@@ -46,38 +47,59 @@ typedef struct {
   es_state state;
 } es_gamma_result;
 
-/* One workspace per thread; cheb is the Chebyshev degree used for the
- * dynamic geometry. */
+/* A workspace for the cycle lc and its Z (same grid of n >= 8 points; both
+ * may be freed once this returns), Chebyshev degree cheb in [1, 64] for the
+ * dynamic geometry. One workspace per thread. ES_EINVAL if lc or z is
+ * missing, their grids differ or are too small, cheb is out of range, a
+ * value is not finite or the cycle has zero amplitude; ES_ENOMEM; ES_EFAIL
+ * if a GSL FFT fails. *ws is NULL on error. */
 es_status es_gamma_workspace_alloc(es_gamma_workspace **ws, const es_limitcycle *lc,
                                    const es_prc *z, int cheb, es_err *err);
+/* Frees the workspace and its result (NULL: no-op). */
 void es_gamma_workspace_free(es_gamma_workspace *ws);
+/* The result of the last computation, owned by the workspace (valid until
+ * the next computation or es_gamma_workspace_free). */
 es_gamma_result *es_gamma_workspace_result(es_gamma_workspace *ws);
+/* The number n of phase points of the workspace. */
 int es_gamma_workspace_n(const es_gamma_workspace *ws);
+/* The Chebyshev degree p of the workspace. */
 int es_gamma_workspace_degree(const es_gamma_workspace *ws);
 
-/* Γ for a configuration: k = 2πσ²k' [nN/µm]; scale multiplies the
- * interaction force. The result lives in the workspace. */
+/* Γ for the configuration g: k = 2πσ²k' [nN/µm]; scale multiplies the
+ * interaction force (1: the model). Fills the workspace's result:
+ * coefficients of Γ1, Γ2, Γ, Ω, ΔΓ, roots, Δφ* and state. ES_EINVAL if
+ * k <= 0, a self-compliance is not positive, or M is singular or indefinite
+ * at a Chebyshev node (cells too close); ES_EFAIL if an FFT fails. The
+ * result is undefined on error. */
 es_status es_gamma_compute(es_gamma_workspace *ws, const es_pair *g, double k,
                            es_geometry geometry, double scale, es_err *err);
-/* Same with another model of the interaction coefficient m(X1, X2) (e.g. the
- * far-field compliance); g still supplies the self-response for Ω. */
+/* Same with another model of the interaction coefficient m(X1, X2)
+ * [nN/µm]: coef(ctx, X1, X2, &m, err) with X in µm, returning an es_status
+ * (e.g. the far-field compliance); g still supplies the self-response for
+ * Ω. Errors of coef are passed on. */
 typedef es_status (*es_gamma_coefficient_fn)(void *ctx, double X1, double X2, double *m,
                                              es_err *err);
 es_status es_gamma_compute_custom(es_gamma_workspace *ws, const es_pair *g,
                                   es_gamma_coefficient_fn coef, void *ctx, double k,
                                   es_geometry geometry, double scale, es_err *err);
 /* Reference method: m(X0(ψ_i), X0(ψ_j)) at all n² node pairs, direct sums
- * (cost n² evaluations of M; used to validate the Chebyshev method). */
+ * (cost n² evaluations of M; used to validate the Chebyshev method). Same
+ * result and errors as es_gamma_compute, plus ES_ENOMEM. */
 es_status es_gamma_compute_nodal(es_gamma_workspace *ws, const es_pair *g, double k,
                                  es_geometry geometry, double scale, es_err *err);
 
 /* Recomputes Γ = Γ2 - Γ1, ΔΓ, the roots and the state from the Γ1, Γ2
- * coefficients in the workspace's result (tests set them by hand). */
+ * coefficients in the workspace's result (tests set them by hand); the
+ * rules are those of doc/model.md §9. ES_EFAIL if the inverse FFT fails. */
 es_status es_gamma_analyse(es_gamma_workspace *ws, es_err *err);
-/* Evaluates a series of the result: which = 0 (Γ), 1 (Γ1), 2 (Γ2). */
+/* Evaluates a series of the result at dphi [rad]: which = 0 (Γ), 1 (Γ1),
+ * 2 (Γ2); *deriv receives its derivative in Δφ unless deriv is NULL. */
 double es_gamma_eval(const es_gamma_result *r, int which, double dphi, double *deriv);
-/* The paper's rule: in-phase |Δφ*| < 0.1, anti-phase |π - |Δφ*|| < 0.1. */
+/* The paper's rule: in-phase |Δφ*| < 0.1, anti-phase |π - |Δφ*|| < 0.1
+ * (Δφ* in rad, wrapped first), intermediate otherwise and for NaN (no stable
+ * root). */
 es_state es_gamma_classify(double dphi_star);
+/* "in-phase", "anti-phase" or "intermediate" (static strings). */
 const char *es_gamma_state_name(es_state s);
 /* Wraps an angle to (-π, π]. */
 double es_gamma_wrap(double phi);

@@ -20,20 +20,26 @@
 
 typedef struct es_greens_grid es_greens_grid;
 
-/* Builds the grid (cost 3 complex 2-D FFTs of N², N >= 16, N <= 4096);
- * L in µm. The medium is copied. */
+/* Builds the grid of side L [µm] with N x N nodes (spacing h = L/N; cost
+ * two complex 2-D FFTs of N²) into *out; the medium is copied. ES_EINVAL if
+ * L is not positive and finite, N lies outside [16, 4096] or the medium is
+ * invalid; ES_ENOMEM; ES_EFAIL if a GSL FFT fails. *out is NULL on error. */
 es_status es_greens_fft_alloc(es_greens_grid **out, const es_elastic *m, double L, int N,
                               es_err *err);
+/* Frees the grid (NULL: no-op). */
 void es_greens_fft_free(es_greens_grid *g);
-/* K at (x, y) interpolated from the grid, {xx, xy, yy}; (x, y) is taken
- * modulo the box, so keep |x|, |y| << L/2. */
+/* K [µm/nN] at (x, y) [µm] interpolated from the grid, {xx, xy, yy}; (x, y)
+ * is taken modulo the box, so keep |x|, |y| << L/2. No errors. */
 void es_greens_fft_kernel(const es_greens_grid *g, double x, double y, double K[3]);
-/* a·K(x, y)·b, as es_greens_kernel_project. */
+/* a·K(x, y)·b [µm/nN] for unit vectors a, b, as es_greens_kernel_project. */
 double es_greens_fft_project(const es_greens_grid *g, double x, double y, const double a[2],
                              const double b[2]);
-/* The grid value at node (i, j) (periodic indices): no interpolation. */
+/* The grid value at node (i, j) (row i: y = i h; column j: x = j h; indices
+ * taken modulo N): no interpolation. */
 void es_greens_fft_node(const es_greens_grid *g, int i, int j, double K[3]);
+/* The node spacing h = L/N [µm]. */
 double es_greens_fft_spacing(const es_greens_grid *g);
+/* The number N of nodes per side. */
 int es_greens_fft_size(const es_greens_grid *g);
 
 #endif

@@ -29,20 +29,30 @@ typedef struct {
   long m_evaluations;    /* evaluations of the compliance (cost measure) */
 } es_model_choice;
 
+/* "dynamic", "frozen", "far-field" or "auto" into *out; ES_EINVAL (naming
+ * --model) for anything else, including NULL. */
 es_status es_model_parse(const char *name, es_model *out, es_err *err);
+/* The name es_model_parse accepts for m (static string). */
 const char *es_model_name(es_model m);
 
 typedef struct es_model_workspace es_model_workspace;
+/* Two Γ workspaces (degree cheb for the result, degree 2 for the dynamic
+ * estimate) for lc and z; errors of es_gamma_workspace_alloc, ES_ENOMEM. */
 es_status es_model_workspace_alloc(es_model_workspace **mw, const es_limitcycle *lc,
                                    const es_prc *z, int cheb, es_err *err);
+/* Frees the workspace (NULL: no-op). */
 void es_model_workspace_free(es_model_workspace *mw);
-/* The result of the tier that was used. */
+/* The result of the tier that was used (owned by mw). */
 es_gamma_result *es_model_result(es_model_workspace *mw);
-/* Γ with the given tier (ES_MODEL_AUTO: cheapest meeting tolerance). */
+/* Γ for g with the given tier (ES_MODEL_AUTO: the cheapest whose estimated
+ * error, relative to ΔΓ, is <= tolerance), stiffness k [nN/µm] and coupling
+ * scale; *choice records the tier, its estimate and the cost. Errors of
+ * es_gamma_compute(_custom) (ES_EINVAL for a singular or indefinite M). */
 es_status es_model_compute(es_model_workspace *mw, const es_pair *g, double k, es_model model,
                            double tolerance, double scale, es_model_choice *choice,
                            es_err *err);
-/* max_x |Γ_a(x) - Γ_b(x)| bounded by the coefficient differences. */
+/* An upper bound of max_x |Γ_a(x) - Γ_b(x)|: |Δc_0| + 2 Σ_{m>=1} |Δc_m| over
+ * the Fourier coefficients of Γ both results have. */
 double es_model_series_distance(const es_gamma_result *a, const es_gamma_result *b);
 
 #endif

@@ -1,7 +1,7 @@
 /* es_statemap: the paper's orientation-dependent state map at one distance,
  * θ1 on [0, π/2] and θ2 on [0, π] (endpoints included), in parallel with
  * OpenMP; each cell is computed independently into its own slot, so the
- * result is the same bit for bit at any thread count. */
+ * result is the same bit for bit at any thread count (doc/model.md §9). */
 #ifndef ES_STATEMAP_H
 #define ES_STATEMAP_H
 
@@ -35,13 +35,17 @@ typedef struct {
   double tolerance;         /* declared relative error of the auto tier */
 } es_statemap_config;
 
-/* The map at distance d [µm] on n1 x n2 >= 2 x 2 angles for the cycle lc
- * and its Z. ES_EINVAL if the grid is too small or the cells overlap at d
- * (collinear, the closest approach); ES_ENOMEM naming the size. */
+/* The map at distance d [µm] on n1 x n2 >= 2 x 2 angles (θ1_i = (π/2) i/(n1-1),
+ * θ2_j = π j/(n2-1)) for the cycle lc and its Z, with the coupling of cfg.
+ * progress may be NULL. Fills map (free with es_statemap_free). ES_EINVAL if
+ * the grid is too small or the cells overlap at d (collinear, the closest
+ * approach); ES_ENOMEM naming the size; otherwise the first error of a
+ * cell's es_gamma_compute / es_model_compute. map is zeroed on error. */
 es_status es_statemap_compute(const es_statemap_config *cfg, const es_limitcycle *lc,
                               const es_prc *z, double d, int n1, int n2,
                               es_progress_fn progress, void *ctx, es_statemap *map,
                               es_err *err);
+/* Frees the arrays and zeroes map. */
 void es_statemap_free(es_statemap *map);
 
 #endif

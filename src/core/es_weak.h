@@ -1,4 +1,5 @@
-/* es_weak: checks the premises of the phase reduction before Γ is trusted.
+/* es_weak: checks the premises of the phase reduction before Γ is trusted
+ * (doc/model.md §12).
  *
  * The reaction force F̂ = M⁻¹X/k enters the oscillator beside its unit
  * restoring force x, so the dimensionless coefficients
