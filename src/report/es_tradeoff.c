@@ -146,6 +146,16 @@ static void add_point(es_tradeoff_knob *K, double setting, const char *text, dou
   if (is_default) K->def = i;
 }
 
+/* Index of the first point of K at setting, -1 if none: the "why" texts
+ * quote measured values of the sweep instead of numbers typed by hand. */
+static int point_at(const es_tradeoff_knob *K, double setting) {
+  for (int i = 0; i < K->n; i++)
+    if (K->setting[i] == setting) return i;
+  return -1;
+}
+
+static void fmt_time(char *buf, size_t n, double t);
+
 /* ---- Γ of the three scenes by a chosen coefficient ------------------------------- */
 typedef struct {
   study *S;
@@ -346,13 +356,27 @@ static es_status knobs_kernel(study *S, es_tradeoff *t, es_err *err) {
   snprintf(Kf->aux_name, sizeof Kf->aux_name, "grid spacing h [um]");
   for (int sc = 0; sc < NSCENES; sc++) snap_free(&ref.out[sc]);
   es_gamma_workspace_free(ref.ws);
-  snprintf(Kc->why, sizeof Kc->why,
-           "The closed form (scaled Bessel functions from tables) is exact up to rounding: it "
-           "matches the quadrature reference to rounding at ~1/20000 of its cost. Quadrature's "
-           "tolerance buys nothing (GSL's Gauss-Kronrod meets any tolerance at its first "
-           "subdivision), and the periodic FFT grid of traction-force microscopy converges only "
-           "like L^-3 in the compliance (its c/L offset cancels in the four-term sums, the images "
-           "do not): 4e-5 at L = 2048 um already costs ~0.1 s, 1000x the closed form.");
+  {
+    /* measured: the closed form against the reference and the L = 2048 um,
+     * h = 2 um grid */
+    int ic = Kc->n > 0 ? 0 : -1, iq = point_at(Kq, 1e-13), iff = point_at(Kf, 2048);
+    char tf[32] = "?";
+    double ratio_q = NAN, ratio_f = NAN, ef = NAN;
+    if (ic >= 0 && iq >= 0) ratio_q = Kq->time[iq] / Kc->time[ic];
+    if (ic >= 0 && iff >= 0) {
+      ratio_f = Kf->time[iff] / Kc->time[ic];
+      ef = Kf->error[iff];
+      fmt_time(tf, sizeof tf, Kf->time[iff]);
+    }
+    snprintf(Kc->why, sizeof Kc->why,
+             "The closed form (scaled Bessel functions from tables) is exact up to rounding: it "
+             "matches the quadrature reference to rounding at ~1/%.0f of its cost. Quadrature's "
+             "tolerance buys nothing (GSL's Gauss-Kronrod meets any tolerance at its first "
+             "subdivision), and the periodic FFT grid of traction-force microscopy converges only "
+             "like L^-3 in the compliance (its c/L offset cancels in the four-term sums, the images "
+             "do not): %.2g at L = 2048 um already costs %s, %.0fx the closed form.",
+             ratio_q, ef, tf, ratio_f);
+  }
   snprintf(Kq->why, sizeof Kq->why, "Independent check only (tests, bin/greens).");
   snprintf(Kf->why, sizeof Kf->why,
            "For comparison with traction-force-microscopy practice; not used by the stages.");
@@ -424,12 +448,25 @@ static es_status knob_far_switch(study *S, es_tradeoff *t, es_err *err) {
     double ops = (nfar * 144 + (SW_NPTS - nfar) * 4) / SW_NPTS;
     if (s == ES_OK) add_point(K, sw[w], txt, e, tt / SW_NPTS, ops, NAN, sw[w] == p->far_switch);
   }
-  snprintf(K->why, sizeof K->why,
-           "Below the switch the four-term sum loses ~2 log10(d/l) digits to cancellation; the "
-           "far path (12x12 Gauss-Legendre over the mixed second derivative) is exact to ~1e-13 "
-           "from d/l ~ 2 on but costs ~130x a direct M12 (11 us against 85 ns). d/l = 8 keeps the direct sum's loss "
-           "(~(d/l)^2 eps) at the far path's floor; every map and scene of the paper (d/l <= 6) "
-           "stays on the cheap direct path.");
+  {
+    /* measured: far path everywhere (switch 2) against the direct sum only */
+    int ifar = point_at(K, 2), idir = point_at(K, 1e5);
+    char tfar[32] = "?", tdir[32] = "?";
+    double efar = NAN, ratio = NAN;
+    if (ifar >= 0 && idir >= 0) {
+      efar = K->error[ifar];
+      ratio = K->time[ifar] / K->time[idir];
+      fmt_time(tfar, sizeof tfar, K->time[ifar]);
+      fmt_time(tdir, sizeof tdir, K->time[idir]);
+    }
+    snprintf(K->why, sizeof K->why,
+             "Below the switch the four-term sum loses ~2 log10(d/l) digits to cancellation; the "
+             "far path (12x12 Gauss-Legendre over the mixed second derivative) is exact to %.2g "
+             "from d/l = 2 on but costs %.3gx a direct M12 (%s against %s). d/l = %g keeps the "
+             "direct sum's loss (~(d/l)^2 eps) at the far path's floor; every map and scene of the "
+             "paper (d/l <= 6) stays on the cheap direct path.",
+             efar, ratio, tfar, tdir, p->far_switch);
+  }
   free(c);
   return s;
 }
@@ -496,10 +533,17 @@ static es_status knob_rtol(study *S, es_tradeoff *t, es_err *err) {
   if (s == ES_OK) gamma3_free(&ref);
   es_prc_free(&rc.z);
   es_limitcycle_free(&rc.lc);
-  snprintf(K->why, sizeof K->why,
-           "The whole cycle + PRC costs well under a millisecond at any tolerance, so the "
-           "default takes the error down to ~1e-12 of dGamma, below every other knob's error, "
-           "for a cost no stage notices; tighter settings only chase rounding.");
+  {
+    double tmax = 0;
+    for (int i = 0; i < K->n; i++) tmax = fmax(tmax, K->time[i]);
+    char ts[32];
+    fmt_time(ts, sizeof ts, tmax);
+    snprintf(K->why, sizeof K->why,
+             "The whole cycle + PRC costs at most %s at any tolerance of the sweep, so the "
+             "default takes the error down to %.2g of dGamma for a cost no stage notices; "
+             "tighter settings only chase rounding.",
+             ts, K->def >= 0 ? K->error[K->def] : NAN);
+  }
   return s;
 }
 
@@ -553,12 +597,19 @@ static es_status knob_n(study *S, es_tradeoff *t, es_err *err) {
   es_limitcycle_free(&rc.lc);
   es_prc_free(&rc3.z);
   es_limitcycle_free(&rc3.lc);
-  snprintf(K->why, sizeof K->why,
-           "Gamma converges spectrally in n (the cycle is analytic). At mu = 1, n = 96 already "
-           "reaches the rounding floor at about three quarters of the cost (a cell costs "
-           "~(p+1)^2 (n/2+1) complex products), so by this measure alone 128 is not on the "
-           "front. It is kept as the margin for sharper cycles: at mu = 3 (aux) n = 96 errs "
-           "~6e-12 and 128 reaches the floor (at mu = 5: 128 errs ~7e-9, 192 ~3e-12)");
+  {
+    int i96 = point_at(K, 96), i128 = point_at(K, 128);
+    double e96 = i96 >= 0 ? K->error[i96] : NAN, a96 = i96 >= 0 ? K->aux[i96] : NAN;
+    double a128 = i128 >= 0 ? K->aux[i128] : NAN;
+    double ops = i96 >= 0 && i128 >= 0 ? K->ops[i96] / K->ops[i128] : NAN;
+    snprintf(K->why, sizeof K->why,
+             "Gamma converges spectrally in n (the cycle is analytic). At mu = %g, n = 96 errs "
+             "%.2g, at the rounding floor, for %.2g of the operations of n = 128 (a cell costs "
+             "~(p+1)^2 (n/2+1) complex products), so by this measure alone 128 is not on the "
+             "front. It is kept as the margin for sharper cycles: at mu = 3 (aux) n = 96 errs "
+             "%.2g and 128 %.2g (outside this study, at mu = 5: 128 errs ~7e-9, 192 ~3e-12)",
+             p->mu, e96, ops, a96, a128);
+  }
   return s;
 }
 
@@ -591,12 +642,21 @@ static es_status knob_cheb(study *S, es_tradeoff *t, es_err *err) {
     add_point(K, 0, "nodal (reference)", 0.0, tnodal / NSCENES, (double)p->n * p->n, NAN, 0);
     gamma3_free(&ref);
   }
-  snprintf(K->why, sizeof K->why,
-           "m(X1, X2) is smooth over the cycle's small range of X (|X| <= 1.25 um << l), so its "
-           "Chebyshev expansion converges geometrically (about a digit per degree): the default "
-           "is the lowest degree that reaches the rounding level of the nodal reference, at "
-           "~1/50 of its cost. Degree 5 or 6 would still give 1e-10 at half the cost; the "
-           "default buys Gamma exact to rounding for a map of well under a second.");
+  {
+    int i5 = point_at(K, 5), i6 = point_at(K, 6);
+    double ratio = K->def >= 0 ? tnodal / NSCENES / K->time[K->def] : NAN;
+    double e5 = i5 >= 0 ? K->error[i5] : NAN, e6 = i6 >= 0 ? K->error[i6] : NAN;
+    double t5 = i5 >= 0 && K->def >= 0 ? K->time[i5] / K->time[K->def] : NAN;
+    double t6 = i6 >= 0 && K->def >= 0 ? K->time[i6] / K->time[K->def] : NAN;
+    snprintf(K->why, sizeof K->why,
+             "m(X1, X2) is smooth over the cycle's small range of X (|X| <= %.3g um << l), so "
+             "its Chebyshev expansion converges geometrically (about a digit per degree): the "
+             "default is the lowest degree that reaches the rounding level of the nodal "
+             "reference, at ~1/%.0f of its cost. Degree 5 or 6 gives %.2g or %.2g at %.2g or "
+             "%.2g of the default's time; the default buys Gamma exact to rounding for a map of "
+             "well under a second.",
+             S->lc.x_max, ratio, e5, e6, t5, t6);
+  }
   return s;
 }
 
@@ -678,13 +738,22 @@ static es_status knobs_dns(study *S, es_tradeoff *t, es_err *err) {
   }
   if (s == ES_OK) add_point(Ka, 1e-13, "rtol 1e-13 (reference)", 0.0, tref, (double)ref.r.steps, 0, 0);
   es_dns_result_free(&ref.r);
-  snprintf(Kr->why, sizeof Kr->why,
-           "The paper's RK4 step dt = 0.1 (~67 steps a period). Its O(dt^4) error is mostly a "
-           "period error common to both cells (1.3e-6 of T, ~5e-3 rad of each cell's phase "
-           "over the run, aux), which the phase difference does not see: it errs 1.4e-5 rad, "
-           "better than the adaptive integrator at equal cost (rtol 1e-6: 1.8e-5 rad, ~1.4x "
-           "the time). Halving dt doubles the cost for a 16x smaller error, not needed for "
-           "phases read to 0.1 rad.");
+  {
+    /* measured: the default step against the adaptive run at rtol 1e-6 */
+    int ia = point_at(Ka, 1e-6), ir = Kr->def;
+    double er = ir >= 0 ? Kr->error[ir] : NAN, aux = ir >= 0 ? Kr->aux[ir] : NAN;
+    double ea = ia >= 0 ? Ka->error[ia] : NAN;
+    double ratio = ia >= 0 && ir >= 0 ? Ka->time[ia] / Kr->time[ir] : NAN;
+    snprintf(Kr->why, sizeof Kr->why,
+             "The paper's RK4 step dt = %g (~%.0f steps a period). Its O(dt^4) error is mostly a "
+             "period error common to both cells (%.2g of T, ~%.1g rad of each cell's phase "
+             "over the run, aux), which the phase difference does not see: it errs %.2g rad, "
+             "%s the adaptive integrator at its nearest cost (rtol 1e-6: %.2g rad, ~%.2gx "
+             "the time). Halving dt doubles the cost for a 16x smaller error, not needed for "
+             "phases read to 0.1 rad.",
+             p->dt, S->lc.T0 / p->dt, aux, aux * 2 * M_PI * DNS_TMAX / S->lc.T0, er,
+             er < ea ? "better than" : "no better than", ea, ratio);
+  }
   snprintf(Ka->why, sizeof Ka->why,
            "Available as --method adaptive (rtol = --rtol, 1e-12 by default, floored at 1e-13): "
            "for references and stiff cases.");
