@@ -41,51 +41,37 @@ static es_status write_output(es_h5 *h, const es_decay *o, es_err *err) {
 }
 
 int main(int argc, char **argv) {
-  es_params p;
-  int rc = es_cli_start(&p, &stage, argc, argv);
+  es_stage_run run;
+  int rc = es_stage_run_begin(&run, &stage, argc, argv);
   if (rc >= 0) return rc;
-  es_err err;
-  es_err_clear(&err);
-  double t0 = es_cli_clock();
-  es_limitcycle lc = {0};
-  es_prc z = {0};
-  es_selfcycle self;
-  double T0 = 0;
+  const es_params *p = &run.p;
+  es_err *err = &run.err;
   es_decay o = {0};
-  es_h5 *h = NULL;
-  es_status s = ES_OK;
-  if (p.output[0]) s = es_h5_create(&h, p.output, stage.prog, &p, &err);
-  if (s == ES_OK) s = es_stage_prepare_gamma(&p, &self, &lc, &z, &T0, &err);
-  for (int sc = 0; s == ES_OK && sc < ES_DECAY_SCENES; sc++) { /* strongest at d_min */
-    es_pair g;
-    double t1, t2;
-    es_params_pair(&g, &p);
-    es_decay_scene_angles(sc, &t1, &t2);
-    es_compliance_pair_set(&g, t1, t2, p.d_min);
-    s = es_params_check_separation(&p, t1, t2, p.d_min, &err);
-    if (s != ES_OK) es_err_context(&err, "--d-min"); /* the distance checked is d_min */
-    if (s == ES_OK) s = es_stage_weak_check(&p, &g, lc.x_max, stage.prog, 1, &err);
-  }
   es_pair pair;
-  es_params_pair(&pair, &p);
-  es_gamma_config coupling = es_params_gamma_config(&p);
-  if (s == ES_OK)
-    s = es_decay_compute(&pair, &coupling, &lc, &z, p.d_min, p.d_max, p.n_d, &o, &err);
-  if (s == ES_OK && h) s = write_output(h, &o, &err);
-  if (s == ES_OK && h) {
-    s = es_h5_commit(h, &err);
-    h = NULL;
+  es_params_pair(&pair, p);
+  es_gamma_config coupling = es_params_gamma_config(p);
+  es_status s = es_stage_run_output(&run);
+  if (s == ES_OK) s = es_stage_run_cycle(&run);
+  for (int sc = 0; s == ES_OK && sc < ES_DECAY_SCENES; sc++) { /* strongest at d_min */
+    es_pair g = pair;
+    double t1, t2;
+    es_decay_scene_angles(sc, &t1, &t2);
+    es_compliance_pair_set(&g, t1, t2, p->d_min);
+    s = es_compliance_check_separation(&g, t1, t2, p->d_min, err);
+    if (s != ES_OK) es_err_context(err, "--d-min"); /* the distance checked is d_min */
+    if (s == ES_OK) s = es_stage_weak_check(p, &g, run.lc.x_max, stage.prog, 1, err);
   }
+  if (s == ES_OK)
+    s = es_decay_compute(&pair, &coupling, &run.lc, &run.z, p->d_min, p->d_max, p->n_d, &o, err);
+  if (s == ES_OK && run.out) s = write_output(run.out, &o, err);
+  if (s == ES_OK) s = es_stage_run_commit(&run);
   if (s == ES_OK) {
     const char *names[] = {"slope_A", "slope_B", "slope_C"};
     const char *consts[] = {"far_constant_A", "far_constant_B", "far_constant_C"};
     for (int i = 0; i < ES_DECAY_SCENES; i++) es_cli_print_double(names[i], o.fit_slope[i]);
     for (int i = 0; i < ES_DECAY_SCENES; i++) es_cli_print_double(consts[i], o.far_constant[i]);
-    es_cli_announce(&p, stage.prog, "coupling amplitude against distance", es_cli_clock() - t0);
+    es_stage_run_announce(&run, "coupling amplitude against distance");
   }
-  es_h5_discard(h);
   es_decay_free(&o);
-  es_prc_free(&z);
-  es_limitcycle_free(&lc);
-  return s == ES_OK ? 0 : es_cli_fail(stage.prog, &err);
+  return es_stage_run_end(&run, s);
 }

@@ -61,50 +61,47 @@ static es_status write_output(const es_params *p, const es_gamma_result *r, doub
   return s;
 }
 
+/* The methods of --method, in the order of stage.methods. */
+enum { METHOD_CHEBYSHEV, METHOD_NODAL };
+
 int main(int argc, char **argv) {
-  es_params p;
-  int rc = es_cli_start(&p, &stage, argc, argv);
+  es_stage_run run;
+  int rc = es_stage_run_begin(&run, &stage, argc, argv);
   if (rc >= 0) return rc;
-  es_err err;
-  es_err_clear(&err);
-  double t0 = es_cli_clock();
-  es_limitcycle lc = {0};
-  es_prc z = {0};
-  es_selfcycle self;
-  double T0 = 0;
+  const es_params *p = &run.p;
+  es_err *err = &run.err;
   es_gamma_workspace *ws = NULL;
   es_model_workspace *mw = NULL;
   es_model_choice ch = {ES_MODEL_DYNAMIC, 0, 0};
-  es_h5 *h = NULL;
   double om_exact = 0;
-  es_status s = es_params_check_separation(&p, p.theta1, p.theta2, p.d, &err);
-  if (s == ES_OK && p.output[0]) s = es_h5_create(&h, p.output, stage.prog, &p, &err);
-  if (s == ES_OK) s = es_stage_prepare_gamma(&p, &self, &lc, &z, &T0, &err);
+  es_status s = es_params_check_separation(p, p->theta1, p->theta2, p->d, err);
+  if (s == ES_OK) s = es_stage_run_output(&run);
+  if (s == ES_OK) s = es_stage_run_cycle(&run);
+  const es_limitcycle *lc = &run.lc;
   es_pair g;
-  es_params_pair(&g, &p);
-  double k = es_params_stiffness(&p);
-  if (s == ES_OK) s = es_stage_weak_check(&p, &g, lc.x_max, stage.prog, 1, &err);
-  if (s == ES_OK) s = es_gamma_workspace_alloc(&ws, &lc, &z, p.cheb, &err);
-  if (s == ES_OK && p.model[0]) { /* a model tier: its own workspace and result */
+  es_params_pair(&g, p);
+  double k = es_params_stiffness(p);
+  if (s == ES_OK) s = es_stage_weak_check(p, &g, lc->x_max, stage.prog, 1, err);
+  if (s == ES_OK) s = es_gamma_workspace_alloc(&ws, lc, &run.z, p->cheb, err);
+  if (s == ES_OK && p->model[0]) { /* a model tier: its own workspace and result */
     es_model tier;
-    s = es_model_parse(p.model, &tier, &err);
-    if (s == ES_OK) s = es_model_workspace_alloc(&mw, &lc, &z, p.cheb, &err);
-    if (s == ES_OK) s = es_model_compute(mw, &g, k, tier, p.tolerance, p.coupling_scale, &ch, &err);
+    s = es_model_parse(p->model, &tier, err);
+    if (s == ES_OK) s = es_model_workspace_alloc(&mw, lc, &run.z, p->cheb, err);
+    if (s == ES_OK) s = es_model_compute(mw, &g, k, tier, p->tolerance, p->coupling_scale, &ch, err);
   } else if (s == ES_OK) {
-    if (p.method[0] == 'n')
-      s = es_gamma_compute_nodal(ws, &g, k, p.geometry, p.coupling_scale, &err);
+    if (p->method_index == METHOD_NODAL)
+      s = es_gamma_compute_nodal(ws, &g, k, p->geometry, p->coupling_scale, err);
     else
-      s = es_gamma_compute(ws, &g, k, p.geometry, p.coupling_scale, &err);
+      s = es_gamma_compute(ws, &g, k, p->geometry, p->coupling_scale, err);
   }
-  if (s == ES_OK) s = es_selfcycle_exact_frequency(&g, k, p.geometry, lc.mu, lc.n, p.rtol, &om_exact, &err);
+  if (s == ES_OK)
+    s = es_selfcycle_exact_frequency(&g, k, p->geometry, lc->mu, lc->n, p->rtol, &om_exact, err);
   const es_gamma_result *r = mw ? es_model_result(mw) : ws ? es_gamma_workspace_result(ws) : NULL;
-  if (s == ES_OK && h) s = write_output(&p, r, om_exact, h, &err);
-  if (s == ES_OK && h && mw) s = es_h5_attr_text(h, "/", "model_used", es_model_name(ch.used), &err);
-  if (s == ES_OK && h && mw) s = es_h5_attr_double(h, "/", "model_error", ch.error_estimate, &err);
-  if (s == ES_OK && h) {
-    s = es_h5_commit(h, &err);
-    h = NULL;
-  }
+  es_h5 *h = run.out;
+  if (s == ES_OK && h) s = write_output(p, r, om_exact, h, err);
+  if (s == ES_OK && h && mw) s = es_h5_attr_text(h, "/", "model_used", es_model_name(ch.used), err);
+  if (s == ES_OK && h && mw) s = es_h5_attr_double(h, "/", "model_error", ch.error_estimate, err);
+  if (s == ES_OK) s = es_stage_run_commit(&run);
   if (s == ES_OK) {
     es_cli_print_double("dGamma", r->dGamma);
     es_cli_print_list("stable", r->stable, r->nstable);
@@ -112,16 +109,13 @@ int main(int argc, char **argv) {
     es_cli_print_text("state", es_gamma_state_name(r->state));
     es_cli_print_double("dphi_star", r->dphi_star);
     es_cli_print_double("Omega", r->Omega);
-    es_cli_print_double("Omega0", z.Omega0);
+    es_cli_print_double("Omega0", run.z.Omega0);
     es_cli_print_double("Omega_self_exact", om_exact);
     if (mw) es_cli_print_text("model_used", es_model_name(ch.used));
     if (mw) es_cli_print_double("model_error_estimate", ch.error_estimate);
-    es_cli_announce(&p, stage.prog, "coupling function", es_cli_clock() - t0);
+    es_stage_run_announce(&run, "coupling function");
   }
-  es_h5_discard(h);
   es_gamma_workspace_free(ws);
   es_model_workspace_free(mw);
-  es_prc_free(&z);
-  es_limitcycle_free(&lc);
-  return s == ES_OK ? 0 : es_cli_fail(stage.prog, &err);
+  return es_stage_run_end(&run, s);
 }

@@ -57,55 +57,43 @@ static es_status write_output(es_h5 *h, const es_statemap *m, es_err *err) {
 }
 
 int main(int argc, char **argv) {
-  es_params p;
-  int rc = es_cli_start(&p, &stage, argc, argv);
+  es_stage_run run;
+  int rc = es_stage_run_begin(&run, &stage, argc, argv);
   if (rc >= 0) return rc;
-  es_err err;
-  es_err_clear(&err);
-  double t0 = es_cli_clock();
-  es_limitcycle lc = {0};
-  es_prc z = {0};
-  es_selfcycle self;
-  double T0 = 0;
+  const es_params *p = &run.p;
+  es_err *err = &run.err;
   es_statemap m = {0};
-  es_h5 *h = NULL;
-  progress_state ps = {t0, t0};
-  int show = !p.quiet && isatty(STDERR_FILENO);
-  es_status s = es_params_check_separation(&p, 0.0, 0.0, p.d, &err);
-  if (s == ES_OK && p.output[0]) s = es_h5_create(&h, p.output, stage.prog, &p, &err);
-  if (s == ES_OK) s = es_stage_prepare_gamma(&p, &self, &lc, &z, &T0, &err);
+  progress_state ps = {run.t0, run.t0};
+  int show = !p->quiet && isatty(STDERR_FILENO);
+  es_status s = es_params_check_separation(p, 0.0, 0.0, p->d, err);
+  if (s == ES_OK) s = es_stage_run_output(&run);
+  if (s == ES_OK) s = es_stage_run_cycle(&run);
   /* premises over a coarse set of orientations of the map */
   for (int a = 0; s == ES_OK && a < 3; a++)
     for (int b = 0; s == ES_OK && b < 5; b++) {
       es_pair g;
-      es_params q = p;
-      q.quiet = p.quiet || a + b > 0; /* one warning is enough */
-      es_params_pair(&g, &p);
-      es_compliance_pair_set(&g, a * M_PI / 4, b * M_PI / 4, p.d);
-      s = es_stage_weak_check(&q, &g, lc.x_max, stage.prog, 1, &err);
+      es_params q = *p;
+      q.quiet = p->quiet || a + b > 0; /* one warning is enough */
+      es_params_pair(&g, p);
+      es_compliance_pair_set(&g, a * M_PI / 4, b * M_PI / 4, p->d);
+      s = es_stage_weak_check(&q, &g, run.lc.x_max, stage.prog, 1, err);
     }
   es_statemap_config cfg;
-  if (s == ES_OK) s = es_stage_statemap_config(&p, &cfg, &err);
+  if (s == ES_OK) s = es_stage_statemap_config(p, &cfg, err);
   if (s == ES_OK)
-    s = es_statemap_compute(&cfg, &lc, &z, p.d, p.n_theta1, p.n_theta2, show ? progress : NULL,
-                            &ps, &m, &err);
-  if (show && ps.last > t0) fprintf(stderr, "\r\033[K");
-  if (s == ES_OK && h) s = write_output(h, &m, &err);
-  if (s == ES_OK && h) {
-    s = es_h5_commit(h, &err);
-    h = NULL;
-  }
+    s = es_statemap_compute(&cfg, &run.lc, &run.z, p->d, p->n_theta1, p->n_theta2,
+                            show ? progress : NULL, &ps, &m, err);
+  if (show && ps.last > run.t0) fprintf(stderr, "\r\033[K");
+  if (s == ES_OK && run.out) s = write_output(run.out, &m, err);
+  if (s == ES_OK) s = es_stage_run_commit(&run);
   if (s == ES_OK) {
     es_cli_print_int("in_phase", m.counts[0]);
     es_cli_print_int("anti_phase", m.counts[1]);
     es_cli_print_int("intermediate", m.counts[2]);
     char what[128];
-    snprintf(what, sizeof what, "state map %d x %d at d/l = %g", m.n1, m.n2, p.d / p.l);
-    es_cli_announce(&p, stage.prog, what, es_cli_clock() - t0);
+    snprintf(what, sizeof what, "state map %d x %d at d/l = %g", m.n1, m.n2, p->d / p->l);
+    es_stage_run_announce(&run, what);
   }
-  es_h5_discard(h);
   es_statemap_free(&m);
-  es_prc_free(&z);
-  es_limitcycle_free(&lc);
-  return s == ES_OK ? 0 : es_cli_fail(stage.prog, &err);
+  return es_stage_run_end(&run, s);
 }

@@ -491,10 +491,13 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
     const char *m = st->methods;
     size_t len = strlen(p->method);
     int ok = 0;
-    while (*m) {
+    for (int i = 0; *m; i++) {
       const char *bar = strchr(m, '|');
       size_t n = bar ? (size_t)(bar - m) : strlen(m);
-      if (n == len && !strncmp(m, p->method, n)) ok = 1;
+      if (n == len && !strncmp(m, p->method, n)) {
+        ok = 1;
+        p->method_index = i; /* parsed once: stages switch on this */
+      }
       m += n + (bar ? 1 : 0);
     }
     if (!ok)

@@ -19,6 +19,18 @@ es_status es_store_write_cycle(es_h5 *h, const es_limitcycle *lc, es_err *err) {
   return s == ES_OK ? ES_OK : es_err_chain(err, "es_store_write_cycle");
 }
 
+es_status es_store_write_prc(es_h5 *h, const es_limitcycle *lc, const es_prc *z,
+                             const char *method, es_err *err) {
+  es_status s = es_store_write_cycle(h, lc, err);
+  size_t dims[1] = {(size_t)z->n};
+  if (s == ES_OK) s = es_h5_write_double(h, "/Zx", z->Zx, 1, dims, "rad/um", err);
+  if (s == ES_OK) s = es_h5_write_double(h, "/Zy", z->Zy, 1, dims, "rad/(um*omega)", err);
+  if (s == ES_OK) s = es_h5_attr_double(h, "/", "Omega0", z->Omega0, err);
+  if (s == ES_OK) s = es_h5_attr_double(h, "/", "normalization_residual", z->residual, err);
+  if (s == ES_OK) s = es_h5_attr_text(h, "/", "method", method, err);
+  return s == ES_OK ? ES_OK : es_err_chain(err, "es_store_write_prc");
+}
+
 /* Reads a rank-1 dataset of exactly n finite values (n < 0: any length,
  * returned in *n). */
 static es_status read_vector(es_h5 *h, const char *name, int *n, double **out, es_err *err) {

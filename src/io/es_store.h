@@ -12,6 +12,11 @@
 /* Writes the cycle: datasets /phase [rad], /x [um], /y [um*omega], root
  * attributes T0, mu, x_max, floquet_exponent, n, closure. */
 es_status es_store_write_cycle(es_h5 *h, const es_limitcycle *lc, es_err *err);
+/* Writes the cycle and its Z: the cycle as es_store_write_cycle, datasets
+ * /Zx [rad/um], /Zy [rad/(um*omega)], root attributes Omega0,
+ * normalization_residual and the method's name. */
+es_status es_store_write_prc(es_h5 *h, const es_limitcycle *lc, const es_prc *z,
+                             const char *method, es_err *err);
 /* Reads and checks (lengths, finiteness, the phase grid, x(0) = x_max) the
  * cycle from an open file of either schema; rtol is stored for the flow. No
  * force: files hold the bare oscillator. */
