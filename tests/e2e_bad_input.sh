@@ -220,5 +220,28 @@ else
   out_case "-o in a read-only directory (/proc, as root)" 2 "/proc/es_out.h5" "/proc/es_out.h5" "read-only" -- statemap -i "$p" --n-theta1 3 --n-theta2 5
 fi
 
+# ---- a broken stdout: the results are lost, so the exit status says so ---------
+# stdout_case NAME REDIRECT PROG ARGS...: exit 1 and one line on stderr naming
+# stdout (REDIRECT is full for /dev/full, closed for >&-)
+stdout_case() {
+  local name=$1 how=$2 prog=$3 rc why=""
+  shift 3
+  if [ "$how" = full ]; then "bin/$prog" "$@" > /dev/full 2> "$tmp/err"; rc=$?
+  else "bin/$prog" "$@" >&- 2> "$tmp/err"; rc=$?; fi
+  [ "$rc" -eq 1 ] || why+=" exit status $rc, expected 1;"
+  [ "$(wc -l < "$tmp/err")" -eq 1 ] || why+=" $(wc -l < "$tmp/err") lines on stderr;"
+  grep -qF stdout "$tmp/err" || why+=" message lacks 'stdout';"
+  # a closed fd 1 must not be reused for the output file, so none is made
+  [ "$how" = closed ] && [ -e "$tmp/closed.h5" ] && why+=" output file created;"
+  ncase=$((ncase + 1))
+  if [ -z "$why" ]; then ok "$prog: $name: exit $rc, '$(head -c 150 "$tmp/err")'"
+  else nok "$prog: $name:$why stderr: $(head -c 300 "$tmp/err")"; fi
+}
+stdout_case "results to /dev/full" full greens -q --at 1,1
+stdout_case "results to a closed stdout" closed gamma -q
+stdout_case "--help to /dev/full" full compliance --help
+stdout_case "--version to /dev/full" full decay --version
+stdout_case "results and -o to a closed stdout" closed limitcycle -q -n 32 -o "$tmp/closed.h5"
+
 echo "# $ncase bad-input cases"
 [ "$ncase" -ge 30 ] && ok "the catalogue has $ncase >= 30 cases" || nok "only $ncase cases"

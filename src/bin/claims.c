@@ -10,6 +10,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "es_cli.h"
 #include "es_claims.h"
 
 static void usage(FILE *f) {
@@ -59,7 +60,7 @@ int main(int argc, char **argv) {
   int quiet = 0, c;
   es_err err;
   es_err_clear(&err);
-  if (es_init(&err) != ES_OK) return fail(&err);
+  if (es_cli_guard_stdout("claims", &err) != ES_OK || es_init(&err) != ES_OK) return fail(&err);
   opterr = 0;
   while ((c = getopt_long(argc, argv, ":o:qh", lo, NULL)) != -1) {
     switch (c) {

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "es_cli.h"
 #include "es_plot.h"
 
 static void usage(FILE *f) {
@@ -45,6 +46,7 @@ int main(int argc, char **argv) {
   double dg_max = 0, decades = 2;
   es_err err;
   es_err_clear(&err);
+  if (es_cli_guard_stdout("h5cols", &err) != ES_OK) return fail(&err);
   opterr = 0;
   while ((c = getopt_long(argc, argv, ":h", lo, NULL)) != -1) {
     char *end = NULL;

@@ -16,6 +16,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "es_cli.h"
 #include "es_import.h"
 
 static void usage(FILE *f) {
@@ -53,7 +54,7 @@ int main(int argc, char **argv) {
   const char *rec_dir = NULL, *data = "data", *md = NULL, *ov = NULL;
   es_err err;
   es_err_clear(&err);
-  if (es_init(&err) != ES_OK) return fail(&err);
+  if (es_cli_guard_stdout("zcompare", &err) != ES_OK || es_init(&err) != ES_OK) return fail(&err);
   int c;
   opterr = 0;
   while ((c = getopt_long(argc, argv, ":o:h", lo, NULL)) != -1) {

@@ -1,13 +1,54 @@
 #include "es_cli.h"
 
+#include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
+#include <unistd.h>
+
+static const char *stdout_prog = "elastosync";
+
+/* At exit: results that could not be written (disk full, closed pipe) must
+ * not leave exit status 0. exit() cannot be called again from an atexit
+ * handler, so the status is forced with _exit. */
+static void check_stdout_at_exit(void) {
+  int bad = ferror(stdout), e = 0;
+  errno = 0;
+  if (fflush(stdout) != 0) {
+    bad = 1;
+    e = errno;
+  }
+  if (fclose(stdout) != 0 && !bad) {
+    bad = 1;
+    e = errno;
+  }
+  if (!bad) return;
+  fprintf(stderr, "%s: error: cannot write the results to stdout%s%s\n", stdout_prog,
+          e ? ": " : "", e ? strerror(e) : "");
+  _exit(1);
+}
+
+es_status es_cli_guard_stdout(const char *prog, es_err *err) {
+  stdout_prog = prog;
+  /* a closed fd 1 would be reused by the next open() (the output file), and
+   * the results printed into it: refuse before opening anything */
+  if (fcntl(STDOUT_FILENO, F_GETFD) == -1 && errno == EBADF)
+    return es_err_set(err, ES_EFAIL, "es_cli_guard_stdout",
+                      "stdout is closed: the results would be lost");
+  static int registered;
+  if (!registered && atexit(check_stdout_at_exit) != 0)
+    return es_err_set(err, ES_EFAIL, "es_cli_guard_stdout", "cannot register the stdout check");
+  registered = 1;
+  return ES_OK;
+}
 
 int es_cli_start(es_params *p, const es_stage *st, int argc, char **argv) {
   es_err err;
   es_err_clear(&err);
-  if (es_init(&err) != ES_OK) return es_cli_fail(st->prog, &err);
+  if (es_cli_guard_stdout(st->prog, &err) != ES_OK || es_init(&err) != ES_OK)
+    return es_cli_fail(st->prog, &err);
   int done = 0;
   if (es_params_parse_cli(p, st, argc, argv, &done, &err) != ES_OK)
     return es_cli_fail(st->prog, &err);

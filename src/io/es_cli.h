@@ -9,6 +9,10 @@
 /* es_init + es_params_parse_cli. Returns -1 to continue, otherwise the exit
  * code main should return (0 after --help/--version, 2 on bad input). */
 int es_cli_start(es_params *p, const es_stage *st, int argc, char **argv);
+/* Refuses a closed stdout and registers an exit-time check that turns a
+ * failed write or flush of stdout into "prog: error: ..." and exit status 1.
+ * es_cli_start calls it; programs with their own main may too. */
+es_status es_cli_guard_stdout(const char *prog, es_err *err);
 /* Prints "prog: message" on stderr and returns the exit code for err. */
 int es_cli_fail(const char *prog, const es_err *err);
 void es_cli_print_double(const char *key, double value);
