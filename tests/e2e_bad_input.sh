@@ -183,6 +183,11 @@ case_ "--scene D" 2 "--scene" "A, B, C" -- dns -i "$p" --scene D
 case_ "--d and --d-over-l" 2 "--d" "--d-over-l" -- compliance --d 50 --d-over-l 2.5
 case_ "--at 1 (no Y)" 2 "--at" "X,Y" -- greens --at 1
 case_ "--quiet=maybe (a flag given a value)" 2 "--quiet" "takes no value" -- greens --quiet=maybe
+case_ "--d given twice" 2 "--d" "given twice" -- compliance --d 50 --d 60
+case_ "-o given twice" 2 "-o/--output" "given twice" -- greens -o "$tmp/other.h5"
+case_ "--scene given twice" 2 "--scene" "given twice" -- dns -i "$p" --scene A --scene B
+case_ "--d-ov (an abbreviation)" 2 "--d-ov" "not abbreviated" -- gamma -i "$p" --d-ov 2
+case_ "--sig=4 (an abbreviation)" 2 "--sig" "--sigma" -- greens --sig=4
 # ---- the parameter file ---------------------------------------------------------
 case_ "--params missing file" 2 "--params" "$tmp/none.conf" -- limitcycle --params "$tmp/none.conf"
 case_ "params: unknown key" 2 "$tmp/unknown.conf:2" "unknown key 'bogus'" -- prc --params "$tmp/unknown.conf"
@@ -194,6 +199,8 @@ case_ "params: an action as key" 2 "$tmp/action.conf:1" "'help'" -- decay -i "$p
 case_ "params: nested params key" 2 "$tmp/nested.conf:1" "'params'" -- dns -i "$p" --params "$tmp/nested.conf"
 case_ "params: overflowing number" 2 "$tmp/overflow.conf:1" "--sigma" "finite" -- greens --params "$tmp/overflow.conf"
 case_ "params: a directory" 2 "--params" "$tmp/adir" -- prc --params "$tmp/adir"
+case_ "--params given twice, the first missing" 2 "--params" "$tmp/none.conf" "given twice" -- prc --params "$tmp/none.conf" --params "$tmp/dup.conf"
+case_ "--params empty" 2 "--params" "empty" -- limitcycle --params ""
 # ---- input files ------------------------------------------------------------------
 case_ "-i missing file" 2 "-i/--input" "$tmp/none.h5" -- prc -i "$tmp/none.h5"
 case_ "-i text file" 2 "$tmp/text.h5" "not an HDF5 file" -- gamma -i "$tmp/text.h5"

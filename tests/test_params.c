@@ -144,6 +144,39 @@ static void test_bad_options(void **state) {
   expect_error(5, v, "--d-max");
 }
 
+/* Item 11/12 of the robustness issue: a value-setting option given twice,
+ * an abbreviated option name, --params twice or empty are refused. */
+static void test_repeated_and_abbreviated(void **state) {
+  (void)state;
+  const char *a[] = {"test", "--d", "50", "--d", "60"};
+  expect_error(5, a, "--d");
+  expect_error(5, a, "given twice");
+  const char *b[] = {"test", "-o", "a.h5", "-o", "b.h5"};
+  expect_error(5, b, "-o/--output");
+  const char *c[] = {"test", "--scene", "A", "--scene", "B"};
+  expect_error(5, c, "--scene");
+  const char *d[] = {"test", "-n", "64", "--n=32"};
+  expect_error(4, d, "given twice");
+  const char *e[] = {"test", "--d-ov", "2"};
+  expect_error(3, e, "'--d-ov'");
+  expect_error(3, e, "not abbreviated");
+  const char *f[] = {"test", "--sig=4"};
+  expect_error(2, f, "'--sig'");
+  const char *g[] = {"test", "--params", "/nonexistent/first.conf", "--params", "/nonexistent/second.conf"};
+  expect_error(5, g, "--params");
+  expect_error(5, g, "first.conf");
+  const char *h[] = {"test", "--params", ""};
+  expect_error(3, h, "--params: empty");
+  const char *i[] = {"test", "-o", ""};
+  expect_error(3, i, "empty");
+  /* a flag may be repeated (it sets nothing new); the exact name still works */
+  es_params p;
+  es_err err;
+  const char *ok[] = {"test", "-q", "--quiet", "--d-over-l", "2"};
+  assert_int_equal(parse(&p, &err, 5, ok), ES_OK);
+  ES_ASSERT_REL(p.d, 40, ES_EPS);
+}
+
 static void test_bad_files(void **state) {
   (void)state;
   struct {
@@ -223,7 +256,7 @@ int main(void) {
       cmocka_unit_test(test_defaults_are_the_papers), cmocka_unit_test(test_options_and_units),
       cmocka_unit_test(test_scene_and_precedence),    cmocka_unit_test(test_bad_options),
       cmocka_unit_test(test_bad_files),               cmocka_unit_test(test_separation),
-      cmocka_unit_test(test_h5_roundtrip),
+      cmocka_unit_test(test_h5_roundtrip),            cmocka_unit_test(test_repeated_and_abbreviated),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

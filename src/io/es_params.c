@@ -197,6 +197,9 @@ static es_status set_index(es_params *p, int i, const char *value, es_err *err) 
       s = parse_int(k->name, value, (int *)(base + k->off), err);
       break;
     case K_TEXT:
+      /* "" would silently mean "not given" (no output file, default model) */
+      if (value && !*value)
+        return es_err_set(err, ES_EINVAL, "es_params_set", "--%s: empty value", k->name);
       if (!value || strlen(value) >= k->size)
         return es_err_set(err, ES_EINVAL, "es_params_set", "--%s: value %s",
                           k->name, value ? "too long" : "missing");
@@ -371,7 +374,8 @@ static void print_help(const es_stage *st) {
     printf("\n");
   }
   printf("\nA parameter file has one 'key = value' per line ('#' starts a comment);\n"
-         "options on the command line override it. Exit status: 0 success,\n"
+         "options on the command line override it. Give each option once, its name\n"
+         "in full. Exit status: 0 success,\n"
          "2 bad input, 1 runtime failure.\n");
 }
 
@@ -413,10 +417,25 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
   es_status s = ES_OK;
   opterr = 0;
   optind = 1;
+  int given[NKEYS] = {0}; /* argv index (+1) where each option was first given */
+  const char *given_val[NKEYS] = {0};
   while (s == ES_OK && (c = getopt_long(argc, argv, shortopts, longopts, NULL)) != -1) {
     int i = -1;
-    if (c >= 1000) i = c - 1000;
-    else if (c == '?' || c == ':') {
+    /* the element just consumed: the option, or its separate value */
+    int at = optarg && optarg == argv[optind - 1] ? optind - 2 : optind - 1;
+    if (c >= 1000) {
+      i = c - 1000;
+      /* getopt_long accepts any unambiguous prefix (--d-ov for --d-over-l);
+       * a parameter file does not, so the command line does not either */
+      const char *tok = argv[at] + 2;
+      size_t len = strcspn(tok, "=");
+      if (len != strlen(keys[i].name) || strncmp(tok, keys[i].name, len)) {
+        s = es_err_set(err, ES_EINVAL, fn,
+                       "option '--%.*s' is not known: options are not abbreviated (did you mean '--%s'?)",
+                       (int)len, tok, keys[i].name);
+        break;
+      }
+    } else if (c == '?' || c == ':') {
       const char *bad = argv[optind - 1];
       if (c == ':') s = es_err_set(err, ES_EINVAL, fn, "option '%s' needs a value", bad);
       /* getopt_long reports a value given to a flag (--quiet=yes) with the
@@ -434,6 +453,18 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
       s = es_err_set(err, ES_EINVAL, fn, "unknown option (see --help)");
       break;
     }
+    /* a repeated value would silently replace the first (a repeated key in a
+     * parameter file is refused too); a repeated flag changes nothing */
+    if (given[i] && keys[i].kind != K_FLAG && keys[i].kind != K_ACTION) {
+      char name[48];
+      if (keys[i].shortopt) snprintf(name, sizeof name, "-%c/--%s", keys[i].shortopt, keys[i].name);
+      else snprintf(name, sizeof name, "--%s", keys[i].name);
+      s = es_err_set(err, ES_EINVAL, fn, "%s: given twice ('%s', then '%s'); give it once",
+                     name, given_val[i] ? given_val[i] : "", optarg ? optarg : "");
+      break;
+    }
+    given[i] = at + 1;
+    given_val[i] = optarg;
     if (!strcmp(keys[i].name, "help")) {
       print_help(st);
       *done = 1;
@@ -441,7 +472,9 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
       printf("%s (elastosync) %s, git %s\n", st->prog, es_version, es_git_revision);
       *done = 1;
     } else if (!strcmp(keys[i].name, "params")) {
-      if (strlen(optarg) >= sizeof p->params_file)
+      if (!*optarg)
+        s = es_err_set(err, ES_EINVAL, fn, "--params: empty value, expected a file name");
+      else if (strlen(optarg) >= sizeof p->params_file)
         s = es_err_set(err, ES_EINVAL, fn, "--params: path too long");
       else strcpy(p->params_file, optarg);
     } else {
