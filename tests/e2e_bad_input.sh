@@ -143,6 +143,10 @@ case_ "--theta1 90degrees" 2 "--theta1" "deg" -- compliance --theta1 90degrees
 case_ "-n 12.5" 2 "-n" "not an integer" -- limitcycle -n 12.5
 case_ "--n-theta1 1e99" 2 "--n-theta1" "not an integer" -- statemap -i "$p" --n-theta1 1e99
 case_ "--n-d 99999999999" 2 "--n-d" "out of range" -- decay -i "$p" --n-d 99999999999
+case_ "--d 0x32 (hexadecimal)" 2 "--d" "decimal" -- compliance --d 0x32
+case_ "--l infinity" 2 "--l" "finite" -- greens --l infinity
+case_ "--coupling-scale 1e-310 (subnormal)" 2 "--coupling-scale" "subnormal" -- gamma -i "$p" --coupling-scale 1e-310
+case_ "--coupling-scale 0" 2 "--coupling-scale: 0 means no coupling" -- gamma -i "$p" --coupling-scale 0
 # ---- lengths, ranges ------------------------------------------------------------
 case_ "--l -20" 2 "--l" "positive" -- gamma -i "$p" --l -20
 case_ "--sigma 0" 2 "--sigma" "positive" -- dns -i "$p" --sigma 0

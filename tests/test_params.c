@@ -177,6 +177,38 @@ static void test_repeated_and_abbreviated(void **state) {
   ES_ASSERT_REL(p.d, 40, ES_EPS);
 }
 
+/* Items 14/15: decimal spellings only (strtod would take hex, inf, nan),
+ * subnormal values named as such, no coupling refused. */
+static void test_number_spellings(void **state) {
+  (void)state;
+  es_err err;
+  double v = 0;
+  const char *hex[] = {"0x32", "-0X1p4", " +0x10"};
+  for (int i = 0; i < 3; i++) {
+    assert_int_equal(es_params_parse_double("d", hex[i], 0, &v, &err), ES_EINVAL);
+    assert_non_null(strstr(err.msg, "decimal"));
+  }
+  const char *nonfinite[] = {"inf", "-Infinity", "nan", "NAN(123)", "1e999"};
+  for (int i = 0; i < 5; i++) {
+    assert_int_equal(es_params_parse_double("d", nonfinite[i], 0, &v, &err), ES_EINVAL);
+    assert_non_null(strstr(err.msg, "finite"));
+  }
+  assert_int_equal(es_params_parse_double("coupling-scale", "1e-310", 0, &v, &err), ES_EINVAL);
+  assert_non_null(strstr(err.msg, "subnormal"));
+  assert_int_equal(es_params_parse_double("d", "1e-400", 0, &v, &err), ES_EINVAL);
+  assert_non_null(strstr(err.msg, "underflows"));
+  assert_int_equal(es_params_parse_double("d", "50", 0, &v, &err), ES_OK);
+  ES_ASSERT_REL(v, 50, 0);
+  assert_int_equal(es_params_parse_double("d", "0", 0, &v, &err), ES_OK);
+  assert_int_equal(es_params_parse_double("d", "2.5e-300", 0, &v, &err), ES_OK);
+  const char *a[] = {"test", "-n", "0x10"};
+  expect_error(3, a, "not an integer");
+  char *f = write_file("coupling_scale = 0\n");
+  const char *b[] = {"test", "--params", f};
+  expect_error(3, b, "--coupling-scale: 0 means no coupling");
+  unlink(f);
+}
+
 static void test_bad_files(void **state) {
   (void)state;
   struct {
@@ -257,6 +289,7 @@ int main(void) {
       cmocka_unit_test(test_scene_and_precedence),    cmocka_unit_test(test_bad_options),
       cmocka_unit_test(test_bad_files),               cmocka_unit_test(test_separation),
       cmocka_unit_test(test_h5_roundtrip),            cmocka_unit_test(test_repeated_and_abbreviated),
+      cmocka_unit_test(test_number_spellings),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

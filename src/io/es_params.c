@@ -2,11 +2,13 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <float.h>
 #include <getopt.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #if defined(__has_include)
 #if __has_include("revision.h")
@@ -148,11 +150,22 @@ es_status es_params_parse_double(const char *key, const char *text, int angle,
   const char *fn = "es_params_parse_double";
   if (!text || !*text)
     return es_err_set(err, ES_EINVAL, fn, "--%s: empty value, expected a number", key);
+  /* strtod also takes hexadecimal, "inf" and "nan": parameters are decimal
+   * (and finite), so those spellings are refused before it sees them */
+  const char *q = text;
+  while (isspace((unsigned char)*q)) q++;
+  if (*q == '+' || *q == '-') q++;
+  if (q[0] == '0' && (q[1] == 'x' || q[1] == 'X'))
+    return es_err_set(err, ES_EINVAL, fn,
+                      "--%s: '%s' is not a decimal number (hexadecimal is not accepted)", key, text);
+  if (!strncasecmp(q, "inf", 3) || !strncasecmp(q, "nan", 3))
+    return es_err_set(err, ES_EINVAL, fn, "--%s: '%s' is not a finite number", key, text);
   char *end;
   errno = 0;
   double v = strtod(text, &end);
   if (end == text)
     return es_err_set(err, ES_EINVAL, fn, "--%s: '%s' is not a number", key, text);
+  int range = errno == ERANGE;
   while (isspace((unsigned char)*end)) end++;
   if (angle && strcmp(end, "deg") == 0) {
     v *= M_PI / 180.0;
@@ -161,8 +174,17 @@ es_status es_params_parse_double(const char *key, const char *text, int angle,
   if (*end)
     return es_err_set(err, ES_EINVAL, fn, "--%s: '%s' has trailing garbage '%s'%s",
                       key, text, end, angle ? " (only a 'deg' suffix is allowed)" : "");
-  if (!isfinite(v) || errno == ERANGE)
+  if (!isfinite(v) || (range && fabs(v) > 1))
     return es_err_set(err, ES_EINVAL, fn, "--%s: '%s' is not a finite number", key, text);
+  /* below DBL_MIN precision is lost bit by bit, and any product with it
+   * underflows: not a usable parameter */
+  if (v != 0 && fabs(v) < DBL_MIN)
+    return es_err_set(err, ES_EINVAL, fn,
+                      "--%s: '%s' is subnormal (below %.3g): too small to compute with", key,
+                      text, DBL_MIN);
+  if (range)
+    return es_err_set(err, ES_EINVAL, fn, "--%s: '%s' underflows to 0 (below %.3g)", key, text,
+                      DBL_MIN);
   *out = v;
   return ES_OK;
 }
@@ -551,6 +573,8 @@ es_status es_params_validate(const es_params *p, es_err *err) {
   CHECK(p->kprime > 0, "--kprime: %g must be positive [nN/um^3]", p->kprime);
   CHECK(p->d > 0, "--d: distance %g must be positive [um]", p->d);
   CHECK(p->coupling_scale >= 0, "--coupling-scale: %g must not be negative", p->coupling_scale);
+  /* Γ ≡ 0: no roots, the state and Δφ* are undefined, nothing to compute */
+  CHECK(p->coupling_scale > 0, "--coupling-scale: 0 means no coupling; give a positive factor");
   CHECK(fabs(p->x1) < p->l && fabs(p->x2) < p->l,
         "--x1/--x2: extensions (%g, %g) must be smaller than l = %g in magnitude", p->x1, p->x2, p->l);
   CHECK(!strcmp(p->cycle, "bare") || !strcmp(p->cycle, "self"),
