@@ -58,6 +58,8 @@ printf 'mu = \n' > "$tmp/emptyval.conf"
 printf 'help = 1\n' > "$tmp/action.conf"
 printf 'params = %s\n' "$tmp/dup.conf" > "$tmp/nested.conf"
 printf 'sigma = 1e999\n' > "$tmp/overflow.conf"
+printf 'nu = 0.3\nmu\0 = 2\n' > "$tmp/nul.conf"
+printf '\xef\xbb\xbfmu = 2\n' > "$tmp/bom.conf"
 
 # Runtime failures: memory is limited so that an allocation fails. With the
 # sanitizers (check-asan) a limit on the address space breaks ASan itself, so
@@ -205,12 +207,16 @@ case_ "params: overflowing number" 2 "$tmp/overflow.conf:1" "--sigma" "finite" -
 case_ "params: a directory" 2 "--params" "$tmp/adir" -- prc --params "$tmp/adir"
 case_ "--params given twice, the first missing" 2 "--params" "$tmp/none.conf" "given twice" -- prc --params "$tmp/none.conf" --params "$tmp/dup.conf"
 case_ "--params empty" 2 "--params" "empty" -- limitcycle --params ""
+case_ "params: a NUL byte" 2 "$tmp/nul.conf:2" "NUL byte" -- limitcycle --params "$tmp/nul.conf"
+case_ "params: a UTF-8 byte-order mark" 2 "$tmp/bom.conf:1" "byte-order mark" -- limitcycle --params "$tmp/bom.conf"
 # ---- input files ------------------------------------------------------------------
 case_ "-i missing file" 2 "-i/--input" "$tmp/none.h5" -- prc -i "$tmp/none.h5"
 case_ "-i text file" 2 "$tmp/text.h5" "not an HDF5 file" -- gamma -i "$tmp/text.h5"
 case_ "-i empty file" 2 "$tmp/empty.h5" "not an HDF5 file" -- decay -i "$tmp/empty.h5"
 case_ "-i truncated HDF5" 2 "$tmp/trunc.h5" "truncated" -- dns -i "$tmp/trunc.h5"
-case_ "-i a directory" 2 "$tmp/adir" -- statemap -i "$tmp/adir"
+case_ "-i a directory" 2 "$tmp/adir" "directory" -- statemap -i "$tmp/adir"
+case_ "-i a pipe (process substitution)" 2 "-i/--input" "not a regular file" -- gamma -i <(cat "$p")
+case_ "-i a device" 2 "-i/--input" "/dev/zero" "not a regular file" -- prc -i /dev/zero
 case_ "-i output of another stage (limitcycle for statemap)" 2 "bin/limitcycle" "bin/prc" -- statemap -i "$g/limitcycle.h5"
 case_ "-i output of another stage (prc for prc)" 2 "bin/prc" "bin/limitcycle" -- prc -i "$p"
 case_ "-i output of another stage (greens for gamma)" 2 "bin/greens" "bin/prc" -- gamma -i "$g/greens.h5"

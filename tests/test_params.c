@@ -209,6 +209,33 @@ static void test_number_spellings(void **state) {
   unlink(f);
 }
 
+/* Item 14: parameter files with a NUL byte or a byte-order mark, and an
+ * input that is not a regular file, are named for what they are. */
+static void test_file_messages(void **state) {
+  (void)state;
+  static const char nul[] = "nu = 0.3\nmu\0 = 2\n";
+  char path[] = "/tmp/es_params_nul_XXXXXX";
+  int fd = mkstemp(path);
+  assert_true(fd >= 0);
+  assert_int_equal(write(fd, nul, sizeof nul - 1), (ssize_t)(sizeof nul - 1));
+  close(fd);
+  const char *a[] = {"test", "--params", path};
+  expect_error(3, a, ":2: NUL byte");
+  unlink(path);
+  char *f = write_file("\xEF\xBB\xBFmu = 2\n");
+  const char *b[] = {"test", "--params", f};
+  expect_error(3, b, ":1: the file starts with a UTF-8 byte-order mark");
+  unlink(f);
+  es_err err;
+  assert_int_equal(es_params_check_input("/dev/null", &err), ES_EINVAL);
+  assert_non_null(strstr(err.msg, "not a regular file"));
+  assert_non_null(strstr(err.msg, "-i/--input"));
+  assert_int_equal(es_params_check_input("/tmp", &err), ES_EINVAL);
+  assert_non_null(strstr(err.msg, "directory"));
+  /* a missing file is left to the reader, which says so with the path */
+  assert_int_equal(es_params_check_input("/nonexistent.h5", &err), ES_OK);
+}
+
 static void test_bad_files(void **state) {
   (void)state;
   struct {
@@ -289,7 +316,7 @@ int main(void) {
       cmocka_unit_test(test_scene_and_precedence),    cmocka_unit_test(test_bad_options),
       cmocka_unit_test(test_bad_files),               cmocka_unit_test(test_separation),
       cmocka_unit_test(test_h5_roundtrip),            cmocka_unit_test(test_repeated_and_abbreviated),
-      cmocka_unit_test(test_number_spellings),
+      cmocka_unit_test(test_number_spellings),        cmocka_unit_test(test_file_messages),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

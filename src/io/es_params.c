@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 
 #if defined(__has_include)
 #if __has_include("revision.h")
@@ -304,13 +305,28 @@ static es_status read_file(es_params *p, const es_stage *st, const char *path,
   if (!f)
     return es_err_set(err, ES_EINVAL, fn, "--params: cannot open '%s': %s", path,
                       strerror(errno));
-  char line[4096], unused[1024] = "";
+  char *line = NULL, unused[1024] = "";
+  size_t cap = 0;
+  ssize_t len;
   int lineno = 0, seen[NKEYS] = {0};
   es_status s = ES_OK;
-  while (s == ES_OK && fgets(line, sizeof line, f)) {
+  while (s == ES_OK && (len = getline(&line, &cap, f)) >= 0) {
     lineno++;
-    if (!strchr(line, '\n') && !feof(f)) {
-      s = es_err_set(err, ES_EINVAL, fn, "%s:%d: line too long", path, lineno);
+    /* getline gives the length, so a NUL byte (a binary or UTF-16 file) is
+     * told apart from a long line */
+    if (memchr(line, '\0', (size_t)len)) {
+      s = es_err_set(err, ES_EINVAL, fn, "%s:%d: NUL byte (not a text file?)", path, lineno);
+      break;
+    }
+    if (len > 4095) {
+      s = es_err_set(err, ES_EINVAL, fn, "%s:%d: line too long (more than 4095 bytes)", path,
+                     lineno);
+      break;
+    }
+    if (lineno == 1 && !strncmp(line, "\xEF\xBB\xBF", 3)) {
+      s = es_err_set(err, ES_EINVAL, fn,
+                     "%s:1: the file starts with a UTF-8 byte-order mark; save it without one",
+                     path);
       break;
     }
     char *hash = strchr(line, '#');
@@ -351,6 +367,7 @@ static es_status read_file(es_params *p, const es_stage *st, const char *path,
   }
   if (s == ES_OK && ferror(f)) /* e.g. a directory, which fopen accepts */
     s = es_err_set(err, ES_EINVAL, fn, "--params: cannot read '%s': %s", path, strerror(errno));
+  free(line);
   fclose(f);
   if (s == ES_OK && *unused && !p->quiet && st)
     fprintf(stderr, "%s: note: keys in %s not used by this program: %s\n", st->prog,
@@ -556,7 +573,25 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
       return es_err_set(err, ES_EINVAL, fn, "--method: '%s' is not one of %s",
                         p->method, st->methods);
   }
-  return es_params_validate(p, err);
+  if (es_params_validate(p, err) != ES_OK) return err->status;
+  return p->input[0] ? es_params_check_input(p->input, err) : ES_OK;
+}
+
+es_status es_params_check_input(const char *path, es_err *err) {
+  const char *fn = "es_params_check_input";
+  struct stat sb;
+  /* a missing or unreadable file is reported by the reader with its reason */
+  if (stat(path, &sb) != 0) return ES_OK;
+  if (S_ISDIR(sb.st_mode))
+    return es_err_set(err, ES_EINVAL, fn, "-i/--input: '%s' is a directory, not an HDF5 file",
+                      path);
+  /* HDF5 seeks in its file: a pipe (<(...)) or a device reads as garbage */
+  if (!S_ISREG(sb.st_mode))
+    return es_err_set(err, ES_EINVAL, fn,
+                      "-i/--input: '%s' is not a regular file (a pipe or device cannot be "
+                      "read: HDF5 needs a seekable file; copy it to a file first)",
+                      path);
+  return ES_OK;
 }
 
 #define CHECK(cond, ...) \

@@ -75,6 +75,10 @@ es_status es_params_set(es_params *p, const char *key, const char *value,
                         es_err *err);
 /* Physical and numerical range checks, naming the offending option. */
 es_status es_params_validate(const es_params *p, es_err *err);
+/* -i/--input: refuses a directory or a file that is not regular (a pipe,
+ * a device), which HDF5 cannot seek in; a missing file passes (its reader
+ * reports it). Called by es_params_parse_cli. */
+es_status es_params_check_input(const char *path, es_err *err);
 /* es_compliance_check_separation for the parameters' cells, the message
  * naming --d. */
 es_status es_params_check_separation(const es_params *p, double theta1,
