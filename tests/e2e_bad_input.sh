@@ -163,6 +163,9 @@ case_ "--dt above T0/4" 2 "--dt" "T0/4" -- dns -i "$p" --dt 3
 case_ "--tmax -5" 2 "--tmax" "positive" -- dns -i "$p" --tmax -5
 case_ "--d-max below --d-min" 2 "--d-max" "--d-min" -- decay -i "$p" --d-min 80 --d-max 50
 case_ "--n-d 1" 2 "--n-d" "[2, 1000000]" -- decay -i "$p" --n-d 1
+case_ "--d-max 50.0000000001, just above --d-min 50" 2 "--d-max" "--d-min" "resolved" -- decay -i "$p" --n-d 2 --d-min 50 --d-max 50.0000000001
+case_ "--d-max 50.000001, just above --d-min 50" 2 "--d-max" "factor 1.001" -- decay -i "$p" --n-d 2 --d-min 50 --d-max 50.000001
+case_ "--n-d 1000000 on [50, 51]" 2 "--n-d" "noise" -- decay -i "$p" --n-d 1000000 --d-min 50 --d-max 51
 case_ "--cheb 0" 2 "--cheb" "[1, 64]" -- gamma -i "$p" --cheb 0
 case_ "--rtol 1" 2 "--rtol" "[1e-15, 1e-2]" -- limitcycle --rtol 1
 # ---- overlapping cells ------------------------------------------------------------

@@ -142,6 +142,12 @@ static void test_bad_options(void **state) {
   expect_error(3, u, "--tmax");
   const char *v[] = {"test", "--d-min", "50", "--d-max", "40"};
   expect_error(5, v, "--d-max");
+  const char *w[] = {"test", "--d-min", "50", "--d-max", "50.000001"};
+  expect_error(5, w, "--d-max");
+  const char *x[] = {"test", "--d-min", "50", "--d-max", "50.06"};
+  es_params p;
+  es_err err;
+  assert_int_equal(parse(&p, &err, 5, x), ES_OK);
 }
 
 /* Item 11/12 of the robustness issue: a value-setting option given twice,

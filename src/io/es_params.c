@@ -637,6 +637,18 @@ es_status es_params_validate(const es_params *p, es_err *err) {
   CHECK(p->d_min > 0, "--d-min: %g must be positive [um]", p->d_min);
   CHECK(p->d_max > p->d_min, "--d-max: %g must be larger than --d-min %g", p->d_max, p->d_min);
   CHECK(p->n_d >= 2 && p->n_d <= 1000000, "--n-d: %d must lie in [2, 1000000]", p->n_d);
+  /* The slopes are differences of ln dGamma over differences of ln d; dGamma
+   * carries a relative noise of about 1e-8 (measured at the default rtol),
+   * so a slope over a step h in ln d is off by about 2e-8/h. The whole range
+   * (the fitted slope) must span h >= 1e-3 (error ~1e-5), adjacent distances
+   * h >= 1e-6 (local slopes to ~1e-2); below that they are noise or NaN. */
+  double span = log(p->d_max / p->d_min);
+  CHECK(span >= 1e-3,
+        "--d-max: %.15g is too close to --d-min %.15g: the range must span at least a factor "
+        "1.001 for the decay slopes to be resolved", p->d_max, p->d_min);
+  CHECK(span / (p->n_d - 1) >= 1e-6,
+        "--n-d: %d distances on [%g, %g] are closer than a factor 1 + 1e-6 apart: the local "
+        "slopes would be noise", p->n_d, p->d_min, p->d_max);
   return ES_OK;
 }
 
