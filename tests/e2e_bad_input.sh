@@ -168,6 +168,11 @@ case_ "--d-max 50.000001, just above --d-min 50" 2 "--d-max" "factor 1.001" -- d
 case_ "--n-d 1000000 on [50, 51]" 2 "--n-d" "noise" -- decay -i "$p" --n-d 1000000 --d-min 50 --d-max 51
 case_ "--cheb 0" 2 "--cheb" "[1, 64]" -- gamma -i "$p" --cheb 0
 case_ "--rtol 1" 2 "--rtol" "[1e-15, 1e-2]" -- limitcycle --rtol 1
+case_ "--at 1e110,0 (the kernel underflows)" 2 "--at" "computable range" "1e+50 sigma" -- greens --at 1e110,0
+case_ "--at 0,-1e155 (r^2 overflows)" 2 "--at" "computable range" -- greens --at 0,-1e155
+case_ "--d 1e155" 2 "--d" "computable range" -- compliance --d 1e155
+case_ "--d-over-l 1e60" 2 "--d" "computable range" -- gamma -i "$p" --d-over-l 1e60
+case_ "--d-max 1e155" 2 "--d-max" "computable range" -- decay -i "$p" --d-max 1e155
 # ---- overlapping cells ------------------------------------------------------------
 case_ "overlapping cells, --d 10" 2 "--d" "overlap" -- compliance --d 10
 case_ "overlapping cells, --d-over-l 0.5" 2 "overlap" "2 sigma" -- gamma -i "$p" --d-over-l 0.5

@@ -607,6 +607,21 @@ es_status es_params_validate(const es_params *p, es_err *err) {
   CHECK(p->mu <= 1000, "--mu: %g is beyond the supported range (0, 1000]", p->mu);
   CHECK(p->kprime > 0, "--kprime: %g must be positive [nN/um^3]", p->kprime);
   CHECK(p->d > 0, "--d: distance %g must be positive [um]", p->d);
+  /* Far coordinates: the closed-form kernel's anisotropic part j ~ X^-3/2,
+   * X = r^2/(4 sigma^2), becomes subnormal beyond r ~ 1e102 sigma (Kxx = Kyy
+   * at 1e110), r^2 overflows at 1e154 (NaN), and the coupling ~ (l/d)^3 is
+   * subnormal from d ~ 1e102 l at the paper's parameters. Lengths up to
+   * 1e50 sigma keep every such quantity (also those ~ (l/d)^6) normal with
+   * 100 decades left for E, k and l/sigma. */
+  const double far = ES_PARAMS_FAR_LIMIT * p->sigma;
+  CHECK(p->l <= far, "--l: %g um is beyond the computable range (at most %g sigma = %g um)",
+        p->l, ES_PARAMS_FAR_LIMIT, far);
+  CHECK(p->d <= far,
+        "--d: distance %g um is beyond the computable range (at most %g sigma = %g um; "
+        "farther, the coupling underflows)", p->d, ES_PARAMS_FAR_LIMIT, far);
+  CHECK(fabs(p->at_x) <= far && fabs(p->at_y) <= far,
+        "--at: (%g, %g) um is beyond the computable range (|X|, |Y| at most %g sigma = %g um; "
+        "farther, the kernel underflows)", p->at_x, p->at_y, ES_PARAMS_FAR_LIMIT, far);
   CHECK(p->coupling_scale >= 0, "--coupling-scale: %g must not be negative", p->coupling_scale);
   /* Γ ≡ 0: no roots, the state and Δφ* are undefined, nothing to compute */
   CHECK(p->coupling_scale > 0, "--coupling-scale: 0 means no coupling; give a positive factor");
@@ -636,6 +651,9 @@ es_status es_params_validate(const es_params *p, es_err *err) {
         (double)p->n_theta1 * p->n_theta2, (double)p->n_theta1 * p->n_theta2 * 25 / 1e6);
   CHECK(p->d_min > 0, "--d-min: %g must be positive [um]", p->d_min);
   CHECK(p->d_max > p->d_min, "--d-max: %g must be larger than --d-min %g", p->d_max, p->d_min);
+  CHECK(p->d_max <= far,
+        "--d-max: %g um is beyond the computable range (at most %g sigma = %g um; farther, the "
+        "coupling underflows)", p->d_max, ES_PARAMS_FAR_LIMIT, far);
   CHECK(p->n_d >= 2 && p->n_d <= 1000000, "--n-d: %d must lie in [2, 1000000]", p->n_d);
   /* The slopes are differences of ln dGamma over differences of ln d; dGamma
    * carries a relative noise of about 1e-8 (measured at the default rtol),

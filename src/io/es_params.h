@@ -12,6 +12,9 @@
 
 #define ES_PATH_LEN 1024
 #define ES_NAME_LEN 32
+/* Largest length (--l, --d, --d-max, --at), in units of sigma, whose
+ * results keep double precision (see es_params_validate). */
+#define ES_PARAMS_FAR_LIMIT 1e50
 
 typedef struct {
   /* physical */
