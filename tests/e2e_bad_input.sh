@@ -5,7 +5,8 @@
 # bad output paths. Each case (one "ok" line) checks:
 #   - the exit status: 2 for bad input (usage), 1 for a runtime failure;
 #   - exactly one line on stderr, naming the option/key/file and what was
-#     expected (the words listed with the case);
+#     expected (the words listed with the case), and no internal function
+#     name (es_...:, which only the ES_DEBUG=1 trace shows);
 #   - nothing on stdout, no output file, no temporary file left;
 #   - an existing output at that path is left byte-identical (md5sum).
 set -u
@@ -96,6 +97,8 @@ case_() {
   lines=$(wc -l < "$tmp/err")
   [ "$lines" -eq 1 ] || why+=" $lines lines on stderr, expected one;"
   for w in "${words[@]}"; do grep -qF -- "$w" "$tmp/err" || why+=" message lacks '$w';"; done
+  # internal function names belong in the ES_DEBUG=1 trace, not the message
+  grep -qE 'es_[a-z_]*:|(^|[^/.a-z_])es_[a-z_]+([^a-z_.]|$)' "$tmp/err" && why+=" message shows a function name;"
   [ -s "$tmp/out" ] && why+=" stdout not empty;"
   [ -e "$tmp/new.h5" ] && why+=" output file created;"
   tmpfiles "$tmp" && why+=" temporary file left;"
@@ -126,6 +129,8 @@ out_case() {
   [ "$rc" -eq "$want" ] || why+=" exit status $rc, expected $want;"
   [ "$(wc -l < "$tmp/err")" -eq 1 ] || why+=" $(wc -l < "$tmp/err") lines on stderr;"
   for w in "${words[@]}"; do grep -qF -- "$w" "$tmp/err" || why+=" message lacks '$w';"; done
+  # internal function names belong in the ES_DEBUG=1 trace, not the message
+  grep -qE 'es_[a-z_]*:|(^|[^/.a-z_])es_[a-z_]+([^a-z_.]|$)' "$tmp/err" && why+=" message shows a function name;"
   [ -s "$tmp/out" ] && why+=" stdout not empty;"
   [ -f "$out" ] && why+=" output file created;"
   tmpfiles "$tmp" && why+=" temporary file left;"
@@ -256,6 +261,7 @@ stdout_case() {
   [ "$rc" -eq 1 ] || why+=" exit status $rc, expected 1;"
   [ "$(wc -l < "$tmp/err")" -eq 1 ] || why+=" $(wc -l < "$tmp/err") lines on stderr;"
   grep -qF stdout "$tmp/err" || why+=" message lacks 'stdout';"
+  grep -qE 'es_[a-z_]*:|(^|[^/.a-z_])es_[a-z_]+([^a-z_.]|$)' "$tmp/err" && why+=" message shows a function name;"
   # a closed fd 1 must not be reused for the output file, so none is made
   [ "$how" = closed ] && [ -e "$tmp/closed.h5" ] && why+=" output file created;"
   ncase=$((ncase + 1))
