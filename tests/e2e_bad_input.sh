@@ -274,5 +274,12 @@ stdout_case "--help to /dev/full" full compliance --help
 stdout_case "--version to /dev/full" full decay --version
 stdout_case "results and -o to a closed stdout" closed limitcycle -q -n 32 -o "$tmp/closed.h5"
 
+# ---- not an error: an angle beyond 2 pi without a unit gets a warning -------
+bin/compliance --theta1 90 > /dev/null 2> "$tmp/err" && grep -q "warning: --theta1 90 .*90deg" "$tmp/err" &&
+  bin/compliance --theta1 90deg > /dev/null 2> "$tmp/err2" && ! grep -q warning "$tmp/err2" &&
+  bin/compliance -q --theta1 90 > /dev/null 2> "$tmp/err3" && [ ! -s "$tmp/err3" ] &&
+  ok "compliance: --theta1 90 runs (exit 0) with a warning suggesting 90deg; none for 90deg or -q" ||
+  nok "compliance: --theta1 90: warning suggesting deg (got: $(head -c 300 "$tmp/err"))"
+
 echo "# $ncase bad-input cases"
 [ "$ncase" -ge 30 ] && ok "the catalogue has $ncase >= 30 cases" || nok "only $ncase cases"

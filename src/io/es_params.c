@@ -299,7 +299,7 @@ static char *trim(char *s) {
 }
 
 static es_status read_file(es_params *p, const es_stage *st, const char *path,
-                           int *level, int *scene_level, es_err *err) {
+                           int *level, int *scene_level, int *plain, es_err *err) {
   const char *fn = "es_params_read_file";
   FILE *f = fopen(path, "r");
   if (!f)
@@ -359,6 +359,7 @@ static es_status read_file(es_params *p, const es_stage *st, const char *path,
       break;
     }
     level[i] = LV_FILE;
+    plain[i] = !strstr(val, "deg");
     if (keys[i].kind == K_SCENE) *scene_level = LV_FILE;
     if (!stage_takes(st, keys[i].name) && strlen(unused) + strlen(key) + 3 < sizeof unused) {
       if (*unused) strcat(unused, ", ");
@@ -526,11 +527,13 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
     s = es_err_set(err, ES_EINVAL, fn, "unexpected argument '%s' (options start with --)", argv[optind]);
 
   int level[NKEYS] = {0}, scene_level = -1;
+  int plain[NKEYS] = {0}; /* an angle given without the deg suffix */
   if (s == ES_OK && !*done && p->params_file[0])
-    s = read_file(p, st, p->params_file, level, &scene_level, err);
+    s = read_file(p, st, p->params_file, level, &scene_level, plain, err);
   for (int k = 0; s == ES_OK && !*done && k < nset; k++) {
     s = set_index(p, idx[k], val[k], err);
     level[idx[k]] = LV_CLI;
+    plain[idx[k]] = val[k] && !strstr(val[k], "deg");
     if (keys[idx[k]].kind == K_SCENE) scene_level = LV_CLI;
   }
   free(idx);
@@ -574,6 +577,14 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
                         p->method, st->methods);
   }
   if (es_params_validate(p, err) != ES_OK) return err->status;
+  /* an angle beyond a full turn in radians is most likely meant in degrees;
+   * a note only (it is a valid angle), and only once the input is accepted */
+  for (int i = 0; i < NKEYS && !p->quiet; i++) {
+    double v = *(const double *)((const char *)p + keys[i].off);
+    if (keys[i].kind == K_ANGLE && plain[i] && fabs(v) > 2 * M_PI)
+      fprintf(stderr, "%s: warning: --%s %g is read in radians (beyond 2 pi); write %gdeg "
+              "for degrees\n", st->prog, keys[i].name, v, v);
+  }
   return p->input[0] ? es_params_check_input(p->input, err) : ES_OK;
 }
 
