@@ -241,8 +241,8 @@ static void test_functions(void **state) {
   assert_true(ev1("or(0, 0)") == 0 && ev1("or(0, -1)") == 1);
   assert_true(ev1("pi") == M_PI);
   assert_true(isinf(ev1("inf")) && ev1("inf") > 0);
-  /* wrap() is es_gamma_wrap, to (-pi, pi] */
-  assert_true(ev1("wrap(3 * pi / 2)") == es_gamma_wrap(3 * M_PI / 2));
+  /* wrap() is es_phase_wrap, to (-pi, pi] */
+  assert_true(ev1("wrap(3 * pi / 2)") == es_phase_wrap(3 * M_PI / 2));
   /* the two-argument forms broadcast a scalar */
   assert_int_equal(ev("fmin(three, 2)", v, 8), 3);
   assert_true(v[0] == 1 && v[1] == 2 && v[2] == 2);

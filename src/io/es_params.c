@@ -14,6 +14,8 @@
 #if defined(__has_include)
 #if __has_include("revision.h")
 #include "revision.h"
+#include "es_scene.h"
+#include "es_text.h"
 #endif
 #endif
 #ifndef ES_VERSION
@@ -291,12 +293,6 @@ es_status es_params_set(es_params *p, const char *key, const char *value, es_err
 /* Precedence levels: defaults < scene/file < command line. */
 enum { LV_DEFAULT = 0, LV_FILE = 1, LV_CLI = 2 };
 
-static char *trim(char *s) {
-  while (isspace((unsigned char)*s)) s++;
-  char *e = s + strlen(s);
-  while (e > s && isspace((unsigned char)e[-1])) *--e = '\0';
-  return s;
-}
 
 static es_status read_file(es_params *p, const es_stage *st, const char *path,
                            int *level, int *scene_level, int *plain, es_err *err) {
@@ -331,7 +327,7 @@ static es_status read_file(es_params *p, const es_stage *st, const char *path,
     }
     char *hash = strchr(line, '#');
     if (hash) *hash = '\0';
-    char *t = trim(line);
+    char *t = es_text_trim(line);
     if (!*t) continue;
     char *eq = strchr(t, '=');
     if (!eq) {
@@ -340,7 +336,7 @@ static es_status read_file(es_params *p, const es_stage *st, const char *path,
       break;
     }
     *eq = '\0';
-    char *key = trim(t), *val = trim(eq + 1);
+    char *key = es_text_trim(t), *val = es_text_trim(eq + 1);
     int i = key_index(key);
     if (i < 0 || keys[i].kind == K_ACTION || key_equal(key, "params")) {
       s = es_err_set(err, ES_EINVAL, fn, "%s:%d: unknown key '%s'", path, lineno, key);
@@ -419,8 +415,6 @@ static void print_help(const es_stage *st) {
          "2 bad input, 1 runtime failure.\n");
 }
 
-static const struct { char name; double theta1, theta2, d_over_l; } scenes[] = {
-    {'A', M_PI / 2, M_PI / 2, 2.0}, {'B', 0.0, 0.0, 2.5}, {'C', M_PI / 2, 0.0, 2.0}};
 
 es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char **argv,
                               int *done, es_err *err) {
@@ -542,14 +536,12 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
 
   int id = key_index("d"), idl = key_index("d-over-l");
   if (p->scene) {
-    for (size_t k = 0; k < sizeof scenes / sizeof scenes[0]; k++) {
-      if (scenes[k].name != p->scene) continue;
-      if (level[key_index("theta1")] < scene_level) p->theta1 = scenes[k].theta1;
-      if (level[key_index("theta2")] < scene_level) p->theta2 = scenes[k].theta2;
-      if (level[id] < scene_level && level[idl] < scene_level) {
-        p->d_over_l = scenes[k].d_over_l;
-        level[idl] = scene_level;
-      }
+    const es_scene *sc = es_scene_find(p->scene); /* validated when it was set */
+    if (sc && level[key_index("theta1")] < scene_level) p->theta1 = sc->theta1;
+    if (sc && level[key_index("theta2")] < scene_level) p->theta2 = sc->theta2;
+    if (sc && level[id] < scene_level && level[idl] < scene_level) {
+      p->d_over_l = sc->d_over_l;
+      level[idl] = scene_level;
     }
   }
   if (level[id] > LV_DEFAULT && level[id] == level[idl])

@@ -10,6 +10,7 @@
 
 #include "es_gamma.h"
 #include "es_h5.h"
+#include "es_text.h"
 
 #define CL_MAX_DEPTH 64
 #define CL_REASON 768
@@ -64,13 +65,6 @@ static char *dupstr(const char *s) {
   char *d = malloc(n);
   if (d) memcpy(d, s, n);
   return d;
-}
-
-static char *trim(char *s) {
-  while (isspace((unsigned char)*s)) s++;
-  char *e = s + strlen(s);
-  while (e > s && isspace((unsigned char)e[-1])) *--e = 0;
-  return s;
 }
 
 /* Grows *arr (of *n elements of size sz) by one zeroed element. */
@@ -962,7 +956,7 @@ static es_status load_one(es_claims *c, const char *src, es_err *err) {
       s = lerr(err, src, ln, "line longer than %zu characters", sizeof line - 2);
       break;
     }
-    char *t = trim(line);
+    char *t = es_text_trim(line);
     if (!*t || *t == '#') continue;
     if (*t == '[') {
       char *e = strchr(t, ']');
@@ -971,7 +965,7 @@ static es_status load_one(es_claims *c, const char *src, es_err *err) {
         break;
       }
       *e = 0;
-      char *id = trim(t + 1);
+      char *id = es_text_trim(t + 1);
       if (!valid_id(id)) {
         s = lerr(err, src, ln, "claim id '%s': use letters, digits, '-', '_', '.'", id);
         break;
@@ -996,7 +990,7 @@ static es_status load_one(es_claims *c, const char *src, es_err *err) {
       break;
     }
     *eq = 0;
-    char *key = trim(t), *value = trim(eq + 1);
+    char *key = es_text_trim(t), *value = es_text_trim(eq + 1);
     char word[32] = "", name[128] = "";
     int nw = sscanf(key, "%31s %127s", word, name);
     if (nw == 2 && (!strcmp(word, "file") || !strcmp(word, "def") || !strcmp(word, "number"))) {
@@ -1040,9 +1034,9 @@ static es_status load_one(es_claims *c, const char *src, es_err *err) {
         const char *fmt = "%.4g";
         if (semi) {
           *semi = 0;
-          fmt = trim(semi + 1);
+          fmt = es_text_trim(semi + 1);
         }
-        if (!nb || !(nb->name = dupstr(name)) || !(nb->expr = dupstr(trim(value))) ||
+        if (!nb || !(nb->name = dupstr(name)) || !(nb->expr = dupstr(es_text_trim(value))) ||
             !(nb->fmt = dupstr(fmt))) {
           s = es_err_set(err, ES_ENOMEM, "es_claims_load", "out of memory");
           break;
