@@ -44,7 +44,8 @@ LIB_CORE := $(BUILD)/libelastosync-core.a
 LIB_IO   := $(BUILD)/libelastosync-io.a
 LIB_REPORT := $(BUILD)/libelastosync-report.a
 LIB      := $(LIB_REPORT) $(LIB_IO) $(LIB_CORE)
-BIN_SRC  := $(wildcard src/bin/*.c)
+# bin/sweep needs MPI: built by `make sweep` only (src/sweep.mk)
+BIN_SRC  := $(filter-out src/bin/sweep.c,$(wildcard src/bin/*.c))
 BINS     := $(patsubst src/bin/%.c,$(BINDIR)/%,$(BIN_SRC))
 TEST_SRC := $(wildcard tests/test_*.c)
 TESTS    := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
@@ -99,3 +100,5 @@ include figures/pipeline.mk
 -include tests/fuzz/fuzz.mk
 # make install / uninstall, the pkg-config file, man pages, the example
 -include src/install.mk
+# make sweep: bin/sweep on Open MPI
+-include src/sweep.mk

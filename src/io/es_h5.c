@@ -189,10 +189,33 @@ es_status es_h5_create(es_h5 **out, const char *path, const char *program,
   return ES_OK;
 }
 
+/* Creates the missing groups on the way to name ("/a/b/ds": /a, /a/b)
+ * without time stamps: HDF5's create-intermediate-group property would make
+ * them with the current time in their headers, and the file would differ
+ * from run to run. */
+static es_status make_parents(es_h5 *h, const char *name, es_err *err) {
+  char path[512];
+  snprintf(path, sizeof path, "%s", name);
+  for (char *c = strchr(path + 1, '/'); c; c = strchr(c + 1, '/')) {
+    *c = '\0';
+    if (H5Lexists(h->file, path, H5P_DEFAULT) <= 0) {
+      hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
+      H5Pset_obj_track_times(gcpl, 0);
+      hid_t g = H5Gcreate2(h->file, path, H5P_DEFAULT, gcpl, H5P_DEFAULT);
+      H5Pclose(gcpl);
+      if (g < 0) return es_err_set(err, ES_EFAIL, "es_h5_write_dataset", "cannot create group '%s'", path);
+      H5Gclose(g);
+    }
+    *c = '/';
+  }
+  return ES_OK;
+}
+
 static es_status write_data(es_h5 *h, const char *name, hid_t type, const void *data, int rank,
                             const size_t *dims, const char *units, es_err *err) {
   const char *fn = "es_h5_write_dataset";
   if (rank < 1 || rank > 2) return es_err_set(err, ES_EFAIL, fn, "%s: rank %d", name, rank);
+  if (make_parents(h, name, err) != ES_OK) return ES_EFAIL;
   hsize_t hd[2] = {dims[0], rank > 1 ? dims[1] : 1};
   hid_t space = H5Screate_simple(rank, hd, NULL);
   hid_t dcpl = dcpl_stable();

@@ -1,0 +1,426 @@
+#include "es_sweep.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "es_atomic.h"
+#include "es_dns.h"
+#include "es_gamma.h"
+#include "es_phase.h"
+#include "es_stage.h"
+#include "es_weak.h"
+
+static const struct {
+  const char *name;
+  int angle;
+  const char *unit;
+} kinds[ES_AXIS_KINDS] = {
+    [ES_AXIS_THETA1] = {"theta1", 1, "rad"},   [ES_AXIS_THETA2] = {"theta2", 1, "rad"},
+    [ES_AXIS_D] = {"d", 0, "um"},              [ES_AXIS_D_OVER_L] = {"d-over-l", 0, "1"},
+    [ES_AXIS_MU] = {"mu", 0, "1"},             [ES_AXIS_NU] = {"nu", 0, "1"},
+    [ES_AXIS_SIGMA] = {"sigma", 0, "um"},      [ES_AXIS_COUPLING_SCALE] = {"coupling-scale", 0, "1"}};
+
+/* The results a point holds, in this order (dns adds the per-run blocks). */
+enum { V_DGAMMA, V_DPHI_STAR, V_OMEGA, V_STATE, V_NSTABLE, V_PHASE };
+#define NOT_COMPUTED (-2.0)
+
+size_t es_sweep_values_per_point(const es_sweep *w) {
+  return V_PHASE + (w->method == ES_SWEEP_DNS ? 3 * (size_t)w->nruns + 1 : 0);
+}
+
+es_status es_sweep_parse_axis(const char *text, es_sweep_axis *a, es_err *err) {
+  const char *fn = "es_sweep_parse_axis";
+  memset(a, 0, sizeof *a);
+  const char *eq = strchr(text, '=');
+  if (!eq || eq == text || (size_t)(eq - text) >= sizeof a->name)
+    return es_err_set(err, ES_EINVAL, fn, "--axis: '%s' is not NAME=START:STOP:COUNT", text);
+  memcpy(a->name, text, (size_t)(eq - text));
+  int kind = -1;
+  for (int k = 0; k < ES_AXIS_KINDS; k++)
+    if (!strcmp(a->name, kinds[k].name)) kind = k;
+  if (kind < 0)
+    return es_err_set(err, ES_EINVAL, fn,
+                      "--axis: '%s' is not a sweepable parameter (theta1, theta2, d, d-over-l, "
+                      "mu, nu, sigma, coupling-scale)", a->name);
+  a->kind = (es_axis_kind)kind;
+  char buf[256];
+  snprintf(buf, sizeof buf, "%s", eq + 1);
+  char *c1 = strchr(buf, ':'), *c2 = c1 ? strchr(c1 + 1, ':') : NULL;
+  if (!c1 || !c2 || strchr(c2 + 1, ':'))
+    return es_err_set(err, ES_EINVAL, fn, "--axis: '%s' is not NAME=START:STOP:COUNT", text);
+  *c1 = *c2 = '\0';
+  char key[40];
+  snprintf(key, sizeof key, "--axis %s", a->name);
+  es_status s = es_params_parse_double(key, buf, kinds[kind].angle, &a->start, err);
+  if (s == ES_OK) s = es_params_parse_double(key, c1 + 1, kinds[kind].angle, &a->stop, err);
+  if (s != ES_OK) return s;
+  char *end;
+  errno = 0;
+  long n = strtol(c2 + 1, &end, 10);
+  if (*end || end == c2 + 1 || errno || n < 1 || n > 100000)
+    return es_err_set(err, ES_EINVAL, fn, "--axis %s: COUNT '%s' is not a whole number in 1..100000",
+                      a->name, c2 + 1);
+  if (n == 1 && a->start != a->stop)
+    return es_err_set(err, ES_EINVAL, fn, "--axis %s: one point needs START = STOP", a->name);
+  if (n > 1 && a->start == a->stop)
+    return es_err_set(err, ES_EINVAL, fn, "--axis %s: START = STOP with %ld points", a->name, n);
+  a->count = (int)n;
+  return ES_OK;
+}
+
+es_status es_sweep_parse_runs(const char *text, es_sweep *w, es_err *err) {
+  char buf[1024];
+  snprintf(buf, sizeof buf, "%s", text);
+  w->nruns = 0;
+  for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+    if (w->nruns == ES_SWEEP_RUNS)
+      return es_err_set(err, ES_EINVAL, "es_sweep_parse_runs", "--dphi0-list: more than %d values",
+                        ES_SWEEP_RUNS);
+    es_status s = es_params_parse_double("--dphi0-list", tok, 1, &w->dphi0[w->nruns], err);
+    if (s != ES_OK) return s;
+    w->nruns++;
+  }
+  if (w->nruns == 0)
+    return es_err_set(err, ES_EINVAL, "es_sweep_parse_runs", "--dphi0-list: no values");
+  return ES_OK;
+}
+
+/* FNV-1a, 64 bit: the checkpoint key and checksum (not cryptographic; it
+ * tells a stale or damaged tile from a good one). */
+static uint64_t fnv(uint64_t h, const void *data, size_t n) {
+  const unsigned char *b = data;
+  for (size_t i = 0; i < n; i++) {
+    h ^= b[i];
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+#define FNV0 14695981039346656037ULL
+
+static void key_param(void *ctx, const char *key, double value, const char *text,
+                      const char *unit) {
+  uint64_t *h = ctx;
+  (void)unit;
+  *h = fnv(*h, key, strlen(key) + 1);
+  if (text) *h = fnv(*h, text, strlen(text) + 1);
+  else *h = fnv(*h, &value, sizeof value);
+}
+
+es_status es_sweep_init(es_sweep *w, es_err *err) {
+  const char *fn = "es_sweep_init";
+  if (w->naxes < 1)
+    return es_err_set(err, ES_EINVAL, fn, "--axis: give at least one axis");
+  int seen[ES_AXIS_KINDS] = {0};
+  size_t n = 1;
+  for (int a = 0; a < w->naxes; a++) {
+    if (seen[w->axis[a].kind]++)
+      return es_err_set(err, ES_EINVAL, fn, "--axis %s: given twice", w->axis[a].name);
+    if (n > (size_t)1e9 / (size_t)w->axis[a].count)
+      return es_err_set(err, ES_EINVAL, fn, "--axis: more than 1e9 points");
+    n *= (size_t)w->axis[a].count;
+  }
+  if (seen[ES_AXIS_D] && seen[ES_AXIS_D_OVER_L])
+    return es_err_set(err, ES_EINVAL, fn, "--axis: sweep d or d-over-l, not both");
+  if (seen[ES_AXIS_MU] && w->base.input[0])
+    return es_err_set(err, ES_EINVAL, fn,
+                      "--axis mu: the cycle comes from -i '%s' (its mu); sweep mu without -i",
+                      w->base.input);
+  if (w->method == ES_SWEEP_DNS && w->nruns == 0) { /* the default: four starts */
+    const double d0[4] = {-2.5, -1.0, 0.5, 2.0};
+    w->nruns = 4;
+    memcpy(w->dphi0, d0, sizeof d0);
+  }
+  w->npoints = n;
+  if (w->tile <= 0) w->tile = w->method == ES_SWEEP_DNS ? 4 : 256;
+  w->ntiles = (n + (size_t)w->tile - 1) / (size_t)w->tile;
+  uint64_t h = FNV0;
+  h = fnv(h, es_version, strlen(es_version) + 1);
+  es_params_visit(&w->base, key_param, &h);
+  int head[4] = {(int)w->method, w->naxes, w->tile, w->nruns};
+  h = fnv(h, head, sizeof head);
+  for (int a = 0; a < w->naxes; a++) {
+    h = fnv(h, &w->axis[a].kind, sizeof w->axis[a].kind);
+    h = fnv(h, &w->axis[a].start, sizeof(double));
+    h = fnv(h, &w->axis[a].stop, sizeof(double));
+    h = fnv(h, &w->axis[a].count, sizeof(int));
+  }
+  h = fnv(h, w->dphi0, sizeof(double) * (size_t)w->nruns);
+  w->key = h;
+  return ES_OK;
+}
+
+static double axis_value(const es_sweep_axis *a, int j) {
+  if (a->count == 1) return a->start;
+  if (j == a->count - 1) return a->stop; /* the end exactly */
+  return a->start + (a->stop - a->start) * j / (a->count - 1);
+}
+
+void es_sweep_point_params(const es_sweep *w, size_t i, es_params *p) {
+  *p = w->base;
+  for (int a = w->naxes - 1; a >= 0; a--) { /* the last axis fastest */
+    int j = (int)(i % (size_t)w->axis[a].count);
+    i /= (size_t)w->axis[a].count;
+    double v = axis_value(&w->axis[a], j);
+    switch (w->axis[a].kind) {
+      case ES_AXIS_THETA1: p->theta1 = v; break;
+      case ES_AXIS_THETA2: p->theta2 = v; break;
+      case ES_AXIS_D: p->d = v; break;
+      case ES_AXIS_D_OVER_L: p->d_over_l = v; break;
+      case ES_AXIS_MU: p->mu = v; break;
+      case ES_AXIS_NU: p->nu = v; break;
+      case ES_AXIS_SIGMA: p->sigma = v; break;
+      case ES_AXIS_COUPLING_SCALE: p->coupling_scale = v; break;
+      default: break;
+    }
+  }
+  for (int a = 0; a < w->naxes; a++) {
+    if (w->axis[a].kind == ES_AXIS_D_OVER_L) p->d = p->d_over_l * p->l;
+    if (w->axis[a].kind == ES_AXIS_D) p->d_over_l = p->d / p->l;
+  }
+}
+
+void es_sweep_tile_range(const es_sweep *w, size_t t, size_t *first, size_t *n) {
+  *first = t * (size_t)w->tile;
+  size_t end = *first + (size_t)w->tile;
+  if (end > w->npoints) end = w->npoints;
+  *n = end > *first ? end - *first : 0;
+}
+
+/* ---- evaluation ------------------------------------------------------------------ */
+struct es_sweep_worker {
+  const es_sweep *w;
+  int have_cycle;
+  es_params cycle_p;  /* the parameters the cached cycle was made with */
+  es_limitcycle lc;
+  es_prc z;
+  es_selfcycle self;
+  double T0;
+  es_gamma_workspace *ws;
+};
+
+es_status es_sweep_worker_alloc(es_sweep_worker **out, const es_sweep *w, es_err *err) {
+  *out = calloc(1, sizeof **out);
+  if (!*out) return es_err_set(err, ES_ENOMEM, "es_sweep_worker_alloc", "out of memory");
+  (*out)->w = w;
+  return ES_OK;
+}
+
+static void drop_cycle(es_sweep_worker *k) {
+  es_gamma_workspace_free(k->ws);
+  k->ws = NULL;
+  es_prc_free(&k->z);
+  es_limitcycle_free(&k->lc);
+  k->have_cycle = 0;
+}
+
+void es_sweep_worker_free(es_sweep_worker *k) {
+  if (!k) return;
+  drop_cycle(k);
+  free(k);
+}
+
+/* The cycle depends on μ, and on the self-response (σ, ν, ...) when the
+ * phase reduction is built on the self cycle. */
+static int same_cycle(const es_params *a, const es_params *b) {
+  if (a->mu != b->mu) return 0;
+  if (strcmp(a->cycle, "self")) return 1;
+  return a->sigma == b->sigma && a->nu == b->nu && a->E == b->E && a->l == b->l &&
+         a->kprime == b->kprime && a->geometry == b->geometry;
+}
+
+static es_status point(es_sweep_worker *k, size_t i, double *v, es_err *err) {
+  const es_sweep *w = k->w;
+  size_t vpp = es_sweep_values_per_point(w);
+  for (size_t j = 0; j < vpp; j++) v[j] = NAN;
+  v[V_STATE] = NOT_COMPUTED;
+  es_params p;
+  es_sweep_point_params(w, i, &p);
+  es_status s = ES_OK;
+  if (!k->have_cycle || !same_cycle(&k->cycle_p, &p)) {
+    drop_cycle(k);
+    s = es_stage_prepare_gamma(&p, &k->self, &k->lc, &k->z, &k->T0, err);
+    if (s == ES_OK) s = es_gamma_workspace_alloc(&k->ws, &k->lc, &k->z, p.cheb, err);
+    if (s != ES_OK) return s;
+    k->have_cycle = 1;
+    k->cycle_p = p;
+  }
+  es_pair g;
+  es_params_pair(&g, &p);
+  double kk = es_params_stiffness(&p);
+  es_err e;
+  es_err_clear(&e);
+  /* a point outside the model's premises is marked, not fatal */
+  if (es_compliance_check_separation(&g, p.theta1, p.theta2, p.d, &e) != ES_OK) return ES_OK;
+  es_weak_report rep;
+  if (es_weak_check(&g, kk, k->lc.x_max, p.geometry, p.coupling_scale, &rep, &e) != ES_OK &&
+      w->method == ES_SWEEP_PHASE)
+    return ES_OK;
+  s = es_gamma_compute(k->ws, &g, kk, p.geometry, p.coupling_scale, err);
+  if (s != ES_OK) return s;
+  const es_gamma_result *r = es_gamma_workspace_result(k->ws);
+  v[V_DGAMMA] = r->dGamma;
+  v[V_DPHI_STAR] = r->dphi_star;
+  v[V_OMEGA] = r->Omega;
+  v[V_STATE] = (double)r->state;
+  v[V_NSTABLE] = (double)r->nstable;
+  if (w->method != ES_SWEEP_DNS) return ES_OK;
+  int agree = 0;
+  for (int run = 0; run < w->nruns; run++) {
+    es_dns_config c = {.pair = &g, .mu = k->lc.mu, .k = kk, .scale = p.coupling_scale,
+                       .geometry = p.geometry, .method = ES_DNS_RK4, .dt = p.dt,
+                       .rtol = p.rtol > 1e-13 ? p.rtol : 1e-13, .tmax = p.tmax,
+                       .dphi0 = w->dphi0[run]};
+    es_dns_result d = {0};
+    double *pt = NULL, *pd = NULL;
+    size_t np = 0;
+    s = es_dns_run(&c, &k->lc, &d, err);
+    if (s == ES_OK) s = es_dns_phase_model(r, w->dphi0[run], p.tmax, k->T0, &pt, &pd, &np, err);
+    if (s == ES_OK) {
+      double *b = v + V_PHASE + 3 * run;
+      int locked = isfinite(d.sync_time);
+      b[0] = d.final_dphi;
+      b[1] = d.sync_time;
+      b[2] = locked ? (double)es_gamma_classify(d.final_dphi) : -1.0;
+      agree += locked && fabs(es_phase_wrap(d.final_dphi - pd[np - 1])) < 0.1;
+    }
+    free(pt);
+    free(pd);
+    es_dns_result_free(&d);
+    if (s != ES_OK) return s;
+  }
+  v[V_PHASE + 3 * w->nruns] = (double)agree / w->nruns;
+  return ES_OK;
+}
+
+es_status es_sweep_compute_tile(es_sweep_worker *k, size_t t, double *values, es_err *err) {
+  size_t first, n, vpp = es_sweep_values_per_point(k->w);
+  es_sweep_tile_range(k->w, t, &first, &n);
+  for (size_t i = 0; i < n; i++) {
+    es_status s = point(k, first + i, values + i * vpp, err);
+    if (s != ES_OK) return es_err_chain(err, "es_sweep_compute_tile");
+  }
+  return ES_OK;
+}
+
+/* ---- checkpoints ------------------------------------------------------------------ */
+static const char magic[8] = "ESTILE1";
+
+static void tile_path(const char *dir, size_t t, char *out, size_t size) {
+  snprintf(out, size, "%s/tile-%06zu.bin", dir, t);
+}
+
+int es_sweep_checkpoint_load(const es_sweep *w, const char *dir, size_t t, double *values) {
+  char path[ES_ATOMIC_PATH];
+  tile_path(dir, t, path, sizeof path);
+  FILE *f = fopen(path, "rb");
+  if (!f) return 0;
+  size_t first, n, vpp = es_sweep_values_per_point(w);
+  es_sweep_tile_range(w, t, &first, &n);
+  char m[8];
+  uint64_t head[4], want[4] = {w->key, (uint64_t)t, (uint64_t)n, (uint64_t)vpp}, sum;
+  int ok = fread(m, 1, 8, f) == 8 && !memcmp(m, magic, 8) && fread(head, sizeof head, 1, f) == 1 &&
+           !memcmp(head, want, sizeof head) && fread(values, sizeof(double), n * vpp, f) == n * vpp &&
+           fread(&sum, sizeof sum, 1, f) == 1 && fgetc(f) == EOF;
+  fclose(f);
+  if (!ok) return 0;
+  uint64_t h = fnv(fnv(fnv(FNV0, m, 8), head, sizeof head), values, sizeof(double) * n * vpp);
+  return h == sum;
+}
+
+es_status es_sweep_checkpoint_store(const es_sweep *w, const char *dir, size_t t,
+                                    const double *values, es_err *err) {
+  char path[ES_ATOMIC_PATH];
+  tile_path(dir, t, path, sizeof path);
+  size_t first, n, vpp = es_sweep_values_per_point(w);
+  es_sweep_tile_range(w, t, &first, &n);
+  uint64_t head[4] = {w->key, (uint64_t)t, (uint64_t)n, (uint64_t)vpp};
+  uint64_t h = fnv(fnv(fnv(FNV0, magic, 8), head, sizeof head), values, sizeof(double) * n * vpp);
+  es_atomic a;
+  FILE *f;
+  es_status s = es_atomic_begin_stream(&a, path, "--checkpoint", NULL, &f, err);
+  if (s != ES_OK) return s;
+  fwrite(magic, 1, 8, f);
+  fwrite(head, sizeof head, 1, f);
+  fwrite(values, sizeof(double), n * vpp, f);
+  fwrite(&h, sizeof h, 1, f);
+  s = es_atomic_commit(&a, err);
+  es_atomic_abort(&a);
+  return s;
+}
+
+/* ---- the result ---------------------------------------------------------------------- */
+static es_status column(es_h5 *h, const char *name, const double *values, size_t np, size_t vpp,
+                        size_t off, size_t width, int as_int8, const char *units, es_err *err) {
+  size_t count = np * width;
+  double *buf = malloc(sizeof(double) * (count ? count : 1));
+  signed char *b8 = as_int8 ? malloc(count ? count : 1) : NULL;
+  if (!buf || (as_int8 && !b8)) {
+    free(buf);
+    free(b8);
+    return es_err_set(err, ES_ENOMEM, "es_sweep_write", "out of memory");
+  }
+  for (size_t i = 0; i < np; i++)
+    for (size_t j = 0; j < width; j++) buf[i * width + j] = values[i * vpp + off + 3 * j];
+  size_t dims[2] = {np, width};
+  es_status s;
+  if (as_int8) {
+    for (size_t i = 0; i < count; i++) b8[i] = (signed char)buf[i];
+    s = es_h5_write_int8(h, name, b8, width > 1 ? 2 : 1, dims, units, err);
+  } else {
+    s = es_h5_write_double(h, name, buf, width > 1 ? 2 : 1, dims, units, err);
+  }
+  free(buf);
+  free(b8);
+  return s;
+}
+
+es_status es_sweep_write(const es_sweep *w, const double *values, es_h5 *h, es_err *err) {
+  es_status s = ES_OK;
+  char axes[256] = "";
+  double shape[ES_SWEEP_AXES];
+  for (int a = 0; s == ES_OK && a < w->naxes; a++) {
+    const es_sweep_axis *ax = &w->axis[a];
+    double *v = malloc(sizeof(double) * (size_t)ax->count);
+    if (!v) return es_err_set(err, ES_ENOMEM, "es_sweep_write", "out of memory");
+    for (int j = 0; j < ax->count; j++) v[j] = axis_value(ax, j);
+    char name[64];
+    snprintf(name, sizeof name, "/axes/%s", ax->name);
+    size_t dims[1] = {(size_t)ax->count};
+    s = es_h5_write_double(h, name, v, 1, dims, kinds[ax->kind].unit, err);
+    free(v);
+    size_t len = strlen(axes);
+    snprintf(axes + len, sizeof axes - len, "%s%s", a ? "," : "", ax->name);
+    shape[a] = ax->count;
+  }
+  size_t dn[1] = {(size_t)w->naxes}, np = w->npoints, vpp = es_sweep_values_per_point(w);
+  if (s == ES_OK) s = es_h5_write_double(h, "/grid_shape", shape, 1, dn, "points", err);
+  if (s == ES_OK) s = es_h5_attr_text(h, "/", "axes", axes, err);
+  if (s == ES_OK)
+    s = es_h5_attr_text(h, "/", "point_order", "row-major over the axes, the last fastest", err);
+  if (s == ES_OK) s = es_h5_attr_text(h, "/", "method", w->method == ES_SWEEP_DNS ? "dns" : "phase", err);
+  if (s == ES_OK) s = column(h, "/dGamma", values, np, vpp, V_DGAMMA, 1, 0, "rad/(1/omega)", err);
+  if (s == ES_OK) s = column(h, "/dphi_star", values, np, vpp, V_DPHI_STAR, 1, 0, "rad", err);
+  if (s == ES_OK) s = column(h, "/Omega", values, np, vpp, V_OMEGA, 1, 0, "omega", err);
+  if (s == ES_OK)
+    s = column(h, "/state", values, np, vpp, V_STATE, 1, 1,
+               "0 in-phase, 1 anti-phase, 2 intermediate, -2 not computed (overlap or premise)",
+               err);
+  if (s == ES_OK) s = column(h, "/n_stable", values, np, vpp, V_NSTABLE, 1, 0, "1", err);
+  if (s == ES_OK && w->method == ES_SWEEP_DNS) {
+    size_t nr[1] = {(size_t)w->nruns};
+    s = es_h5_write_double(h, "/dphi0", w->dphi0, 1, nr, "rad", err);
+    size_t R = (size_t)w->nruns;
+    if (s == ES_OK) s = column(h, "/final_dphi", values, np, vpp, V_PHASE, R, 0, "rad", err);
+    if (s == ES_OK) s = column(h, "/sync_time", values, np, vpp, V_PHASE + 1, R, 0, "1/omega", err);
+    if (s == ES_OK)
+      s = column(h, "/state_dns", values, np, vpp, V_PHASE + 2, R, 1,
+                 "locked state of each run by the 0.1 rad rule, -1 not locked", err);
+    if (s == ES_OK)
+      s = column(h, "/agreement", values, np, vpp, V_PHASE + 3 * R, 1, 0,
+                 "fraction of runs ending within 0.1 rad of the phase model's end", err);
+  }
+  return s == ES_OK ? ES_OK : es_err_chain(err, "es_sweep_write");
+}

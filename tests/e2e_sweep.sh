@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# bin/sweep on Open MPI: the same bytes without mpirun and on 1, 2, 3 ranks
+# (and 1 or 2 threads), the phase sweep equal to bin/statemap cell for cell,
+# kill-and-resume from --checkpoint giving the bytes of an uninterrupted run,
+# stale and damaged checkpoint tiles recomputed, --dry-run, bad input.
+# Skipped (with a message) where MPI is not installed.
+set -u
+cd "$(dirname "$0")/.."
+BUILD=${BUILD:-build}
+BIN=${BINDIR:-bin}
+ok() { echo "ok - $*"; }
+nok() { echo "not ok - $*"; }
+check() { local what=$1; shift; if "$@"; then ok "$what"; else nok "$what"; fi; }
+if ! command -v mpicc > /dev/null || ! command -v mpirun > /dev/null; then
+  ok "# SKIP sweep: Open MPI is not installed (make sweep installs it as root)"
+  exit 0
+fi
+if ! MAKEFLAGS= make -s --no-print-directory BUILD="$BUILD" BINDIR="$BIN" sweep > /dev/null 2>&1; then
+  nok "make sweep failed"; exit 1
+fi
+tmp=$(mktemp -d)
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done; rm -rf "$tmp"; }
+trap cleanup EXIT
+mpi() { local n=$1; shift; mpirun --allow-run-as-root --oversubscribe -np "$n" "$@"; }
+grid=(--axis theta1=0:90deg:4 --axis theta2=0:180deg:7 --d-over-l 3 --tile 5)
+
+# ---- the same bytes at any rank and thread count -----------------------------------
+OMP_NUM_THREADS=2 "$BIN"/sweep -q "${grid[@]}" -o "$tmp/plain.h5" > /dev/null
+for n in 1 2 3; do
+  OMP_NUM_THREADS=1 mpi "$n" "$BIN"/sweep -q "${grid[@]}" -o "$tmp/r$n.h5" > /dev/null 2>&1
+  check "phase sweep on $n rank(s): the same bytes as without mpirun" cmp -s "$tmp/plain.h5" "$tmp/r$n.h5"
+done
+"$BIN"/statemap -q --n-theta1 4 --n-theta2 7 --d-over-l 3 -o "$tmp/map.h5" > /dev/null
+check "phase sweep: dGamma equal to bin/statemap's, cell for cell" bash -c "
+  cmp -s <(h5dump -d /dGamma -b LE -o /dev/stdout '$tmp/map.h5' 2>/dev/null) \
+         <(h5dump -d /dGamma -b LE -o /dev/stdout '$tmp/plain.h5' 2>/dev/null)"
+check "phase sweep: state equal to bin/statemap's" bash -c "
+  cmp -s <(h5dump -d /state -b LE -o /dev/stdout '$tmp/map.h5' 2>/dev/null) \
+         <(h5dump -d /state -b LE -o /dev/stdout '$tmp/plain.h5' 2>/dev/null)"
+
+# ---- kill and resume (direct simulations, one point a tile) --------------------------
+dns=(-q --method dns --axis theta1=0:90deg:3 --axis theta2=0:90deg:2 --d-over-l 2.5
+     --coupling-scale 10 --tmax 1500 --tile 1)
+OMP_NUM_THREADS=1 "$BIN"/sweep "${dns[@]}" -o "$tmp/dns_ref.h5" > /dev/null
+OMP_NUM_THREADS=1 mpi 2 "$BIN"/sweep "${dns[@]}" --checkpoint "$tmp/ck" -o "$tmp/dns.h5" > /dev/null 2>&1 &
+pid=$!
+pids+=("$pid")
+for _ in $(seq 200); do [ "$(ls "$tmp/ck" 2>/dev/null | grep -c '^tile-')" -ge 2 ] && break; sleep 0.05; done
+kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
+pkill -9 -f "sweep.*$tmp/ck" 2>/dev/null
+have=$(ls "$tmp/ck" | grep -c '^tile-')
+check "killed mid-run: some tiles kept ($have of 6), no output" [ "$have" -ge 1 -a ! -e "$tmp/dns.h5" ]
+OMP_NUM_THREADS=1 mpi 3 "$BIN"/sweep "${dns[@]}" --checkpoint "$tmp/ck" -o "$tmp/dns.h5" > "$tmp/out" 2>&1
+check "resumed on 3 ranks: tiles taken from the checkpoint" grep -q "tiles_from_checkpoint = [1-9]" "$tmp/out"
+check "resumed: the bytes of an uninterrupted run" cmp -s "$tmp/dns_ref.h5" "$tmp/dns.h5"
+
+# ---- stale and damaged checkpoints are recomputed, never merged -----------------------
+OMP_NUM_THREADS=1 "$BIN"/sweep -q --method dns --axis theta1=0:90deg:3 --axis theta2=0:90deg:2 \
+  --d-over-l 2.5 --coupling-scale 11 --tmax 1500 --tile 1 --checkpoint "$tmp/ck" \
+  -o "$tmp/stale.h5" > "$tmp/out" 2>&1
+check "other parameters, same checkpoint: every tile recomputed" grep -q "tiles_from_checkpoint = 0" "$tmp/out"
+OMP_NUM_THREADS=1 "$BIN"/sweep -q --method dns --axis theta1=0:90deg:3 --axis theta2=0:90deg:2 \
+  --d-over-l 2.5 --coupling-scale 11 --tmax 1500 --tile 1 -o "$tmp/stale_ref.h5" > /dev/null 2>&1
+check "other parameters: the result of a fresh run" cmp -s "$tmp/stale.h5" "$tmp/stale_ref.h5"
+f=$(ls "$tmp"/ck/tile-* | head -1)
+printf '\x01' | dd of="$f" bs=1 seek=60 conv=notrunc status=none
+truncate -s 50 "$(ls "$tmp"/ck/tile-* | tail -1)"
+OMP_NUM_THREADS=1 "$BIN"/sweep -q --method dns --axis theta1=0:90deg:3 --axis theta2=0:90deg:2 \
+  --d-over-l 2.5 --coupling-scale 11 --tmax 1500 --tile 1 --checkpoint "$tmp/ck" \
+  -o "$tmp/fixed.h5" > "$tmp/out" 2>&1
+check "a damaged and a truncated tile: recomputed (4 of 6 from the checkpoint)" \
+  grep -q "tiles_from_checkpoint = 4" "$tmp/out"
+check "damaged tiles: the result of a fresh run" cmp -s "$tmp/fixed.h5" "$tmp/stale_ref.h5"
+
+# ---- dry run and bad input ------------------------------------------------------------
+"$BIN"/sweep "${grid[@]}" --dry-run > "$tmp/dry" 2>&1
+check "--dry-run: points, cost per point and core-hours" \
+  sh -c "grep -q 'points = 28' '$tmp/dry' && grep -q 'seconds_per_point = ' '$tmp/dry' && grep -q 'core_hours = ' '$tmp/dry'"
+bad() {
+  local name=$1 word=$2; shift 2
+  "$BIN"/sweep -q "$@" -o "$tmp/bad.h5" > /dev/null 2> "$tmp/err"
+  local rc=$?
+  check "$name: exit 2 (got $rc), names $word, no output" \
+    sh -c "[ $rc -eq 2 ] && grep -q -- '$word' '$tmp/err' && [ ! -e '$tmp/bad.h5' ]"
+}
+bad "unknown axis" "--axis" --axis foo=0:1:3
+bad "no axis" "--axis"
+bad "COUNT not a number" "--axis theta1" --axis theta1=0:1:x
+bad "axis twice" "given twice" --axis mu=1:2:2 --axis mu=1:3:2
+bad "d and d-over-l" "not both" --axis d=50:60:2 --axis d-over-l=2:3:2
+bad "--dphi0-list with phase" "--dphi0-list" --axis mu=1:2:2 --dphi0-list 0.5
+bad "--tile 0" "--tile" --axis mu=1:2:2 --tile 0
