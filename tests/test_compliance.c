@@ -297,6 +297,37 @@ static void test_self_dynamic(void **state) {
   }
 }
 
+/* es_compliance_matrix_batch is es_compliance_matrix bit for bit: random
+ * orientations and distances (near the overlap limit to the far path at
+ * d/l >= 8), extensions over the range a cycle visits and beyond, batch
+ * lengths 1..9 (chunks and remainders). */
+static void test_matrix_batch_bitwise(void **state) {
+  (void)state;
+  double X1[9], X2[9], M[9][4];
+  long checked = 0, far = 0;
+  for (int trial = 0; trial < 600; trial++) {
+    double dl = trial % 7 == 6 ? 8.0 + 100.0 * lcg_uniform() : 1.6 + 5.0 * lcg_uniform();
+    es_pair g = paper_pair(M_PI * lcg_uniform(), M_PI * lcg_uniform(), dl);
+    if (es_compliance_check_separation(&g, g.theta1, g.theta2, g.d, NULL) != ES_OK) continue;
+    int n = 1 + trial % 9;
+    for (int p = 0; p < n; p++) {
+      X1[p] = 6.0 * lcg_uniform() - 3.0;
+      X2[p] = 6.0 * lcg_uniform() - 3.0;
+    }
+    es_compliance_matrix_batch(&g, n, X1, X2, M);
+    for (int p = 0; p < n; p++) {
+      double R[4];
+      es_compliance_matrix(&g, X1[p], X2[p], R);
+      assert_memory_equal(M[p], R, sizeof R);
+      checked++;
+      far += es_compliance_uses_far(&g);
+    }
+  }
+  assert_true(far > 0 && far < checked);
+  ES_LOG("batched M: %ld matrices (%ld on the far path) bit for bit equal to one-by-one",
+         checked, far);
+}
+
 static void test_inverse(void **state) {
   (void)state;
   double M[4] = {2, 1, 1, 3}, Mi[4];
@@ -380,7 +411,7 @@ int main(void) {
       cmocka_unit_test(test_far_large),           cmocka_unit_test(test_crossover),
       cmocka_unit_test(test_overlap),             cmocka_unit_test(test_far_accuracy),
       cmocka_unit_test(test_far_convergence),     cmocka_unit_test(test_paper_self),
-      cmocka_unit_test(test_self_dynamic),        cmocka_unit_test(test_inverse),
+      cmocka_unit_test(test_self_dynamic),        cmocka_unit_test(test_inverse), cmocka_unit_test(test_matrix_batch_bitwise),
       cmocka_unit_test(test_force),               cmocka_unit_test(test_timing),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -285,6 +285,43 @@ static void test_mixed_difference(void **state) {
  * independent integral forms of es_greens_bessel_derivs (8ε), on 20000
  * random X in [0, 64) and a log sweep to 1e15; continuous across the table
  * intervals and the switch to the series at X = 64; NaN and ∞ handled. */
+/* The batched pair is the one-by-one pair bit for bit (same operations in
+ * the same order per value), for every batch length 1..30 (chunks of the
+ * vector width and their remainders), both branches (table X < 64 and
+ * series), the table-interval edges, 0, NaN and ∞ mixed in one batch. */
+static void test_bessel_batch_bitwise(void **state) {
+  (void)state;
+  uint64_t st = 11;
+  double X[30], b0[30], bj[30];
+  long checked = 0;
+  for (int trial = 0; trial < 400; trial++) {
+    int n = 1 + trial % 30;
+    for (int q = 0; q < n; q++) {
+      st = st * 6364136223846793005ull + 1442695040888963407ull;
+      double u = (double)(st >> 11) / 9007199254740992.0;
+      int kind = (int)(st >> 3) % 8;
+      X[q] = kind < 4   ? 80.0 * u                          /* both branches */
+             : kind == 4 ? 0.5 * (int)(128 * u)              /* interval edges */
+             : kind == 5 ? nextafter(64.0, kind == 5 && u < 0.5 ? 0.0 : 100.0)
+             : kind == 6 ? 64.0 * pow(10.0, 10 * u)          /* deep series */
+                         : (u < 0.25 ? 0.0 : u < 0.5 ? NAN : u < 0.75 ? INFINITY : 1e-300);
+    }
+    es_greens_bessel_i0_j_batch(n, X, b0, bj);
+    for (int q = 0; q < n; q++) {
+      double i0, j;
+      es_greens_bessel_i0_j(X[q], &i0, &j);
+      if (isnan(i0)) {
+        assert_true(isnan(b0[q]) && isnan(bj[q]));
+      } else {
+        assert_memory_equal(&b0[q], &i0, sizeof i0);
+        assert_memory_equal(&bj[q], &j, sizeof j);
+      }
+      checked++;
+    }
+  }
+  ES_LOG("batched i0, j: %ld values bit for bit equal to one-by-one", checked);
+}
+
 static void test_fast_bessel(void **state) {
   (void)state;
   uint64_t st = 7;
@@ -354,7 +391,7 @@ int main(void) {
       cmocka_unit_test(test_far_field),       cmocka_unit_test(test_extreme),
       cmocka_unit_test(test_isotropy),        cmocka_unit_test(test_bessel_derivs),
       cmocka_unit_test(test_kernel_dd),       cmocka_unit_test(test_mixed_difference),
-      cmocka_unit_test(test_fast_bessel),     cmocka_unit_test(test_timing),
+      cmocka_unit_test(test_fast_bessel), cmocka_unit_test(test_bessel_batch_bitwise),     cmocka_unit_test(test_timing),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -119,6 +119,63 @@ void es_compliance_matrix(const es_pair *g, double X1, double X2, double M[4]) {
   M[3] = es_compliance_self(g, X2);
 }
 
+/* The expressions below are those of es_greens_kernel_radial (self),
+ * es_greens_kernel_project and es_compliance_cross_direct, operation for
+ * operation; only the Bessel pairs of up to CB points (six a point) are
+ * evaluated as one batch. */
+#define CB 4
+static void matrix_chunk(const es_pair *g, int n, const double *X1, const double *X2,
+                         double (*M)[4]) {
+  const es_elastic *m = &g->medium;
+  double nu = m->nu, C = (1.0 + m->nu) / (sqrt(2.0 * M_PI) * m->E * m->sigma);
+  double s4 = 4.0 * m->sigma * m->sigma, K0 = es_greens_kernel_origin(m);
+  int far = es_compliance_uses_far(g), per = far ? 2 : 6;
+  double Xb[6 * CB], i0[6 * CB], j[6 * CB], x[4 * CB], y[4 * CB];
+  const double *e1 = g->e1, *e2 = g->e2;
+  static const int S[4] = {1, -1, 1, -1}, T[4] = {1, -1, -1, 1};
+  for (int p = 0; p < n; p++) {
+    double *X = Xb + per * p, *xp = x + 4 * p, *yp = y + 4 * p;
+    double r1 = g->l + X1[p], r2 = g->l + X2[p];
+    X[0] = r1 * r1 / (4.0 * m->sigma * m->sigma);
+    X[1] = r2 * r2 / (4.0 * m->sigma * m->sigma);
+    double a1 = 0.5 * (g->l + X1[p]), a2 = 0.5 * (g->l + X2[p]);
+    for (int k = 0; k < 4 && !far; k++) {
+      xp[k] = -g->d + S[k] * a1 * e1[0] - T[k] * a2 * e2[0];
+      yp[k] = S[k] * a1 * e1[1] - T[k] * a2 * e2[1];
+      X[2 + k] = (xp[k] * xp[k] + yp[k] * yp[k]) / s4;
+    }
+  }
+  es_greens_bessel_i0_j_batch(per * n, Xb, i0, j);
+  double ab = e1[0] * e2[0] + e1[1] * e2[1];
+  for (int p = 0; p < n; p++) {
+    const double *X = Xb + per * p, *b0 = i0 + per * p, *bj = j + per * p;
+    const double *xp = x + 4 * p, *yp = y + 4 * p;
+    for (int q = 0; q < 2; q++) {
+      double i1 = X[q] * bj[q];
+      double kpar = C * ((1.0 - 0.5 * nu) * b0[q] + 0.5 * nu * i1);
+      M[p][3 * q] = 2.0 * (K0 - kpar);
+    }
+    if (far) {
+      M[p][1] = M[p][2] = es_compliance_cross_far(g, X1[p], X2[p]);
+      continue;
+    }
+    double sum = 0.0;
+    for (int k = 0; k < 4; k++) {
+      double ar = e1[0] * xp[k] + e1[1] * yp[k], br = e2[0] * xp[k] + e2[1] * yp[k];
+      double v = ((1.0 - 0.5 * nu) * b0[2 + k] - 0.5 * nu * X[2 + k] * bj[2 + k]) * ab +
+                 nu * bj[2 + k] / s4 * ar * br;
+      sum += S[k] * T[k] * (C * v);
+    }
+    M[p][1] = sum;
+    M[p][2] = sum; /* reciprocity */
+  }
+}
+
+void es_compliance_matrix_batch(const es_pair *g, int n, const double *X1, const double *X2,
+                                double (*M)[4]) {
+  for (int p = 0; p < n; p += CB) matrix_chunk(g, n - p < CB ? n - p : CB, X1 + p, X2 + p, M + p);
+}
+
 es_status es_compliance_inverse(const double M[4], double Minv[4], es_err *err) {
   const char *fn = "es_compliance_inverse";
   double det = M[0] * M[3] - M[1] * M[2];

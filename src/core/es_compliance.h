@@ -47,6 +47,13 @@ double es_compliance_cross_far(const es_pair *g, double X1, double X2);
 double es_compliance_cross_asymptotic(const es_pair *g, double X1, double X2);
 /* M(X1, X2) as M[0..3] = {M11, M12, M21, M22}. */
 void es_compliance_matrix(const es_pair *g, double X1, double X2, double M[4]);
+/* M(X1[p], X2[p]) for n points p (extensions [µm]) as M[p][0..3], the
+ * kernel evaluations of all of them (two self and four cross terms a point)
+ * computed as one batch (es_greens_bessel_i0_j_batch) so that they overlap:
+ * bit for bit equal to n calls of es_compliance_matrix. The far-field path
+ * (es_compliance_uses_far) is taken as there. */
+void es_compliance_matrix_batch(const es_pair *g, int n, const double *X1, const double *X2,
+                                double (*M)[4]);
 /* Inverse of a 2x2 matrix; ES_EINVAL ("singular compliance matrix ... (cells
  * too close?)") if it is singular or not finite: a geometry problem. */
 es_status es_compliance_inverse(const double M[4], double Minv[4], es_err *err);

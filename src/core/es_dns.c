@@ -13,29 +13,80 @@ typedef struct {
   es_err *err;
 } rhs_ctx;
 
-static int rhs(double t, const double q[], double dq[], void *vctx) {
-  (void)t;
-  rhs_ctx *x = vctx;
-  const es_dns_config *c = x->c;
+/* dq from the state q and M⁻¹ at its extensions (the one place the model's
+ * right-hand side is written). */
+static void force(const es_dns_config *c, const double q[4], const double Mi[4], double dq[4]) {
   double X1 = q[0], X2 = q[2];
-  double Mi[4];
-  if (c->geometry == ES_GEOMETRY_FROZEN) {
-    memcpy(Mi, x->Minv_frozen, sizeof Mi);
-  } else {
-    double M[4];
-    es_compliance_matrix(c->pair, X1, X2, M);
-    if (es_compliance_inverse(M, Mi, x->err) != ES_OK) {
-      x->status = ES_EFAIL;
-      return GSL_EBADFUNC;
-    }
-  }
   double F1 = (Mi[0] * X1 + c->scale * Mi[1] * X2) / c->k;
   double F2 = (Mi[3] * X2 + c->scale * Mi[2] * X1) / c->k;
   dq[0] = q[1];
   dq[1] = c->mu * (1 - q[1] * q[1]) * q[1] - q[0] - F1;
   dq[2] = q[3];
   dq[3] = c->mu * (1 - q[3] * q[3]) * q[3] - q[2] - F2;
+}
+
+/* M⁻¹ at the extensions of n states qs[p] (n <= 2): the frozen matrix, or
+ * the dynamic M(X1, X2) of all of them in one batch of kernel evaluations. */
+static int minv(rhs_ctx *x, int n, const double *const qs[], double Mi[][4]) {
+  const es_dns_config *c = x->c;
+  if (c->geometry == ES_GEOMETRY_FROZEN) {
+    for (int p = 0; p < n; p++) memcpy(Mi[p], x->Minv_frozen, sizeof Mi[p]);
+    return 0;
+  }
+  double X1[2], X2[2], M[2][4];
+  for (int p = 0; p < n; p++) {
+    X1[p] = qs[p][0];
+    X2[p] = qs[p][2];
+  }
+  es_compliance_matrix_batch(c->pair, n, X1, X2, M);
+  for (int p = 0; p < n; p++)
+    if (es_compliance_inverse(M[p], Mi[p], x->err) != ES_OK) {
+      x->status = ES_EFAIL;
+      return 1;
+    }
+  return 0;
+}
+
+static int rhs(double t, const double q[], double dq[], void *vctx) {
+  (void)t;
+  rhs_ctx *x = vctx;
+  double Mi[1][4];
+  const double *qs[1] = {q};
+  if (minv(x, 1, qs, Mi)) return GSL_EBADFUNC;
+  force(x->c, q, Mi[0], dq);
   return GSL_SUCCESS;
+}
+
+/* One classical RK4 step q -> qn with k1 = f(q) given, and dqn = f(qn).
+ * The stages' extensions X = (q[0], q[2]) move with the velocities, which
+ * the previous stage already holds (f(q)[0] = q[1]): stages 2 and 3 need
+ * only q and k1, stage 4 and the next step's first only k2 and k3. So M is
+ * needed in two rounds of two points (twelve kernel evaluations each, in one
+ * batch) rather than four rounds of one. The values and the operations on
+ * them are those of the plain stage-by-stage loop. */
+static int rk4_step(rhs_ctx *x, const double q[4], const double k1[4], double h, double qn[4],
+                    double dqn[4]) {
+  const es_dns_config *c = x->c;
+  double t2[4], t3[4], t4[4], k2[4], k3[4], k4[4], Mi[2][4];
+  for (int i = 0; i < 4; i++) t2[i] = q[i] + 0.5 * h * k1[i];
+  t3[0] = q[0] + 0.5 * h * t2[1]; /* k2[0] = t2[1] */
+  t3[2] = q[2] + 0.5 * h * t2[3];
+  const double *r1[2] = {t2, t3};
+  if (minv(x, 2, r1, Mi)) return 1;
+  force(c, t2, Mi[0], k2);
+  t3[1] = q[1] + 0.5 * h * k2[1];
+  t3[3] = q[3] + 0.5 * h * k2[3];
+  force(c, t3, Mi[1], k3);
+  for (int i = 0; i < 4; i++) t4[i] = q[i] + h * k3[i];
+  qn[0] = q[0] + h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + t4[1]); /* k4[0] = t4[1] */
+  qn[2] = q[2] + h / 6 * (k1[2] + 2 * k2[2] + 2 * k3[2] + t4[3]);
+  const double *r2[2] = {t4, qn};
+  if (minv(x, 2, r2, Mi)) return 1;
+  force(c, t4, Mi[0], k4);
+  qn[1] = q[1] + h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1]);
+  qn[3] = q[3] + h / 6 * (k1[3] + 2 * k2[3] + 2 * k3[3] + k4[3]);
+  force(c, qn, Mi[1], dqn);
+  return 0;
 }
 
 static es_status push(es_dns_result *r, double t, double dphi, es_err *err) {
@@ -138,18 +189,11 @@ es_status es_dns_run(const es_dns_config *c, const es_limitcycle *lc, es_dns_res
   if (rhs(0, q, dq, &x) != GSL_SUCCESS) return es_err_chain(err, fn);
 
   if (c->method == ES_DNS_RK4) {
-    double h = c->dt, k1[4], k2[4], k3[4], k4[4], tmp[4], qn[4], dqn[4];
+    double h = c->dt, k1[4], qn[4], dqn[4];
     size_t nsteps = (size_t)ceil(c->tmax / h - 1e-9);
     memcpy(k1, dq, sizeof k1);
     for (size_t step = 0; step < nsteps && s == ES_OK; step++) {
-      for (int i = 0; i < 4; i++) tmp[i] = q[i] + 0.5 * h * k1[i];
-      if (rhs(t, tmp, k2, &x)) break;
-      for (int i = 0; i < 4; i++) tmp[i] = q[i] + 0.5 * h * k2[i];
-      if (rhs(t, tmp, k3, &x)) break;
-      for (int i = 0; i < 4; i++) tmp[i] = q[i] + h * k3[i];
-      if (rhs(t, tmp, k4, &x)) break;
-      for (int i = 0; i < 4; i++) qn[i] = q[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
-      if (rhs(t + h, qn, dqn, &x)) break;
+      if (rk4_step(&x, q, k1, h, qn, dqn)) break;
       /* the two cells' crossings inside one step are handled in time order */
       double tc[2] = {NAN, NAN};
       for (int cell = 0; cell < 2; cell++) {

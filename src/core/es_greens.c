@@ -104,6 +104,89 @@ static inline void bessel_i0_j(double X, double *i0, double *j) {
 
 void es_greens_bessel_i0_j(double X, double *i0, double *j) { bessel_i0_j(X, i0, j); }
 
+/* ---- batched ĩ0, j ---------------------------------------------------------
+ * One right-hand side of the dynamic DNS needs six independent pairs. One by
+ * one, each Horner chain waits on its own multiply-add latency (~42 ns a
+ * pair); here the chains of up to BATCH values advance together, ĩ0 and j of
+ * one value side by side in a two-lane vector, so the latencies overlap.
+ * Per value the operations and their order are those of bessel_i0_j
+ * (a = a s + c_k, k descending; the same s, the same asymptotic series): the
+ * results are bit for bit the same. ft_cj holds ft_c0/ft_c1 interleaved, so
+ * one 16-byte load fetches both coefficients. */
+#define BATCH 6
+#if defined(__GNUC__)
+#define ES_ALIGN16 __attribute__((aligned(16)))
+#else
+#define ES_ALIGN16
+#endif
+static double ft_cj[FT_N][FT_K][2] ES_ALIGN16; /* 16-byte rows: aligned vector loads */
+static pthread_once_t ft_cj_once = PTHREAD_ONCE_INIT;
+
+static void ft_cj_init(void) {
+  pthread_once(&ft_once, ft_init);
+  for (int iv = 0; iv < FT_N; iv++)
+    for (int k = 0; k < FT_K; k++) {
+      ft_cj[iv][k][0] = ft_c0[iv][k];
+      ft_cj[iv][k][1] = ft_c1[iv][k];
+    }
+}
+
+#if defined(__GNUC__)
+typedef double es_v2d __attribute__((vector_size(16)));
+#endif
+
+/* n <= BATCH values; lanes at X >= FT_XMAX (or NaN) take the series. */
+static void bessel_i0_j_chunk(int n, const double *X, double *i0, double *j) {
+  int iv[BATCH], far[BATCH];
+  double s[BATCH];
+  for (int q = 0; q < BATCH; q++) {
+    double x = q < n ? X[q] : 0.0;
+    far[q] = !(x < FT_XMAX);
+    iv[q] = far[q] ? 0 : (int)(2.0 * x);
+    s[q] = far[q] ? 0.0 : x - (0.5 * iv[q] + 0.25);
+  }
+#if defined(__GNUC__)
+  es_v2d acc[BATCH], sv[BATCH];
+  for (int q = 0; q < BATCH; q++) {
+    sv[q] = (es_v2d){s[q], s[q]};
+    acc[q] = *(const es_v2d *)ft_cj[iv[q]][FT_K - 1];
+  }
+  for (int k = FT_K - 2; k >= 0; k--) {
+#pragma GCC unroll 6
+    for (int q = 0; q < BATCH; q++) acc[q] = acc[q] * sv[q] + *(const es_v2d *)ft_cj[iv[q]][k];
+  }
+  for (int q = 0; q < n; q++) {
+    i0[q] = acc[q][0];
+    j[q] = acc[q][1];
+  }
+#else
+  double a[BATCH], b[BATCH];
+  for (int q = 0; q < BATCH; q++) {
+    a[q] = ft_cj[iv[q]][FT_K - 1][0];
+    b[q] = ft_cj[iv[q]][FT_K - 1][1];
+  }
+  for (int k = FT_K - 2; k >= 0; k--)
+    for (int q = 0; q < BATCH; q++) {
+      a[q] = a[q] * s[q] + ft_cj[iv[q]][k][0];
+      b[q] = b[q] * s[q] + ft_cj[iv[q]][k][1];
+    }
+  for (int q = 0; q < n; q++) {
+    i0[q] = a[q];
+    j[q] = b[q];
+  }
+#endif
+  for (int q = 0; q < n; q++)
+    if (far[q]) bessel_i0_j(X[q], &i0[q], &j[q]);
+}
+
+void es_greens_bessel_i0_j_batch(int n, const double *X, double *i0, double *j) {
+  pthread_once(&ft_cj_once, ft_cj_init);
+  for (int q = 0; q < n; q += BATCH) {
+    int m = n - q < BATCH ? n - q : BATCH;
+    bessel_i0_j_chunk(m, X + q, i0 + q, j + q);
+  }
+}
+
 void es_greens_point(const es_elastic *m, double x, double y, double G[3]) {
   double r2 = x * x + y * y, r = sqrt(r2);
   double c = (1.0 + m->nu) / (2.0 * M_PI * m->E);

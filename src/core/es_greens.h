@@ -40,6 +40,10 @@ void es_greens_bessel_derivs(double X, double f[6]);
 /* The hot-path pair ĩ0(X), j(X) = ĩ1(X)/X (X >= 0) behind every closed-form
  * kernel call: tables + asymptotic series, a few ulps from GSL. */
 void es_greens_bessel_i0_j(double X, double *i0, double *j);
+/* The same pair for n independent arguments X[0..n-1] >= 0, evaluated
+ * together so that their latencies overlap: bit for bit equal to n calls of
+ * es_greens_bessel_i0_j (same operations in the same order per value). */
+void es_greens_bessel_i0_j_batch(int n, const double *X, double *i0, double *j);
 /* Second directional derivative (a·∇)(b·∇) of a·K(x, y)·b (closed form). */
 double es_greens_kernel_dd(const es_elastic *m, double x, double y,
                            const double a[2], const double b[2]);
