@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -53,6 +54,7 @@ typedef struct {
   double peer_seconds, peer_cell, max_rel_diff, max_star_diff;
   int states_agree;
   double dns_rate[3], dns_sim_rate[3]; /* steps/s, simulated time per s */
+  double dns_cpu_rate[3];              /* steps per second of this thread's CPU time */
   double load;
 } bench;
 
@@ -140,6 +142,14 @@ static es_status subset(const es_params *p, const es_limitcycle *lc, const es_pr
   return s;
 }
 
+/* CPU time of the calling thread: on shared cores the wall time of a
+ * single-threaded run mostly measures the other processes. */
+static double thread_cpu(void) {
+  struct timespec t;
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t) != 0) return NAN;
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 static es_status dns_rates(const es_params *p, const es_limitcycle *lc, bench *b, es_err *err) {
   es_pair g;
   es_params_pair(&g, p);
@@ -150,19 +160,21 @@ static es_status dns_rates(const es_params *p, const es_limitcycle *lc, bench *b
                        .geometry = v == 1 ? ES_GEOMETRY_FROZEN : ES_GEOMETRY_DYNAMIC,
                        .method = v == 2 ? ES_DNS_ADAPTIVE : ES_DNS_RK4, .dt = 0.1,
                        .rtol = 1e-12, .tmax = tmax, .dphi0 = 1.0};
-    double best = INFINITY;
+    double best = INFINITY, best_cpu = INFINITY;
     size_t steps = 0;
-    for (int r = 0; r < 3; r++) {
+    for (int r = 0; r < 5; r++) {
       es_dns_result res;
-      double t0 = es_cli_clock();
+      double t0 = es_cli_clock(), c0 = thread_cpu();
       es_status s = es_dns_run(&c, lc, &res, err);
-      double dt = es_cli_clock() - t0;
+      double dt = es_cli_clock() - t0, dc = thread_cpu() - c0;
       if (s != ES_OK) return s;
       steps = res.steps;
       es_dns_result_free(&res);
       best = fmin(best, dt);
+      best_cpu = fmin(best_cpu, dc);
     }
     b->dns_rate[v] = (double)steps / best;
+    b->dns_cpu_rate[v] = (double)steps / best_cpu;
     b->dns_sim_rate[v] = tmax / best;
   }
   return ES_OK;
@@ -241,6 +253,11 @@ static es_status write_h5(const char *path, const es_params *p, const bench *b, 
     s = es_h5_write_double(h, "/dns/rates", dns, 1, n6,
                            "steps/s (RK4 dynamic, RK4 frozen, adaptive dynamic), then simulated "
                            "time units per s (same order)", err);
+  size_t n3[1] = {3};
+  if (s == ES_OK)
+    s = es_h5_write_double(h, "/dns/cpu_rates", b->dns_cpu_rate, 1, n3,
+                           "steps per s of CPU time (RK4 dynamic, RK4 frozen, adaptive dynamic)",
+                           err);
   if (s == ES_OK) s = es_h5_write_double(h, "/peer/theta1", b->theta1, 1, nc, "rad", err);
   if (s == ES_OK) s = es_h5_write_double(h, "/peer/theta2", b->theta2, 1, nc, "rad", err);
   if (s == ES_OK) s = es_h5_write_double(h, "/peer/d", b->d, 1, nc, "um", err);
@@ -304,11 +321,13 @@ static es_status write_md(const char *path, const es_params *p, const bench *b, 
   fmt_t(t1, sizeof t1, maps_total);
   fprintf(f, "| both maps (goal <= 5 s on 2 cores) | %s | %s |\n", t1,
           maps_total <= 5 ? "goal met" : "goal missed");
-  fprintf(f, "\n| DNS, scene B, t = 25000 | steps/s | simulated time / s |\n|---|---|---|\n");
+  fprintf(f, "\n| DNS, scene B, t = 25000 (best of 5) | steps/s (wall) | steps/s (CPU time) | "
+          "simulated time / s (wall) |\n|---|---|---|---|\n");
   const char *dn[3] = {"RK4 dt = 0.1, dynamic geometry", "RK4 dt = 0.1, frozen geometry",
                        "adaptive rk8pd rtol 1e-12, dynamic"};
   for (int v = 0; v < 3; v++)
-    fprintf(f, "| %s | %.3g | %.3g |\n", dn[v], b->dns_rate[v], b->dns_sim_rate[v]);
+    fprintf(f, "| %s | %.3g | %.3g | %.3g |\n", dn[v], b->dns_rate[v], b->dns_cpu_rate[v],
+            b->dns_sim_rate[v]);
   fmt_t(t1, sizeof t1, b->cell_1core);
   fprintf(f, "\nNumPy/SciPy peer (tests/bench/statemap_peer.py: i0e/i1e kernel, nodal sums "
           "over all n² node pairs, brentq roots) on %d cells of the two maps:\n\n",
