@@ -32,12 +32,11 @@ for n in 1 2 3; do
   check "phase sweep on $n rank(s): the same bytes as without mpirun" cmp -s "$tmp/plain.h5" "$tmp/r$n.h5"
 done
 "$BIN"/statemap -q --n-theta1 4 --n-theta2 7 --d-over-l 3 -o "$tmp/map.h5" > /dev/null
-check "phase sweep: dGamma equal to bin/statemap's, cell for cell" bash -c "
-  cmp -s <(h5dump -d /dGamma -b LE -o /dev/stdout '$tmp/map.h5' 2>/dev/null) \
-         <(h5dump -d /dGamma -b LE -o /dev/stdout '$tmp/plain.h5' 2>/dev/null)"
-check "phase sweep: state equal to bin/statemap's" bash -c "
-  cmp -s <(h5dump -d /state -b LE -o /dev/stdout '$tmp/map.h5' 2>/dev/null) \
-         <(h5dump -d /state -b LE -o /dev/stdout '$tmp/plain.h5' 2>/dev/null)"
+raw() { h5dump -d "$2" -b LE -o "$3" "$1" > /dev/null 2>&1; }
+raw "$tmp/map.h5" /dGamma "$tmp/a.bin"; raw "$tmp/plain.h5" /dGamma "$tmp/b.bin"
+check "phase sweep: dGamma equal to bin/statemap's, cell for cell (bitwise)" cmp -s "$tmp/a.bin" "$tmp/b.bin"
+raw "$tmp/map.h5" /state "$tmp/a.bin"; raw "$tmp/plain.h5" /state "$tmp/b.bin"
+check "phase sweep: state equal to bin/statemap's" cmp -s "$tmp/a.bin" "$tmp/b.bin"
 
 # ---- kill and resume (direct simulations, one point a tile) --------------------------
 dns=(-q --method dns --axis theta1=0:90deg:3 --axis theta2=0:90deg:2 --d-over-l 2.5
