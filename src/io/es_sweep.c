@@ -351,6 +351,45 @@ es_status es_sweep_checkpoint_store(const es_sweep *w, const char *dir, size_t t
   return s;
 }
 
+void es_sweep_summarize(const es_sweep *w, const double *values, es_sweep_summary *sm) {
+  memset(sm, 0, sizeof *sm);
+  if (w->method != ES_SWEEP_DNS) return;
+  size_t vpp = es_sweep_values_per_point(w);
+  double agree = 0, all = 0, multi = 0, inter = 0, nolock = 0, pmulti = 0;
+  for (size_t i = 0; i < w->npoints; i++) {
+    const double *v = values + i * vpp;
+    if (v[V_STATE] == NOT_COMPUTED) continue;
+    sm->computed++;
+    double a = v[V_PHASE + 3 * w->nruns];
+    agree += a;
+    all += a == 1.0;
+    pmulti += v[V_NSTABLE] >= 2;
+    int clusters = 0, has_inter = 0, has_free = 0;
+    double seen[ES_SWEEP_RUNS];
+    for (int r = 0; r < w->nruns; r++) {
+      const double *b = v + V_PHASE + 3 * r;
+      if (b[2] < 0) {
+        has_free = 1;
+        continue;
+      }
+      has_inter |= b[2] == (double)ES_STATE_INTERMEDIATE;
+      int known = 0;
+      for (int c = 0; c < clusters; c++) known |= fabs(es_phase_wrap(b[0] - seen[c])) < 0.1;
+      if (!known) seen[clusters++] = b[0];
+    }
+    multi += clusters >= 2;
+    inter += has_inter;
+    nolock += has_free;
+  }
+  double n = sm->computed ? (double)sm->computed : 1.0;
+  sm->agree_all = all / n;
+  sm->agree_mean = agree / n;
+  sm->multistable = multi / n;
+  sm->intermediate = inter / n;
+  sm->not_locked = nolock / n;
+  sm->phase_multistable = pmulti / n;
+}
+
 /* ---- the result ---------------------------------------------------------------------- */
 static es_status column(es_h5 *h, const char *name, const double *values, size_t np, size_t vpp,
                         size_t off, size_t width, int as_int8, const char *units, es_err *err) {
@@ -421,6 +460,15 @@ es_status es_sweep_write(const es_sweep *w, const double *values, es_h5 *h, es_e
     if (s == ES_OK)
       s = column(h, "/agreement", values, np, vpp, V_PHASE + 3 * R, 1, 0,
                  "fraction of runs ending within 0.1 rad of the phase model's end", err);
+    es_sweep_summary sm;
+    es_sweep_summarize(w, values, &sm);
+    const struct { const char *name; double v; } at[] = {
+        {"points_computed", (double)sm.computed}, {"fraction_agree_all", sm.agree_all},
+        {"mean_agreement", sm.agree_mean},         {"fraction_multistable_dns", sm.multistable},
+        {"fraction_intermediate_dns", sm.intermediate}, {"fraction_not_locked", sm.not_locked},
+        {"fraction_multistable_phase", sm.phase_multistable}};
+    for (size_t i = 0; s == ES_OK && i < sizeof at / sizeof at[0]; i++)
+      s = es_h5_attr_double(h, "/", at[i].name, at[i].v, err);
   }
   return s == ES_OK ? ES_OK : es_err_chain(err, "es_sweep_write");
 }

@@ -88,6 +88,20 @@ int es_sweep_checkpoint_load(const es_sweep *w, const char *dir, size_t t, doubl
 es_status es_sweep_checkpoint_store(const es_sweep *w, const char *dir, size_t t,
                                     const double *values, es_err *err);
 
+/* What a simulation sweep found, over the points that were computed. */
+typedef struct {
+  size_t computed;            /* points with a result (not refused) */
+  double agree_all;           /* fraction whose every run ends where the phase model does */
+  double agree_mean;          /* mean over points of the fraction of such runs */
+  double multistable;         /* fraction whose locked runs end on >= 2 attractors (0.1 rad apart) */
+  double intermediate;        /* fraction with a run locked to an intermediate state */
+  double not_locked;          /* fraction with a run not locked by tmax */
+  double phase_multistable;   /* fraction the phase reduction gives >= 2 stable roots */
+} es_sweep_summary;
+
+/* Summary of a dns sweep's assembled values (zeros for a phase sweep). */
+void es_sweep_summarize(const es_sweep *w, const double *values, es_sweep_summary *s);
+
 /* Writes the assembled result (values of all points, in point order) to the
  * open output: /axes/<name> [unit], /grid_shape, and one dataset a result
  * (rank 1 over points, or rank 2 points x runs). */
