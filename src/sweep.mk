@@ -16,3 +16,32 @@ $(BUILD)/bin/sweep.o: src/bin/sweep.c | sweep-deps $(BUILD)/bin
 	OMPI_CC=$(CC) $(MPICC) $(CPPFLAGS) $(CFLAGS) -MMD -MP -c $< -o $@
 $(SWEEP_BIN): $(BUILD)/bin/sweep.o $(LIB) | $(BINDIR)
 	OMPI_CC=$(CC) $(MPICC) $(LDFLAGS) $< $(LIB) $(LDLIBS) -o $@
+
+# ---- make sweep-science: the simulation-verified state map at d/l = 2.5 -----------
+# Direct simulations from four initial phase differences a cell, at the
+# literal coupling (x1, 10-degree grid, tmax 1e5: ~0.5 core-hours), x10 and
+# x157 = 2 pi sigma^2 (5-degree grid; tmax 2e4 and 5e3). Checkpointed in
+# $(DATA)/sweep/*.ckpt: an interrupted run continues. SWEEP_NP ranks.
+SWEEP_NP  ?= 2
+SWEEP_DIR := $(DATA)/sweep
+# coupling:tmax:n_theta1:n_theta2
+SWEEP_RUNS := 1:100000:10:19 10:20000:19:37 157:5000:19:37
+es_sw = $(word $(2),$(subst :, ,$(filter $(1):%,$(SWEEP_RUNS))))
+.PHONY: sweep-science
+sweep-science: $(foreach r,$(SWEEP_RUNS),$(SWEEP_DIR)/dns_x$(firstword $(subst :, ,$(r))).h5) \
+               $(FIGDIR)/sweep_agreement.pdf $(FIGDIR)/sweep_agreement.png
+$(SWEEP_DIR)/dns_x%.h5: $(SWEEP_BIN) $(PARAMS)/paper.conf
+	$(Q)mkdir -p $(SWEEP_DIR) && OMP_NUM_THREADS=1 mpirun --allow-run-as-root --oversubscribe \
+	  -np $(SWEEP_NP) $(SWEEP_BIN) -q $(PAPER) --method dns --d-over-l 2.5 --coupling-scale $* \
+	  --axis theta1=0:90deg:$(call es_sw,$*,3) --axis theta2=0:180deg:$(call es_sw,$*,4) \
+	  --tmax $(call es_sw,$*,2) --tile 1 --checkpoint $(SWEEP_DIR)/dns_x$*.ckpt -o $@ > $@.log
+SWEEP_ATTRS := fraction_agree_all mean_agreement fraction_multistable_dns \
+               fraction_intermediate_dns fraction_not_locked fraction_multistable_phase
+$(SWEEP_DIR)/agreement.txt: $(foreach r,$(SWEEP_RUNS),$(SWEEP_DIR)/dns_x$(firstword $(subst :, ,$(r))).h5) $(ES_BIN)/h5cols
+	$(Q){ echo "# coupling $(SWEEP_ATTRS)"; for f in $(filter %.h5,$^); do \
+	  c=$${f##*_x}; printf '%s' "$${c%.h5}"; \
+	  for a in $(SWEEP_ATTRS); do printf ' %s' "$$($(ES_BIN)/h5cols --attr $$a $$f)"; done; echo; \
+	  done; } > $@.tmp && mv $@.tmp $@
+$(FIGDIR)/sweep_agreement.pdf $(FIGDIR)/sweep_agreement.png: $(FIGDIR)/sweep_agreement.%: \
+    figures/sweep_agreement.gp $(SWEEP_DIR)/agreement.txt $(ES_BIN)/pdfdate
+	$(Q)$(call es_gnuplot,$*,)
