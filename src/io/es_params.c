@@ -71,6 +71,10 @@ static const key_def keys[] = {
     {"d-min", 0, K_DOUBLE, F(d_min), 0, "um", "smallest distance"},
     {"d-max", 0, K_DOUBLE, F(d_max), 0, "um", "largest distance"},
     {"n-d", 0, K_INT, F(n_d), 0, "1", "number of log-spaced distances"},
+    {"D", 0, K_DOUBLE, F(noise_D), 0, "1/omega", "noise intensity on each cell's velocity equation (or --beat-cv)"},
+    {"beat-cv", 0, K_DOUBLE, F(beat_cv), 0, "1", "free cell's beat-interval CV, converted to --D by the phase diffusion"},
+    {"realisations", 0, K_INT, F(realisations), 0, "1", "Langevin realisations (at least 2)"},
+    {"seed", 0, K_INT, F(seed), 0, "1", "random seed of the Langevin streams (>= 0)"},
     {"at", 0, K_XY, F(at_x), 0, "um", "evaluation point X,Y"},
     {"input", 'i', K_TEXT, TXT(input), "", "input HDF5 file"},
     {"output", 'o', K_TEXT, TXT(output), "", "output HDF5 file"},
@@ -113,6 +117,10 @@ void es_params_default(es_params *p) {
   p->d_min = 40.0;
   p->d_max = 120.0;
   p->n_d = 33;
+  p->noise_D = NAN;
+  p->beat_cv = NAN;
+  p->realisations = 16;
+  p->seed = 1;
 }
 
 double es_params_stiffness(const es_params *p) {
@@ -366,7 +374,7 @@ static void print_help(const es_stage *st) {
     }
     printf("  %-22s %s", opt, help);
     if (*k->unit && strcmp(k->unit, "1")) printf(" [%s]", k->unit);
-    if (*def && !strcmp(k->name, "d-over-l")) printf(" (default: unset)");
+    if (*def && (!strcmp(k->name, "d-over-l") || !strcmp(def, "nan"))) printf(" (default: unset)");
     else if (*def) printf(" (default: %s)", def);
     printf("\n");
   }
@@ -545,6 +553,14 @@ es_status es_params_validate(const es_params *p, es_err *err) {
   CHECK(p->d_min > 0, "--d-min: %g must be positive [um]", p->d_min);
   CHECK(p->d_max > p->d_min, "--d-max: %g must be larger than --d-min %g", p->d_max, p->d_min);
   CHECK(p->n_d >= 2 && p->n_d <= 1000000, "--n-d: %d must lie in [2, 1000000]", p->n_d);
+  CHECK(isnan(p->noise_D) || p->noise_D >= 0, "--D: noise intensity %g must not be negative",
+        p->noise_D);
+  CHECK(isnan(p->beat_cv) || (p->beat_cv >= 0 && p->beat_cv <= 0.5),
+        "--beat-cv: %g must lie in [0, 0.5]", p->beat_cv);
+  CHECK(!(!isnan(p->noise_D) && !isnan(p->beat_cv)), "give --D or --beat-cv, not both");
+  CHECK(p->realisations >= 2 && p->realisations <= 1000000,
+        "--realisations: %d must lie in [2, 1000000]", p->realisations);
+  CHECK(p->seed >= 0, "--seed: %d must not be negative", p->seed);
   return ES_OK;
 }
 

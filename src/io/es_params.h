@@ -44,6 +44,10 @@ typedef struct {
   double d_min, d_max;      /* decay range [µm] */
   int n_d;                  /* decay points */
   double at_x, at_y;        /* greens --at point [µm] */
+  double noise_D;           /* noise intensity on each velocity equation [1/omega]; NAN unless given */
+  double beat_cv;           /* free cell's beat-interval CV (instead of noise_D); NAN unless given */
+  int realisations;         /* Langevin realisations */
+  int seed;                 /* Langevin random seed */
   int have_at;
   /* files and behaviour */
   char input[ES_PATH_LEN];
