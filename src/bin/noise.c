@@ -27,7 +27,7 @@ static const es_stage stage = {
     "Synchronisation through noise: R, <cos dphi>, slip rate and P(dphi) of a noisy pair "
     "(phase model, or a Langevin ensemble of the full model; input: bin/prc output; without "
     "-i the cycle is computed)",
-    opts, "phase", "phase|langevin"};
+    opts, "phase", "phase|langevin|free"};
 
 #define NBINS 64
 #define R_HALF 0.5
@@ -39,7 +39,7 @@ int main(int argc, char **argv) {
   es_err err;
   es_err_clear(&err);
   double t0 = es_cli_clock();
-  int langevin = p.method[0] == 'l';
+  int langevin = p.method[0] == 'l', free_cell = p.method[0] == 'f';
   es_limitcycle lc = {0};
   es_prc z = {0};
   es_gamma_workspace *ws = NULL;
@@ -50,6 +50,9 @@ int main(int argc, char **argv) {
   es_status s = ES_OK;
   if (isnan(p.noise_D) && isnan(p.beat_cv))
     s = es_err_set(&err, ES_EINVAL, stage.prog, "--D or --beat-cv: give the noise");
+  if (s == ES_OK && free_cell && (p.noise_D == 0 || p.beat_cv == 0))
+    s = es_err_set(&err, ES_EINVAL, stage.prog, "%s: the free cell's beat CV needs a positive noise",
+                   p.noise_D == 0 ? "--D" : "--beat-cv");
   if (s == ES_OK && !langevin && (p.noise_D == 0 || p.beat_cv == 0))
     s = es_err_set(&err, ES_EINVAL, stage.prog,
                    "%s: the phase model needs a positive noise (its D = 0 limit is the lock)",
@@ -103,6 +106,9 @@ int main(int argc, char **argv) {
                                   .realisations = p.realisations, .nbins = NBINS};
     s = es_noise_langevin_run(&c, &lc, &z, &lr, &err);
   }
+  es_noise_free_result fr = {0};
+  if (s == ES_OK && free_cell)
+    s = es_noise_free_run(&lc, &z, D, p.dt, p.tmax, (unsigned long)p.seed, p.realisations, &fr, &err);
   /* R against distance at this noise (phase model), and where it crosses 0.5 */
   int nd = p.n_d;
   if (s == ES_OK && D_dphi > 0) {
@@ -158,7 +164,15 @@ int main(int argc, char **argv) {
                      lr.measured_time};
       for (int i = 0; s == ES_OK && i < 5; i++) s = es_h5_attr_double(h, "/", ln[i], lv[i], &err);
     }
-    if (s == ES_OK) s = es_h5_attr_text(h, "/", "method", langevin ? "langevin" : "phase", &err);
+    if (s == ES_OK && free_cell) {
+      const char *fn[] = {"beat_cv_measured", "beat_cv_measured_stderr", "beat_cv_isochron",
+                          "beat_cv_isochron_stderr", "mean_interval", "beats"};
+      double fv[] = {fr.cv, fr.cv_stderr, fr.cv_iso, fr.cv_iso_stderr, fr.mean_interval,
+                     (double)fr.beats};
+      for (int i = 0; s == ES_OK && i < 6; i++) s = es_h5_attr_double(h, "/", fn[i], fv[i], &err);
+    }
+    if (s == ES_OK)
+      s = es_h5_attr_text(h, "/", "method", langevin ? "langevin" : free_cell ? "free" : "phase", &err);
     if (s == ES_OK) s = es_h5_attr_text(h, "/", "weak_coupling", premise, &err);
     if (s == ES_OK) {
       s = es_h5_commit(h, &err);
@@ -179,6 +193,14 @@ int main(int argc, char **argv) {
       es_cli_print_double("slip_rate_phase_model", st.slip_rate);
     }
     es_cli_print_double("beat_cv", cv);
+    if (free_cell) {
+      es_cli_print_double("beat_cv_measured", fr.cv);
+      es_cli_print_double("beat_cv_measured_stderr", fr.cv_stderr);
+      es_cli_print_double("beat_cv_isochron", fr.cv_iso);
+      es_cli_print_double("beat_cv_isochron_stderr", fr.cv_iso_stderr);
+      es_cli_print_double("mean_interval_over_T0", fr.mean_interval / lc.T0);
+      es_cli_print_int("beats", fr.beats);
+    }
     es_cli_print_double("D", D);
     es_cli_print_double("D_phi", D_phi);
     es_cli_print_double("D_dphi", D_dphi);
@@ -188,7 +210,9 @@ int main(int argc, char **argv) {
     es_cli_print_double("d_R_half", d_half);
     es_cli_print_text("weak_coupling", premise);
     char what[160];
-    if (langevin)
+    if (free_cell)
+      snprintf(what, sizeof what, "free noisy cell, %ld beats", fr.beats);
+    else if (langevin)
       snprintf(what, sizeof what, "Langevin ensemble, %d realisations of %g", p.realisations, p.tmax);
     else
       snprintf(what, sizeof what, "phase model of the noisy pair, %d-point density", st.n);
