@@ -130,3 +130,56 @@ DATA_H5 := $(DATA)/limitcycle.h5 $(DATA)/prc.h5 $(foreach s,$(SCENES),$(DATA)/ga
 fig1 fig2 fig3 fig4: %: $(FIGDIR)/%.pdf $(FIGDIR)/%.png
 data: $(DATA_H5)
 all: programs $(FIGS)
+
+# ---- Fig. 6 (beyond the paper): synchronisation through noise ------------------------
+# Phase-model curves R(d) (bin/noise --method phase, one run per reading,
+# scene and CV) and Langevin points of the full model, from
+# $(PARAMS)/$(FIG6).conf; FIG6=fig6-fine draws figures/fig6-fine.* with more
+# and longer Langevin runs into $(DATA)/fig6-fine/.
+FIG6 ?= fig6
+N6 := $(DATA)/$(FIG6)
+es6 = $(call es_conf,$(FIG6),$(1))
+es6_w = $(word $(2),$(subst _, ,$(1)))
+es6_scale = $(if $(filter kp,$(1)),$(call es6,kp-scale),1)
+es6_sweep = --d-min $(call es6,d-min) --d-max $(call es6,d-max) --n-d $(call es6,n-d)
+F6_CURVES := $(foreach r,lit kp,$(foreach s,$(SCENES),$(foreach c,$(call es6,cv),$(r)_$(s)_$(c))))
+F6_POINTS := $(subst :,_,$(addprefix lit:,$(call es6,lgv-lit)) $(addprefix kp:,$(call es6,lgv-kp)))
+F6_HIST := $(subst :,_,$(call es6,hist))
+# phase_<reading>_<scene>_<cv>.h5
+$(N6)/phase_%.h5: $(ES_BIN)/noise $(DATA)/prc.h5 $(PARAMS)/paper.conf $(PARAMS)/$(FIG6).conf
+	$(Q)mkdir -p $(N6) && $(ES_BIN)/noise $(PAPER) -q -i $(DATA)/prc.h5 --scene $(call es6_w,$*,2) \
+	  --beat-cv $(call es6_w,$*,3) --coupling-scale $(call es6_scale,$(call es6_w,$*,1)) \
+	  $(es6_sweep) -o $@ >/dev/null
+# lgv_<reading>_<scene>_<cv>_<d>.h5: the seed is fixed, so the points are reproducible
+$(N6)/lgv_%.h5: $(ES_BIN)/noise $(DATA)/prc.h5 $(PARAMS)/paper.conf $(PARAMS)/$(FIG6).conf
+	$(Q)mkdir -p $(N6) && $(ES_BIN)/noise $(PAPER) -q -i $(DATA)/prc.h5 --method langevin \
+	  --scene $(call es6_w,$*,2) --beat-cv $(call es6_w,$*,3) --d $(call es6_w,$*,4) \
+	  --coupling-scale $(call es6_scale,$(call es6_w,$*,1)) $(es6_sweep) \
+	  --tmax $(call es6,lgv-tmax-$(call es6_w,$*,1)) --realisations $(call es6,lgv-realisations) \
+	  --dt $(call es6,lgv-dt) --seed 1 -o $@ >/dev/null
+$(N6)/phase_%.txt: $(N6)/phase_%.h5 $(ES_BIN)/h5cols
+	$(Q)$(call es_cols,--schema noise $< /d /R)
+# one table of the Langevin points: reading (1 lit, 2 kp), scene (1..3), cv, d, R, R_stderr
+$(N6)/lgv.txt: $(foreach p,$(F6_POINTS),$(N6)/lgv_$(p).h5) $(ES_BIN)/h5cols
+	$(Q)trap 'rm -f $@.tmp.$$$$' INT TERM HUP; { for p in $(F6_POINTS); do \
+	  set -- $$(echo $$p | tr _ ' '); f=$(N6)/lgv_$$p.h5; \
+	  echo "$$( [ $$1 = lit ] && echo 1 || echo 2) $$(echo ABC | grep -bo $$2 | cut -d: -f1 | awk '{print $$1 + 1}') $$3 $$4" \
+	    "$$($(ES_BIN)/h5cols --schema noise --attr R $$f) $$($(ES_BIN)/h5cols --schema noise --attr R_stderr $$f)"; \
+	  done; } > $@.tmp.$$$$ && mv $@.tmp.$$$$ $@ || { rm -f $@.tmp.$$$$; false; }
+$(N6)/hist.txt: $(N6)/lgv_$(F6_HIST).h5 $(ES_BIN)/h5cols
+	$(Q)$(call es_cols,--schema noise $< /hist_dphi /hist)
+$(N6)/density.txt: $(N6)/lgv_$(F6_HIST).h5 $(ES_BIN)/h5cols
+	$(Q)$(call es_cols,--schema noise $< /dphi /P)
+F6_IN := $(foreach c,$(F6_CURVES),$(N6)/phase_$(c).txt) $(N6)/lgv.txt $(N6)/hist.txt $(N6)/density.txt
+F6_VARS := cvs='$(call es6,cv)'; n6='$(N6)'; hist='$(call es6,hist)'; kp='$(call es6,kp-scale)';
+$(FIGDIR)/$(FIG6).pdf $(FIGDIR)/$(FIG6).png: $(FIGDIR)/$(FIG6).%: figures/fig6.gp $(F6_IN) \
+                                             $(ES_BIN)/pdfdate
+	$(Q)$(call es_gnuplot,$*,$(F6_VARS))
+.PHONY: fig6 fig6-fine
+fig6: $(FIGDIR)/fig6.pdf $(FIGDIR)/fig6.png
+fig6-fine:
+	$(Q)$(MAKE) --no-print-directory FIG6=fig6-fine $(FIGDIR)/fig6-fine.pdf $(FIGDIR)/fig6-fine.png
+all: $(FIGDIR)/fig6.pdf $(FIGDIR)/fig6.png
+F6_H5 := $(foreach c,$(F6_CURVES),$(N6)/phase_$(c).h5) $(foreach p,$(F6_POINTS),$(N6)/lgv_$(p).h5)
+.SECONDARY: $(F6_H5)
+data: $(F6_H5)

@@ -20,7 +20,7 @@
 #include "es_weak.h"
 
 static const char *const opts[] = {"input", "scene", "method", "D", "beat-cv", "realisations",
-                                   "tmax", "dt", "seed", "dphi0", "coupling-scale", "n", "cheb",
+                                   "tmax", "dt", "seed", "coupling-scale", "n", "cheb",
                                    "far-switch", "rtol", "d-min", "d-max", "n-d", NULL};
 static const es_stage stage = {
     "noise",
@@ -102,7 +102,9 @@ int main(int argc, char **argv) {
   if (s == ES_OK && langevin) {
     es_noise_langevin_config c = {.pair = &g, .mu = lc.mu, .k = k, .scale = p.coupling_scale,
                                   .geometry = p.geometry, .D = D, .dt = p.dt, .tmax = p.tmax,
-                                  .dphi0 = p.dphi0, .seed = (unsigned long)p.seed,
+                                  /* at the lock: the stationary density is centred there,
+                                   * so the discarded first tenth covers the transient */
+                                  .dphi0 = isnan(gr->dphi_star) ? 0 : gr->dphi_star, .seed = (unsigned long)p.seed,
                                   .realisations = p.realisations, .nbins = NBINS};
     s = es_noise_langevin_run(&c, &lc, &z, &lr, &err);
   }
