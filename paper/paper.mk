@@ -50,7 +50,16 @@ $(CLAIMS_DATA)/decay_far.h5: $(ES_BIN)/decay $(DATA)/prc.h5 $(PARAMS)/paper.conf
 	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/decay $(PAPER) -i $(DATA)/prc.h5 \
 	  $(call es_pconf_args,decay-far) -o $@ >/dev/null
 
-CLAIMS_H5 := $(foreach s,$(SCENES),$(foreach v,frozen self,$(CLAIMS_DATA)/gamma_$(s)_$(v).h5 \
+# The noise thresholds at d/l = 2 and CV 1 % (bin/noise, phase model), for
+# the literal model (lit) and with k' inside the interaction (kp).
+$(CLAIMS_DATA)/noise_lit_%.h5: $(ES_BIN)/noise $(DATA)/prc.h5 $(PARAMS)/paper.conf
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/noise $(PAPER) -q -i $(DATA)/prc.h5 --scene $* \
+	  --d-over-l 2 --beat-cv 0.01 --d-min 40 --d-max 400 --n-d 9 -o $@ >/dev/null
+$(CLAIMS_DATA)/noise_kp_%.h5: $(ES_BIN)/noise $(DATA)/prc.h5 $(PARAMS)/paper.conf
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/noise $(PAPER) -q -i $(DATA)/prc.h5 --scene $* \
+	  --d-over-l 2 --beat-cv 0.01 --d-min 40 --d-max 400 --n-d 9 --coupling-scale 157.08 -o $@ >/dev/null
+
+CLAIMS_H5 := $(foreach s,$(SCENES),$(CLAIMS_DATA)/noise_lit_$(s).h5 $(CLAIMS_DATA)/noise_kp_$(s).h5) $(foreach s,$(SCENES),$(foreach v,frozen self,$(CLAIMS_DATA)/gamma_$(s)_$(v).h5 \
                $(CLAIMS_DATA)/dns_$(s)_$(v).h5)) \
              $(foreach x,$(MAP_DS),$(CLAIMS_DATA)/statemap_$(x)_frozen.h5) \
              $(CLAIMS_DATA)/decay_frozen.h5 $(CLAIMS_DATA)/decay_far.h5
