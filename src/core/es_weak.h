@@ -1,4 +1,5 @@
-/* es_weak: checks the premises of the phase reduction before Γ is trusted.
+/* es_weak: checks the premises of the phase reduction before Γ is trusted
+ * (doc/model.md §12).
  *
  * The reaction force F̂ = M⁻¹X/k enters the oscillator beside its unit
  * restoring force x, so the dimensionless coefficients
@@ -6,7 +7,7 @@
  *   κ_inter = s |(M⁻¹)12|/k    (interaction, s = coupling scale)
  * measure the perturbation. Calibration (μ = 1, measured by the extremes
  * tests' development runs: locking rate of the direct simulation against
- * Γ'(Δφ*) of the phase model, and Ω against es_gamma_self_exact):
+ * Γ'(Δφ*) of the phase model, and Ω against es_selfcycle_exact_frequency):
  *  - the self-response costs the phase model ~0.55 κ_self in its locking
  *    rates (3% at the paper's σ = 5 µm, κ_self = 0.048; 10% at σ = 1 µm,
  *    κ_self = 0.19; 35% at σ = 0.25 µm, κ_self = 0.72) and O(κ²) in Ω
