@@ -1,4 +1,5 @@
 #include "es_noise.h"
+#include "es_phase.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_fft_complex.h>
@@ -452,12 +453,12 @@ static void one_realisation(const es_noise_langevin_config *c, const es_noise_re
                              "state is not finite at t = %g (dt too large?)", (double)(i + 1) * c->dt);
       break;
     }
-    double dphi = es_gamma_wrap(es_noise_readout_phase(ro, q + 2) - es_noise_readout_phase(ro, q));
+    double dphi = es_phase_wrap(es_noise_readout_phase(ro, q + 2) - es_noise_readout_phase(ro, q));
     if (!started) {
       lift = ref = prev = dphi;
       started = 1;
     }
-    lift += es_gamma_wrap(dphi - prev);
+    lift += es_phase_wrap(dphi - prev);
     prev = dphi;
     if (lift - ref >= TWO_PI) {
       o->slips++;
