@@ -1,0 +1,155 @@
+/* energy: the substrate's elastic energy against the phase difference, the
+ * displacement-controlled H_X = ⟨½XᵀM⁻¹X⟩ and the force-controlled
+ * H_F = ⟨½FᵀMF⟩, their minima and the energetic states beside the dynamical
+ * one, and the split of Γ into the part of Zy along dX̂0/dψ (a gradient flow
+ * of H_X) and the rest. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "es_cli.h"
+#include "es_energy.h"
+#include "es_gamma.h"
+#include "es_h5.h"
+#include "es_params.h"
+#include "es_prc.h"
+#include "es_selfcycle.h"
+#include "es_stage.h"
+
+static const char *const opts[] = {"input", "n", "cheb", "scene", "coupling-scale", "rtol",
+                                   "far-switch", "cycle", NULL};
+static const es_stage stage = {
+    "energy",
+    "Elastic energy of the substrate against the phase difference (H_X displacement-, H_F "
+    "force-controlled), energetic and dynamical states, gradient split of Zy (input: bin/prc "
+    "output; without -i the cycle is computed from --mu, -n)",
+    opts, NULL, NULL};
+
+static const char *flow_name(double c) {
+  return c > 0 ? "descends H_X" : c < 0 ? "ascends H_X" : "neither";
+}
+
+static es_status write_output(es_h5 *h, const es_params *p, const es_limitcycle *lc,
+                              const es_prc *z, const es_energy_result *en,
+                              es_energy_split_workspace *sw, const es_energy_split *sp,
+                              es_err *err) {
+  int n = lc->n, np = n + 1; /* Δφ on [-π, π], both ends */
+  double *buf = malloc(sizeof(double) * 6 * (size_t)np + sizeof(double) * 4 * (size_t)n);
+  if (!buf) return es_err_set(err, ES_ENOMEM, "energy", "out of memory");
+  double *ph = buf + 6 * (size_t)np;
+  double om = 2 * M_PI / lc->T0;
+  for (int i = 0; i < np; i++) {
+    double x = -M_PI + 2 * M_PI * i / (np - 1);
+    buf[i] = x;
+    buf[np + i] = es_energy_eval(en, ES_ENERGY_HX, x, NULL);
+    buf[2 * np + i] = es_energy_eval(en, ES_ENERGY_HF, x, NULL);
+    for (int w = 0; w < 3; w++) buf[(3 + w) * np + i] = es_gamma_eval(es_energy_split_gamma(sw, w), 0, x, NULL);
+  }
+  for (int j = 0; j < n; j++) {
+    ph[j] = lc->phase[j];
+    ph[n + j] = z->Zy[j];
+    ph[2 * n + j] = sp->c * lc->y[j] / om;
+    ph[3 * n + j] = z->Zy[j] - ph[2 * n + j];
+  }
+  size_t d1[1] = {(size_t)np}, d2[1] = {(size_t)n};
+  const char *names[] = {"/dphi", "/H_X", "/H_F", "/Gamma", "/Gamma_grad", "/Gamma_perp"};
+  const char *units[] = {"rad", "fJ", "fJ", "rad/(1/omega)", "rad/(1/omega)", "rad/(1/omega)"};
+  es_status s = ES_OK;
+  for (int w = 0; s == ES_OK && w < 6; w++)
+    s = es_h5_write_double(h, names[w], buf + (size_t)w * np, 1, d1, units[w], err);
+  const char *pn[] = {"/phase", "/Zy", "/Zy_grad", "/Zy_perp"};
+  const char *pu[] = {"rad", "rad/(nN/(nN/um))", "rad/(nN/(nN/um))", "rad/(nN/(nN/um))"};
+  for (int w = 0; s == ES_OK && w < 4; w++)
+    s = es_h5_write_double(h, pn[w], ph + (size_t)w * n, 1, d2, pu[w], err);
+  free(buf);
+  const char *an[] = {"theta1", "theta2", "d",
+                      "HX_in_minus_anti", "HF_in_minus_anti", "HX_min_dphi", "HF_min_dphi",
+                      "HX_min", "HX_max", "HF_min", "HF_max", "HX_constant", "HF_constant",
+                      "dphi_star", "projection_coefficient", "projection_cosine",
+                      "gradient_share", "slope", "slope_grad", "slope_perp", "dGamma",
+                      "dGamma_grad_share", "dGamma_perp_share", "descent_HX", "descent_HF"};
+  double av[] = {p->theta1, p->theta2, p->d,
+                 en->in_minus_anti[0], en->in_minus_anti[1], en->min_dphi[0], en->min_dphi[1],
+                 en->min[0], en->max[0], en->min[1], en->max[1], en->constant[0], en->constant[1],
+                 sp->dphi_star, sp->c, sp->cosine,
+                 sp->gradient_share, sp->slope, sp->slope_grad, sp->slope_perp, sp->dGamma,
+                 sp->dGamma_grad / sp->dGamma, sp->dGamma_perp / sp->dGamma, sp->descent[0],
+                 sp->descent[1]};
+  for (size_t i = 0; s == ES_OK && i < sizeof av / sizeof av[0]; i++)
+    s = es_h5_attr_double(h, "/", an[i], av[i], err);
+  const es_gamma_result *r = es_energy_split_gamma(sw, 0);
+  if (s == ES_OK) s = es_h5_attr_text(h, "/", "state_HX", es_gamma_state_name(en->state[0]), err);
+  if (s == ES_OK) s = es_h5_attr_text(h, "/", "state_HF", es_gamma_state_name(en->state[1]), err);
+  if (s == ES_OK) s = es_h5_attr_text(h, "/", "state_dynamical", es_gamma_state_name(r->state), err);
+  /* numeric codes too, for the ledger's comparisons (0 in-phase, 1 anti, 2 intermediate) */
+  if (s == ES_OK) s = es_h5_attr_int(h, "/", "code_HX", en->state[0], err);
+  if (s == ES_OK) s = es_h5_attr_int(h, "/", "code_HF", en->state[1], err);
+  if (s == ES_OK) s = es_h5_attr_int(h, "/", "code_dynamical", r->state, err);
+  if (s == ES_OK) s = es_h5_attr_text(h, "/", "gradient_flow", flow_name(sp->c), err);
+  if (s == ES_OK)
+    s = es_h5_attr_text(h, "/", "geometry",
+                        p->geometry == ES_GEOMETRY_FROZEN ? "frozen" : "dynamic", err);
+  return s;
+}
+
+int main(int argc, char **argv) {
+  es_params p;
+  int rc = es_cli_start(&p, &stage, argc, argv);
+  if (rc >= 0) return rc;
+  es_err err;
+  es_err_clear(&err);
+  double t0 = es_cli_clock();
+  es_limitcycle lc = {0};
+  es_prc z = {0};
+  es_selfcycle self;
+  double T0 = 0;
+  es_energy_workspace *ew = NULL;
+  es_energy_split_workspace *sw = NULL;
+  es_energy_split sp;
+  es_h5 *h = NULL;
+  es_status s = es_params_check_separation(&p, p.theta1, p.theta2, p.d, &err);
+  if (s == ES_OK && p.output[0]) s = es_h5_create(&h, p.output, stage.prog, &p, &err);
+  if (s == ES_OK) s = es_stage_prepare_gamma(&p, &self, &lc, &z, &T0, &err);
+  es_pair g;
+  es_params_pair(&g, &p);
+  double k = es_params_stiffness(&p);
+  if (s == ES_OK) s = es_stage_weak_check(&p, &g, lc.x_max, stage.prog, 1, &err);
+  if (s == ES_OK) s = es_energy_workspace_alloc(&ew, &lc, p.cheb, &err);
+  if (s == ES_OK) s = es_energy_compute(ew, &g, k, p.geometry, &err);
+  if (s == ES_OK) s = es_energy_split_alloc(&sw, &lc, &z, p.cheb, &err);
+  const es_energy_result *en = ew ? es_energy_workspace_result(ew) : NULL;
+  if (s == ES_OK)
+    s = es_energy_split_compute(sw, &g, k, p.geometry, p.coupling_scale, en, &sp, &err);
+  if (s == ES_OK && h) s = write_output(h, &p, &lc, &z, en, sw, &sp, &err);
+  if (s == ES_OK && h) {
+    s = es_h5_commit(h, &err);
+    h = NULL;
+  }
+  if (s == ES_OK) {
+    const es_gamma_result *r = es_energy_split_gamma(sw, 0);
+    es_cli_print_double("HX_in_minus_anti", en->in_minus_anti[0]);
+    es_cli_print_double("HF_in_minus_anti", en->in_minus_anti[1]);
+    es_cli_print_double("HX_min_dphi", en->min_dphi[0]);
+    es_cli_print_double("HF_min_dphi", en->min_dphi[1]);
+    es_cli_print_text("state_HX", es_gamma_state_name(en->state[0]));
+    es_cli_print_text("state_HF", es_gamma_state_name(en->state[1]));
+    es_cli_print_text("state_dynamical", es_gamma_state_name(r->state));
+    es_cli_print_double("dphi_star", r->dphi_star);
+    es_cli_print_double("projection_coefficient", sp.c);
+    es_cli_print_double("projection_cosine", sp.cosine);
+    es_cli_print_double("gradient_share", sp.gradient_share);
+    es_cli_print_double("dGamma", sp.dGamma);
+    es_cli_print_double("dGamma_grad_share", sp.dGamma_grad / sp.dGamma);
+    es_cli_print_double("dGamma_perp_share", sp.dGamma_perp / sp.dGamma);
+    es_cli_print_double("descent_HX", sp.descent[0]);
+    es_cli_print_double("descent_HF", sp.descent[1]);
+    es_cli_print_text("gradient_flow", flow_name(sp.c));
+    es_cli_announce(&p, stage.prog, "elastic energies", es_cli_clock() - t0);
+  }
+  es_h5_discard(h);
+  es_energy_workspace_free(ew);
+  es_energy_split_free(sw);
+  es_prc_free(&z);
+  es_limitcycle_free(&lc);
+  return s == ES_OK ? 0 : es_cli_fail(stage.prog, &err);
+}
