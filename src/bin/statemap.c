@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include "es_cli.h"
+#include "es_energy.h"
 #include "es_gamma.h"
 #include "es_h5.h"
 #include "es_prc.h"
@@ -34,6 +35,23 @@ static void progress(void *ctx, double f) {
   ps->last = now;
   fprintf(stderr, "\r[statemap] %5.1f%%", 100 * f);
   fflush(stderr);
+}
+
+/* The energetic states beside the dynamical one (es_energy_map on the same
+ * grid) and the fractions of cells where they agree with it. */
+static es_status write_energy(es_h5 *h, const es_statemap *m, const es_energy_map *em,
+                              double agree[2], es_err *err) {
+  size_t dd[2] = {(size_t)m->n1, (size_t)m->n2};
+  es_status s = es_h5_write_int8(h, "/state_HX", em->state_HX, 2, dd,
+                                 "minimiser of H_X: 0 in-phase, 1 anti-phase, 2 intermediate", err);
+  if (s == ES_OK)
+    s = es_h5_write_int8(h, "/state_HF", em->state_HF, 2, dd,
+                         "minimiser of H_F: 0 in-phase, 1 anti-phase, 2 intermediate", err);
+  if (s == ES_OK) s = es_h5_write_double(h, "/HX_in_minus_anti", em->HX_in_minus_anti, 2, dd, "fJ", err);
+  if (s == ES_OK) s = es_h5_write_double(h, "/HF_in_minus_anti", em->HF_in_minus_anti, 2, dd, "fJ", err);
+  if (s == ES_OK) s = es_h5_attr_double(h, "/", "agree_HX", agree[0], err);
+  if (s == ES_OK) s = es_h5_attr_double(h, "/", "agree_HF", agree[1], err);
+  return s;
 }
 
 static es_status write_output(es_h5 *h, const es_statemap *m, es_err *err) {
@@ -68,6 +86,8 @@ int main(int argc, char **argv) {
   es_selfcycle self;
   double T0 = 0;
   es_statemap m = {0};
+  es_energy_map em = {0};
+  double agree[2] = {NAN, NAN};
   es_h5 *h = NULL;
   progress_state ps = {t0, t0};
   int show = !p.quiet && isatty(STDERR_FILENO);
@@ -90,7 +110,16 @@ int main(int argc, char **argv) {
     s = es_statemap_compute(&cfg, &lc, &z, p.d, p.n_theta1, p.n_theta2, show ? progress : NULL,
                             &ps, &m, &err);
   if (show && ps.last > t0) fprintf(stderr, "\r\033[K");
+  if (s == ES_OK) {
+    es_energy_map_config ec = {cfg.pair, cfg.coupling.k, cfg.coupling.geometry, cfg.coupling.cheb,
+                               cfg.coupling.coupling_scale};
+    s = es_energy_map_compute(&ec, &lc, NULL, p.d, p.n_theta1, p.n_theta2, &em, &err);
+    long cells = (long)m.n1 * m.n2;
+    if (s == ES_OK) agree[0] = es_energy_agreement(m.state, em.state_HX, NULL, cells);
+    if (s == ES_OK) agree[1] = es_energy_agreement(m.state, em.state_HF, NULL, cells);
+  }
   if (s == ES_OK && h) s = write_output(h, &m, &err);
+  if (s == ES_OK && h) s = write_energy(h, &m, &em, agree, &err);
   if (s == ES_OK && h) {
     s = es_h5_commit(h, &err);
     h = NULL;
@@ -99,12 +128,15 @@ int main(int argc, char **argv) {
     es_cli_print_int("in_phase", m.counts[0]);
     es_cli_print_int("anti_phase", m.counts[1]);
     es_cli_print_int("intermediate", m.counts[2]);
+    es_cli_print_double("agree_HX", agree[0]);
+    es_cli_print_double("agree_HF", agree[1]);
     char what[128];
     snprintf(what, sizeof what, "state map %d x %d at d/l = %g", m.n1, m.n2, p.d / p.l);
     es_cli_announce(&p, stage.prog, what, es_cli_clock() - t0);
   }
   es_h5_discard(h);
   es_statemap_free(&m);
+  es_energy_map_free(&em);
   es_prc_free(&z);
   es_limitcycle_free(&lc);
   return s == ES_OK ? 0 : es_cli_fail(stage.prog, &err);
