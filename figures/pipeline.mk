@@ -65,6 +65,10 @@ $(DATA)/statemap_%.h5: $(ES_BIN)/statemap $(DATA)/prc.h5 $(PARAMS)/paper.conf $(
 	  --n-theta1 $(call es_conf,fig3,n-theta1) --n-theta2 $(call es_conf,fig3,n-theta2) \
 	  -o $@ >/dev/null
 
+# Elastic energies against Δφ and the gradient split of Zy, one per scene.
+$(DATA)/energy_%.h5: $(ES_BIN)/energy $(DATA)/prc.h5 $(PARAMS)/paper.conf
+	$(Q)$(ES_BIN)/energy $(PAPER) -i $(DATA)/prc.h5 --scene $* -o $@ >/dev/null
+
 $(DATA)/decay.h5: $(ES_BIN)/decay $(DATA)/prc.h5 $(PARAMS)/paper.conf $(PARAMS)/fig4.conf
 	$(Q)$(ES_BIN)/decay $(PAPER) -i $(DATA)/prc.h5 $(call es_conf_args,fig4) -o $@ >/dev/null
 
@@ -87,6 +91,9 @@ $(DATA)/model_%.txt: $(DATA)/dns_%.h5 $(ES_BIN)/h5cols
 $(DATA)/statemap_%_rgb.txt: $(DATA)/statemap_%.h5 $(ES_BIN)/h5cols $(PARAMS)/fig3-colour.conf
 	$(Q)$(call es_cols,--schema statemap --statemap-rgb \
 	  --decades $(call es_conf,fig3-colour,decades) $<)
+# Fig. 5: the dynamical and the two energetic states, cell by cell.
+$(DATA)/energy_map_%.txt: $(DATA)/statemap_%.h5 $(ES_BIN)/h5cols
+	$(Q)$(call es_cols,--schema statemap --grid $< /theta1 /theta2 /state /state_HX /state_HF)
 $(DATA)/decay.txt: $(DATA)/decay.h5 $(ES_BIN)/h5cols
 	$(Q)$(call es_cols,--schema decay $< /d /dGamma_A /dGamma_B /dGamma_C \
 	  /far_field_A /far_field_B /far_field_C /slope_A /slope_B /slope_C)
@@ -121,12 +128,33 @@ $(FIGDIR)/fig4.pdf $(FIGDIR)/fig4.png: $(FIGDIR)/fig4.%: figures/fig4.gp $(DATA)
                                       $(ES_BIN)/pdfdate
 	$(Q)$(call es_gnuplot,$*,)
 
+# Fig. 5 (beyond the paper) at the first distance of Fig. 3.
+FIG5_D := $(firstword $(MAP_DS))
+$(FIGDIR)/fig5.pdf $(FIGDIR)/fig5.png: $(FIGDIR)/fig5.%: figures/fig5.gp \
+                                      $(DATA)/energy_map_$(FIG5_D).txt $(ES_BIN)/pdfdate
+	$(Q)$(call es_gnuplot,$*,D='$(FIG5_D)';)
+
+# ---- the μ sweep of the energetic selection (not in `make all`: ~1 min) ----------------
+# make energy-mu: $(DATA)/energy_mu_{frozen,dynamic}.h5 and $(FIGDIR)/fig_mu.{pdf,png}
+$(DATA)/energy_mu_%.h5: $(ES_BIN)/energymu $(PARAMS)/paper.conf $(PARAMS)/energy-mu.conf
+	$(Q)mkdir -p $(DATA) && $(ES_BIN)/energymu $(PAPER) $(call es_conf_args,energy-mu) --geometry $* -o $@ >/dev/null
+$(DATA)/energy_mu_%.txt: $(DATA)/energy_mu_%.h5 $(ES_BIN)/h5cols
+	$(Q)$(call es_cols,--schema energymu $< /mu /projection_cosine /agree_HX /agree_HF \
+	  /agree_HX_single /agree_HF_single /multistable /intermediate /gradient_share_median \
+	  /gradient_share_A /gradient_share_B /gradient_share_C /projection_coefficient)
+$(FIGDIR)/fig_mu.pdf $(FIGDIR)/fig_mu.png: $(FIGDIR)/fig_mu.%: figures/fig_mu.gp \
+    $(DATA)/energy_mu_frozen.txt $(DATA)/energy_mu_dynamic.txt $(ES_BIN)/pdfdate
+	$(Q)$(call es_gnuplot,$*,cells=$(shell echo $$(( $(call es_conf,energy-mu,n-theta1) * $(call es_conf,energy-mu,n-theta2) )));)
+.PHONY: energy-mu
+energy-mu: $(DATA)/energy_mu_frozen.h5 $(DATA)/energy_mu_dynamic.h5 $(FIGDIR)/fig_mu.pdf $(FIGDIR)/fig_mu.png
+
 # ---- goals ---------------------------------------------------------------------------
-FIGS := $(foreach f,fig1 fig2 fig3 fig4,$(FIGDIR)/$(f).pdf $(FIGDIR)/$(f).png)
+FIGS := $(foreach f,fig1 fig2 fig3 fig4 fig5,$(FIGDIR)/$(f).pdf $(FIGDIR)/$(f).png)
 DATA_H5 := $(DATA)/limitcycle.h5 $(DATA)/prc.h5 $(foreach s,$(SCENES),$(DATA)/gamma_$(s).h5) \
            $(foreach r,$(DNS_IDS),$(DATA)/dns_$(r).h5) \
-           $(foreach x,$(MAP_DS),$(DATA)/statemap_$(x).h5) $(DATA)/decay.h5
-.PHONY: fig1 fig2 fig3 fig4 data
-fig1 fig2 fig3 fig4: %: $(FIGDIR)/%.pdf $(FIGDIR)/%.png
+           $(foreach x,$(MAP_DS),$(DATA)/statemap_$(x).h5) $(DATA)/decay.h5 \
+           $(foreach s,$(SCENES),$(DATA)/energy_$(s).h5)
+.PHONY: fig1 fig2 fig3 fig4 fig5 data
+fig1 fig2 fig3 fig4 fig5: %: $(FIGDIR)/%.pdf $(FIGDIR)/%.png
 data: $(DATA_H5)
 all: programs $(FIGS)

@@ -1,6 +1,6 @@
 /* h5cols: HDF5 datasets as whitespace-separated text columns for gnuplot.
  *   h5cols FILE /a /b ...          1-D datasets side by side (%.17g)
- *   h5cols --grid FILE /x /y /z    "x y z" lines of a 2-D z over x, y
+ *   h5cols --grid FILE /x /y /z... "x y z..." lines of 2-D fields over x, y
  *   h5cols --attr NAME FILE        one numeric root attribute
  *   h5cols --statemap-rgb FILE     bin/statemap output as gnuplot rgbimage
  * -o OUT writes the text atomically (temporary file, rename) instead of to
@@ -16,13 +16,14 @@
 static void usage(FILE *f) {
   fprintf(f,
           "usage: h5cols [--schema PROG] FILE /ds1 [/ds2 ...]\n"
-          "       h5cols [--schema PROG] --grid FILE /x /y /z\n"
+          "       h5cols [--schema PROG] --grid FILE /x /y /z [/z2 ...]\n"
           "       h5cols [--schema PROG] --attr NAME FILE\n"
           "       h5cols --statemap-rgb [--dgamma-max X] [--decades D] FILE\n"
           "Prints HDF5 datasets as text columns (%%.17g) for gnuplot.\n"
           "  -o OUT          write to OUT (atomically) instead of stdout\n"
           "  --schema PROG   require a file written by bin/PROG\n"
-          "  --grid          2-D /z (n1 x n2) over /x (n1), /y (n2): 'x y z' lines,\n"
+          "  --grid          2-D /z (n1 x n2) over /x (n1), /y (n2): 'x y z' lines\n"
+          "                  (several fields of one shape: 'x y z z2 ...'),\n"
           "                  a blank line after each x row\n"
           "  --attr NAME     print the numeric root attribute NAME\n"
           "  --statemap-rgb  state map as 'theta1 theta2 r g b' (block 0) and its\n"
@@ -72,11 +73,11 @@ int main(int argc, char **argv) {
     }
   }
   int npos = argc - optind, want = grid ? 4 : attr || rgb ? 1 : -1;
-  if (grid + (attr != NULL) + rgb > 1 || npos < 1 || (want > 0 && npos != want) ||
-      (want < 0 && npos < 2)) {
+  if (grid + (attr != NULL) + rgb > 1 || npos < 1 || (want > 0 && npos != want && !grid) ||
+      (grid && npos < want) || (want < 0 && npos < 2)) {
     es_err_set(&err, ES_EINVAL, "h5cols",
                "wrong arguments: need %s (see --help)",
-               grid ? "FILE /x /y /z" : attr || rgb ? "exactly one FILE"
+               grid ? "FILE /x /y /z [/z2 ...]" : attr || rgb ? "exactly one FILE"
                                                     : "FILE and at least one dataset");
     if (grid + (attr != NULL) + rgb > 1)
       es_err_set(&err, ES_EINVAL, "h5cols", "--grid, --attr and --statemap-rgb exclude each other");
@@ -92,7 +93,7 @@ int main(int argc, char **argv) {
   const char *inputs[] = {file, NULL};
   if (s == ES_OK && outpath) s = es_atomic_begin_stream(&out, outpath, "-o", inputs, &f, &err);
   if (s == ES_OK) {
-    if (grid) s = es_plot_grid(f, h, names[0], names[1], names[2], &err);
+    if (grid) s = es_plot_grid_multi(f, h, names[0], names[1], names + 2, npos - 3, &err);
     else if (attr) s = es_plot_attr(f, h, attr, &err);
     else if (rgb) s = es_plot_statemap_rgb(f, h, dg_max, decades, 128, &err);
     else s = es_plot_columns(f, h, names, npos - 1, &err);

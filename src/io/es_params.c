@@ -71,6 +71,9 @@ static const key_def keys[] = {
     {"d-min", 0, K_DOUBLE, F(d_min), 0, "um", "smallest distance"},
     {"d-max", 0, K_DOUBLE, F(d_max), 0, "um", "largest distance"},
     {"n-d", 0, K_INT, F(n_d), 0, "1", "number of log-spaced distances"},
+    {"mu-min", 0, K_DOUBLE, F(mu_min), 0, "1", "smallest Rayleigh nonlinearity of a sweep"},
+    {"mu-max", 0, K_DOUBLE, F(mu_max), 0, "1", "largest Rayleigh nonlinearity of a sweep"},
+    {"n-mu", 0, K_INT, F(n_mu), 0, "1", "number of log-spaced values of mu"},
     {"at", 0, K_XY, F(at_x), 0, "um", "evaluation point X,Y"},
     {"input", 'i', K_TEXT, TXT(input), "", "input HDF5 file"},
     {"output", 'o', K_TEXT, TXT(output), "", "output HDF5 file"},
@@ -113,6 +116,9 @@ void es_params_default(es_params *p) {
   p->d_min = 40.0;
   p->d_max = 120.0;
   p->n_d = 33;
+  p->mu_min = 0.05;
+  p->mu_max = 30.0;
+  p->n_mu = 25;
 }
 
 double es_params_stiffness(const es_params *p) {
@@ -545,6 +551,10 @@ es_status es_params_validate(const es_params *p, es_err *err) {
   CHECK(p->d_min > 0, "--d-min: %g must be positive [um]", p->d_min);
   CHECK(p->d_max > p->d_min, "--d-max: %g must be larger than --d-min %g", p->d_max, p->d_min);
   CHECK(p->n_d >= 2 && p->n_d <= 1000000, "--n-d: %d must lie in [2, 1000000]", p->n_d);
+  CHECK(p->mu_min > 0 && p->mu_min <= 1000, "--mu-min: %g must lie in (0, 1000]", p->mu_min);
+  CHECK(p->mu_max >= p->mu_min && p->mu_max <= 1000,
+        "--mu-max: %g must lie in [--mu-min, 1000] (--mu-min = %g)", p->mu_max, p->mu_min);
+  CHECK(p->n_mu >= 1 && p->n_mu <= 10000, "--n-mu: %d must lie in [1, 10000]", p->n_mu);
   return ES_OK;
 }
 

@@ -43,6 +43,8 @@ typedef struct {
   int n_theta1, n_theta2;   /* state-map grid */
   double d_min, d_max;      /* decay range [µm] */
   int n_d;                  /* decay points */
+  double mu_min, mu_max;    /* μ sweep range (energymu) */
+  int n_mu;                 /* μ sweep points */
   double at_x, at_y;        /* greens --at point [µm] */
   int have_at;
   /* files and behaviour */

@@ -87,20 +87,47 @@ static es_status read_grid(es_h5 *h, const char *x, const char *y, const char *z
 
 es_status es_plot_grid(FILE *out, es_h5 *h, const char *x, const char *y, const char *z,
                        es_err *err) {
-  double *xv, *yv, *zv;
-  size_t n1, n2;
-  es_status s = read_grid(h, x, y, z, &xv, &yv, &zv, &n1, &n2, err);
-  if (s != ES_OK) return s;
-  fprintf(out, "# %s %s %s\n", x, y, z);
-  for (size_t i = 0; i < n1; i++) {
-    for (size_t j = 0; j < n2; j++)
-      fprintf(out, "%.17g %.17g %.17g\n", xv[i], yv[j], zv[i * n2 + j]);
+  return es_plot_grid_multi(out, h, x, y, &z, 1, err);
+}
+
+es_status es_plot_grid_multi(FILE *out, es_h5 *h, const char *x, const char *y,
+                             const char *const *z, int nz, es_err *err) {
+  if (nz < 1) return es_err_set(err, ES_EINVAL, "es_plot_grid", "no field to print");
+  double *xv = NULL, *yv = NULL, **zv = calloc((size_t)nz, sizeof *zv);
+  size_t n1 = 0, n2 = 0;
+  if (!zv) return es_err_set(err, ES_ENOMEM, "es_plot_grid", "out of memory");
+  es_status s = ES_OK;
+  for (int k = 0; s == ES_OK && k < nz; k++) {
+    double *xk, *yk;
+    size_t m1, m2;
+    s = read_grid(h, x, y, z[k], &xk, &yk, &zv[k], &m1, &m2, err);
+    if (s != ES_OK) break;
+    if (k == 0) {
+      xv = xk, yv = yk, n1 = m1, n2 = m2;
+    } else {
+      free(xk);
+      free(yk);
+    }
+  }
+  if (s == ES_OK) {
+    fprintf(out, "# %s %s", x, y);
+    for (int k = 0; k < nz; k++) fprintf(out, " %s", z[k]);
     fprintf(out, "\n");
+    for (size_t i = 0; i < n1; i++) {
+      for (size_t j = 0; j < n2; j++) {
+        fprintf(out, "%.17g %.17g", xv[i], yv[j]);
+        for (int k = 0; k < nz; k++) fprintf(out, " %.17g", zv[k][i * n2 + j]);
+        fprintf(out, "\n");
+      }
+      fprintf(out, "\n");
+    }
+    s = write_status(out, "es_plot_grid", err);
   }
   free(xv);
   free(yv);
+  for (int k = 0; k < nz; k++) free(zv[k]);
   free(zv);
-  return write_status(out, "es_plot_grid", err);
+  return s;
 }
 
 es_status es_plot_attr(FILE *out, es_h5 *h, const char *name, es_err *err) {

@@ -20,6 +20,10 @@ es_status es_plot_columns(FILE *out, es_h5 *h, const char *const *names, int n,
  * y (n2), a blank line after each x row (gnuplot grid/pm3d input). */
 es_status es_plot_grid(FILE *out, es_h5 *h, const char *x, const char *y, const char *z,
                        es_err *err);
+/* The same with nz >= 1 fields z[0..nz-1] of one shape: "x y z1 z2 ..." lines
+ * (Fig. 5 compares maps cell by cell). */
+es_status es_plot_grid_multi(FILE *out, es_h5 *h, const char *x, const char *y,
+                             const char *const *z, int nz, es_err *err);
 /* Prints one numeric root attribute, %.17g. */
 es_status es_plot_attr(FILE *out, es_h5 *h, const char *name, es_err *err);
 
