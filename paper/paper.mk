@@ -50,8 +50,18 @@ $(CLAIMS_DATA)/decay_far.h5: $(ES_BIN)/decay $(DATA)/prc.h5 $(PARAMS)/paper.conf
 	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/decay $(PAPER) -i $(DATA)/prc.h5 \
 	  $(call es_pconf_args,decay-far) -o $@ >/dev/null
 
+# Elastic energies of the scenes in the frozen geometry, and at μ = 10 (beyond
+# the paper: the relaxation cycle, n = 512 phases, computed in memory).
+$(CLAIMS_DATA)/energy_%_frozen.h5: $(ES_BIN)/energy $(DATA)/prc.h5 $(PARAMS)/paper.conf
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/energy $(PAPER) -i $(DATA)/prc.h5 --scene $* \
+	  --geometry frozen -o $@ >/dev/null
+$(CLAIMS_DATA)/energy_%_mu10.h5: $(ES_BIN)/energy $(PARAMS)/paper.conf
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/energy $(PAPER) --mu 10 -n 512 --scene $* \
+	  -o $@ >/dev/null
+
 CLAIMS_H5 := $(foreach s,$(SCENES),$(foreach v,frozen self,$(CLAIMS_DATA)/gamma_$(s)_$(v).h5 \
                $(CLAIMS_DATA)/dns_$(s)_$(v).h5)) \
+             $(foreach s,$(SCENES),$(foreach v,frozen mu10,$(CLAIMS_DATA)/energy_$(s)_$(v).h5)) \
              $(foreach x,$(MAP_DS),$(CLAIMS_DATA)/statemap_$(x)_frozen.h5) \
              $(CLAIMS_DATA)/decay_frozen.h5 $(CLAIMS_DATA)/decay_far.h5
 
@@ -82,7 +92,7 @@ paper/numbers.tex: $(ES_BIN)/claims $(CLAIMS_LEDGER) paper/numbers.conf paper/lo
 	  > $@.tmp.$$$$ && mv $@.tmp.$$$$ $@ || { rm -f $@.tmp.$$$$; false; }
 
 # The exact commands behind each figure and the ledger's extra runs.
-PAPER_CMDS := $(foreach f,fig1 fig2 fig3 fig4 claims,$(PAPER_BUILD)/cmd-$(f).txt)
+PAPER_CMDS := $(foreach f,fig1 fig2 fig3 fig4 fig5 claims,$(PAPER_BUILD)/cmd-$(f).txt)
 $(PAPER_BUILD)/cmd-claims.txt: paper/paper.mk paper/figcmds.sh $(wildcard $(PARAMS)/*.conf)
 	$(Q)mkdir -p $(PAPER_BUILD) && paper/figcmds.sh "$(MAKE)" claims-data | grep '$(CLAIMS_DATA)/' > $@
 $(PAPER_BUILD)/cmd-fig%.txt: figures/pipeline.mk paper/figcmds.sh $(wildcard $(PARAMS)/*.conf)
