@@ -112,8 +112,8 @@ rc=$?
 secs=$(awk -v a="$start" -v b="$(date +%s%N)" 'BEGIN {printf "%.1f", (b - a) / 1e9}')
 check '[ $rc -eq 0 ]' "reduced pipeline: make -j2 all succeeds (${secs} s)"
 [ $rc -eq 0 ] || sed 's/^/#   /' "$tmp/m1.out" | tail -20
-check '[ "$(ls "$tmp/run/figs" | sort | tr "\n" " ")" = "fig1.pdf fig1.png fig2.pdf fig2.png fig3.pdf fig3.png fig4.pdf fig4.png " ]' \
-  "reduced pipeline: all eight figure files"
+check '[ "$(ls "$tmp/run/figs" | sort | tr "\n" " ")" = "fig1.pdf fig1.png fig2.pdf fig2.png fig3.pdf fig3.png fig4.pdf fig4.png fig5.pdf fig5.png " ]' \
+  "reduced pipeline: all ten figure files"
 check '[ "$(grep -c "^\[dns\]" "$tmp/m1.out")" = 4 ] && [ "$(grep -c "^\[statemap\]" "$tmp/m1.out")" = 2 ]' \
   "reduced pipeline: one announcement per stage run (4 dns, 2 statemap)"
 sums > "$tmp/s1"
