@@ -32,10 +32,9 @@ static es_status write_out(es_h5 *h, const double M[4], const double Mi[4], doub
 
 int main(int argc, char **argv) {
   es_params p;
-  int rc = es_cli_start(&p, &stage, argc, argv);
-  if (rc >= 0) return rc;
   es_err err;
-  es_err_clear(&err);
+  int rc = es_cli_begin(&p, &err, &stage, argc, argv);
+  if (rc >= 0) return rc;
   if (es_params_check_separation(&p, p.theta1, p.theta2, p.d, &err) != ES_OK) {
     return es_cli_fail(stage.prog, &err);
   }

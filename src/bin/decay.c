@@ -40,18 +40,16 @@ static es_status write_output(es_h5 *h, const es_decay *o, es_err *err) {
   return s;
 }
 
-int main(int argc, char **argv) {
-  es_stage_run run;
-  int rc = es_stage_run_begin(&run, &stage, argc, argv);
-  if (rc >= 0) return rc;
-  const es_params *p = &run.p;
-  es_err *err = &run.err;
+/* The stage between parsing and the exit code: read, run, write. */
+static es_status run_stage(es_stage_run *run) {
+  const es_params *p = &run->p;
+  es_err *err = &run->err;
   es_decay o = {0};
   es_pair pair;
   es_params_pair(&pair, p);
   es_gamma_config coupling = es_params_gamma_config(p);
-  es_status s = es_stage_run_output(&run);
-  if (s == ES_OK) s = es_stage_run_cycle(&run);
+  es_status s = es_stage_run_output(run);
+  if (s == ES_OK) s = es_stage_run_cycle(run);
   for (int sc = 0; s == ES_OK && sc < ES_DECAY_SCENES; sc++) { /* strongest at d_min */
     es_pair g = pair;
     double t1, t2;
@@ -59,19 +57,25 @@ int main(int argc, char **argv) {
     es_compliance_pair_set(&g, t1, t2, p->d_min);
     s = es_compliance_check_separation(&g, t1, t2, p->d_min, err);
     if (s != ES_OK) es_err_context(err, "--d-min"); /* the distance checked is d_min */
-    if (s == ES_OK) s = es_stage_weak_check(p, &g, run.lc.x_max, stage.prog, 1, err);
+    if (s == ES_OK) s = es_stage_weak_check(p, &g, run->lc.x_max, stage.prog, 1, err);
   }
   if (s == ES_OK)
-    s = es_decay_compute(&pair, &coupling, &run.lc, &run.z, p->d_min, p->d_max, p->n_d, &o, err);
-  if (s == ES_OK && run.out) s = write_output(run.out, &o, err);
-  if (s == ES_OK) s = es_stage_run_commit(&run);
+    s = es_decay_compute(&pair, &coupling, &run->lc, &run->z, p->d_min, p->d_max, p->n_d, &o, err);
+  if (s == ES_OK && run->out) s = write_output(run->out, &o, err);
+  if (s == ES_OK) s = es_stage_run_commit(run);
   if (s == ES_OK) {
     const char *names[] = {"slope_A", "slope_B", "slope_C"};
     const char *consts[] = {"far_constant_A", "far_constant_B", "far_constant_C"};
     for (int i = 0; i < ES_DECAY_SCENES; i++) es_cli_print_double(names[i], o.fit_slope[i]);
     for (int i = 0; i < ES_DECAY_SCENES; i++) es_cli_print_double(consts[i], o.far_constant[i]);
-    es_stage_run_announce(&run, "coupling amplitude against distance");
+    es_stage_run_announce(run, "coupling amplitude against distance");
   }
   es_decay_free(&o);
-  return es_stage_run_end(&run, s);
+  return s;
+}
+
+int main(int argc, char **argv) {
+  es_stage_run run;
+  int rc = es_stage_run_begin(&run, &stage, argc, argv);
+  return rc >= 0 ? rc : es_stage_run_end(&run, run_stage(&run));
 }

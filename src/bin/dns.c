@@ -46,12 +46,10 @@ static es_status write_output(es_h5 *h, const es_dns_result *r, const double *pt
   return s;
 }
 
-int main(int argc, char **argv) {
-  es_stage_run run;
-  int rc = es_stage_run_begin(&run, &stage, argc, argv);
-  if (rc >= 0) return rc;
-  const es_params *p = &run.p;
-  es_err *err = &run.err;
+/* The stage between parsing and the exit code: read, run, write. */
+static es_status run_stage(es_stage_run *run) {
+  const es_params *p = &run->p;
+  es_err *err = &run->err;
   es_gamma_workspace *ws = NULL;
   es_dns_result r = {0};
   double *pt = NULL, *pd = NULL;
@@ -60,9 +58,9 @@ int main(int argc, char **argv) {
   es_params_pair(&g, p);
   double k = es_params_stiffness(p);
   es_status s = es_params_check_separation(p, p->theta1, p->theta2, p->d, err);
-  if (s == ES_OK) s = es_stage_run_output(&run);
-  if (s == ES_OK) s = es_stage_run_cycle(&run);
-  const es_limitcycle *lc = &run.lc;
+  if (s == ES_OK) s = es_stage_run_output(run);
+  if (s == ES_OK) s = es_stage_run_cycle(run);
+  const es_limitcycle *lc = &run->lc;
   if (s == ES_OK && !(p->dt <= lc->T0 / 4))
     s = es_err_set(err, ES_EINVAL, stage.prog, "--dt: %g exceeds T0/4 = %g", p->dt, lc->T0 / 4);
   /* per-beat records and phase-model samples: 32 bytes a period */
@@ -73,7 +71,7 @@ int main(int argc, char **argv) {
                    "(limit 1024 MB)", p->tmax, p->tmax / lc->T0, mb);
   /* the simulation is exact at any coupling; only its phase model is not */
   if (s == ES_OK) s = es_stage_weak_check(p, &g, lc->x_max, stage.prog, 0, err);
-  if (s == ES_OK) s = es_gamma_workspace_alloc(&ws, lc, &run.z, p->cheb, err);
+  if (s == ES_OK) s = es_gamma_workspace_alloc(&ws, lc, &run->z, p->cheb, err);
   if (s == ES_OK) s = es_gamma_compute(ws, &g, k, p->geometry, p->coupling_scale, err);
   if (s == ES_OK) {
     es_dns_config c = {.pair = &g, .mu = lc->mu, .k = k, .scale = p->coupling_scale,
@@ -84,14 +82,14 @@ int main(int argc, char **argv) {
     s = es_dns_run(&c, lc, &r, err);
   }
   const es_gamma_result *gr = ws ? es_gamma_workspace_result(ws) : NULL;
-  if (s == ES_OK) s = es_dns_phase_model(gr, p->dphi0, p->tmax, run.T0_bare, &pt, &pd, &np, err);
+  if (s == ES_OK) s = es_dns_phase_model(gr, p->dphi0, p->tmax, run->T0_bare, &pt, &pd, &np, err);
   double om_exact = 0;
   if (s == ES_OK)
     s = es_selfcycle_exact_frequency(&g, k, p->geometry, lc->mu, lc->n, p->rtol, &om_exact, err);
   es_dns_summary m;
-  if (s == ES_OK) es_dns_summarize(&r, gr, pt, pd, np, run.T0_bare, om_exact, &m);
-  if (s == ES_OK && run.out) s = write_output(run.out, &r, pt, pd, np, &m, err);
-  if (s == ES_OK) s = es_stage_run_commit(&run);
+  if (s == ES_OK) es_dns_summarize(&r, gr, pt, pd, np, run->T0_bare, om_exact, &m);
+  if (s == ES_OK && run->out) s = write_output(run->out, &r, pt, pd, np, &m, err);
+  if (s == ES_OK) s = es_stage_run_commit(run);
   if (s == ES_OK) {
     es_cli_print_double("T_over_T0", m.T_over_T0);
     es_cli_print_double("final_dphi", m.final_dphi);
@@ -103,11 +101,17 @@ int main(int argc, char **argv) {
     es_cli_print_int("beats", (long)r.nbeats);
     char what[128];
     snprintf(what, sizeof what, "direct simulation, %zu steps, %zu beats", r.steps, r.nbeats);
-    es_stage_run_announce(&run, what);
+    es_stage_run_announce(run, what);
   }
   free(pt);
   free(pd);
   es_dns_result_free(&r);
   es_gamma_workspace_free(ws);
-  return es_stage_run_end(&run, s);
+  return s;
+}
+
+int main(int argc, char **argv) {
+  es_stage_run run;
+  int rc = es_stage_run_begin(&run, &stage, argc, argv);
+  return rc >= 0 ? rc : es_stage_run_end(&run, run_stage(&run));
 }

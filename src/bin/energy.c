@@ -94,10 +94,9 @@ static es_status write_output(es_h5 *h, const es_params *p, const es_limitcycle 
 
 int main(int argc, char **argv) {
   es_params p;
-  int rc = es_cli_start(&p, &stage, argc, argv);
-  if (rc >= 0) return rc;
   es_err err;
-  es_err_clear(&err);
+  int rc = es_cli_begin(&p, &err, &stage, argc, argv);
+  if (rc >= 0) return rc;
   double t0 = es_cli_clock();
   es_limitcycle lc = {0};
   es_prc z = {0};

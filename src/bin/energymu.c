@@ -142,10 +142,9 @@ static es_status one_mu(const es_params *p, double mu, double *row, es_err *err)
 
 int main(int argc, char **argv) {
   es_params p;
-  int rc = es_cli_start(&p, &stage, argc, argv);
-  if (rc >= 0) return rc;
   es_err err;
-  es_err_clear(&err);
+  int rc = es_cli_begin(&p, &err, &stage, argc, argv);
+  if (rc >= 0) return rc;
   double t0 = es_cli_clock();
   es_h5 *h = NULL;
   int nmu = p.n_mu;

@@ -27,10 +27,9 @@ int main(int argc, char **argv) {
   setenv("TZ", "UTC", 1);
   tzset();
   es_params p;
-  int rc = es_cli_start(&p, &stage, argc, argv);
-  if (rc >= 0) return rc;
   es_err err;
-  es_err_clear(&err);
+  int rc = es_cli_begin(&p, &err, &stage, argc, argv);
+  if (rc >= 0) return rc;
   double t0 = es_cli_clock();
   int pdf = ends_with(p.output, ".pdf"), png = ends_with(p.output, ".png");
   es_status s = ES_OK;

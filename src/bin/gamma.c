@@ -64,29 +64,27 @@ static es_status write_output(const es_params *p, const es_gamma_result *r, doub
 /* The methods of --method, in the order of stage.methods. */
 enum { METHOD_CHEBYSHEV, METHOD_NODAL };
 
-int main(int argc, char **argv) {
-  es_stage_run run;
-  int rc = es_stage_run_begin(&run, &stage, argc, argv);
-  if (rc >= 0) return rc;
-  const es_params *p = &run.p;
-  es_err *err = &run.err;
+/* The stage between parsing and the exit code: read, run, write. */
+static es_status run_stage(es_stage_run *run) {
+  const es_params *p = &run->p;
+  es_err *err = &run->err;
   es_gamma_workspace *ws = NULL;
   es_model_workspace *mw = NULL;
   es_model_choice ch = {ES_MODEL_DYNAMIC, 0, 0};
   double om_exact = 0;
   es_status s = es_params_check_separation(p, p->theta1, p->theta2, p->d, err);
-  if (s == ES_OK) s = es_stage_run_output(&run);
-  if (s == ES_OK) s = es_stage_run_cycle(&run);
-  const es_limitcycle *lc = &run.lc;
+  if (s == ES_OK) s = es_stage_run_output(run);
+  if (s == ES_OK) s = es_stage_run_cycle(run);
+  const es_limitcycle *lc = &run->lc;
   es_pair g;
   es_params_pair(&g, p);
   double k = es_params_stiffness(p);
   if (s == ES_OK) s = es_stage_weak_check(p, &g, lc->x_max, stage.prog, 1, err);
-  if (s == ES_OK) s = es_gamma_workspace_alloc(&ws, lc, &run.z, p->cheb, err);
+  if (s == ES_OK) s = es_gamma_workspace_alloc(&ws, lc, &run->z, p->cheb, err);
   if (s == ES_OK && p->model[0]) { /* a model tier: its own workspace and result */
     es_model tier;
     s = es_model_parse(p->model, &tier, err);
-    if (s == ES_OK) s = es_model_workspace_alloc(&mw, lc, &run.z, p->cheb, err);
+    if (s == ES_OK) s = es_model_workspace_alloc(&mw, lc, &run->z, p->cheb, err);
     if (s == ES_OK) s = es_model_compute(mw, &g, k, tier, p->tolerance, p->coupling_scale, &ch, err);
   } else if (s == ES_OK) {
     if (p->method_index == METHOD_NODAL)
@@ -97,11 +95,11 @@ int main(int argc, char **argv) {
   if (s == ES_OK)
     s = es_selfcycle_exact_frequency(&g, k, p->geometry, lc->mu, lc->n, p->rtol, &om_exact, err);
   const es_gamma_result *r = mw ? es_model_result(mw) : ws ? es_gamma_workspace_result(ws) : NULL;
-  es_h5 *h = run.out;
+  es_h5 *h = run->out;
   if (s == ES_OK && h) s = write_output(p, r, om_exact, h, err);
   if (s == ES_OK && h && mw) s = es_h5_attr_text(h, "/", "model_used", es_model_name(ch.used), err);
   if (s == ES_OK && h && mw) s = es_h5_attr_double(h, "/", "model_error", ch.error_estimate, err);
-  if (s == ES_OK) s = es_stage_run_commit(&run);
+  if (s == ES_OK) s = es_stage_run_commit(run);
   if (s == ES_OK) {
     es_cli_print_double("dGamma", r->dGamma);
     es_cli_print_list("stable", r->stable, r->nstable);
@@ -109,13 +107,19 @@ int main(int argc, char **argv) {
     es_cli_print_text("state", es_gamma_state_name(r->state));
     es_cli_print_double("dphi_star", r->dphi_star);
     es_cli_print_double("Omega", r->Omega);
-    es_cli_print_double("Omega0", run.z.Omega0);
+    es_cli_print_double("Omega0", run->z.Omega0);
     es_cli_print_double("Omega_self_exact", om_exact);
     if (mw) es_cli_print_text("model_used", es_model_name(ch.used));
     if (mw) es_cli_print_double("model_error_estimate", ch.error_estimate);
-    es_stage_run_announce(&run, "coupling function");
+    es_stage_run_announce(run, "coupling function");
   }
   es_gamma_workspace_free(ws);
   es_model_workspace_free(mw);
-  return es_stage_run_end(&run, s);
+  return s;
+}
+
+int main(int argc, char **argv) {
+  es_stage_run run;
+  int rc = es_stage_run_begin(&run, &stage, argc, argv);
+  return rc >= 0 ? rc : es_stage_run_end(&run, run_stage(&run));
 }

@@ -51,10 +51,9 @@ static es_status write_table(es_h5 *h, const es_elastic *m, double rtol, double 
 
 int main(int argc, char **argv) {
   es_params p;
-  int rc = es_cli_start(&p, &stage, argc, argv);
-  if (rc >= 0) return rc;
   es_err err;
-  es_err_clear(&err);
+  int rc = es_cli_begin(&p, &err, &stage, argc, argv);
+  if (rc >= 0) return rc;
   es_elastic m = {p.sigma, p.nu, p.E};
   es_h5 *h = NULL;
   double maxerr = 0, t0 = es_cli_clock();

@@ -15,22 +15,26 @@ static const es_stage stage = {
     "(phase 0 at max x), resampled at t_k = k T0/n",
     opts, NULL, NULL};
 
-int main(int argc, char **argv) {
-  es_stage_run run;
-  int rc = es_stage_run_begin(&run, &stage, argc, argv);
-  if (rc >= 0) return rc;
-  const es_params *p = &run.p;
-  es_status s = es_stage_run_output(&run);
-  if (s == ES_OK) s = es_limitcycle_compute(&run.lc, p->mu, p->n, p->rtol, NULL, NULL, &run.err);
-  if (s == ES_OK) s = es_store_write_cycle(run.out, &run.lc, &run.err);
-  if (s == ES_OK) s = es_stage_run_commit(&run);
+/* The stage between parsing and the exit code: read, run, write. */
+static es_status run_stage(es_stage_run *run) {
+  const es_params *p = &run->p;
+  es_status s = es_stage_run_output(run);
+  if (s == ES_OK) s = es_limitcycle_compute(&run->lc, p->mu, p->n, p->rtol, NULL, NULL, &run->err);
+  if (s == ES_OK) s = es_store_write_cycle(run->out, &run->lc, &run->err);
+  if (s == ES_OK) s = es_stage_run_commit(run);
   if (s == ES_OK) {
     char what[128];
     snprintf(what, sizeof what, "limit cycle at mu = %g on %d phase points", p->mu, p->n);
-    es_stage_run_announce(&run, what);
-    es_cli_print_double("T0", run.lc.T0);
-    es_cli_print_double("x_max", run.lc.x_max);
-    es_cli_print_double("floquet_exponent", run.lc.floquet);
+    es_stage_run_announce(run, what);
+    es_cli_print_double("T0", run->lc.T0);
+    es_cli_print_double("x_max", run->lc.x_max);
+    es_cli_print_double("floquet_exponent", run->lc.floquet);
   }
-  return es_stage_run_end(&run, s);
+  return s;
+}
+
+int main(int argc, char **argv) {
+  es_stage_run run;
+  int rc = es_stage_run_begin(&run, &stage, argc, argv);
+  return rc >= 0 ? rc : es_stage_run_end(&run, run_stage(&run));
 }

@@ -34,10 +34,9 @@ static const es_stage stage = {
 
 int main(int argc, char **argv) {
   es_params p;
-  int rc = es_cli_start(&p, &stage, argc, argv);
-  if (rc >= 0) return rc;
   es_err err;
-  es_err_clear(&err);
+  int rc = es_cli_begin(&p, &err, &stage, argc, argv);
+  if (rc >= 0) return rc;
   double t0 = es_cli_clock();
   int langevin = p.method[0] == 'l', free_cell = p.method[0] == 'f';
   es_limitcycle lc = {0};

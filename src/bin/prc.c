@@ -25,32 +25,36 @@ static const es_stage stage = {
 /* The methods of --method, in the order of stage.methods. */
 enum { METHOD_ADJOINT, METHOD_DIRECT };
 
-int main(int argc, char **argv) {
-  es_stage_run run;
-  int rc = es_stage_run_begin(&run, &stage, argc, argv);
-  if (rc >= 0) return rc;
-  es_params *p = &run.p;
-  es_err *err = &run.err;
-  es_limitcycle *lc = &run.lc;
+/* The stage between parsing and the exit code: read, run, write. */
+static es_status run_stage(es_stage_run *run) {
+  es_params *p = &run->p;
+  es_err *err = &run->err;
+  es_limitcycle *lc = &run->lc;
   es_status s = ES_OK;
   /* Read the input before creating the output: a bad -i must leave -o alone. */
   if (p->input[0]) s = es_store_read_cycle(lc, p->input, p->rtol, err);
   /* The file's cycle wins over --mu/-n; record what was really used. */
   if (s == ES_OK && p->input[0]) p->mu = lc->mu, p->n = lc->n;
-  if (s == ES_OK) s = es_stage_run_output(&run);
+  if (s == ES_OK) s = es_stage_run_output(run);
   if (s == ES_OK && !p->input[0]) s = es_limitcycle_compute(lc, p->mu, p->n, p->rtol, NULL, NULL, err);
   if (s == ES_OK)
-    s = p->method_index == METHOD_DIRECT ? es_prc_direct(lc, DIRECT_EPS, p->rtol, &run.z, err)
-                                         : es_prc_adjoint(lc, p->rtol, &run.z, err);
-  if (s == ES_OK) s = es_store_write_prc(run.out, lc, &run.z, p->method, err);
-  if (s == ES_OK) s = es_stage_run_commit(&run);
+    s = p->method_index == METHOD_DIRECT ? es_prc_direct(lc, DIRECT_EPS, p->rtol, &run->z, err)
+                                         : es_prc_adjoint(lc, p->rtol, &run->z, err);
+  if (s == ES_OK) s = es_store_write_prc(run->out, lc, &run->z, p->method, err);
+  if (s == ES_OK) s = es_stage_run_commit(run);
   if (s == ES_OK) {
     char what[128];
-    snprintf(what, sizeof what, "Z by the %s method on %d phase points", p->method, run.z.n);
-    es_stage_run_announce(&run, what);
-    es_cli_print_double("Omega0", run.z.Omega0);
-    es_cli_print_double("normalization_residual", run.z.residual);
-    es_cli_print_double("Zy0", run.z.Zy[0]);
+    snprintf(what, sizeof what, "Z by the %s method on %d phase points", p->method, run->z.n);
+    es_stage_run_announce(run, what);
+    es_cli_print_double("Omega0", run->z.Omega0);
+    es_cli_print_double("normalization_residual", run->z.residual);
+    es_cli_print_double("Zy0", run->z.Zy[0]);
   }
-  return es_stage_run_end(&run, s);
+  return s;
+}
+
+int main(int argc, char **argv) {
+  es_stage_run run;
+  int rc = es_stage_run_begin(&run, &stage, argc, argv);
+  return rc >= 0 ? rc : es_stage_run_end(&run, run_stage(&run));
 }

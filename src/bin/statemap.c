@@ -74,20 +74,18 @@ static es_status write_output(es_h5 *h, const es_statemap *m, es_err *err) {
   return s;
 }
 
-int main(int argc, char **argv) {
-  es_stage_run run;
-  int rc = es_stage_run_begin(&run, &stage, argc, argv);
-  if (rc >= 0) return rc;
-  const es_params *p = &run.p;
-  es_err *err = &run.err;
+/* The stage between parsing and the exit code: read, run, write. */
+static es_status run_stage(es_stage_run *run) {
+  const es_params *p = &run->p;
+  es_err *err = &run->err;
   es_statemap m = {0};
   es_energy_map em = {0};
   double agree[2] = {NAN, NAN};
-  progress_state ps = {run.t0, run.t0};
+  progress_state ps = {run->t0, run->t0};
   int show = !p->quiet && isatty(STDERR_FILENO);
   es_status s = es_params_check_separation(p, 0.0, 0.0, p->d, err);
-  if (s == ES_OK) s = es_stage_run_output(&run);
-  if (s == ES_OK) s = es_stage_run_cycle(&run);
+  if (s == ES_OK) s = es_stage_run_output(run);
+  if (s == ES_OK) s = es_stage_run_cycle(run);
   /* premises over a coarse set of orientations of the map */
   for (int a = 0; s == ES_OK && a < 3; a++)
     for (int b = 0; s == ES_OK && b < 5; b++) {
@@ -96,25 +94,25 @@ int main(int argc, char **argv) {
       q.quiet = p->quiet || a + b > 0; /* one warning is enough */
       es_params_pair(&g, p);
       es_compliance_pair_set(&g, a * M_PI / 4, b * M_PI / 4, p->d);
-      s = es_stage_weak_check(&q, &g, run.lc.x_max, stage.prog, 1, err);
+      s = es_stage_weak_check(&q, &g, run->lc.x_max, stage.prog, 1, err);
     }
   es_statemap_config cfg;
   if (s == ES_OK) s = es_stage_statemap_config(p, &cfg, err);
   if (s == ES_OK)
-    s = es_statemap_compute(&cfg, &run.lc, &run.z, p->d, p->n_theta1, p->n_theta2,
+    s = es_statemap_compute(&cfg, &run->lc, &run->z, p->d, p->n_theta1, p->n_theta2,
                             show ? progress : NULL, &ps, &m, err);
-  if (show && ps.last > run.t0) fprintf(stderr, "\r\033[K");
+  if (show && ps.last > run->t0) fprintf(stderr, "\r\033[K");
   if (s == ES_OK) { /* the energetic states on the same grid */
     es_energy_map_config ec = {cfg.pair, cfg.coupling.k, cfg.coupling.geometry, cfg.coupling.cheb,
                                cfg.coupling.coupling_scale};
-    s = es_energy_map_compute(&ec, &run.lc, NULL, p->d, p->n_theta1, p->n_theta2, &em, err);
+    s = es_energy_map_compute(&ec, &run->lc, NULL, p->d, p->n_theta1, p->n_theta2, &em, err);
     long cells = (long)m.n1 * m.n2;
     if (s == ES_OK) agree[0] = es_energy_agreement(m.state, em.state_HX, NULL, cells);
     if (s == ES_OK) agree[1] = es_energy_agreement(m.state, em.state_HF, NULL, cells);
   }
-  if (s == ES_OK && run.out) s = write_output(run.out, &m, err);
-  if (s == ES_OK && run.out) s = write_energy(run.out, &m, &em, agree, err);
-  if (s == ES_OK) s = es_stage_run_commit(&run);
+  if (s == ES_OK && run->out) s = write_output(run->out, &m, err);
+  if (s == ES_OK && run->out) s = write_energy(run->out, &m, &em, agree, err);
+  if (s == ES_OK) s = es_stage_run_commit(run);
   if (s == ES_OK) {
     es_cli_print_int("in_phase", m.counts[0]);
     es_cli_print_int("anti_phase", m.counts[1]);
@@ -123,9 +121,15 @@ int main(int argc, char **argv) {
     es_cli_print_double("agree_HF", agree[1]);
     char what[128];
     snprintf(what, sizeof what, "state map %d x %d at d/l = %g", m.n1, m.n2, p->d / p->l);
-    es_stage_run_announce(&run, what);
+    es_stage_run_announce(run, what);
   }
   es_statemap_free(&m);
   es_energy_map_free(&em);
-  return es_stage_run_end(&run, s);
+  return s;
+}
+
+int main(int argc, char **argv) {
+  es_stage_run run;
+  int rc = es_stage_run_begin(&run, &stage, argc, argv);
+  return rc >= 0 ? rc : es_stage_run_end(&run, run_stage(&run));
 }

@@ -37,10 +37,9 @@ static es_status write_table(const char *h5path, const es_tradeoff *t, char *md,
 
 int main(int argc, char **argv) {
   es_params p;
-  int rc = es_cli_start(&p, &stage, argc, argv);
-  if (rc >= 0) return rc;
   es_err err;
-  es_err_clear(&err);
+  int rc = es_cli_begin(&p, &err, &stage, argc, argv);
+  if (rc >= 0) return rc;
   es_status s = ES_OK;
   size_t len = strlen(p.output);
   if (len < 4 || strcmp(p.output + len - 3, ".h5"))
