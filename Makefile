@@ -50,9 +50,10 @@ TEST_SRC := $(wildcard tests/test_*.c)
 TESTS    := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 
 GIT_REV := $(shell git describe --always --dirty 2>/dev/null || echo unknown)
-$(shell mkdir -p $(BUILD) && echo '#define ES_GIT_REVISION "$(GIT_REV)"' > $(BUILD)/revision.h.new && \
-  (cmp -s $(BUILD)/revision.h.new $(BUILD)/revision.h || mv $(BUILD)/revision.h.new $(BUILD)/revision.h); \
-  rm -f $(BUILD)/revision.h.new)
+# (a temporary name of its own: tests run makes in this tree side by side)
+$(shell mkdir -p $(BUILD) && echo '#define ES_GIT_REVISION "$(GIT_REV)"' > $(BUILD)/revision.h.new.$$$$ && \
+  (cmp -s $(BUILD)/revision.h.new.$$$$ $(BUILD)/revision.h || mv $(BUILD)/revision.h.new.$$$$ $(BUILD)/revision.h); \
+  rm -f $(BUILD)/revision.h.new.$$$$)
 
 .PHONY: all programs check clean distclean bench
 .DEFAULT_GOAL := all
@@ -82,7 +83,13 @@ $(BINDIR)/%: $(BUILD)/bin/%.o $(LIB) | $(BINDIR)
 $(BUILD)/tests/%: tests/%.c $(LIB) tests/es_test.h | $(BUILD)/tests
 	$(CC) $(CPPFLAGS) $(CFLAGS) -Itests -MMD -MP $< $(LIB) $(LDLIBS) -lcmocka -o $@
 
-check: $(LIB) $(BINS) $(TESTS)
+# The test programs are built by a make of their own with one job a core
+# unless this make was given -j (then its jobserver is shared); the tests
+# themselves run side by side too (tests/run_tests.sh, TEST_JOBS).
+ES_JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+check:
+	@$(MAKE) --no-print-directory $(if $(filter -j%,$(MAKEFLAGS)),,-j$(ES_JOBS)) \
+	  $(LIB) $(BINS) $(TESTS)
 	@BUILD=$(BUILD) tests/run_tests.sh
 
 clean:

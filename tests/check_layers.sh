@@ -5,10 +5,11 @@
 # A header's layer is the folder it lives in.
 set -u
 cd "$(dirname "$0")/.."
-layer_of() { # header name -> layer, or "system"
-  for l in core io report; do [ -f "src/$l/$1" ] && { echo "$l"; return; }; done
-  echo system
-}
+# header name -> layer (looked up in a table: no subshell an include)
+declare -A layer_of
+for l in report io core; do # the first layer listed wins on a name clash
+  for h in src/$l/*.h; do [ -f "$h" ] && layer_of[${h##*/}]=$l; done
+done
 # system headers core may use: the C library (pthread_once is in libc since
 # glibc 2.34), math, GSL and OpenMP
 core_system='^(gsl/.*|omp\.h|assert\.h|complex\.h|ctype\.h|errno\.h|float\.h|inttypes\.h|limits\.h|math\.h|stdarg\.h|stdbool\.h|stddef\.h|stdint\.h|stdio\.h|stdlib\.h|string\.h|time\.h|quadmath\.h|pthread\.h)$'
@@ -18,7 +19,7 @@ for l in core io report; do
   for f in src/$l/*.[ch]; do
     while read -r inc; do
       n=$((n + 1))
-      hl=$(layer_of "$inc")
+      hl=${layer_of[$inc]:-system}
       if [ "$hl" = system ]; then
         if [ "$l" = core ] && ! [[ $inc =~ $core_system ]]; then
           echo "not ok - $f includes <$inc>: core may include only GSL, OpenMP and libc headers"; bad=$((bad + 1))

@@ -82,7 +82,11 @@ check '[ "$(head -c 5 "$tmp/a.pdf")" = "%PDF-" ] && tail -c 8 "$tmp/a.pdf" | gre
 w=$(od -An -tu1 -j16 -N4 "$tmp/a.png" | awk '{print $1*16777216 + $2*65536 + $3*256 + $4}')
 check '[ "$w" -ge 1200 ]' "fig1 PNG is $w px wide (>= 150 dpi for a 6 in figure)"
 check 'grep -aq "/CreationDate (D:20260101000000Z)" "$tmp/a.pdf"' "fig1 PDF carries the fixed date"
-sleep 1 # a second later: a time stamp would differ
+# No clock in the files (checked directly rather than by waiting a second
+# between two runs): the PNG has no tIME chunk, the PDF no date but the
+# fixed one; then another time zone gives the same bytes.
+check '! grep -aq tIME "$tmp/a.png" && [ "$(grep -aoE "D:[0-9]{14}" "$tmp/a.pdf" | sort -u)" = D:20260101000000 ]' \
+  "fig1 PNG has no time chunk, the PDF no date but the fixed one"
 TZ=Asia/Tokyo bin/fig1 -q -o "$tmp/b.png" && TZ=Asia/Tokyo bin/fig1 -q -o "$tmp/b.pdf"
 check 'cmp -s "$tmp/a.png" "$tmp/b.png" && cmp -s "$tmp/a.pdf" "$tmp/b.pdf"' \
   "fig1 PNG and PDF are byte-identical across runs (and time zones)"
@@ -118,7 +122,8 @@ check '[ "$(grep -c "^\[dns\]" "$tmp/m1.out")" = 4 ] && [ "$(grep -c "^\[statema
   "reduced pipeline: one announcement per stage run (4 dns, 2 statemap)"
 sums > "$tmp/s1"
 mv "$tmp/run" "$tmp/run1" # kept for a diagnosis (outputs record their own path)
-sleep 1
+# (no pause needed: the first run took seconds, so each file of the second
+# is made at a later time than its twin and a time stamp would show)
 run_make -j2 all > "$tmp/m2.out" 2>&1
 sums > "$tmp/s2"
 # The HDF5 files record the git revision: a commit made by someone else

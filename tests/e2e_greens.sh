@@ -25,15 +25,21 @@ check "awk -v k=$(val Kxx "$tmp/o.txt") -v y=$(val Kyy "$tmp/o.txt") -v xy=$(val
   'BEGIN {w = 1.3 * 1.7 / (2 * sqrt(2 * 3.14159265358979324) * 1.5 * 2); e = (k - w) / w; \
   exit !(e < 1e-14 && e > -1e-14 && k == y && xy == 0)}'" "K(0) matches (1+nu)(2-nu)/(2 sqrt(2 pi) E sigma)"
 
-# table
+# table: with the quadrature check (the one run of it: ~1 s)
+"$BIN" -q --quad-check -o "$tmp/q.h5" > "$tmp/q.txt" 2> "$tmp/q.err"
+check '[ $? -eq 0 ] && [ -f "$tmp/q.h5" ]' "greens --quad-check -o writes the table"
+for d in r K_parallel K_perp G_parallel G_perp r_G quad_rel_error; do
+  check "h5ls '$tmp/q.h5/$d' >/dev/null 2>&1" "table has /$d"
+done
+q=$(val quad_max_rel_error "$tmp/q.txt")
+check "awk -v q=$q 'BEGIN {exit !(q < 1e-11)}'" "closed form vs quadrature over the table: $q < 1e-11"
+# without it: the same table, no quadrature columns
 "$BIN" -q -o "$tmp/t.h5" > "$tmp/t.txt" 2> "$tmp/t.err"
 check '[ $? -eq 0 ] && [ -f "$tmp/t.h5" ]' "greens -o writes the table"
-check '! grep -q "^Kxx" "$tmp/t.txt"' "-o alone prints no --at values"
-for d in r K_parallel K_perp G_parallel G_perp r_G quad_rel_error; do
-  check "h5ls '$tmp/t.h5/$d' >/dev/null 2>&1" "table has /$d"
-done
-q=$(val quad_max_rel_error "$tmp/t.txt")
-check "awk -v q=$q 'BEGIN {exit !(q < 1e-11)}'" "closed form vs quadrature over the table: $q < 1e-11"
+check '! grep -q "^Kxx" "$tmp/t.txt" && [ ! -s "$tmp/t.txt" ]' "-o alone prints no --at values and no quadrature error"
+check "! h5ls '$tmp/t.h5/quad_rel_error' >/dev/null 2>&1" "without --quad-check: no /quad_rel_error"
+check "h5diff '$tmp/t.h5' '$tmp/q.h5' /K_parallel /K_parallel && h5diff '$tmp/t.h5' '$tmp/q.h5' /G_perp /G_perp" \
+  "the table is the same with and without --quad-check"
 check "! h5dump -d /G_parallel '$tmp/t.h5' | grep -qi nan && ! h5dump -d /K_perp '$tmp/t.h5' | grep -qi nan" \
   "no NaN in the table"
 cp "$tmp/t.h5" "$tmp/first.h5"

@@ -31,7 +31,9 @@ prev=$(sum "$tmp/previous.h5")
 bin/statemap "${big[@]}" -o "$tmp/out.h5" > /dev/null 2>&1 &
 pid=$!
 pids+=("$pid")
-sleep 0.4
+# kill once its temporary file exists (es_h5_create makes it before the
+# computation, ~3 s at one thread): no fixed delay to guess
+for _ in $(seq 500); do ls "$tmp"/.out.h5.tmp.$pid.* > /dev/null 2>&1 && break; sleep 0.01; done
 kill -9 "$pid" 2>/dev/null
 wait "$pid" 2>/dev/null
 rc=$?

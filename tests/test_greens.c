@@ -330,6 +330,39 @@ static void test_fast_bessel(void **state) {
   ES_LOG("fast i0, i1/X: max rel. difference %.3g to GSL, %.3g to the integral forms", wg, wd);
 }
 
+/* The radial table of bin/greens -o: r_k = rmax (k/(n-1))², K and G from
+ * their closed forms, and the check bin/greens --quad-check runs on its 241
+ * radii, here on 31 of them over the same 0 .. 100σ at bin/greens' default
+ * rtol 1e-12: closed form and quadrature agree to 1e-11 (the e2e bound;
+ * measured ~3e-15). Without quad_rel the same table, no quadrature. */
+static void test_tabulate(void **state) {
+  (void)state;
+  const es_elastic *m = &paper;
+  enum { N = 31 };
+  double r[N], kpar[N], kperp[N], gpar[N], gperp[N], q[N];
+  double r2[N], kpar2[N], kperp2[N], gpar2[N], gperp2[N];
+  double rmax = 100.0 * m->sigma;
+  ES_ASSERT_OK(es_greens_tabulate(m, N, rmax, 1e-12, r, kpar, kperp, gpar, gperp, q, NULL));
+  ES_ASSERT_OK(es_greens_tabulate(m, N, rmax, 1e-12, r2, kpar2, kperp2, gpar2, gperp2, NULL, NULL));
+  double worst = 0.0;
+  for (int k = 0; k < N; k++) {
+    double t = (double)k / (N - 1), K[3];
+    ES_ASSERT_REL(r[k], rmax * t * t, 0);
+    es_greens_kernel(m, r[k], 0.0, K);
+    /* the radial form sums the same terms in another order: a few ulps */
+    ES_ASSERT_REL(kpar[k], K[0], 4 * ES_EPS);
+    ES_ASSERT_REL(kperp[k], K[2], 4 * ES_EPS);
+    assert_true(q[k] >= 0 && q[k] < 1e-11);
+    if (q[k] > worst) worst = q[k];
+    assert_true(r2[k] == r[k] && kpar2[k] == kpar[k] && kperp2[k] == kperp[k]);
+    if (k > 0) assert_true(gpar2[k] == gpar[k] && gperp2[k] == gperp[k]);
+  }
+  ES_LOG("table of %d radii to 100 sigma: max |closed - quadrature| = %.3g", N, worst);
+  es_err err;
+  assert_int_equal(es_greens_tabulate(m, 1, rmax, 1e-12, r, kpar, kperp, gpar, gperp, q, &err),
+                   ES_EINVAL);
+}
+
 static void test_timing(void **state) {
   (void)state;
   const es_elastic *m = &paper;
@@ -355,6 +388,7 @@ int main(void) {
       cmocka_unit_test(test_isotropy),        cmocka_unit_test(test_bessel_derivs),
       cmocka_unit_test(test_kernel_dd),       cmocka_unit_test(test_mixed_difference),
       cmocka_unit_test(test_fast_bessel),     cmocka_unit_test(test_timing),
+      cmocka_unit_test(test_tabulate),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,8 +1,11 @@
 /* greens: the Gaussian-smoothed surface Green tensor K = G*S at a point
- * (--at X,Y) and, with -o, a radial table checked against quadrature.
- * Table layout: /r (0 .. 100 sigma, dense near 0), /K_parallel, /K_perp,
- * /quad_rel_error on /r; /r_G = /r[1:] with /G_parallel, /G_perp (the point
- * tensor is singular at r = 0, so its arrays start at the first r > 0). */
+ * (--at X,Y) and, with -o, a radial table, with --quad-check checked against
+ * quadrature (opt-in: it is 99% of the run time, ~1 s, and
+ * tests/test_greens.c checks the same quadrature agreement).
+ * Table layout: /r (0 .. 100 sigma, dense near 0), /K_parallel, /K_perp and
+ * (--quad-check) /quad_rel_error on /r; /r_G = /r[1:] with /G_parallel,
+ * /G_perp (the point tensor is singular at r = 0, so its arrays start at the
+ * first r > 0). */
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -12,38 +15,39 @@
 
 #define NTAB 241
 
-static const char *const opts[] = {"at", "rtol", NULL};
+static const char *const opts[] = {"at", "rtol", "quad-check", NULL};
 static const es_stage stage = {
     "greens",
     "Gaussian-smoothed surface Green tensor K = G*S (closed form): K at --at X,Y, "
-    "and with -o a radial table with the point tensor G and a quadrature check",
+    "and with -o a radial table with the point tensor G (--quad-check: checked against quadrature)",
     opts, NULL, NULL};
 
-static es_status write_table(es_h5 *h, const es_elastic *m, double rtol, double *maxerr,
-                             es_err *err) {
+static es_status write_table(es_h5 *h, const es_elastic *m, double rtol, int check,
+                             double *maxerr, es_err *err) {
   double *buf = malloc(6 * NTAB * sizeof *buf);
   if (!buf) return es_err_set(err, ES_ENOMEM, "greens", "out of memory");
   double *r = buf, *kpar = r + NTAB, *kperp = kpar + NTAB, *gpar = kperp + NTAB,
          *gperp = gpar + NTAB, *qe = gperp + NTAB;
   es_status s = es_greens_tabulate(m, NTAB, 100.0 * m->sigma, rtol, r, kpar, kperp, gpar, gperp,
-                                   qe, err);
+                                   check ? qe : NULL, err);
   size_t n = NTAB, n1 = NTAB - 1;
   *maxerr = 0;
-  for (int k = 0; s == ES_OK && k < NTAB; k++)
+  for (int k = 0; check && s == ES_OK && k < NTAB; k++)
     if (qe[k] > *maxerr) *maxerr = qe[k];
   if (s == ES_OK) s = es_h5_write_double(h, "/r", r, 1, &n, "um", err);
   if (s == ES_OK) s = es_h5_write_double(h, "/K_parallel", kpar, 1, &n, "um/nN", err);
   if (s == ES_OK) s = es_h5_write_double(h, "/K_perp", kperp, 1, &n, "um/nN", err);
-  if (s == ES_OK) s = es_h5_write_double(h, "/quad_rel_error", qe, 1, &n, "1", err);
+  if (check && s == ES_OK) s = es_h5_write_double(h, "/quad_rel_error", qe, 1, &n, "1", err);
   if (s == ES_OK) s = es_h5_write_double(h, "/r_G", r + 1, 1, &n1, "um", err);
   if (s == ES_OK) s = es_h5_write_double(h, "/G_parallel", gpar + 1, 1, &n1, "um/nN", err);
   if (s == ES_OK) s = es_h5_write_double(h, "/G_perp", gperp + 1, 1, &n1, "um/nN", err);
   if (s == ES_OK) s = es_h5_attr_double(h, "/", "K_origin", es_greens_kernel_origin(m), err);
-  if (s == ES_OK) s = es_h5_attr_double(h, "/", "quad_rtol", rtol, err);
-  if (s == ES_OK) s = es_h5_attr_double(h, "/", "quad_max_rel_error", *maxerr, err);
+  if (check && s == ES_OK) s = es_h5_attr_double(h, "/", "quad_rtol", rtol, err);
+  if (check && s == ES_OK) s = es_h5_attr_double(h, "/", "quad_max_rel_error", *maxerr, err);
   if (s == ES_OK)
     s = es_h5_attr_text(h, "/", "layout",
-                        "K_* and quad_rel_error on r; G_* on r_G = r[1:] (G is singular at r = 0)",
+                        check ? "K_* and quad_rel_error on r; G_* on r_G = r[1:] (G is singular at r = 0)"
+                              : "K_* on r; G_* on r_G = r[1:] (G is singular at r = 0)",
                         err);
   free(buf);
   return s;
@@ -61,7 +65,7 @@ int main(int argc, char **argv) {
   if (p.output[0]) {
     if (es_h5_create(&h, p.output, stage.prog, &p, &err) != ES_OK)
       return es_cli_fail(stage.prog, &err);
-    es_status s = write_table(h, &m, p.rtol, &maxerr, &err);
+    es_status s = write_table(h, &m, p.rtol, p.quad_check, &maxerr, &err);
     if (s == ES_OK) {
       s = es_h5_commit(h, &err);
       h = NULL;
@@ -71,8 +75,11 @@ int main(int argc, char **argv) {
       return es_cli_fail(stage.prog, &err);
     }
     char what[160];
-    snprintf(what, sizeof what, "table of K on %d radii to 100 sigma, max |closed - quadrature| "
-             "= %.2g", NTAB, maxerr);
+    if (p.quad_check)
+      snprintf(what, sizeof what, "table of K on %d radii to 100 sigma, max |closed - quadrature| "
+               "= %.2g", NTAB, maxerr);
+    else
+      snprintf(what, sizeof what, "table of K on %d radii to 100 sigma", NTAB);
     es_cli_announce(&p, stage.prog, what, es_cli_clock() - t0);
   }
   if (p.have_at || !p.output[0]) { /* without -o: K at --at (default: the origin) */
@@ -82,6 +89,6 @@ int main(int argc, char **argv) {
     es_cli_print_double("Kxy", K[1]);
     es_cli_print_double("Kyy", K[2]);
   }
-  if (p.output[0]) es_cli_print_double("quad_max_rel_error", maxerr);
+  if (p.output[0] && p.quad_check) es_cli_print_double("quad_max_rel_error", maxerr);
   return 0;
 }

@@ -394,6 +394,7 @@ es_status es_greens_tabulate(const es_elastic *m, int n, double rmax, double rto
       gpar[k] = G[0];
       gperp[k] = G[2];
     }
+    if (!quad_rel) continue; /* the check is optional: it costs 10^4 kernel calls a point */
     if (es_greens_quadrature(m, r[k], 0.0, rtol, Q, err) != ES_OK) return es_err_chain(err, fn);
     quad_rel[k] = fmax(fabs(Q[0] - kpar[k]) / kpar[k], fabs(Q[2] - kperp[k]) / kperp[k]);
   }

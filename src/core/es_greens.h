@@ -53,8 +53,9 @@ double es_greens_mixed_difference(const es_elastic *m, double dx, double dy,
 
 /* Radial table for bin/greens: r_k = rmax (k/(n-1))², k = 0..n-1 (dense near
  * 0); K along and across r̂, the point tensor G at r_k (k >= 1; entry 0 is
- * left for the caller: G is singular there) and the relative difference of
- * the closed form to es_greens_quadrature(rtol) at (r_k, 0). Arrays of n. */
+ * left for the caller: G is singular there) and, unless quad_rel is NULL,
+ * the relative difference of the closed form to es_greens_quadrature(rtol)
+ * at (r_k, 0) (the costly part: ~4 ms a point). Arrays of n. */
 es_status es_greens_tabulate(const es_elastic *m, int n, double rmax, double rtol,
                              double *r, double *kpar, double *kperp,
                              double *gpar, double *gperp, double *quad_rel,

@@ -72,6 +72,7 @@ static const key_def keys[] = {
     {"d-max", 0, K_DOUBLE, F(d_max), 0, "um", "largest distance"},
     {"n-d", 0, K_INT, F(n_d), 0, "1", "number of log-spaced distances"},
     {"at", 0, K_XY, F(at_x), 0, "um", "evaluation point X,Y"},
+    {"quad-check", 0, K_FLAG, F(quad_check), 0, "", "check the -o table against adaptive quadrature (~1 s)"},
     {"input", 'i', K_TEXT, TXT(input), "", "input HDF5 file"},
     {"output", 'o', K_TEXT, TXT(output), "", "output HDF5 file"},
     {"params", 0, K_TEXT, TXT(params_file), "", "parameter file of key = value lines"},

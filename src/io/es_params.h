@@ -45,6 +45,7 @@ typedef struct {
   int n_d;                  /* decay points */
   double at_x, at_y;        /* greens --at point [µm] */
   int have_at;
+  int quad_check;           /* greens -o: check the table against quadrature */
   /* files and behaviour */
   char input[ES_PATH_LEN];
   char output[ES_PATH_LEN];
