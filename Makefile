@@ -29,7 +29,16 @@ CPPFLAGS := $(addprefix -Isrc/,$(LAYERS)) -Ibuild $(shell pkg-config --cflags gs
 # --as-needed: a program records only the shared libraries it calls (the
 # stages that draw nothing do not load cairo).
 LIBS_CORE := $(shell pkg-config --libs gsl) -lm
-LDLIBS  := -Wl,--as-needed $(shell pkg-config --libs gsl hdf5 cairo) -lm
+# HDF5 from its static archive where Debian ships one (libhdf5-dev does):
+# the shared libhdf5 loads libcurl, GnuTLS, Kerberos and LDAP for its S3
+# driver, 30 libraries that cost ~25 ms at every start of every stage (the
+# tests start the stages ~1000 times). Same library code, same files.
+ES_HDF5_LIBS := $(shell pkg-config --libs hdf5)
+ES_HDF5_A := $(firstword $(wildcard $(addsuffix /libhdf5.a,$(patsubst -L%,%,$(filter -L%,$(ES_HDF5_LIBS))))))
+ifneq ($(ES_HDF5_A),)
+  ES_HDF5_LIBS := $(ES_HDF5_A) -lsz -lz -ldl
+endif
+LDLIBS  := -Wl,--as-needed $(shell pkg-config --libs gsl cairo) $(ES_HDF5_LIBS) -lm
 LDFLAGS += -fopenmp
 BUILD   ?= build
 # Where the programs go (the -O0 and sanitizer builds put theirs elsewhere).
