@@ -142,6 +142,104 @@ static void test_bad_options(void **state) {
   expect_error(3, u, "--tmax");
   const char *v[] = {"test", "--d-min", "50", "--d-max", "40"};
   expect_error(5, v, "--d-max");
+  const char *w[] = {"test", "--d-min", "50", "--d-max", "50.000001"};
+  expect_error(5, w, "--d-max");
+  const char *x[] = {"test", "--d-min", "50", "--d-max", "50.06"};
+  es_params p;
+  es_err err;
+  assert_int_equal(parse(&p, &err, 5, x), ES_OK);
+}
+
+/* Item 11/12 of the robustness issue: a value-setting option given twice,
+ * an abbreviated option name, --params twice or empty are refused. */
+static void test_repeated_and_abbreviated(void **state) {
+  (void)state;
+  const char *a[] = {"test", "--d", "50", "--d", "60"};
+  expect_error(5, a, "--d");
+  expect_error(5, a, "given twice");
+  const char *b[] = {"test", "-o", "a.h5", "-o", "b.h5"};
+  expect_error(5, b, "-o/--output");
+  const char *c[] = {"test", "--scene", "A", "--scene", "B"};
+  expect_error(5, c, "--scene");
+  const char *d[] = {"test", "-n", "64", "--n=32"};
+  expect_error(4, d, "given twice");
+  const char *e[] = {"test", "--d-ov", "2"};
+  expect_error(3, e, "'--d-ov'");
+  expect_error(3, e, "not abbreviated");
+  const char *f[] = {"test", "--sig=4"};
+  expect_error(2, f, "'--sig'");
+  const char *g[] = {"test", "--params", "/nonexistent/first.conf", "--params", "/nonexistent/second.conf"};
+  expect_error(5, g, "--params");
+  expect_error(5, g, "first.conf");
+  const char *h[] = {"test", "--params", ""};
+  expect_error(3, h, "--params: empty");
+  const char *i[] = {"test", "-o", ""};
+  expect_error(3, i, "empty");
+  /* a flag may be repeated (it sets nothing new); the exact name still works */
+  es_params p;
+  es_err err;
+  const char *ok[] = {"test", "-q", "--quiet", "--d-over-l", "2"};
+  assert_int_equal(parse(&p, &err, 5, ok), ES_OK);
+  ES_ASSERT_REL(p.d, 40, ES_EPS);
+}
+
+/* Items 14/15: decimal spellings only (strtod would take hex, inf, nan),
+ * subnormal values named as such, no coupling refused. */
+static void test_number_spellings(void **state) {
+  (void)state;
+  es_err err;
+  double v = 0;
+  const char *hex[] = {"0x32", "-0X1p4", " +0x10"};
+  for (int i = 0; i < 3; i++) {
+    assert_int_equal(es_params_parse_double("d", hex[i], 0, &v, &err), ES_EINVAL);
+    assert_non_null(strstr(err.msg, "decimal"));
+  }
+  const char *nonfinite[] = {"inf", "-Infinity", "nan", "NAN(123)", "1e999"};
+  for (int i = 0; i < 5; i++) {
+    assert_int_equal(es_params_parse_double("d", nonfinite[i], 0, &v, &err), ES_EINVAL);
+    assert_non_null(strstr(err.msg, "finite"));
+  }
+  assert_int_equal(es_params_parse_double("coupling-scale", "1e-310", 0, &v, &err), ES_EINVAL);
+  assert_non_null(strstr(err.msg, "subnormal"));
+  assert_int_equal(es_params_parse_double("d", "1e-400", 0, &v, &err), ES_EINVAL);
+  assert_non_null(strstr(err.msg, "underflows"));
+  assert_int_equal(es_params_parse_double("d", "50", 0, &v, &err), ES_OK);
+  ES_ASSERT_REL(v, 50, 0);
+  assert_int_equal(es_params_parse_double("d", "0", 0, &v, &err), ES_OK);
+  assert_int_equal(es_params_parse_double("d", "2.5e-300", 0, &v, &err), ES_OK);
+  const char *a[] = {"test", "-n", "0x10"};
+  expect_error(3, a, "not an integer");
+  char *f = write_file("coupling_scale = 0\n");
+  const char *b[] = {"test", "--params", f};
+  expect_error(3, b, "--coupling-scale: 0 means no coupling");
+  unlink(f);
+}
+
+/* Item 14: parameter files with a NUL byte or a byte-order mark, and an
+ * input that is not a regular file, are named for what they are. */
+static void test_file_messages(void **state) {
+  (void)state;
+  static const char nul[] = "nu = 0.3\nmu\0 = 2\n";
+  char path[] = "/tmp/es_params_nul_XXXXXX";
+  int fd = mkstemp(path);
+  assert_true(fd >= 0);
+  assert_int_equal(write(fd, nul, sizeof nul - 1), (ssize_t)(sizeof nul - 1));
+  close(fd);
+  const char *a[] = {"test", "--params", path};
+  expect_error(3, a, ":2: NUL byte");
+  unlink(path);
+  char *f = write_file("\xEF\xBB\xBFmu = 2\n");
+  const char *b[] = {"test", "--params", f};
+  expect_error(3, b, ":1: the file starts with a UTF-8 byte-order mark");
+  unlink(f);
+  es_err err;
+  assert_int_equal(es_params_check_input("/dev/null", &err), ES_EINVAL);
+  assert_non_null(strstr(err.msg, "not a regular file"));
+  assert_non_null(strstr(err.msg, "-i/--input"));
+  assert_int_equal(es_params_check_input("/tmp", &err), ES_EINVAL);
+  assert_non_null(strstr(err.msg, "directory"));
+  /* a missing file is left to the reader, which says so with the path */
+  assert_int_equal(es_params_check_input("/nonexistent.h5", &err), ES_OK);
 }
 
 static void test_bad_files(void **state) {
@@ -223,7 +321,8 @@ int main(void) {
       cmocka_unit_test(test_defaults_are_the_papers), cmocka_unit_test(test_options_and_units),
       cmocka_unit_test(test_scene_and_precedence),    cmocka_unit_test(test_bad_options),
       cmocka_unit_test(test_bad_files),               cmocka_unit_test(test_separation),
-      cmocka_unit_test(test_h5_roundtrip),
+      cmocka_unit_test(test_h5_roundtrip),            cmocka_unit_test(test_repeated_and_abbreviated),
+      cmocka_unit_test(test_number_spellings),        cmocka_unit_test(test_file_messages),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
