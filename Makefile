@@ -96,9 +96,10 @@ $(BUILD)/tests/%: tests/%.c $(LIB) tests/es_test.h | $(BUILD)/tests
 # unless this make was given -j (then its jobserver is shared); the tests
 # themselves run side by side too (tests/run_tests.sh, TEST_JOBS).
 ES_JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+.PHONY: es-check-build
+es-check-build: $(LIB) $(BINS) $(TESTS)
 check:
-	@$(MAKE) --no-print-directory $(if $(filter -j%,$(MAKEFLAGS)),,-j$(ES_JOBS)) \
-	  $(LIB) $(BINS) $(TESTS)
+	@$(MAKE) --no-print-directory $(if $(filter -j%,$(MAKEFLAGS)),,-j$(ES_JOBS)) es-check-build
 	@BUILD=$(BUILD) tests/run_tests.sh
 
 clean:

@@ -37,19 +37,23 @@ for s in $slow; do
 done
 for i in "${!names[@]}"; do [[ $slow == *" ${names[$i]} "* ]] || order+=("$i"); done
 
-# run_one INDEX: runs one test, writes its log and "passed failed seconds
-# status" to $res/INDEX (through a temporary name: the reader sees it whole).
+# run_one INDEX: runs one test, writes its log and "passed failed seconds"
+# to $res/INDEX (through a temporary name: the reader sees it whole). A
+# background job of a script starts with SIGINT and SIGQUIT ignored, and a
+# program keeps an ignored signal ignored: the tests get them back at their
+# default (e2e_files and e2e_interrupt send them; Ctrl-C must stop a test).
+dflt=(env --default-signal=INT,QUIT)
 run_one() {
   local i=$1 name=${names[$1]} t=${paths[$1]} log=$logs/${names[$1]}.log
   local start rc p f
   start=$(date +%s%N)
   if [[ $t == *.sh ]]; then
-    BUILD=$BUILD bash "$t" > "$log" 2>&1 < /dev/null
+    BUILD=$BUILD "${dflt[@]}" bash "$t" > "$log" 2>&1 < /dev/null
     rc=$?
     p=$(grep -c '^ok ' "$log")
     f=$(grep -c '^not ok ' "$log")
   else
-    "$t" > "$log" 2>&1 < /dev/null
+    "${dflt[@]}" "$t" > "$log" 2>&1 < /dev/null
     rc=$?
     p=$(grep -Eo '^\[  PASSED  \] [0-9]+' "$log" | awk '{s+=$4} END {print s+0}')
     f=$(grep -Eo '^\[  FAILED  \] [0-9]+' "$log" | awk '{s+=$4} END {print s+0}')
