@@ -29,13 +29,28 @@ for t in tests/e2e_*.sh tests/check_*.sh; do
 done
 count=${#names[@]}
 
+index_of() { local i; for i in "${!names[@]}"; do [ "${names[$i]}" = "$1" ] && echo "$i"; done; }
+# Tests that must not run beside each other run one after the other in one
+# job: e2e_sweep and e2e_slurm both run `make sweep` in this tree (two makes
+# building bin/sweep at once would race).
+chain=" e2e_sweep e2e_slurm "
 # Start order: the slowest first (measured), then the rest in summary order.
-slow=" e2e_figures e2e_bad_input e2e_determinism e2e_zenodo test_dns e2e_install e2e_core "
-order=()
-for s in $slow; do
-  for i in "${!names[@]}"; do [ "${names[$i]}" = "$s" ] && order+=("$i"); done
-done
-for i in "${!names[@]}"; do [[ $slow == *" ${names[$i]} "* ]] || order+=("$i"); done
+# A unit is one test, or the chain (started where its first member is).
+slow=" e2e_figures e2e_bad_input e2e_determinism e2e_sweep e2e_zenodo test_dns e2e_install e2e_core "
+chain_idx=""
+for c in $chain; do chain_idx+=" $(index_of "$c")"; done
+units=()
+add_unit() { # index
+  if [[ " $chain_idx " == *" $1 "* ]]; then
+    [ -n "${chain_started:-}" ] && return
+    chain_started=1
+    units+=("$(echo $chain_idx)")
+  else
+    units+=("$1")
+  fi
+}
+for s in $slow; do i=$(index_of "$s"); [ -n "$i" ] && add_unit "$i"; done
+for i in "${!names[@]}"; do [[ $slow == *" ${names[$i]} "* ]] || add_unit "$i"; done
 
 # run_one INDEX: runs one test, writes its log and "passed failed seconds"
 # to $res/INDEX (through a temporary name: the reader sees it whole). A
@@ -90,13 +105,13 @@ print_ready() {
 trap 'kill $(jobs -p) 2>/dev/null; exit 130' INT TERM
 start=$(date +%s%N)
 running=0
-for i in "${order[@]}"; do
+for u in "${units[@]}"; do
   if [ "$running" -ge "$jobs" ]; then
     wait -n
     running=$((running - 1))
     print_ready
   fi
-  run_one "$i" &
+  ( for i in $u; do run_one "$i"; done ) &
   running=$((running + 1))
 done
 wait
