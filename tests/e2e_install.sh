@@ -16,7 +16,9 @@ es_make() { env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -s --no-print-directory
 # The sanitizer build (make check-asan) installs an instrumented library.
 san=""
 nm "$BUILD/libelastosync-core.a" 2>/dev/null | grep -q ' U __asan_' && san="-fsanitize=address,undefined"
-stages=$(ls src/bin/*.c | sed 's|src/bin/\(.*\)\.c|\1|')
+# the programs make install installs: every stage but bin/sweep (MPI, built
+# by make sweep only: the Makefile's BIN_SRC)
+stages=$(ls src/bin/*.c | grep -v '^src/bin/sweep\.c$' | sed 's|src/bin/\(.*\)\.c|\1|')
 
 if es_make install DESTDIR="$stage" PREFIX=$prefix > "$tmp/install.log" 2>&1; then ok "make install DESTDIR PREFIX=$prefix"
 else nok "make install: $(tail -5 "$tmp/install.log")"; fi

@@ -45,9 +45,13 @@ OMP_NUM_THREADS=1 "$BIN"/sweep "${dns[@]}" -o "$tmp/dns_ref.h5" > /dev/null
 OMP_NUM_THREADS=1 mpi 2 "$BIN"/sweep "${dns[@]}" --checkpoint "$tmp/ck" -o "$tmp/dns.h5" > /dev/null 2>&1 &
 pid=$!
 pids+=("$pid")
-for _ in $(seq 200); do [ "$(ls "$tmp/ck" 2>/dev/null | grep -c '^tile-')" -ge 2 ] && break; sleep 0.05; done
-kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
+# (polled for up to a minute: under load, with other tests beside it,
+# mpirun and the first simulations may take more than the 10 s once allowed)
+for _ in $(seq 1200); do [ "$(ls "$tmp/ck" 2>/dev/null | grep -c '^tile-')" -ge 2 ] && break; sleep 0.05; done
+# the ranks first (all at once, by their command line, which mpirun's shares):
+# killing mpirun alone leaves them running to the end while it is waited for
 pkill -9 -f "sweep.*$tmp/ck" 2>/dev/null
+kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
 have=$(ls "$tmp/ck" | grep -c '^tile-')
 check "killed mid-run: some tiles kept ($have of 6), no output" [ "$have" -ge 1 -a ! -e "$tmp/dns.h5" ]
 OMP_NUM_THREADS=1 mpi 3 "$BIN"/sweep "${dns[@]}" --checkpoint "$tmp/ck" -o "$tmp/dns.h5" > "$tmp/out" 2>&1
