@@ -80,6 +80,9 @@ static const key_def keys[] = {
     {"beat-cv", 0, K_DOUBLE, F(beat_cv), 0, "1", "free cell's beat-interval CV, converted to --D by the phase diffusion"},
     {"realisations", 0, K_INT, F(realisations), 0, "1", "Langevin realisations (at least 2)"},
     {"seed", 0, K_INT, F(seed), 0, "1", "random seed of the Langevin streams (>= 0)"},
+    {"mu-min", 0, K_DOUBLE, F(mu_min), 0, "1", "smallest Rayleigh nonlinearity of a sweep"},
+    {"mu-max", 0, K_DOUBLE, F(mu_max), 0, "1", "largest Rayleigh nonlinearity of a sweep"},
+    {"n-mu", 0, K_INT, F(n_mu), 0, "1", "number of log-spaced values of mu"},
     {"at", 0, K_XY, F(at_x), 0, "um", "evaluation point X,Y"},
     {"quad-check", 0, K_FLAG, F(quad_check), 0, "", "check the -o table against adaptive quadrature (~1 s)"},
     {"input", 'i', K_TEXT, TXT(input), "", "input HDF5 file"},
@@ -127,6 +130,9 @@ void es_params_default(es_params *p) {
   p->beat_cv = NAN;
   p->realisations = 16;
   p->seed = 1;
+  p->mu_min = 0.05;
+  p->mu_max = 30.0;
+  p->n_mu = 25;
 }
 
 double es_params_stiffness(const es_params *p) {
@@ -690,6 +696,10 @@ es_status es_params_validate(const es_params *p, es_err *err) {
   CHECK(p->realisations >= 2 && p->realisations <= 1000000,
         "--realisations: %d must lie in [2, 1000000]", p->realisations);
   CHECK(p->seed >= 0, "--seed: %d must not be negative", p->seed);
+  CHECK(p->mu_min > 0 && p->mu_min <= 1000, "--mu-min: %g must lie in (0, 1000]", p->mu_min);
+  CHECK(p->mu_max >= p->mu_min && p->mu_max <= 1000,
+        "--mu-max: %g must lie in [--mu-min, 1000] (--mu-min = %g)", p->mu_max, p->mu_min);
+  CHECK(p->n_mu >= 1 && p->n_mu <= 10000, "--n-mu: %d must lie in [1, 10000]", p->n_mu);
   return ES_OK;
 }
 
