@@ -84,6 +84,7 @@ static const key_def keys[] = {
     {"mu-max", 0, K_DOUBLE, F(mu_max), 0, "1", "largest Rayleigh nonlinearity of a sweep"},
     {"n-mu", 0, K_INT, F(n_mu), 0, "1", "number of log-spaced values of mu"},
     {"at", 0, K_XY, F(at_x), 0, "um", "evaluation point X,Y"},
+    {"quad-check", 0, K_FLAG, F(quad_check), 0, "", "check the -o table against adaptive quadrature (~1 s)"},
     {"input", 'i', K_TEXT, TXT(input), "", "input HDF5 file"},
     {"output", 'o', K_TEXT, TXT(output), "", "output HDF5 file"},
     {"params", 0, K_TEXT, TXT(params_file), "", "parameter file of key = value lines"},

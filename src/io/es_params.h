@@ -55,6 +55,7 @@ typedef struct {
   int realisations;         /* Langevin realisations */
   int seed;                 /* Langevin random seed */
   int have_at;
+  int quad_check;           /* greens -o: check the table against quadrature */
   /* files and behaviour */
   char input[ES_PATH_LEN];
   char output[ES_PATH_LEN];
