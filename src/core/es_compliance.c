@@ -89,6 +89,39 @@ double es_compliance_cross_direct(const es_pair *g, double X1, double X2) {
   return sum;
 }
 
+void es_compliance_cross_grid(const es_pair *g, int n1, const double *X1, int n2,
+                              const double *X2, double *M12) {
+  if (es_compliance_uses_far(g)) {
+    for (int i = 0; i < n1; i++)
+      for (int j = 0; j < n2; j++) M12[i * n2 + j] = es_compliance_cross_far(g, X1[i], X2[j]);
+    return;
+  }
+  /* the four pole pairs of every (X1, X2) as arrays, one batch kernel call
+   * per pair type: the same sums as es_compliance_cross_direct, in its order */
+  static const int S[4] = {1, -1, 1, -1}, T[4] = {1, -1, -1, 1};
+  const double *e1 = g->e1, *e2 = g->e2;
+  enum { CHUNK = 128 };
+  double x[CHUNK], y[CHUNK], v[4][CHUNK];
+  int nn = n1 * n2;
+  for (int c0 = 0; c0 < nn; c0 += CHUNK) {
+    int nc = nn - c0 < CHUNK ? nn - c0 : CHUNK;
+    for (int k = 0; k < 4; k++) {
+      for (int c = 0; c < nc; c++) {
+        int i = (c0 + c) / n2, j = (c0 + c) % n2;
+        double a1 = 0.5 * (g->l + X1[i]), a2 = 0.5 * (g->l + X2[j]);
+        x[c] = -g->d + S[k] * a1 * e1[0] - T[k] * a2 * e2[0];
+        y[c] = S[k] * a1 * e1[1] - T[k] * a2 * e2[1];
+      }
+      es_greens_kernel_project_n(&g->medium, nc, x, y, e1, e2, v[k]);
+    }
+    for (int c = 0; c < nc; c++) {
+      double sum = 0.0;
+      for (int k = 0; k < 4; k++) sum += S[k] * T[k] * v[k][c];
+      M12[c0 + c] = sum;
+    }
+  }
+}
+
 double es_compliance_cross_far(const es_pair *g, double X1, double X2) {
   /* Σ s t e1·K(-D + s a1 e1 - t a2 e2)·e2 = -Σ s t e1·K(-D + s a1 e1 + t a2 e2)·e2
    * (t -> -t), which es_greens_mixed_difference integrates as ∫∫ ∂u∂v. */

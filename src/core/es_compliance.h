@@ -41,6 +41,10 @@ double es_compliance_self(const es_pair *g, double X);
 double es_compliance_cross(const es_pair *g, double X1, double X2);
 /* The four-term sum Σ s t e1·K(r1^s - r2^t)·e2 (cancels for d >> l). */
 double es_compliance_cross_direct(const es_pair *g, double X1, double X2);
+/* M12 at every pair (X1[i], X2[j]), i < n1, j < n2, into M12[i n2 + j]: the
+ * same values as es_compliance_cross, with the kernel evaluated in batches. */
+void es_compliance_cross_grid(const es_pair *g, int n1, const double *X1, int n2,
+                              const double *X2, double *M12);
 /* The far-field path: accurate for d >> l where the direct sum cancels. */
 double es_compliance_cross_far(const es_pair *g, double X1, double X2);
 /* Leading far-field term of NOTES (point dipoles of length l+X_i). */

@@ -17,6 +17,15 @@ struct es_gamma_workspace {
   double *Are, *Aim;     /* spectra of Zy·T_a(ξ(X0)), (p+1) x nm */
   double *Bre, *Bim;     /* spectra of T_a(ξ(X0)) */
   double *Tn;            /* T_a(ξ_k) at the Chebyshev nodes, (p+1) x (p+1) */
+  double *Xn;            /* X = c + h ξ_k at the nodes, p+1 */
+  double *W;             /* weights of the 2-D Chebyshev transform, (p+1)² */
+  double *M12;           /* scratch (p+1)²: M12 at the node pairs */
+  /* with half-wave symmetry: the spectra of parity m0 = (a + par) & 1 only,
+   * packed (entry t is harmonic m0 + 2t), so the correlations run over
+   * contiguous arrays; npk[P] harmonics of parity P */
+  int npk[2];
+  double *Apre, *Apim, *Bpre, *Bpim; /* (p+1) x (nm/2 + 1) */
+  double *pore, *poim;   /* scratch, packed output of one parity */
   double *F, *D, *Cc, *Cg; /* scratch (p+1)² */
   double *sre, *sim;     /* scratch nm */
   double *buf;           /* scratch max(n, ns) for FFTs */
@@ -62,7 +71,8 @@ void es_gamma_workspace_free(es_gamma_workspace *ws) {
   if (!ws) return;
   free(ws->x0); free(ws->zy);
   free(ws->Are); free(ws->Aim); free(ws->Bre); free(ws->Bim);
-  free(ws->Tn); free(ws->F); free(ws->D); free(ws->Cc); free(ws->Cg);
+  free(ws->Tn); free(ws->Xn); free(ws->W); free(ws->M12); free(ws->F);
+  free(ws->Apre); free(ws->Apim); free(ws->Bpre); free(ws->Bpim); free(ws->pore); free(ws->poim); free(ws->D); free(ws->Cc); free(ws->Cg);
   free(ws->sre); free(ws->sim); free(ws->buf); free(ws->Mself);
   free(ws->roots); free(ws->slopes);
   if (ws->rwt) gsl_fft_real_wavetable_free(ws->rwt);
@@ -139,6 +149,16 @@ es_status es_gamma_workspace_alloc(es_gamma_workspace **out, const es_limitcycle
   ws->Bre = malloc(sizeof(double) * qm);
   ws->Bim = malloc(sizeof(double) * qm);
   ws->Tn = malloc(sizeof(double) * qq);
+  ws->Xn = malloc(sizeof(double) * (size_t)q);
+  ws->W = malloc(sizeof(double) * qq);
+  ws->M12 = malloc(sizeof(double) * qq);
+  size_t npk = (size_t)(nm / 2 + 1);
+  ws->Apre = malloc(sizeof(double) * (size_t)q * npk);
+  ws->Apim = malloc(sizeof(double) * (size_t)q * npk);
+  ws->Bpre = malloc(sizeof(double) * (size_t)q * npk);
+  ws->Bpim = malloc(sizeof(double) * (size_t)q * npk);
+  ws->pore = malloc(sizeof(double) * 2 * npk);
+  ws->poim = malloc(sizeof(double) * 2 * npk);
   ws->F = malloc(sizeof(double) * qq);
   ws->D = malloc(sizeof(double) * qq);
   ws->Cc = malloc(sizeof(double) * qq);
@@ -157,6 +177,8 @@ es_status es_gamma_workspace_alloc(es_gamma_workspace **out, const es_limitcycle
   r->nmodes = nm;
   double **arrays[] = {&r->g1re, &r->g1im, &r->g2re, &r->g2im, &r->gre, &r->gim};
   int ok = ws->x0 && ws->zy && ws->Are && ws->Aim && ws->Bre && ws->Bim && ws->Tn && ws->F &&
+           ws->Xn && ws->W && ws->M12 && ws->Apre && ws->Apim && ws->Bpre && ws->Bpim &&
+           ws->pore && ws->poim &&
            ws->D && ws->Cc && ws->Cg && ws->Mself && ws->roots && ws->slopes && ws->sre && ws->sim && ws->buf && ws->rwt && ws->rws &&
            ws->hwt && ws->hws;
   for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++)
@@ -209,6 +231,10 @@ es_status es_gamma_workspace_alloc(es_gamma_workspace **out, const es_limitcycle
     chebyshev_T(p, xi, T);
     for (int a = 0; a < q; a++) ws->Tn[a * q + k] = T[a];
   }
+  for (int k = 0; k < q; k++) ws->Xn[k] = ws->c + ws->h * ws->Tn[q + k];
+  for (int a = 0; a < q; a++)
+    for (int bb = 0; bb < q; bb++)
+      ws->W[a * q + bb] = (2.0 / q) * (2.0 / q) * (a == 0 ? 0.5 : 1.0) * (bb == 0 ? 0.5 : 1.0);
   /* spectra of the cycle-only functions */
   double *fa = malloc(sizeof(double) * (size_t)n * 2 * (size_t)q);
   if (!fa) {
@@ -234,6 +260,19 @@ es_status es_gamma_workspace_alloc(es_gamma_workspace **out, const es_limitcycle
   if (s != ES_OK) {
     es_gamma_workspace_free(ws);
     return es_err_chain(err, fn);
+  }
+  /* packed spectra: Zy·T_a has harmonics of parity a + 1, T_a of parity a */
+  for (int P = 0; P < 2; P++) ws->npk[P] = P < nm ? (nm - 1 - P) / 2 + 1 : 0;
+  for (int a = 0; a < q; a++) {
+    int pa = (a + 1) & 1, pb = a & 1;
+    for (int t = 0; t < ws->npk[pa]; t++) {
+      ws->Apre[(size_t)a * npk + t] = ws->Are[(size_t)a * nm + pa + 2 * t];
+      ws->Apim[(size_t)a * npk + t] = ws->Aim[(size_t)a * nm + pa + 2 * t];
+    }
+    for (int t = 0; t < ws->npk[pb]; t++) {
+      ws->Bpre[(size_t)a * npk + t] = ws->Bre[(size_t)a * nm + pb + 2 * t];
+      ws->Bpim[(size_t)a * npk + t] = ws->Bim[(size_t)a * nm + pb + 2 * t];
+    }
   }
   *out = ws;
   return ES_OK;
@@ -494,6 +533,45 @@ static void correlate(es_gamma_workspace *ws, int q, const double *C, const doub
   }
 }
 
+/* correlate() on the packed spectra (half-wave symmetry): the same sums in
+ * the same order, over contiguous arrays the compiler vectorises. */
+static void correlate_packed(es_gamma_workspace *ws, int q, const double *C, const double *Lre,
+                             const double *Lim, int lpar, const double *Rre, const double *Rim,
+                             int rpar, double factor, double *outre, double *outim) {
+  int nm = ws->nm, st = nm / 2 + 1;
+  double *pr[2] = {ws->pore, ws->pore + st}, *pi[2] = {ws->poim, ws->poim + st};
+  for (int P = 0; P < 2; P++)
+    for (int t = 0; t < ws->npk[P]; t++) pr[P][t] = pi[P][t] = 0;
+  double *restrict sre = ws->sre, *restrict sim = ws->sim;
+  for (int a = 0; a < q; a++) {
+    int par = (a + lpar) & 1, np = ws->npk[par];
+    for (int t = 0; t < np; t++) sre[t] = sim[t] = 0;
+    for (int bb = 0; bb < q; bb++) {
+      if (((bb + rpar) & 1) != par) continue;
+      double cab = C[a * q + bb];
+      if (cab == 0) continue;
+      const double *restrict rr = Rre + (size_t)bb * st, *restrict ri = Rim + (size_t)bb * st;
+#pragma omp simd
+      for (int t = 0; t < np; t++) {
+        sre[t] += cab * rr[t];
+        sim[t] += cab * ri[t];
+      }
+    }
+    const double *restrict lr = Lre + (size_t)a * st, *restrict li = Lim + (size_t)a * st;
+    double *restrict orr = pr[par], *restrict oi = pi[par];
+#pragma omp simd
+    for (int t = 0; t < np; t++) {
+      orr[t] += lr[t] * sre[t] + li[t] * sim[t];
+      oi[t] += lr[t] * sim[t] - li[t] * sre[t];
+    }
+  }
+  for (int P = 0; P < 2; P++)
+    for (int t = 0; t < ws->npk[P]; t++) {
+      outre[P + 2 * t] = pr[P][t] * factor;
+      outim[P + 2 * t] = pi[P][t] * factor;
+    }
+}
+
 static es_status full_coefficient(void *ctx, double X1, double X2, double *m, es_err *err) {
   return interaction_coefficient(ctx, X1, X2, m, err);
 }
@@ -528,10 +606,11 @@ es_status es_gamma_compute_custom(es_gamma_workspace *ws, const es_pair *g,
       memcpy(ws->ms_key, key, sizeof key);
       ws->mself_valid = 1;
     }
+    es_compliance_cross_grid(g, q, ws->Xn, q, ws->Xn, ws->M12);
     for (int i = 0; i < q; i++)
       for (int j = 0; j < q; j++) {
-        double X1 = ws->c + ws->h * ws->Tn[q + i], X2 = ws->c + ws->h * ws->Tn[q + j];
-        double M12 = es_compliance_cross(g, X1, X2);
+        double X1 = ws->Xn[i], X2 = ws->Xn[j];
+        double M12 = ws->M12[i * q + j];
         double det = ws->Mself[i] * ws->Mself[j] - M12 * M12;
         if (!(det > 0) || !isfinite(det))
           return es_err_set(err, ES_EINVAL, fn,
@@ -551,31 +630,44 @@ es_status es_gamma_compute_custom(es_gamma_workspace *ws, const es_pair *g,
     }
   }
   if (geometry != ES_GEOMETRY_FROZEN) {
-    /* 2-D Chebyshev transform of c = m X2 and g = m X1 at the nodes */
+    /* 2-D Chebyshev transform of c = m X2 and g = m X1 at the nodes; the
+     * sums run in the order of the plain triple loop (i, then j), written
+     * so that the innermost loop is contiguous */
+    const double *restrict Tn = ws->Tn, *restrict F = ws->F, *restrict Xn = ws->Xn;
+    double *restrict D = ws->D;
     for (int pass = 0; pass < 2; pass++) {
-      double *C = pass == 0 ? ws->Cc : ws->Cg;
-      for (int a = 0; a < q; a++)
-        for (int j = 0; j < q; j++) {
-          double sum = 0;
-          for (int i = 0; i < q; i++) {
-            double X = ws->c + ws->h * ws->Tn[1 * q + (pass == 0 ? j : i)];
-            sum += ws->Tn[a * q + i] * ws->F[i * q + j] * X;
-          }
-          ws->D[a * q + j] = sum;
+      double *restrict C = pass == 0 ? ws->Cc : ws->Cg;
+      for (int a = 0; a < q; a++) {
+        double *restrict Da = D + a * q;
+        for (int j = 0; j < q; j++) Da[j] = 0;
+        for (int i = 0; i < q; i++) {
+          double t = Tn[a * q + i];
+          const double *restrict Fi = F + i * q;
+          if (pass == 0)
+            for (int j = 0; j < q; j++) Da[j] += t * Fi[j] * Xn[j];
+          else
+            for (int j = 0; j < q; j++) Da[j] += t * Fi[j] * Xn[i];
         }
+      }
       for (int a = 0; a < q; a++)
         for (int bb = 0; bb < q; bb++) {
           double sum = 0;
-          for (int j = 0; j < q; j++) sum += ws->D[a * q + j] * ws->Tn[bb * q + j];
-          double w = (2.0 / q) * (2.0 / q) * (a == 0 ? 0.5 : 1.0) * (bb == 0 ? 0.5 : 1.0);
-          C[a * q + bb] = w * sum;
+          for (int j = 0; j < q; j++) sum += D[a * q + j] * Tn[bb * q + j];
+          C[a * q + bb] = ws->W[a * q + bb] * sum;
         }
     }
   }
   es_gamma_result *r = &ws->res;
   double factor = -scale / k;
-  correlate(ws, q, ws->Cc, ws->Are, ws->Aim, 1, ws->Bre, ws->Bim, 0, factor, r->g1re, r->g1im);
-  correlate(ws, q, ws->Cg, ws->Bre, ws->Bim, 0, ws->Are, ws->Aim, 1, factor, r->g2re, r->g2im);
+  if (ws->halfwave) {
+    correlate_packed(ws, q, ws->Cc, ws->Apre, ws->Apim, 1, ws->Bpre, ws->Bpim, 0, factor,
+                     r->g1re, r->g1im);
+    correlate_packed(ws, q, ws->Cg, ws->Bpre, ws->Bpim, 0, ws->Apre, ws->Apim, 1, factor,
+                     r->g2re, r->g2im);
+  } else {
+    correlate(ws, q, ws->Cc, ws->Are, ws->Aim, 1, ws->Bre, ws->Bim, 0, factor, r->g1re, r->g1im);
+    correlate(ws, q, ws->Cg, ws->Bre, ws->Bim, 0, ws->Are, ws->Aim, 1, factor, r->g2re, r->g2im);
+  }
   synthesis(ws, r->g1re);
   synthesis(ws, r->g2re);
   if ((s = es_gamma_analyse(ws, err)) != ES_OK) return es_err_chain(err, fn);

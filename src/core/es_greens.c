@@ -147,6 +147,102 @@ double es_greens_kernel_project(const es_elastic *m, double x, double y, const d
   return prefactor(m) * v;
 }
 
+/* The batch form of es_greens_kernel_project: the same operations in the
+ * same order for each point (so the same bits), but the Horner chains of
+ * ES_GREENS_LANES points run side by side. One scalar chain is bound by the
+ * latency of 14 dependent multiply-adds; independent lanes fill the
+ * pipeline and let the compiler use SIMD. Points below FT_XMAX and beyond it
+ * are gathered into separate lists so that each block takes one branch. */
+#define ES_GREENS_LANES 8
+static void bessel_block_table(int nb, const double *X, double *i0, double *j) {
+  double s[ES_GREENS_LANES], a[ES_GREENS_LANES], b[ES_GREENS_LANES];
+  double ca[FT_K][ES_GREENS_LANES], cb[FT_K][ES_GREENS_LANES];
+  for (int l = 0; l < ES_GREENS_LANES; l++) {
+    double x = l < nb ? X[l] : 0.0;
+    int iv = (int)(2.0 * x);
+    s[l] = x - (0.5 * iv + 0.25);
+    for (int k = 0; k < FT_K; k++) {
+      ca[k][l] = ft_c0[iv][k];
+      cb[k][l] = ft_c1[iv][k];
+    }
+  }
+#pragma omp simd
+  for (int l = 0; l < ES_GREENS_LANES; l++) {
+    a[l] = ca[FT_K - 1][l];
+    b[l] = cb[FT_K - 1][l];
+  }
+  for (int k = FT_K - 2; k >= 0; k--) {
+#pragma omp simd
+    for (int l = 0; l < ES_GREENS_LANES; l++) {
+      a[l] = a[l] * s[l] + ca[k][l];
+      b[l] = b[l] * s[l] + cb[k][l];
+    }
+  }
+  for (int l = 0; l < nb; l++) {
+    i0[l] = a[l];
+    j[l] = b[l];
+  }
+}
+
+static void bessel_block_asymptotic(int nb, const double *X, double *i0, double *j) {
+  double u[ES_GREENS_LANES], s0[ES_GREENS_LANES], s1[ES_GREENS_LANES], x[ES_GREENS_LANES];
+  for (int l = 0; l < ES_GREENS_LANES; l++) x[l] = l < nb ? X[l] : 64.0;
+#pragma omp simd
+  for (int l = 0; l < ES_GREENS_LANES; l++) {
+    u[l] = 1.0 / x[l];
+    s0[l] = as_g0[AS_K - 1];
+    s1[l] = as_g1[AS_K - 1];
+  }
+  for (int k = AS_K - 2; k >= 0; k--) {
+#pragma omp simd
+    for (int l = 0; l < ES_GREENS_LANES; l++) {
+      s0[l] = s0[l] * u[l] + as_g0[k];
+      s1[l] = s1[l] * u[l] + as_g1[k];
+    }
+  }
+#pragma omp simd
+  for (int l = 0; l < ES_GREENS_LANES; l++) {
+    double q = 1.0 / sqrt(2.0 * M_PI * x[l]);
+    s0[l] = s0[l] * q;
+    s1[l] = s1[l] * q * u[l];
+  }
+  for (int l = 0; l < nb; l++) {
+    i0[l] = s0[l];
+    j[l] = s1[l];
+  }
+}
+
+void es_greens_kernel_project_n(const es_elastic *m, int n, const double *x, const double *y,
+                                const double a[2], const double b[2], double *v) {
+  pthread_once(&ft_once, ft_init);
+  double s4 = 4.0 * m->sigma * m->sigma, nu = m->nu, C = prefactor(m);
+  double ab = a[0] * b[0] + a[1] * b[1];
+  for (int p0 = 0; p0 < n; p0 += 64) {
+    int np = n - p0 < 64 ? n - p0 : 64;
+    double X[64], i0[64], jj[64], Xt[64], Xa[64];
+    int it[64], ia[64], nt = 0, na = 0;
+    for (int p = 0; p < np; p++) {
+      double xx = x[p0 + p], yy = y[p0 + p];
+      X[p] = (xx * xx + yy * yy) / s4;
+      if (X[p] < FT_XMAX) it[nt] = p, Xt[nt++] = X[p];
+      else ia[na] = p, Xa[na++] = X[p];
+    }
+    double ti0[64], tj[64];
+    for (int q = 0; q < nt; q += ES_GREENS_LANES)
+      bessel_block_table(nt - q < ES_GREENS_LANES ? nt - q : ES_GREENS_LANES, Xt + q, ti0 + q, tj + q);
+    for (int q = 0; q < nt; q++) i0[it[q]] = ti0[q], jj[it[q]] = tj[q];
+    for (int q = 0; q < na; q += ES_GREENS_LANES)
+      bessel_block_asymptotic(na - q < ES_GREENS_LANES ? na - q : ES_GREENS_LANES, Xa + q, ti0 + q, tj + q);
+    for (int q = 0; q < na; q++) i0[ia[q]] = ti0[q], jj[ia[q]] = tj[q];
+    for (int p = 0; p < np; p++) {
+      double xx = x[p0 + p], yy = y[p0 + p];
+      double ar = a[0] * xx + a[1] * yy, br = b[0] * xx + b[1] * yy;
+      double vv = ((1.0 - 0.5 * nu) * i0[p] - 0.5 * nu * X[p] * jj[p]) * ab + nu * jj[p] / s4 * ar * br;
+      v[p0 + p] = C * vv;
+    }
+  }
+}
+
 double es_greens_kernel_origin(const es_elastic *m) {
   return (1.0 + m->nu) * (2.0 - m->nu) / (2.0 * sqrt(2.0 * M_PI) * m->E * m->sigma);
 }

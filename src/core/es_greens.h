@@ -24,6 +24,9 @@ void es_greens_kernel(const es_elastic *m, double x, double y, double K[3]);
 /* a·K(x, y)·b for unit vectors a, b: what the compliance sums need. */
 double es_greens_kernel_project(const es_elastic *m, double x, double y,
                                 const double a[2], const double b[2]);
+/* es_greens_kernel_project at n points (x[i], y[i]) into v[i], same values. */
+void es_greens_kernel_project_n(const es_elastic *m, int n, const double *x, const double *y,
+                                const double a[2], const double b[2], double *v);
 /* K(0) = (1+ν)(2-ν)/(2√(2π) E σ): the isotropic self value. */
 double es_greens_kernel_origin(const es_elastic *m);
 /* Independent check: G*S by adaptive 2-D quadrature (GSL QAG in polar

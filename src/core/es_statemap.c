@@ -22,6 +22,52 @@ void es_statemap_free(es_statemap *m) {
   memset(m, 0, sizeof *m);
 }
 
+/* The mirror images of cell (i, j) that are grid cells. The pair is the
+ * same physical configuration after
+ *   exchange            (θ1, θ2) -> (θ2, θ1), θ2 <= π/2 (the cells swap labels),
+ *   exchange+reflection (θ1, θ2) -> (π - θ2, π - θ1), θ2 >= π/2 (swap),
+ *   reflection          (θ1, θ2) -> (π - θ1, π - θ2) ≡ (θ1, π - θ2) for θ1 = 0, π/2,
+ * and a label swap turns Γ(Δφ) into -Γ(-Δφ): same ΔΓ and state, Δφ* -> -Δφ*.
+ * The first two need equal steps in θ1 and θ2: n2 - 1 = 2 (n1 - 1). Returns
+ * the number of images, each as a cell index with its swap flag. */
+static int mirror_images(int n1, int n2, int i, int j, long img[3], int swap[3]) {
+  int k = 0, last2 = n2 - 1, last1 = n1 - 1;
+  if (last2 == 2 * last1) {
+    if (j <= last1) img[k] = (long)j * n2 + i, swap[k++] = 1;
+    if (j >= last1) img[k] = (long)(last2 - j) * n2 + (last2 - i), swap[k++] = 1;
+  }
+  if (i == 0 || i == last1) img[k] = (long)i * n2 + (last2 - j), swap[k++] = 0;
+  return k;
+}
+
+/* rep[c]: the smallest cell index of c's orbit under the mirror maps;
+ * flip[c]: 1 if the path from rep[c] to c swaps the labels an odd number of
+ * times. Orbits have at most 8 cells; a breadth-first walk finds them. */
+static void mirror_orbits(int n1, int n2, long *rep, signed char *flip) {
+  long cells = (long)n1 * n2;
+  for (long c = 0; c < cells; c++) rep[c] = -1;
+  for (long c = 0; c < cells; c++) {
+    if (rep[c] >= 0) continue;
+    long orbit[16];
+    int no = 1;
+    orbit[0] = c;
+    rep[c] = c;
+    flip[c] = 0;
+    for (int h = 0; h < no; h++) {
+      long img[3];
+      int swap[3];
+      long o = orbit[h];
+      int k = mirror_images(n1, n2, (int)(o / n2), (int)(o % n2), img, swap);
+      for (int t = 0; t < k; t++)
+        if (rep[img[t]] < 0 && no < 16) {
+          rep[img[t]] = c;
+          flip[img[t]] = (signed char)(flip[o] ^ swap[t]);
+          orbit[no++] = img[t];
+        }
+    }
+  }
+}
+
 es_status es_statemap_compute(const es_statemap_config *cfg, const es_limitcycle *lc,
                               const es_prc *z, double d, int n1, int n2,
                               es_progress_fn progress, void *ctx, es_statemap *m,
@@ -46,8 +92,11 @@ es_status es_statemap_compute(const es_statemap_config *cfg, const es_limitcycle
     m->model = malloc(cells);
     m->model_error = malloc(sizeof(double) * cells);
   }
+  long *rep = malloc(sizeof(long) * cells), *todo = malloc(sizeof(long) * cells);
+  signed char *flip = malloc(cells);
   if (!m->theta1 || !m->theta2 || !m->state || !m->dGamma || !m->dphi_star ||
-      (tiers && (!m->model || !m->model_error))) {
+      (tiers && (!m->model || !m->model_error)) || !rep || !todo || !flip) {
+    free(rep), free(todo), free(flip);
     es_statemap_free(m);
     return es_err_set(err, ES_ENOMEM, fn, "out of memory for %zu cells (%.3g MB)", cells,
                       cells * 26.0 / 1e6);
@@ -57,9 +106,20 @@ es_status es_statemap_compute(const es_statemap_config *cfg, const es_limitcycle
   /* the closest approach over all orientations is the collinear one */
   es_status s = es_compliance_check_separation(&cfg->pair, 0.0, 0.0, d, err);
   if (s != ES_OK) {
+    free(rep), free(todo), free(flip);
     es_statemap_free(m);
     return es_err_chain(err, fn);
   }
+  /* Each mirror orbit is computed once, at its first cell, and copied to the
+   * others afterwards: the set of computed cells depends on the grid only,
+   * so the map is the same at any thread count. */
+  long ntodo = 0;
+  if (cfg->no_symmetry)
+    for (long c = 0; c < (long)cells; c++) rep[c] = c, flip[c] = 0;
+  else
+    mirror_orbits(n1, n2, rep, flip);
+  for (long c = 0; c < (long)cells; c++)
+    if (rep[c] == c) todo[ntodo++] = c;
   double k = cp->k;
   es_status shared = ES_OK;
   es_err first;
@@ -75,8 +135,9 @@ es_status es_statemap_compute(const es_statemap_config *cfg, const es_limitcycle
                          : es_gamma_workspace_alloc(&ws, lc, z, cp->cheb, &e);
     es_pair g = cfg->pair;
 #pragma omp for schedule(dynamic, 8)
-    for (long c = 0; c < (long)cells; c++) {
+    for (long t = 0; t < ntodo; t++) {
       if (ls != ES_OK) continue;
+      long c = todo[t];
       int i = (int)(c / n2), j = (int)(c % n2);
       es_compliance_pair_set(&g, m->theta1[i], m->theta2[j], d);
       es_model_choice ch;
@@ -98,9 +159,9 @@ es_status es_statemap_compute(const es_statemap_config *cfg, const es_limitcycle
 #pragma omp atomic capture
       nd = ++done;
 #ifdef _OPENMP
-      if (progress && omp_get_thread_num() == 0) progress(ctx, (double)nd / (double)cells);
+      if (progress && omp_get_thread_num() == 0) progress(ctx, (double)nd / (double)ntodo);
 #else
-      if (progress) progress(ctx, (double)nd / (double)cells);
+      if (progress) progress(ctx, (double)nd / (double)ntodo);
 #endif
     }
     if (ls != ES_OK) {
@@ -113,6 +174,22 @@ es_status es_statemap_compute(const es_statemap_config *cfg, const es_limitcycle
     es_gamma_workspace_free(ws);
     es_model_workspace_free(mw);
   }
+  if (shared == ES_OK)
+    for (long c = 0; c < (long)cells; c++) {
+      long r = rep[c];
+      if (r == c) continue;
+      m->state[c] = m->state[r];
+      m->dGamma[c] = m->dGamma[r];
+      /* the label swap mirrors Δφ, kept in (-π, π]: π stays π */
+      double v = m->dphi_star[r];
+      if (flip[c]) v = v >= M_PI ? v : -v;
+      m->dphi_star[c] = v;
+      if (tiers) {
+        m->model[c] = m->model[r];
+        m->model_error[c] = m->model_error[r];
+      }
+    }
+  free(rep), free(todo), free(flip);
   if (shared != ES_OK) {
     *err = first;
     es_statemap_free(m);

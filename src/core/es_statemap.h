@@ -33,6 +33,7 @@ typedef struct {
   int use_model;            /* 1: the model tier below chooses per cell (es_model) */
   es_model model;
   double tolerance;         /* declared relative error of the auto tier */
+  int no_symmetry;          /* 1: compute every cell (0: mirror cells are copied) */
 } es_statemap_config;
 
 /* The map at distance d [µm] on n1 x n2 >= 2 x 2 angles for the cycle lc
