@@ -160,7 +160,7 @@ es_status es_gamma_workspace_alloc(es_gamma_workspace **out, const es_limitcycle
   ws->pore = malloc(sizeof(double) * 2 * npk);
   ws->poim = malloc(sizeof(double) * 2 * npk);
   ws->F = malloc(sizeof(double) * qq);
-  ws->D = malloc(sizeof(double) * qq);
+  ws->D = malloc(sizeof(double) * 2 * qq);
   ws->Cc = malloc(sizeof(double) * qq);
   ws->Cg = malloc(sizeof(double) * qq);
   ws->Mself = malloc(sizeof(double) * (size_t)q);
@@ -451,7 +451,7 @@ es_status es_gamma_analyse(es_gamma_workspace *ws, es_err *err) {
   int nroot = 0;
   double *all = ws->roots, *slope = ws->slopes;
   for (int i = 0; i < ns; i++) {
-    double a = b[i], c = b[(i + 1) % ns];
+    double a = b[i], c = i + 1 < ns ? b[i + 1] : b[0];
     double xa = -M_PI + i * h, x, d;
     if (a == 0) series_eval(r->gre, r->gim, na, x = xa, &c, &d, NULL);
     else if ((a < 0 && c > 0) || (a > 0 && c < 0)) x = polish_root(r, na, xa, xa + h, &d);
@@ -542,27 +542,31 @@ static void correlate_packed(es_gamma_workspace *ws, int q, const double *C, con
   double *pr[2] = {ws->pore, ws->pore + st}, *pi[2] = {ws->poim, ws->poim + st};
   for (int P = 0; P < 2; P++)
     for (int t = 0; t < ws->npk[P]; t++) pr[P][t] = pi[P][t] = 0;
-  double *restrict sre = ws->sre, *restrict sim = ws->sim;
   for (int a = 0; a < q; a++) {
-    int par = (a + lpar) & 1, np = ws->npk[par];
-    for (int t = 0; t < np; t++) sre[t] = sim[t] = 0;
+    int par = (a + lpar) & 1, np = ws->npk[par], nb = 0;
+    double cb[65];
+    const double *rr[65], *ri[65];
     for (int bb = 0; bb < q; bb++) {
       if (((bb + rpar) & 1) != par) continue;
       double cab = C[a * q + bb];
       if (cab == 0) continue;
-      const double *restrict rr = Rre + (size_t)bb * st, *restrict ri = Rim + (size_t)bb * st;
-#pragma omp simd
-      for (int t = 0; t < np; t++) {
-        sre[t] += cab * rr[t];
-        sim[t] += cab * ri[t];
-      }
+      cb[nb] = cab;
+      rr[nb] = Rre + (size_t)bb * st;
+      ri[nb++] = Rim + (size_t)bb * st;
     }
     const double *restrict lr = Lre + (size_t)a * st, *restrict li = Lim + (size_t)a * st;
     double *restrict orr = pr[par], *restrict oi = pi[par];
+    /* Σ_b C_ab R_b,t accumulated in registers, b ascending from 0 as in
+     * correlate() */
 #pragma omp simd
     for (int t = 0; t < np; t++) {
-      orr[t] += lr[t] * sre[t] + li[t] * sim[t];
-      oi[t] += lr[t] * sim[t] - li[t] * sre[t];
+      double sr = 0, si = 0;
+      for (int k = 0; k < nb; k++) {
+        sr += cb[k] * rr[k][t];
+        si += cb[k] * ri[k][t];
+      }
+      orr[t] += lr[t] * sr + li[t] * si;
+      oi[t] += lr[t] * si - li[t] * sr;
     }
   }
   for (int P = 0; P < 2; P++)
@@ -634,21 +638,22 @@ es_status es_gamma_compute_custom(es_gamma_workspace *ws, const es_pair *g,
      * sums run in the order of the plain triple loop (i, then j), written
      * so that the innermost loop is contiguous */
     const double *restrict Tn = ws->Tn, *restrict F = ws->F, *restrict Xn = ws->Xn;
-    double *restrict D = ws->D;
+    double *restrict D0 = ws->D, *restrict D1 = ws->D + q * q;
+    /* both passes share the products T_a(ξ_i) m_ij */
+    for (int a = 0; a < q; a++)
+      for (int j = 0; j < q; j++) {
+        double s0 = 0, s1 = 0;
+        for (int i = 0; i < q; i++) {
+          double tf = Tn[a * q + i] * F[i * q + j];
+          s0 += tf * Xn[j];
+          s1 += tf * Xn[i];
+        }
+        D0[a * q + j] = s0;
+        D1[a * q + j] = s1;
+      }
     for (int pass = 0; pass < 2; pass++) {
       double *restrict C = pass == 0 ? ws->Cc : ws->Cg;
-      for (int a = 0; a < q; a++) {
-        double *restrict Da = D + a * q;
-        for (int j = 0; j < q; j++) Da[j] = 0;
-        for (int i = 0; i < q; i++) {
-          double t = Tn[a * q + i];
-          const double *restrict Fi = F + i * q;
-          if (pass == 0)
-            for (int j = 0; j < q; j++) Da[j] += t * Fi[j] * Xn[j];
-          else
-            for (int j = 0; j < q; j++) Da[j] += t * Fi[j] * Xn[i];
-        }
-      }
+      const double *restrict D = pass == 0 ? D0 : D1;
       for (int a = 0; a < q; a++)
         for (int bb = 0; bb < q; bb++) {
           double sum = 0;

@@ -154,61 +154,79 @@ double es_greens_kernel_project(const es_elastic *m, double x, double y, const d
  * pipeline and let the compiler use SIMD. Points below FT_XMAX and beyond it
  * are gathered into separate lists so that each block takes one branch. */
 #define ES_GREENS_LANES 8
+/* GCC's generic vectors: two doubles, SSE2 on x86-64 (no -march needed);
+ * element-wise IEEE operations, so each lane rounds as the scalar code. */
+typedef double es_v2d __attribute__((vector_size(16)));
+
 static void bessel_block_table(int nb, const double *X, double *i0, double *j) {
-  double s[ES_GREENS_LANES], a[ES_GREENS_LANES], b[ES_GREENS_LANES];
-  double ca[FT_K][ES_GREENS_LANES], cb[FT_K][ES_GREENS_LANES];
+  const double *p0[ES_GREENS_LANES], *p1[ES_GREENS_LANES];
+  double s[ES_GREENS_LANES];
   for (int l = 0; l < ES_GREENS_LANES; l++) {
     double x = l < nb ? X[l] : 0.0;
     int iv = (int)(2.0 * x);
     s[l] = x - (0.5 * iv + 0.25);
-    for (int k = 0; k < FT_K; k++) {
-      ca[k][l] = ft_c0[iv][k];
-      cb[k][l] = ft_c1[iv][k];
-    }
+    p0[l] = ft_c0[iv];
+    p1[l] = ft_c1[iv];
   }
-#pragma omp simd
-  for (int l = 0; l < ES_GREENS_LANES; l++) {
-    a[l] = ca[FT_K - 1][l];
-    b[l] = cb[FT_K - 1][l];
-  }
+  /* written out lane pair by lane pair so that the eight chains stay in
+   * registers */
+#define ES_C(p, v, k) ((es_v2d){p[2 * (v)][k], p[2 * (v) + 1][k]})
+  es_v2d s0 = {s[0], s[1]}, s1 = {s[2], s[3]}, s2 = {s[4], s[5]}, s3 = {s[6], s[7]};
+  es_v2d a0 = ES_C(p0, 0, FT_K - 1), a1 = ES_C(p0, 1, FT_K - 1), a2 = ES_C(p0, 2, FT_K - 1),
+         a3 = ES_C(p0, 3, FT_K - 1);
+  es_v2d b0 = ES_C(p1, 0, FT_K - 1), b1 = ES_C(p1, 1, FT_K - 1), b2 = ES_C(p1, 2, FT_K - 1),
+         b3 = ES_C(p1, 3, FT_K - 1);
   for (int k = FT_K - 2; k >= 0; k--) {
-#pragma omp simd
-    for (int l = 0; l < ES_GREENS_LANES; l++) {
-      a[l] = a[l] * s[l] + ca[k][l];
-      b[l] = b[l] * s[l] + cb[k][l];
-    }
+    a0 = a0 * s0 + ES_C(p0, 0, k);
+    a1 = a1 * s1 + ES_C(p0, 1, k);
+    a2 = a2 * s2 + ES_C(p0, 2, k);
+    a3 = a3 * s3 + ES_C(p0, 3, k);
+    b0 = b0 * s0 + ES_C(p1, 0, k);
+    b1 = b1 * s1 + ES_C(p1, 1, k);
+    b2 = b2 * s2 + ES_C(p1, 2, k);
+    b3 = b3 * s3 + ES_C(p1, 3, k);
   }
+#undef ES_C
+  double ra[8] = {a0[0], a0[1], a1[0], a1[1], a2[0], a2[1], a3[0], a3[1]};
+  double rb[8] = {b0[0], b0[1], b1[0], b1[1], b2[0], b2[1], b3[0], b3[1]};
   for (int l = 0; l < nb; l++) {
-    i0[l] = a[l];
-    j[l] = b[l];
+    i0[l] = ra[l];
+    j[l] = rb[l];
   }
 }
 
 static void bessel_block_asymptotic(int nb, const double *X, double *i0, double *j) {
-  double u[ES_GREENS_LANES], s0[ES_GREENS_LANES], s1[ES_GREENS_LANES], x[ES_GREENS_LANES];
-  for (int l = 0; l < ES_GREENS_LANES; l++) x[l] = l < nb ? X[l] : 64.0;
-#pragma omp simd
-  for (int l = 0; l < ES_GREENS_LANES; l++) {
-    u[l] = 1.0 / x[l];
-    s0[l] = as_g0[AS_K - 1];
-    s1[l] = as_g1[AS_K - 1];
-  }
+  double x[8];
+  for (int l = 0; l < 8; l++) x[l] = l < nb ? X[l] : 64.0;
+  es_v2d one = {1.0, 1.0};
+  es_v2d x0 = {x[0], x[1]}, x1 = {x[2], x[3]}, x2 = {x[4], x[5]}, x3 = {x[6], x[7]};
+  es_v2d u0 = one / x0, u1 = one / x1, u2 = one / x2, u3 = one / x3;
+  es_v2d g0 = {as_g0[AS_K - 1], as_g0[AS_K - 1]}, g1 = {as_g1[AS_K - 1], as_g1[AS_K - 1]};
+  es_v2d a0 = g0, a1 = g0, a2 = g0, a3 = g0, b0 = g1, b1 = g1, b2 = g1, b3 = g1;
   for (int k = AS_K - 2; k >= 0; k--) {
-#pragma omp simd
-    for (int l = 0; l < ES_GREENS_LANES; l++) {
-      s0[l] = s0[l] * u[l] + as_g0[k];
-      s1[l] = s1[l] * u[l] + as_g1[k];
-    }
+    g0 = (es_v2d){as_g0[k], as_g0[k]};
+    g1 = (es_v2d){as_g1[k], as_g1[k]};
+    a0 = a0 * u0 + g0;
+    a1 = a1 * u1 + g0;
+    a2 = a2 * u2 + g0;
+    a3 = a3 * u3 + g0;
+    b0 = b0 * u0 + g1;
+    b1 = b1 * u1 + g1;
+    b2 = b2 * u2 + g1;
+    b3 = b3 * u3 + g1;
   }
-#pragma omp simd
-  for (int l = 0; l < ES_GREENS_LANES; l++) {
-    double q = 1.0 / sqrt(2.0 * M_PI * x[l]);
-    s0[l] = s0[l] * q;
-    s1[l] = s1[l] * q * u[l];
-  }
+  /* q = 1/sqrt(2πX): the square root lane by lane (libm's sqrt, exact) */
+  double q[8];
+  for (int l = 0; l < 8; l++) q[l] = sqrt(2.0 * M_PI * x[l]);
+  es_v2d q0 = one / (es_v2d){q[0], q[1]}, q1 = one / (es_v2d){q[2], q[3]},
+         q2 = one / (es_v2d){q[4], q[5]}, q3 = one / (es_v2d){q[6], q[7]};
+  a0 = a0 * q0, a1 = a1 * q1, a2 = a2 * q2, a3 = a3 * q3;
+  b0 = b0 * q0 * u0, b1 = b1 * q1 * u1, b2 = b2 * q2 * u2, b3 = b3 * q3 * u3;
+  double ra[8] = {a0[0], a0[1], a1[0], a1[1], a2[0], a2[1], a3[0], a3[1]};
+  double rb[8] = {b0[0], b0[1], b1[0], b1[1], b2[0], b2[1], b3[0], b3[1]};
   for (int l = 0; l < nb; l++) {
-    i0[l] = s0[l];
-    j[l] = s1[l];
+    i0[l] = ra[l];
+    j[l] = rb[l];
   }
 }
 
