@@ -23,7 +23,7 @@ struct es_gamma_workspace {
   /* with half-wave symmetry: the spectra of parity m0 = (a + par) & 1 only,
    * packed (entry t is harmonic m0 + 2t), so the correlations run over
    * contiguous arrays; npk[P] harmonics of parity P */
-  int npk[2];
+  int npk[2], pstride;   /* rows of pstride (even) entries, zero-padded */
   double *Apre, *Apim, *Bpre, *Bpim; /* (p+1) x (nm/2 + 1) */
   double *pore, *poim;   /* scratch, packed output of one parity */
   double *F, *D, *Cc, *Cg; /* scratch (p+1)² */
@@ -117,6 +117,10 @@ static void synthesis(const es_gamma_workspace *ws, double *re) {
   if (ws->n % 2 == 0) re[ws->nm - 1] *= 0.5;
 }
 
+/* GCC's generic vector of two doubles (SSE2): element-wise IEEE operations,
+ * each lane rounds exactly as the scalar code. */
+typedef double es_v2d __attribute__((vector_size(16)));
+
 static void chebyshev_T(int p, double xi, double *T) {
   T[0] = 1;
   if (p >= 1) T[1] = xi;
@@ -152,11 +156,12 @@ es_status es_gamma_workspace_alloc(es_gamma_workspace **out, const es_limitcycle
   ws->Xn = malloc(sizeof(double) * (size_t)q);
   ws->W = malloc(sizeof(double) * qq);
   ws->M12 = malloc(sizeof(double) * qq);
-  size_t npk = (size_t)(nm / 2 + 1);
-  ws->Apre = malloc(sizeof(double) * (size_t)q * npk);
-  ws->Apim = malloc(sizeof(double) * (size_t)q * npk);
-  ws->Bpre = malloc(sizeof(double) * (size_t)q * npk);
-  ws->Bpim = malloc(sizeof(double) * (size_t)q * npk);
+  size_t npk = (size_t)((nm / 2 + 2) & ~1);
+  ws->pstride = (int)npk;
+  ws->Apre = calloc((size_t)q * npk, sizeof(double));
+  ws->Apim = calloc((size_t)q * npk, sizeof(double));
+  ws->Bpre = calloc((size_t)q * npk, sizeof(double));
+  ws->Bpim = calloc((size_t)q * npk, sizeof(double));
   ws->pore = malloc(sizeof(double) * 2 * npk);
   ws->poim = malloc(sizeof(double) * 2 * npk);
   ws->F = malloc(sizeof(double) * qq);
@@ -336,6 +341,34 @@ static void series_eval(const double *re, const double *im, int nm, double x, do
   if (d2) *d2 = s2;
 }
 
+/* series_eval at two points at once, each lane with exactly the scalar
+ * operations: the two rotation recurrences are independent chains, so
+ * together they take about the time of one. */
+static void series_eval2(const double *re, const double *im, int nm, const double x[2],
+                         double v[2], double d1[2], double d2[2]) {
+  double s0a = re[0], s1a = 0, s2a = 0, s0b = re[0], s1b = 0, s2b = 0;
+  double cra = cos(x[0]), cia = sin(x[0]), era = 1, eia = 0;
+  double crb = cos(x[1]), cib = sin(x[1]), erb = 1, eib = 0;
+  for (int m = 1; m < nm; m++) {
+    double ta = era * cra - eia * cia, tb = erb * crb - eib * cib;
+    eia = era * cia + eia * cra;
+    eib = erb * cib + eib * crb;
+    era = ta;
+    erb = tb;
+    double rpa = re[m] * era - im[m] * eia, rpb = re[m] * erb - im[m] * eib;
+    double ipa = re[m] * eia + im[m] * era, ipb = re[m] * eib + im[m] * erb;
+    s0a += 2 * rpa;
+    s0b += 2 * rpb;
+    s1a += -2 * m * ipa;
+    s1b += -2 * m * ipb;
+    s2a += -2.0 * m * m * rpa;
+    s2b += -2.0 * m * m * rpb;
+  }
+  v[0] = s0a, v[1] = s0b;
+  d1[0] = s1a, d1[1] = s1b;
+  d2[0] = s2a, d2[1] = s2b;
+}
+
 double es_gamma_eval(const es_gamma_result *r, int which, double dphi, double *deriv) {
   const double *re = which == 1 ? r->g1re : which == 2 ? r->g2re : r->gre;
   const double *im = which == 1 ? r->g1im : which == 2 ? r->g2im : r->gim;
@@ -360,9 +393,9 @@ static int active_modes(const es_gamma_result *r) {
  * series, rounded differently, may put a root lying on a node (e.g. exactly
  * at π) just outside it: then the endpoint nearer to zero is the root. */
 static double polish_root(const es_gamma_result *r, int nm, double a, double b, double *slope) {
-  double fa, fb, da, db;
-  series_eval(r->gre, r->gim, nm, a, &fa, &da, NULL);
-  series_eval(r->gre, r->gim, nm, b, &fb, &db, NULL);
+  double ab[2] = {a, b}, f2[2], g2[2], h2[2];
+  series_eval2(r->gre, r->gim, nm, ab, f2, g2, h2);
+  double fa = f2[0], fb = f2[1], da = g2[0], db = g2[1];
   if (fa == 0 || ((fa > 0) == (fb > 0) && fabs(fa) <= fabs(fb))) {
     *slope = da;
     return a;
@@ -388,19 +421,36 @@ static double polish_root(const es_gamma_result *r, int nm, double a, double b, 
   return x;
 }
 
-/* Newton on Γ' = 0 from a sampled extremum; keeps the sample if it fails. */
-static double polish_extremum(const es_gamma_result *r, int nm, double x0, double h, double v0) {
-  double x = x0, v, d1, d2;
-  for (int it = 0; it < 20; it++) {
-    series_eval(r->gre, r->gim, nm, x, &v, &d1, &d2);
-    if (d2 == 0) break;
-    double step = d1 / d2;
-    x -= step;
-    if (fabs(x - x0) > h) return v0;
-    if (fabs(step) < 1e-15) break;
+/* Newton on Γ' = 0 from a sampled extremum; keeps the sample if it fails.
+ * The maximum and the minimum are polished side by side (polish_extrema),
+ * each lane exactly as polish_extremum would. */
+static void polish_extrema(const es_gamma_result *r, int nm, const double x0[2], double h,
+                           const double v0[2], double out[2]) {
+  double x[2] = {x0[0], x0[1]}, v[2], d1[2], d2[2];
+  int run[2] = {1, 1}, far[2] = {0, 0};
+  for (int it = 0; it < 20 && (run[0] || run[1]); it++) {
+    if (run[0] && run[1]) series_eval2(r->gre, r->gim, nm, x, v, d1, d2);
+    else {
+      int l = run[0] ? 0 : 1;
+      series_eval(r->gre, r->gim, nm, x[l], &v[l], &d1[l], &d2[l]);
+    }
+    for (int l = 0; l < 2; l++) {
+      if (!run[l]) continue;
+      if (d2[l] == 0) {
+        run[l] = 0;
+        continue;
+      }
+      double step = d1[l] / d2[l];
+      x[l] -= step;
+      if (fabs(x[l] - x0[l]) > h) far[l] = 1, run[l] = 0;
+      else if (fabs(step) < 1e-15) run[l] = 0;
+    }
   }
-  series_eval(r->gre, r->gim, nm, x, &v, NULL, NULL);
-  return v;
+  if (!far[0] && !far[1]) series_eval2(r->gre, r->gim, nm, x, v, d1, d2);
+  else
+    for (int l = 0; l < 2; l++)
+      if (!far[l]) series_eval(r->gre, r->gim, nm, x[l], &v[l], NULL, NULL);
+  for (int l = 0; l < 2; l++) out[l] = far[l] ? v0[l] : v[l];
 }
 
 /* Samples Γ, finds each root once (half-open sign tests on the circle),
@@ -432,8 +482,10 @@ es_status es_gamma_analyse(es_gamma_workspace *ws, es_err *err) {
     if (b[i] < b[imin]) imin = i;
   }
   int na = active_modes(r);
-  r->Gamma_max = polish_extremum(r, na, -M_PI + imax * h, h, b[imax]);
-  r->Gamma_min = polish_extremum(r, na, -M_PI + imin * h, h, b[imin]);
+  double ex0[2] = {-M_PI + imax * h, -M_PI + imin * h}, ev0[2] = {b[imax], b[imin]}, ev[2];
+  polish_extrema(r, na, ex0, h, ev0, ev);
+  r->Gamma_max = ev[0];
+  r->Gamma_min = ev[1];
   if (r->Gamma_max < b[imax]) r->Gamma_max = b[imax];
   if (r->Gamma_min > b[imin]) r->Gamma_min = b[imin];
   r->dGamma = r->Gamma_max - r->Gamma_min;
@@ -452,10 +504,10 @@ es_status es_gamma_analyse(es_gamma_workspace *ws, es_err *err) {
   double *all = ws->roots, *slope = ws->slopes;
   for (int i = 0; i < ns; i++) {
     double a = b[i], c = i + 1 < ns ? b[i + 1] : b[0];
+    if (!(a == 0 || (a < 0 && c > 0) || (a > 0 && c < 0))) continue;
     double xa = -M_PI + i * h, x, d;
     if (a == 0) series_eval(r->gre, r->gim, na, x = xa, &c, &d, NULL);
-    else if ((a < 0 && c > 0) || (a > 0 && c < 0)) x = polish_root(r, na, xa, xa + h, &d);
-    else continue;
+    else x = polish_root(r, na, xa, xa + h, &d);
     x = es_gamma_wrap(x);
     /* a root at the seam is π: -π + rounding must not stand for it */
     if (x < -M_PI + 16 * 2.2e-16 * M_PI) x = M_PI;
@@ -538,10 +590,10 @@ static void correlate(es_gamma_workspace *ws, int q, const double *C, const doub
 static void correlate_packed(es_gamma_workspace *ws, int q, const double *C, const double *Lre,
                              const double *Lim, int lpar, const double *Rre, const double *Rim,
                              int rpar, double factor, double *outre, double *outim) {
-  int nm = ws->nm, st = nm / 2 + 1;
+  int st = ws->pstride;
   double *pr[2] = {ws->pore, ws->pore + st}, *pi[2] = {ws->poim, ws->poim + st};
   for (int P = 0; P < 2; P++)
-    for (int t = 0; t < ws->npk[P]; t++) pr[P][t] = pi[P][t] = 0;
+    for (int t = 0; t < st; t++) pr[P][t] = pi[P][t] = 0;
   for (int a = 0; a < q; a++) {
     int par = (a + lpar) & 1, np = ws->npk[par], nb = 0;
     double cb[65];
@@ -558,15 +610,24 @@ static void correlate_packed(es_gamma_workspace *ws, int q, const double *C, con
     double *restrict orr = pr[par], *restrict oi = pi[par];
     /* Σ_b C_ab R_b,t accumulated in registers, b ascending from 0 as in
      * correlate() */
-#pragma omp simd
-    for (int t = 0; t < np; t++) {
-      double sr = 0, si = 0;
+    for (int t = 0; t < np; t += 2) { /* two harmonics a step (rows padded to even) */
+      es_v2d sr = {0, 0}, si = {0, 0};
       for (int k = 0; k < nb; k++) {
-        sr += cb[k] * rr[k][t];
-        si += cb[k] * ri[k][t];
+        es_v2d c = {cb[k], cb[k]}, vr, vi;
+        memcpy(&vr, rr[k] + t, sizeof vr);
+        memcpy(&vi, ri[k] + t, sizeof vi);
+        sr += c * vr;
+        si += c * vi;
       }
-      orr[t] += lr[t] * sr + li[t] * si;
-      oi[t] += lr[t] * si - li[t] * sr;
+      es_v2d l_r, l_i, o_r, o_i;
+      memcpy(&l_r, lr + t, sizeof l_r);
+      memcpy(&l_i, li + t, sizeof l_i);
+      memcpy(&o_r, orr + t, sizeof o_r);
+      memcpy(&o_i, oi + t, sizeof o_i);
+      o_r += l_r * sr + l_i * si;
+      o_i += l_r * si - l_i * sr;
+      memcpy(orr + t, &o_r, sizeof o_r);
+      memcpy(oi + t, &o_i, sizeof o_i);
     }
   }
   for (int P = 0; P < 2; P++)
