@@ -15,12 +15,18 @@
 
 #include "es_test_cycle.h"
 
+/* every_cell: compute mirror cells too (no_symmetry), as the symmetry test
+ * needs; otherwise the map copies them as bin/statemap does */
+static int every_cell;
+
 static void map(es_statemap *m, es_geometry geom, double d_over_l, int n1, int n2) {
   es_params p = P;
   p.geometry = geom;
   es_err err;
   es_statemap_config cfg;
-  if (es_stage_statemap_config(&p, &cfg, &err) != ES_OK ||
+  int st = es_stage_statemap_config(&p, &cfg, &err);
+  cfg.no_symmetry = every_cell;
+  if (st != ES_OK ||
       es_statemap_compute(&cfg, &LC, &Z, d_over_l * p.l, n1, n2, NULL, NULL, m, &err) != ES_OK) {
     print_error("%s\n", err.msg);
     fail();
@@ -51,7 +57,9 @@ static void same_cell(const es_statemap *m, int i, int j, int i2, int j2, int fl
 static void test_symmetries(void **state) {
   (void)state;
   es_statemap m;
+  every_cell = 1;
   map(&m, ES_GEOMETRY_DYNAMIC, 2.5, 19, 37);
+  every_cell = 0;
   int checked = 0;
   for (int i = 0; i < 19; i++)
     for (int j = 0; j < 37; j++) {
