@@ -5,12 +5,18 @@
  *   - one core's time per state-map cell on a subset of the cells;
  *   - DNS steps per second (scene B, RK4 dt = 0.1, dynamic and frozen
  *     geometry; the adaptive integrator);
- *   - the NumPy/SciPy peer (tests/bench/statemap_peer.py) on the same
- *     subset, side by side in this run: its ΔΓ against ours and the speed
- *     ratio, extrapolated to both full maps;
+ *   - µs per state-map cell of both maps on 1 thread and on 2 threads
+ *     (mirror cells copied, as bin/statemap does), and per computed cell;
+ *   - the NumPy/SciPy peer (tests/bench/statemap_peer.py, the nodal n²
+ *     algorithm) on the same subset, side by side in this run: its ΔΓ
+ *     against ours and the speed ratio, extrapolated to both full maps;
+ *   - the algorithm-matched NumPy peer (tests/bench/statemap_peer_cheb.py,
+ *     the same Chebyshev/correlation method batched over all cells) on every
+ *     cell of both maps, compared cell by cell;
+ *   - the floor: an operation count of the algorithm per cell;
  * and writes OUT/bench.h5 (es_h5) and OUT/bench.md.
  * usage: bench --params FILE --prc FILE --stages FILE --scratch DIR --out DIR
- *              [--peer "COMMAND"] [--cells N]
+ *              [--peer "COMMAND"] [--peer-cheb "COMMAND"] [--cells N]
  * The stages file has lines "name seconds [steps]". */
 #include <math.h>
 #include <stdio.h>
@@ -53,6 +59,12 @@ typedef struct {
   double peer_seconds, peer_cell, max_rel_diff, max_star_diff;
   int states_agree;
   double dns_rate[3], dns_sim_rate[3]; /* steps/s, simulated time per s */
+  double cell_map[2];          /* per map cell, both maps: 1 thread, 2 threads */
+  double computed_fraction;    /* cells computed / cells (the rest are mirror copies) */
+  int cheb_ran, cheb_cells, cheb_states_agree;
+  double cheb_cell, cheb_max_rel, cheb_median_rel;
+  double flops_cell;           /* operation count per computed cell */
+  double mhz;
   double load;
 } bench;
 
@@ -72,6 +84,100 @@ static es_status read_stages(const char *path, bench *b, es_err *err) {
   }
   fclose(f);
   return ES_OK;
+}
+
+/* Both maps on t threads, min of 3 runs: seconds per map cell. */
+static es_status maps_per_cell(const es_params *p, const es_limitcycle *lc, const es_prc *z,
+                               int t, double *per_cell, es_err *err) {
+  const double dls[NMAPS] = {2.5, 6.0};
+  double best = INFINITY;
+#ifdef _OPENMP
+  int keep_t = omp_get_max_threads();
+  omp_set_num_threads(t);
+#else
+  (void)t;
+#endif
+  es_status s = ES_OK;
+  for (int r = 0; r < 3 && s == ES_OK; r++) {
+    double t0 = es_cli_clock();
+    for (int m = 0; m < NMAPS && s == ES_OK; m++) {
+      es_statemap map;
+      es_statemap_config cfg;
+      s = es_stage_statemap_config(p, &cfg, err);
+      if (s == ES_OK)
+        s = es_statemap_compute(&cfg, lc, z, dls[m] * p->l, p->n_theta1, p->n_theta2, NULL, NULL,
+                                &map, err);
+      if (s == ES_OK) es_statemap_free(&map);
+    }
+    best = fmin(best, es_cli_clock() - t0);
+  }
+#ifdef _OPENMP
+  omp_set_num_threads(keep_t);
+#endif
+  *per_cell = best / (NMAPS * (double)p->n_theta1 * p->n_theta2);
+  return s;
+}
+
+/* Fraction of the cells the map computes (the others are mirror copies):
+ * the orbits of es_statemap's symmetry, counted on the grid. */
+static double computed_fraction(int n1, int n2) {
+  if (n2 - 1 != 2 * (n1 - 1)) return 1.0;
+  long cells = (long)n1 * n2, todo = 0;
+  char *seen = calloc((size_t)cells, 1);
+  if (!seen) return NAN;
+  for (long c = 0; c < cells; c++) {
+    if (seen[c]) continue;
+    todo++;
+    long orbit[16];
+    int no = 1;
+    orbit[0] = c;
+    seen[c] = 1;
+    for (int h = 0; h < no; h++) {
+      int i = (int)(orbit[h] / n2), j = (int)(orbit[h] % n2);
+      long img[3];
+      int k = 0;
+      if (j <= n1 - 1) img[k++] = (long)j * n2 + i;
+      if (j >= n1 - 1) img[k++] = (long)(n2 - 1 - j) * n2 + (n2 - 1 - i);
+      if (i == 0 || i == n1 - 1) img[k++] = (long)i * n2 + (n2 - 1 - j);
+      for (int t = 0; t < k; t++)
+        if (!seen[img[t]] && no < 16) seen[img[t]] = 1, orbit[no++] = img[t];
+    }
+  }
+  free(seen);
+  return (double)todo / (double)cells;
+}
+
+/* Operation count of one computed cell (flops: +, -, *, /, sqrt), by stage:
+ *  kernels: 4 (p+1)² points, each the position (6), X (4), the Horner
+ *    chains of ĩ0 and j (2 x 14 x 2 = 56; the asymptotic branch 2 x 12 x 2
+ *    + 5), the projection (15) and the sum over the pole pairs (2): ~83;
+ *  M12 → m: 4 a node pair;
+ *  Chebyshev transform: (p+1)³ (1 + 4) for the shared products and both
+ *    first stages, 2 (p+1)³ 2 for the second stages, 2 (p+1)² weights;
+ *  correlations: per Γ_i and degree a, the ~(p+1)/2 matching b times 4 real
+ *    flops per packed harmonic (n/4 + 1 of them), and 8 for the product
+ *    with the left spectrum;
+ *  analysis: the 4n-point real inverse FFT (~2.5 N log2 N), the scan of the
+ *    N samples (~3 a sample), and ~16 series evaluations of n/2 modes at
+ *    ~20 flops a mode (two extrema, two roots by Newton). */
+static double flops_per_cell(int n, int p) {
+  double q = p + 1, nh = n / 4 + 1, N = 4.0 * n;
+  double kern = 4 * q * q * 83, m12 = 4 * q * q;
+  double cheb = q * q * q * 5 + 2 * q * q * q * 2 + 2 * q * q;
+  double corr = 2 * q * (0.5 * q * 4 * nh + 8 * nh);
+  double ana = 2.5 * N * log2(N) + 3 * N + 16 * (n / 2.0) * 20;
+  return kern + m12 + cheb + corr + ana;
+}
+
+static double cpu_mhz(void) {
+  FILE *f = fopen("/proc/cpuinfo", "r");
+  if (!f) return NAN;
+  char line[256];
+  double mhz = NAN;
+  while (fgets(line, sizeof line, f))
+    if (sscanf(line, "cpu MHz : %lf", &mhz) == 1) break;
+  fclose(f);
+  return mhz;
 }
 
 static es_status maps(const es_params *p, const es_limitcycle *lc, const es_prc *z, bench *b,
@@ -204,6 +310,62 @@ static es_status run_peer(const char *cmd, const char *scratch, const char *prc,
   return ES_OK;
 }
 
+/* The algorithm-matched peer on every cell of both maps, compared cell by
+ * cell with the maps of this run. */
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+static es_status run_peer_cheb(const char *cmd, const char *scratch, const char *prc,
+                               const es_params *p, const es_limitcycle *lc, const es_statemap *mp,
+                               bench *b, es_err *err) {
+  char cells[1200], out[1200], line[4096];
+  snprintf(cells, sizeof cells, "%s/cells_all.txt", scratch);
+  snprintf(out, sizeof out, "%s/peer_cheb.txt", scratch);
+  FILE *f = fopen(cells, "w");
+  if (!f) return es_err_set(err, ES_EFAIL, "bench", "cannot write '%s'", cells);
+  int n = 0;
+  for (int m = 0; m < NMAPS; m++)
+    for (int i = 0; i < mp[m].n1; i++)
+      for (int j = 0; j < mp[m].n2; j++, n++)
+        fprintf(f, "%.17g %.17g %.17g\n", mp[m].theta1[i], mp[m].theta2[j], mp[m].d);
+  fclose(f);
+  snprintf(line, sizeof line, "%s '%s' '%s' '%s' %.17g %.17g %.17g %.17g %.17g %d %.17g", cmd, prc,
+           cells, out, p->l, p->sigma, p->E, p->nu, p->kprime, p->cheb, lc->x_max);
+  fprintf(stderr, "[bench] algorithm-matched NumPy peer on all %d cells ...\n", n);
+  if (system(line) != 0) return es_err_set(err, ES_EFAIL, "bench", "the peer failed: %s", line);
+  f = fopen(out, "r");
+  if (!f) return es_err_set(err, ES_EFAIL, "bench", "no peer output '%s'", out);
+  double secs, *rel = malloc(sizeof(double) * (size_t)n);
+  es_status s = rel ? ES_OK : fail(err, "out of memory");
+  if (s == ES_OK && fscanf(f, "# seconds %lf", &secs) != 1) s = fail(err, "peer output: no time");
+  int agree = 0, c = 0;
+  for (int m = 0; m < NMAPS && s == ES_OK; m++)
+    for (size_t k = 0; k < (size_t)mp[m].n1 * mp[m].n2 && s == ES_OK; k++, c++) {
+      double dg, star;
+      int st;
+      if (fscanf(f, "%lf %lf %d", &dg, &star, &st) != 3) {
+        s = fail(err, "peer output: too few cells");
+        break;
+      }
+      rel[c] = fabs(dg - mp[m].dGamma[k]) / mp[m].dGamma[k];
+      agree += st == mp[m].state[k];
+    }
+  fclose(f);
+  if (s == ES_OK) {
+    b->cheb_ran = 1;
+    b->cheb_cells = n;
+    b->cheb_cell = secs / n;
+    b->cheb_states_agree = agree;
+    qsort(rel, (size_t)n, sizeof(double), cmp_double);
+    b->cheb_max_rel = rel[n - 1];
+    b->cheb_median_rel = rel[n / 2];
+  }
+  free(rel);
+  return s;
+}
+
 static double map_cells(const es_params *p) { return (double)p->n_theta1 * p->n_theta2; }
 
 static es_status write_h5(const char *path, const es_params *p, const bench *b, es_err *err) {
@@ -259,6 +421,18 @@ static es_status write_h5(const char *path, const es_params *p, const bench *b, 
                  b->load};
   for (int i = 0; i < 8 && s == ES_OK; i++) s = es_h5_attr_double(h, "/peer", an[i], av[i], err);
   if (s == ES_OK) s = es_h5_attr_int(h, "/peer", "states_agree", b->states_agree, err);
+  const char *cn[] = {"cell_seconds_1thread", "cell_seconds_2threads", "computed_fraction",
+                      "computed_cell_seconds_1core", "flops_per_computed_cell",
+                      "flops_per_map_cell", "cpu_mhz", "peer_cheb_cell_seconds",
+                      "peer_cheb_max_rel_dGamma_difference",
+                      "peer_cheb_median_rel_dGamma_difference"};
+  double cv[] = {b->cell_map[0], b->cell_map[1], b->computed_fraction, b->cell_1core,
+                 b->flops_cell, b->flops_cell * b->computed_fraction, b->mhz,
+                 b->cheb_ran ? b->cheb_cell : NAN, b->cheb_ran ? b->cheb_max_rel : NAN,
+                 b->cheb_ran ? b->cheb_median_rel : NAN};
+  for (int i = 0; i < 10 && s == ES_OK; i++) s = es_h5_attr_double(h, "/cell", cn[i], cv[i], err);
+  if (s == ES_OK) s = es_h5_attr_int(h, "/cell", "peer_cheb_states_agree", b->cheb_states_agree, err);
+  if (s == ES_OK) s = es_h5_attr_int(h, "/cell", "peer_cheb_cells", b->cheb_cells, err);
   if (s == ES_OK) s = es_h5_attr_int(h, "/peer", "ran", b->peer_ran, err);
   if (s == ES_OK) s = es_h5_attr_double(h, "/", "both_maps_seconds", maps_total, err);
   if (s == ES_OK) s = es_h5_attr_int(h, "/", "goal_maps_5s", maps_total <= 5.0, err);
@@ -329,6 +503,44 @@ static es_status write_md(const char *path, const es_params *p, const bench *b, 
   } else {
     fprintf(f, "| peer (NumPy/SciPy) | not run (python3-numpy/scipy/h5py missing) | |\n");
   }
+  /* per map cell, the two peers and the floor */
+  double fr = b->computed_fraction, fl = b->flops_cell * fr;
+  fprintf(f, "\n### State-map cell (both 1° maps, %d x %d x 2 cells, n = %d, degree %d)\n\n",
+          p->n_theta1, p->n_theta2, p->n, p->cheb);
+  fprintf(f, "Mirror cells are copied: %.1f %% of the cells are computed (the maps' exchange and "
+          "reflection symmetry), as bin/statemap does.\n\n", 100 * fr);
+  fprintf(f, "| | µs per map cell | what it measures |\n|---|---|---|\n");
+  fprintf(f, "| elastosync, 1 thread | **%.2f** (goal <= 5) | es_statemap_compute on both maps, "
+          "wall time / cells |\n", 1e6 * b->cell_map[0]);
+  fprintf(f, "| elastosync, 2 threads | %.2f | the same on 2 OpenMP threads |\n",
+          1e6 * b->cell_map[1]);
+  fprintf(f, "| elastosync, one computed cell | %.2f | es_gamma_compute alone (no symmetry), "
+          "one core |\n", 1e6 * b->cell_1core);
+  if (b->cheb_ran)
+    fprintf(f, "| NumPy peer, same algorithm | %.1f | statemap_peer_cheb.py: the same "
+            "Chebyshev/correlation method batched over all %d cells, one core, every cell "
+            "computed |\n", 1e6 * b->cheb_cell, b->cheb_cells);
+  if (b->peer_ran)
+    fprintf(f, "| NumPy peer, nodal | %.0f | statemap_peer.py: M at all n² node pairs per cell "
+            "(another algorithm), one core |\n", 1e6 * b->peer_cell);
+  fprintf(f, "\nRatios (peer / elastosync on 1 thread, per map cell): ");
+  if (b->cheb_ran)
+    fprintf(f, "algorithm-matched peer **%.0fx** (%.0fx per computed cell, i.e. without the "
+            "symmetry, which the peer does not use); ", b->cheb_cell / b->cell_map[0],
+            b->cheb_cell / b->cell_1core);
+  if (b->peer_ran)
+    fprintf(f, "nodal peer %.0fx (algorithm plus implementation). ", b->peer_cell / b->cell_map[0]);
+  fprintf(f, "\n\n");
+  if (b->cheb_ran)
+    fprintf(f, "Algorithm-matched peer against our maps, cell by cell: states agree in %d of %d "
+            "cells; |dGamma_peer / dGamma - 1| median %.2g, max %.2g (the max in the cells of "
+            "smallest ΔΓ, where Γ2 - Γ1 cancels).\n\n", b->cheb_states_agree, b->cheb_cells,
+            b->cheb_median_rel, b->cheb_max_rel);
+  fprintf(f, "Floor from an operation count (tests/bench/bench.c: flops_per_cell): %.0f flops per "
+          "computed cell, %.0f per map cell; at %.0f MHz with one add and one multiply a cycle "
+          "(no FMA: -ffp-contract=off) %.2f µs scalar, %.2f µs with 2-wide SSE2, %.2f µs with "
+          "4-wide SIMD per map cell.\n", b->flops_cell, fl, b->mhz, fl / (2 * b->mhz),
+          fl / (4 * b->mhz), fl / (8 * b->mhz));
   if (fclose(f) != 0 || rename(tmp, path) != 0) {
     remove(tmp);
     return es_err_set(err, ES_EFAIL, "bench", "cannot write '%s'", path);
@@ -338,7 +550,7 @@ static es_status write_md(const char *path, const es_params *p, const bench *b, 
 
 int main(int argc, char **argv) {
   const char *params = NULL, *prc = NULL, *stages = NULL, *scratch = NULL, *out = NULL,
-             *peer = NULL;
+             *peer = NULL, *peer_cheb = NULL;
   int ncells = 200;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!strcmp(argv[i], "--params")) params = argv[i + 1];
@@ -347,6 +559,7 @@ int main(int argc, char **argv) {
     else if (!strcmp(argv[i], "--scratch")) scratch = argv[i + 1];
     else if (!strcmp(argv[i], "--out")) out = argv[i + 1];
     else if (!strcmp(argv[i], "--peer")) peer = argv[i + 1];
+    else if (!strcmp(argv[i], "--peer-cheb")) peer_cheb = argv[i + 1];
     else if (!strcmp(argv[i], "--cells")) ncells = atoi(argv[i + 1]);
     else {
       fprintf(stderr, "bench: unknown option '%s'\n", argv[i]);
@@ -355,7 +568,7 @@ int main(int argc, char **argv) {
   }
   if (!params || !prc || !stages || !scratch || !out || ncells < 2 || ncells % 2) {
     fprintf(stderr, "usage: bench --params FILE --prc FILE --stages FILE --scratch DIR --out DIR "
-            "[--peer CMD] [--cells EVEN]\n");
+            "[--peer CMD] [--peer-cheb CMD] [--cells EVEN]\n");
     return 2;
   }
   es_err err;
@@ -393,9 +606,19 @@ int main(int argc, char **argv) {
   if (s == ES_OK) fprintf(stderr, "[bench] state maps ...\n");
   if (s == ES_OK) s = maps(&p, &lc, &z, b, mp, &err);
   if (s == ES_OK) s = subset(&p, &lc, &z, mp, b, &err);
+  if (s == ES_OK) fprintf(stderr, "[bench] µs per map cell on 1 and 2 threads ...\n");
+  if (s == ES_OK) s = maps_per_cell(&p, &lc, &z, 1, &b->cell_map[0], &err);
+  if (s == ES_OK) s = maps_per_cell(&p, &lc, &z, 2, &b->cell_map[1], &err);
+  if (s == ES_OK) {
+    b->computed_fraction = computed_fraction(p.n_theta1, p.n_theta2);
+    b->flops_cell = flops_per_cell(p.n, p.cheb);
+    b->mhz = cpu_mhz();
+  }
   if (s == ES_OK) fprintf(stderr, "[bench] DNS steps per second ...\n");
   if (s == ES_OK) s = dns_rates(&p, &lc, b, &err);
   if (s == ES_OK && peer && *peer) s = run_peer(peer, scratch, prc, &p, b, &err);
+  if (s == ES_OK && peer_cheb && *peer_cheb)
+    s = run_peer_cheb(peer_cheb, scratch, prc, &p, &lc, mp, b, &err);
   if (s == ES_OK && getloadavg(&b->load, 1) != 1) b->load = NAN;
   char h5[1200], md[1200];
   snprintf(h5, sizeof h5, "%s/bench.h5", out);

@@ -17,26 +17,20 @@ conf() { sed -n -e 's/[[:space:]]*#.*//' -e "s/^[[:space:]]*$2[[:space:]]*=[[:sp
 conf_args() { sed -e 's/[[:space:]]*#.*//' -e '/^[[:space:]]*$/d' \
   -e 's/^[[:space:]]*\([^=[:space:]]*\)[[:space:]]*=[[:space:]]*\(.*\)$/--\1=\2/' "$PARAMS/$1.conf"; }
 
-# ---- the peer's Debian packages (Debian's own python3: pyenv shims lack them)
+# ---- the peers' Debian packages (Debian's own python3: pyenv shims lack them)
 PY=/usr/bin/python3
 [ -x "$PY" ] || PY=$(command -v python3 || echo python3)
-PEER="$PY tests/bench/statemap_peer.py"
-PEER_PKGS="python3-numpy python3-scipy python3-h5py"
+# both peers on one core: no BLAS/OpenMP threads behind numpy's back
+ONE="env OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1"
+PEER="$ONE $PY tests/bench/statemap_peer.py"
+PEER_CHEB="$ONE $PY tests/bench/statemap_peer_cheb.py"
 if ! "$PY" -c 'import numpy, scipy, h5py' 2>/dev/null; then
-  if [ "$(id -u)" -eq 0 ]; then
-    echo "[bench] installing $PEER_PKGS for the NumPy/SciPy peer" >&2
-    export DEBIAN_FRONTEND=noninteractive
-    { apt-get install -y -qq --no-install-recommends $PEER_PKGS >&2 ||
-      { apt-get update -qq >&2 && apt-get install -y -qq --no-install-recommends $PEER_PKGS >&2; }; } ||
-      PEER=""
-  else
-    echo "[bench] the NumPy/SciPy peer needs: sudo apt-get install -y $PEER_PKGS (peer skipped)" >&2
-    PEER=""
-  fi
+  src/deps.sh --for "make bench" python3-numpy python3-scipy python3-h5py || PEER=""
   if [ -n "$PEER" ] && ! "$PY" -c 'import numpy, scipy, h5py' 2>/dev/null; then
-    echo "[bench] $PY still cannot import numpy, scipy, h5py (peer skipped)" >&2
+    echo "[bench] $PY still cannot import numpy, scipy, h5py (peers skipped)" >&2
     PEER=""
   fi
+  [ -n "$PEER" ] || PEER_CHEB=""
 fi
 
 # ---- stage programs: minimum wall time over $2 runs -------------------------
@@ -78,5 +72,5 @@ stage decay 3 "$BIN/decay" "${PAPER[@]}" -i "$S/prc.h5" $(conf_args fig4) -o "$S
 # ---- in-process measurements and the peer, side by side ----------------------
 mkdir -p "$DATA"
 "$BUILD/bench/bench" --params "$PARAMS/paper.conf" --prc "$S/prc.h5" --stages "$S/stages.txt" \
-  --scratch "$S" --out "$DATA" ${PEER:+--peer "$PEER"}
+  --scratch "$S" --out "$DATA" ${PEER:+--peer "$PEER"} ${PEER_CHEB:+--peer-cheb "$PEER_CHEB"}
 cat "$DATA/bench.md"
