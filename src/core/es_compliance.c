@@ -101,22 +101,22 @@ void es_compliance_cross_grid(const es_pair *g, int n1, const double *X1, int n2
   static const int S[4] = {1, -1, 1, -1}, T[4] = {1, -1, -1, 1};
   const double *e1 = g->e1, *e2 = g->e2;
   enum { CHUNK = 128 };
-  double x[CHUNK], y[CHUNK], v[4][CHUNK];
+  double x[4 * CHUNK], y[4 * CHUNK], v[4 * CHUNK];
   int nn = n1 * n2;
   for (int c0 = 0; c0 < nn; c0 += CHUNK) {
     int nc = nn - c0 < CHUNK ? nn - c0 : CHUNK;
-    for (int k = 0; k < 4; k++) {
+    for (int k = 0; k < 4; k++)
       for (int c = 0; c < nc; c++) {
         int i = (c0 + c) / n2, j = (c0 + c) % n2;
         double a1 = 0.5 * (g->l + X1[i]), a2 = 0.5 * (g->l + X2[j]);
-        x[c] = -g->d + S[k] * a1 * e1[0] - T[k] * a2 * e2[0];
-        y[c] = S[k] * a1 * e1[1] - T[k] * a2 * e2[1];
+        x[k * nc + c] = -g->d + S[k] * a1 * e1[0] - T[k] * a2 * e2[0];
+        y[k * nc + c] = S[k] * a1 * e1[1] - T[k] * a2 * e2[1];
       }
-      es_greens_kernel_project_n(&g->medium, nc, x, y, e1, e2, v[k]);
-    }
+    /* one batch for the four pole pairs: fewer partly filled lane blocks */
+    es_greens_kernel_project_n(&g->medium, 4 * nc, x, y, e1, e2, v);
     for (int c = 0; c < nc; c++) {
       double sum = 0.0;
-      for (int k = 0; k < 4; k++) sum += S[k] * T[k] * v[k][c];
+      for (int k = 0; k < 4; k++) sum += S[k] * T[k] * v[k * nc + c];
       M12[c0 + c] = sum;
     }
   }

@@ -466,7 +466,8 @@ es_status es_gamma_analyse(es_gamma_workspace *ws, es_err *err) {
    * backward transform of the halfcomplex array z gives
    * Σ_k z_k e^{2πiki/ns} with z_{-k} = conj z_k, so z_k = (-1)^k c_k. */
   double *b = ws->buf;
-  memset(b, 0, sizeof(double) * (size_t)ns);
+  /* entries 0..2nm-2 are set below; the rest is the zero padding */
+  memset(b + 2 * nm - 1, 0, sizeof(double) * (size_t)(ns - 2 * nm + 1));
   b[0] = r->gre[0];
   for (int m = 1; m < nm; m++) {
     double sg = (m & 1) ? -1.0 : 1.0;
@@ -477,9 +478,10 @@ es_status es_gamma_analyse(es_gamma_workspace *ws, es_err *err) {
   if (st) return es_err_gsl(err, st, "es_gamma_analyse", "inverse FFT");
   double h = 2 * M_PI / ns;
   int imax = 0, imin = 0;
+  double bmax = b[0], bmin = b[0];
   for (int i = 1; i < ns; i++) {
-    if (b[i] > b[imax]) imax = i;
-    if (b[i] < b[imin]) imin = i;
+    if (b[i] > bmax) bmax = b[i], imax = i;
+    if (b[i] < bmin) bmin = b[i], imin = i;
   }
   int na = active_modes(r);
   double ex0[2] = {-M_PI + imax * h, -M_PI + imin * h}, ev0[2] = {b[imax], b[imin]}, ev[2];

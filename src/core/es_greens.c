@@ -235,23 +235,35 @@ void es_greens_kernel_project_n(const es_elastic *m, int n, const double *x, con
   pthread_once(&ft_once, ft_init);
   double s4 = 4.0 * m->sigma * m->sigma, nu = m->nu, C = prefactor(m);
   double ab = a[0] * b[0] + a[1] * b[1];
-  for (int p0 = 0; p0 < n; p0 += 64) {
-    int np = n - p0 < 64 ? n - p0 : 64;
-    double X[64], i0[64], jj[64], Xt[64], Xa[64];
-    int it[64], ia[64], nt = 0, na = 0;
+  enum { CH = 512 };
+  for (int p0 = 0; p0 < n; p0 += CH) {
+    int np = n - p0 < CH ? n - p0 : CH;
+    double X[CH], i0[CH], jj[CH], Xs[CH], ti0[CH], tj[CH];
+    int is[CH], nt = 0, na = 0;
     for (int p = 0; p < np; p++) {
       double xx = x[p0 + p], yy = y[p0 + p];
       X[p] = (xx * xx + yy * yy) / s4;
-      if (X[p] < FT_XMAX) it[nt] = p, Xt[nt++] = X[p];
-      else ia[na] = p, Xa[na++] = X[p];
+      nt += X[p] < FT_XMAX;
     }
-    double ti0[64], tj[64];
-    for (int q = 0; q < nt; q += ES_GREENS_LANES)
-      bessel_block_table(nt - q < ES_GREENS_LANES ? nt - q : ES_GREENS_LANES, Xt + q, ti0 + q, tj + q);
-    for (int q = 0; q < nt; q++) i0[it[q]] = ti0[q], jj[it[q]] = tj[q];
-    for (int q = 0; q < na; q += ES_GREENS_LANES)
-      bessel_block_asymptotic(na - q < ES_GREENS_LANES ? na - q : ES_GREENS_LANES, Xa + q, ti0 + q, tj + q);
-    for (int q = 0; q < na; q++) i0[ia[q]] = ti0[q], jj[ia[q]] = tj[q];
+    if (nt == np || nt == 0) { /* one branch for all: no gathering */
+      void (*blk)(int, const double *, double *, double *) =
+          nt ? bessel_block_table : bessel_block_asymptotic;
+      for (int q = 0; q < np; q += ES_GREENS_LANES)
+        blk(np - q < ES_GREENS_LANES ? np - q : ES_GREENS_LANES, X + q, i0 + q, jj + q);
+    } else {
+      /* table points first, then the asymptotic ones */
+      int t = 0;
+      na = nt;
+      for (int p = 0; p < np; p++)
+        if (X[p] < FT_XMAX) is[t] = p, Xs[t++] = X[p];
+        else is[na] = p, Xs[na++] = X[p];
+      for (int q = 0; q < nt; q += ES_GREENS_LANES)
+        bessel_block_table(nt - q < ES_GREENS_LANES ? nt - q : ES_GREENS_LANES, Xs + q, ti0 + q, tj + q);
+      for (int q = nt; q < np; q += ES_GREENS_LANES)
+        bessel_block_asymptotic(np - q < ES_GREENS_LANES ? np - q : ES_GREENS_LANES, Xs + q, ti0 + q,
+                                tj + q);
+      for (int q = 0; q < np; q++) i0[is[q]] = ti0[q], jj[is[q]] = tj[q];
+    }
     for (int p = 0; p < np; p++) {
       double xx = x[p0 + p], yy = y[p0 + p];
       double ar = a[0] * xx + a[1] * yy, br = b[0] * xx + b[1] * yy;
