@@ -477,12 +477,31 @@ es_status es_gamma_analyse(es_gamma_workspace *ws, es_err *err) {
   int st = gsl_fft_halfcomplex_backward(b, 1, (size_t)ns, ws->hwt, ws->hws);
   if (st) return es_err_gsl(err, st, "es_gamma_analyse", "inverse FFT");
   double h = 2 * M_PI / ns;
+  /* the first index of the largest (smallest) sample, as a running strict
+   * comparison finds it: the extreme value from four independent partial
+   * scans (no chain of dependent compares), then its first occurrence */
   int imax = 0, imin = 0;
-  double bmax = b[0], bmin = b[0];
-  for (int i = 1; i < ns; i++) {
-    if (b[i] > bmax) bmax = b[i], imax = i;
-    if (b[i] < bmin) bmin = b[i], imin = i;
+  double mx[4] = {b[0], b[0], b[0], b[0]}, mn[4] = {b[0], b[0], b[0], b[0]};
+  int i4 = 1;
+  for (; i4 + 3 < ns; i4 += 4)
+    for (int t = 0; t < 4; t++) {
+      double v = b[i4 + t];
+      mx[t] = v > mx[t] ? v : mx[t];
+      mn[t] = v < mn[t] ? v : mn[t];
+    }
+  for (; i4 < ns; i4++) {
+    mx[0] = b[i4] > mx[0] ? b[i4] : mx[0];
+    mn[0] = b[i4] < mn[0] ? b[i4] : mn[0];
   }
+  double bmax = mx[0], bmin = mn[0];
+  for (int t = 1; t < 4; t++) {
+    bmax = mx[t] > bmax ? mx[t] : bmax;
+    bmin = mn[t] < bmin ? mn[t] : bmin;
+  }
+  while (imax < ns && !(b[imax] == bmax)) imax++;
+  while (imin < ns && !(b[imin] == bmin)) imin++;
+  if (imax == ns) imax = 0; /* b[0] is NaN: the strict scan never moves */
+  if (imin == ns) imin = 0;
   int na = active_modes(r);
   double ex0[2] = {-M_PI + imax * h, -M_PI + imin * h}, ev0[2] = {b[imax], b[imin]}, ev[2];
   polish_extrema(r, na, ex0, h, ev0, ev);
@@ -506,7 +525,8 @@ es_status es_gamma_analyse(es_gamma_workspace *ws, es_err *err) {
   double *all = ws->roots, *slope = ws->slopes;
   for (int i = 0; i < ns; i++) {
     double a = b[i], c = i + 1 < ns ? b[i + 1] : b[0];
-    if (!(a == 0 || (a < 0 && c > 0) || (a > 0 && c < 0))) continue;
+    /* non-short-circuit: one well-predicted branch a sample */
+    if (!((a == 0) | ((a < 0) & (c > 0)) | ((a > 0) & (c < 0)))) continue;
     double xa = -M_PI + i * h, x, d;
     if (a == 0) series_eval(r->gre, r->gim, na, x = xa, &c, &d, NULL);
     else x = polish_root(r, na, xa, xa + h, &d);

@@ -12,6 +12,7 @@
 #include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
@@ -40,6 +41,9 @@ static double prefactor(const es_elastic *m) {
 #define FT_XMAX 64.0
 #define AS_K 13
 static double ft_c0[FT_N][FT_K], ft_c1[FT_N][FT_K], as_g0[AS_K], as_g1[AS_K];
+/* the same coefficients interleaved, {ĩ0, j} for each power: one 16-byte
+ * load serves both Horner chains of a point (the batch path) */
+static double ft_c01[FT_N][FT_K][2] __attribute__((aligned(16)));
 static pthread_once_t ft_once = PTHREAD_ONCE_INIT;
 
 static void ft_init(void) {
@@ -67,6 +71,8 @@ static void ft_init(void) {
       long double sg = n % 2 ? -1.0L : 1.0L;
       ft_c0[iv][n] = (double)(sg * S0[n] / fact);
       ft_c1[iv][n] = (double)(sg * S1[n] / fact);
+      ft_c01[iv][n][0] = ft_c0[iv][n];
+      ft_c01[iv][n][1] = ft_c1[iv][n];
     }
   }
   as_g0[0] = as_g1[0] = 1.0;
@@ -158,40 +164,54 @@ double es_greens_kernel_project(const es_elastic *m, double x, double y, const d
  * element-wise IEEE operations, so each lane rounds as the scalar code. */
 typedef double es_v2d __attribute__((vector_size(16)));
 
+static inline es_v2d es_v2d_load(const double *q) {
+  es_v2d v;
+  memcpy(&v, q, sizeof v);
+  return v;
+}
+
+/* sqrt of both lanes; IEEE sqrt is correctly rounded, so sqrtpd gives the
+ * bits of libm's sqrt */
+static inline es_v2d es_v2d_sqrt(es_v2d v) {
+#if defined(__GNUC__) && defined(__SSE2__) && !defined(__clang__)
+  return __builtin_ia32_sqrtpd(v);
+#else
+  return (es_v2d){sqrt(v[0]), sqrt(v[1])};
+#endif
+}
+
 static void bessel_block_table(int nb, const double *X, double *i0, double *j) {
-  const double *p0[ES_GREENS_LANES], *p1[ES_GREENS_LANES];
-  double s[ES_GREENS_LANES];
+  /* lane l carries the pair (ĩ0, j) of point l: a = a s + c with s = (s_l, s_l) */
+  const double(*p[ES_GREENS_LANES])[2];
+  es_v2d sv[ES_GREENS_LANES];
   for (int l = 0; l < ES_GREENS_LANES; l++) {
     double x = l < nb ? X[l] : 0.0;
     int iv = (int)(2.0 * x);
-    s[l] = x - (0.5 * iv + 0.25);
-    p0[l] = ft_c0[iv];
-    p1[l] = ft_c1[iv];
+    double s = x - (0.5 * iv + 0.25);
+    sv[l] = (es_v2d){s, s};
+    p[l] = ft_c01[iv];
   }
-  /* written out lane pair by lane pair so that the eight chains stay in
-   * registers */
-#define ES_C(p, v, k) ((es_v2d){p[2 * (v)][k], p[2 * (v) + 1][k]})
-  es_v2d s0 = {s[0], s[1]}, s1 = {s[2], s[3]}, s2 = {s[4], s[5]}, s3 = {s[6], s[7]};
-  es_v2d a0 = ES_C(p0, 0, FT_K - 1), a1 = ES_C(p0, 1, FT_K - 1), a2 = ES_C(p0, 2, FT_K - 1),
-         a3 = ES_C(p0, 3, FT_K - 1);
-  es_v2d b0 = ES_C(p1, 0, FT_K - 1), b1 = ES_C(p1, 1, FT_K - 1), b2 = ES_C(p1, 2, FT_K - 1),
-         b3 = ES_C(p1, 3, FT_K - 1);
+#define ES_C(l, k) es_v2d_load(p[l][k])
+  es_v2d s0 = sv[0], s1 = sv[1], s2 = sv[2], s3 = sv[3], s4 = sv[4], s5 = sv[5], s6 = sv[6],
+         s7 = sv[7];
+  es_v2d a0 = ES_C(0, FT_K - 1), a1 = ES_C(1, FT_K - 1), a2 = ES_C(2, FT_K - 1),
+         a3 = ES_C(3, FT_K - 1), a4 = ES_C(4, FT_K - 1), a5 = ES_C(5, FT_K - 1),
+         a6 = ES_C(6, FT_K - 1), a7 = ES_C(7, FT_K - 1);
   for (int k = FT_K - 2; k >= 0; k--) {
-    a0 = a0 * s0 + ES_C(p0, 0, k);
-    a1 = a1 * s1 + ES_C(p0, 1, k);
-    a2 = a2 * s2 + ES_C(p0, 2, k);
-    a3 = a3 * s3 + ES_C(p0, 3, k);
-    b0 = b0 * s0 + ES_C(p1, 0, k);
-    b1 = b1 * s1 + ES_C(p1, 1, k);
-    b2 = b2 * s2 + ES_C(p1, 2, k);
-    b3 = b3 * s3 + ES_C(p1, 3, k);
+    a0 = a0 * s0 + ES_C(0, k);
+    a1 = a1 * s1 + ES_C(1, k);
+    a2 = a2 * s2 + ES_C(2, k);
+    a3 = a3 * s3 + ES_C(3, k);
+    a4 = a4 * s4 + ES_C(4, k);
+    a5 = a5 * s5 + ES_C(5, k);
+    a6 = a6 * s6 + ES_C(6, k);
+    a7 = a7 * s7 + ES_C(7, k);
   }
 #undef ES_C
-  double ra[8] = {a0[0], a0[1], a1[0], a1[1], a2[0], a2[1], a3[0], a3[1]};
-  double rb[8] = {b0[0], b0[1], b1[0], b1[1], b2[0], b2[1], b3[0], b3[1]};
+  es_v2d r[8] = {a0, a1, a2, a3, a4, a5, a6, a7};
   for (int l = 0; l < nb; l++) {
-    i0[l] = ra[l];
-    j[l] = rb[l];
+    i0[l] = r[l][0];
+    j[l] = r[l][1];
   }
 }
 
@@ -216,10 +236,9 @@ static void bessel_block_asymptotic(int nb, const double *X, double *i0, double 
     b3 = b3 * u3 + g1;
   }
   /* q = 1/sqrt(2πX): the square root lane by lane (libm's sqrt, exact) */
-  double q[8];
-  for (int l = 0; l < 8; l++) q[l] = sqrt(2.0 * M_PI * x[l]);
-  es_v2d q0 = one / (es_v2d){q[0], q[1]}, q1 = one / (es_v2d){q[2], q[3]},
-         q2 = one / (es_v2d){q[4], q[5]}, q3 = one / (es_v2d){q[6], q[7]};
+  es_v2d tp = {2.0 * M_PI, 2.0 * M_PI};
+  es_v2d q0 = one / es_v2d_sqrt(tp * x0), q1 = one / es_v2d_sqrt(tp * x1),
+         q2 = one / es_v2d_sqrt(tp * x2), q3 = one / es_v2d_sqrt(tp * x3);
   a0 = a0 * q0, a1 = a1 * q1, a2 = a2 * q2, a3 = a3 * q3;
   b0 = b0 * q0 * u0, b1 = b1 * q1 * u1, b2 = b2 * q2 * u2, b3 = b3 * q3 * u3;
   double ra[8] = {a0[0], a0[1], a1[0], a1[1], a2[0], a2[1], a3[0], a3[1]};
@@ -239,12 +258,16 @@ void es_greens_kernel_project_n(const es_elastic *m, int n, const double *x, con
   for (int p0 = 0; p0 < n; p0 += CH) {
     int np = n - p0 < CH ? n - p0 : CH;
     double X[CH], i0[CH], jj[CH], Xs[CH], ti0[CH], tj[CH];
-    int is[CH], nt = 0, na = 0;
-    for (int p = 0; p < np; p++) {
-      double xx = x[p0 + p], yy = y[p0 + p];
-      X[p] = (xx * xx + yy * yy) / s4;
-      nt += X[p] < FT_XMAX;
+    int is[CH], nt = 0, na = 0, p;
+    es_v2d S4 = {s4, s4};
+    for (p = 0; p + 1 < np; p += 2) { /* two points a step: divpd */
+      es_v2d xx = {x[p0 + p], x[p0 + p + 1]}, yy = {y[p0 + p], y[p0 + p + 1]};
+      es_v2d r = (xx * xx + yy * yy) / S4;
+      X[p] = r[0];
+      X[p + 1] = r[1];
     }
+    for (; p < np; p++) X[p] = (x[p0 + p] * x[p0 + p] + y[p0 + p] * y[p0 + p]) / s4;
+    for (p = 0; p < np; p++) nt += X[p] < FT_XMAX;
     if (nt == np || nt == 0) { /* one branch for all: no gathering */
       void (*blk)(int, const double *, double *, double *) =
           nt ? bessel_block_table : bessel_block_asymptotic;
@@ -264,7 +287,19 @@ void es_greens_kernel_project_n(const es_elastic *m, int n, const double *x, con
                                 tj + q);
       for (int q = 0; q < np; q++) i0[is[q]] = ti0[q], jj[is[q]] = tj[q];
     }
-    for (int p = 0; p < np; p++) {
+    es_v2d A0 = {a[0], a[0]}, A1 = {a[1], a[1]}, B0 = {b[0], b[0]}, B1 = {b[1], b[1]};
+    es_v2d H = {1.0 - 0.5 * nu, 1.0 - 0.5 * nu}, Hn = {0.5 * nu, 0.5 * nu}, NU = {nu, nu};
+    es_v2d AB = {ab, ab}, CC = {C, C};
+    for (p = 0; p + 1 < np; p += 2) {
+      es_v2d xx = {x[p0 + p], x[p0 + p + 1]}, yy = {y[p0 + p], y[p0 + p + 1]};
+      es_v2d I0 = {i0[p], i0[p + 1]}, J = {jj[p], jj[p + 1]}, XX = {X[p], X[p + 1]};
+      es_v2d ar = A0 * xx + A1 * yy, br = B0 * xx + B1 * yy;
+      es_v2d vv = (H * I0 - Hn * XX * J) * AB + NU * J / S4 * ar * br;
+      vv = CC * vv;
+      v[p0 + p] = vv[0];
+      v[p0 + p + 1] = vv[1];
+    }
+    for (; p < np; p++) {
       double xx = x[p0 + p], yy = y[p0 + p];
       double ar = a[0] * xx + a[1] * yy, br = b[0] * xx + b[1] * yy;
       double vv = ((1.0 - 0.5 * nu) * i0[p] - 0.5 * nu * X[p] * jj[p]) * ab + nu * jj[p] / s4 * ar * br;
