@@ -8,7 +8,8 @@
  *    code before the speed work (1e-13 relative; they are in fact identical);
  *  - mirror cells computed both ways (no_symmetry) agree, and the map with
  *    the symmetry copies equals the map computed cell by cell: the computed
- *    cells bit for bit, the copies within the mirror bound, states identical.
+ *    cells bit for bit, the copies within the mirror bound (64 ε of the
+ *    panel's largest ΔΓ), states identical.
  * Speed itself is measured by make bench, never here. */
 #include "es_test.h"
 
@@ -135,12 +136,13 @@ static void maps(double d_over_l, int n1, int n2, es_statemap *sym, es_statemap 
 
 /* Mirror cells computed independently differ by the rounding of Γ2 - Γ1,
  * which cancels most where ΔΓ is smallest: the bound is relative to the
- * panel's largest ΔΓ (16 ε of it; measured: below 1 ε on the 1° maps) plus
- * 1e-12 of the cell's own ΔΓ. */
+ * panel's largest ΔΓ, 64 ε of it (measured on the 1° maps: 8.7 ε at
+ * d/l = 2.5, 37 ε at d/l = 6; on this 5° grid less), plus 1e-12 of the
+ * cell's own ΔΓ. */
 static double mirror_bound(const es_statemap *m, size_t c) {
   double big = 0;
   for (size_t i = 0; i < (size_t)m->n1 * m->n2; i++) big = fmax(big, m->dGamma[i]);
-  return 16 * ES_EPS * big + 1e-12 * m->dGamma[c];
+  return 64 * ES_EPS * big + 1e-12 * m->dGamma[c];
 }
 
 static void test_mirror_cells(void **state) {
