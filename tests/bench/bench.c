@@ -234,8 +234,10 @@ static es_status subset(const es_params *p, const es_limitcycle *lc, const es_pr
     for (int q = 0; q < b->ncells && s == ES_OK; q++) {
       es_compliance_pair_set(&g, b->theta1[q], b->theta2[q], b->d[q]);
       s = es_gamma_compute(ws, &g, k, p->geometry, p->coupling_scale, err);
-      /* the map and the sequential pass agree bit for bit */
-      if (s == ES_OK && es_gamma_workspace_result(ws)->dGamma != b->dg_ours[q])
+      /* the map and the sequential pass agree: bit for bit where the map
+       * computed the cell, to the mirror rounding where it copied it */
+      if (s == ES_OK && !(fabs(es_gamma_workspace_result(ws)->dGamma - b->dg_ours[q]) <=
+                          1e-11 * b->dg_ours[q]))
         s = fail(err, "sequential cell differs from the map");
     }
     best = fmin(best, es_cli_clock() - t0);
