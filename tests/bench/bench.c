@@ -432,6 +432,10 @@ static es_status write_h5(const char *path, const es_params *p, const bench *b, 
                  b->flops_cell, b->flops_cell * b->computed_fraction, b->mhz,
                  b->cheb_ran ? b->cheb_cell : NAN, b->cheb_ran ? b->cheb_max_rel : NAN,
                  b->cheb_ran ? b->cheb_median_rel : NAN};
+  size_t n2[1] = {2};
+  if (s == ES_OK)
+    s = es_h5_write_double(h, "/cell/seconds_per_map_cell", b->cell_map, 1, n2,
+                           "s (1 thread, 2 threads; both 1° maps, mirror cells copied)", err);
   for (int i = 0; i < 10 && s == ES_OK; i++) s = es_h5_attr_double(h, "/cell", cn[i], cv[i], err);
   if (s == ES_OK) s = es_h5_attr_int(h, "/cell", "peer_cheb_states_agree", b->cheb_states_agree, err);
   if (s == ES_OK) s = es_h5_attr_int(h, "/cell", "peer_cheb_cells", b->cheb_cells, err);
