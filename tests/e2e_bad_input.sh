@@ -5,7 +5,8 @@
 # bad output paths. Each case (one "ok" line) checks:
 #   - the exit status: 2 for bad input (usage), 1 for a runtime failure;
 #   - exactly one line on stderr, naming the option/key/file and what was
-#     expected (the words listed with the case);
+#     expected (the words listed with the case), and no internal function
+#     name (es_...:, which only the ES_DEBUG=1 trace shows);
 #   - nothing on stdout, no output file, no temporary file left;
 #   - an existing output at that path is left byte-identical (md5sum).
 set -u
@@ -58,6 +59,8 @@ printf 'mu = \n' > "$tmp/emptyval.conf"
 printf 'help = 1\n' > "$tmp/action.conf"
 printf 'params = %s\n' "$tmp/dup.conf" > "$tmp/nested.conf"
 printf 'sigma = 1e999\n' > "$tmp/overflow.conf"
+printf 'nu = 0.3\nmu\0 = 2\n' > "$tmp/nul.conf"
+printf '\xef\xbb\xbfmu = 2\n' > "$tmp/bom.conf"
 
 # Runtime failures: memory is limited so that an allocation fails. With the
 # sanitizers (check-asan) a limit on the address space breaks ASan itself, so
@@ -94,6 +97,8 @@ case_() {
   lines=$(wc -l < "$tmp/err")
   [ "$lines" -eq 1 ] || why+=" $lines lines on stderr, expected one;"
   for w in "${words[@]}"; do grep -qF -- "$w" "$tmp/err" || why+=" message lacks '$w';"; done
+  # internal function names belong in the ES_DEBUG=1 trace, not the message
+  grep -qE 'es_[a-z_]*:|(^|[^/.a-z_])es_[a-z_]+([^a-z_.]|$)' "$tmp/err" && why+=" message shows a function name;"
   [ -s "$tmp/out" ] && why+=" stdout not empty;"
   [ -e "$tmp/new.h5" ] && why+=" output file created;"
   tmpfiles "$tmp" && why+=" temporary file left;"
@@ -124,6 +129,8 @@ out_case() {
   [ "$rc" -eq "$want" ] || why+=" exit status $rc, expected $want;"
   [ "$(wc -l < "$tmp/err")" -eq 1 ] || why+=" $(wc -l < "$tmp/err") lines on stderr;"
   for w in "${words[@]}"; do grep -qF -- "$w" "$tmp/err" || why+=" message lacks '$w';"; done
+  # internal function names belong in the ES_DEBUG=1 trace, not the message
+  grep -qE 'es_[a-z_]*:|(^|[^/.a-z_])es_[a-z_]+([^a-z_.]|$)' "$tmp/err" && why+=" message shows a function name;"
   [ -s "$tmp/out" ] && why+=" stdout not empty;"
   [ -f "$out" ] && why+=" output file created;"
   tmpfiles "$tmp" && why+=" temporary file left;"
@@ -143,6 +150,10 @@ case_ "--theta1 90degrees" 2 "--theta1" "deg" -- compliance --theta1 90degrees
 case_ "-n 12.5" 2 "-n" "not an integer" -- limitcycle -n 12.5
 case_ "--n-theta1 1e99" 2 "--n-theta1" "not an integer" -- statemap -i "$p" --n-theta1 1e99
 case_ "--n-d 99999999999" 2 "--n-d" "out of range" -- decay -i "$p" --n-d 99999999999
+case_ "--d 0x32 (hexadecimal)" 2 "--d" "decimal" -- compliance --d 0x32
+case_ "--l infinity" 2 "--l" "finite" -- greens --l infinity
+case_ "--coupling-scale 1e-310 (subnormal)" 2 "--coupling-scale" "subnormal" -- gamma -i "$p" --coupling-scale 1e-310
+case_ "--coupling-scale 0" 2 "--coupling-scale: 0 means no coupling" -- gamma -i "$p" --coupling-scale 0
 # ---- lengths, ranges ------------------------------------------------------------
 case_ "--l -20" 2 "--l" "positive" -- gamma -i "$p" --l -20
 case_ "--sigma 0" 2 "--sigma" "positive" -- dns -i "$p" --sigma 0
@@ -157,8 +168,16 @@ case_ "--dt above T0/4" 2 "--dt" "T0/4" -- dns -i "$p" --dt 3
 case_ "--tmax -5" 2 "--tmax" "positive" -- dns -i "$p" --tmax -5
 case_ "--d-max below --d-min" 2 "--d-max" "--d-min" -- decay -i "$p" --d-min 80 --d-max 50
 case_ "--n-d 1" 2 "--n-d" "[2, 1000000]" -- decay -i "$p" --n-d 1
+case_ "--d-max 50.0000000001, just above --d-min 50" 2 "--d-max" "--d-min" "resolved" -- decay -i "$p" --n-d 2 --d-min 50 --d-max 50.0000000001
+case_ "--d-max 50.000001, just above --d-min 50" 2 "--d-max" "factor 1.001" -- decay -i "$p" --n-d 2 --d-min 50 --d-max 50.000001
+case_ "--n-d 1000000 on [50, 51]" 2 "--n-d" "noise" -- decay -i "$p" --n-d 1000000 --d-min 50 --d-max 51
 case_ "--cheb 0" 2 "--cheb" "[1, 64]" -- gamma -i "$p" --cheb 0
 case_ "--rtol 1" 2 "--rtol" "[1e-15, 1e-2]" -- limitcycle --rtol 1
+case_ "--at 1e110,0 (the kernel underflows)" 2 "--at" "computable range" "1e+50 sigma" -- greens --at 1e110,0
+case_ "--at 0,-1e155 (r^2 overflows)" 2 "--at" "computable range" -- greens --at 0,-1e155
+case_ "--d 1e155" 2 "--d" "computable range" -- compliance --d 1e155
+case_ "--d-over-l 1e60" 2 "--d" "computable range" -- gamma -i "$p" --d-over-l 1e60
+case_ "--d-max 1e155" 2 "--d-max" "computable range" -- decay -i "$p" --d-max 1e155
 # ---- overlapping cells ------------------------------------------------------------
 case_ "overlapping cells, --d 10" 2 "--d" "overlap" -- compliance --d 10
 case_ "overlapping cells, --d-over-l 0.5" 2 "overlap" "2 sigma" -- gamma -i "$p" --d-over-l 0.5
@@ -183,6 +202,11 @@ case_ "--scene D" 2 "--scene" "A, B, C" -- dns -i "$p" --scene D
 case_ "--d and --d-over-l" 2 "--d" "--d-over-l" -- compliance --d 50 --d-over-l 2.5
 case_ "--at 1 (no Y)" 2 "--at" "X,Y" -- greens --at 1
 case_ "--quiet=maybe (a flag given a value)" 2 "--quiet" "takes no value" -- greens --quiet=maybe
+case_ "--d given twice" 2 "--d" "given twice" -- compliance --d 50 --d 60
+case_ "-o given twice" 2 "-o/--output" "given twice" -- greens -o "$tmp/other.h5"
+case_ "--scene given twice" 2 "--scene" "given twice" -- dns -i "$p" --scene A --scene B
+case_ "--d-ov (an abbreviation)" 2 "--d-ov" "not abbreviated" -- gamma -i "$p" --d-ov 2
+case_ "--sig=4 (an abbreviation)" 2 "--sig" "--sigma" -- greens --sig=4
 # ---- the parameter file ---------------------------------------------------------
 case_ "--params missing file" 2 "--params" "$tmp/none.conf" -- limitcycle --params "$tmp/none.conf"
 case_ "params: unknown key" 2 "$tmp/unknown.conf:2" "unknown key 'bogus'" -- prc --params "$tmp/unknown.conf"
@@ -194,12 +218,18 @@ case_ "params: an action as key" 2 "$tmp/action.conf:1" "'help'" -- decay -i "$p
 case_ "params: nested params key" 2 "$tmp/nested.conf:1" "'params'" -- dns -i "$p" --params "$tmp/nested.conf"
 case_ "params: overflowing number" 2 "$tmp/overflow.conf:1" "--sigma" "finite" -- greens --params "$tmp/overflow.conf"
 case_ "params: a directory" 2 "--params" "$tmp/adir" -- prc --params "$tmp/adir"
+case_ "--params given twice, the first missing" 2 "--params" "$tmp/none.conf" "given twice" -- prc --params "$tmp/none.conf" --params "$tmp/dup.conf"
+case_ "--params empty" 2 "--params" "empty" -- limitcycle --params ""
+case_ "params: a NUL byte" 2 "$tmp/nul.conf:2" "NUL byte" -- limitcycle --params "$tmp/nul.conf"
+case_ "params: a UTF-8 byte-order mark" 2 "$tmp/bom.conf:1" "byte-order mark" -- limitcycle --params "$tmp/bom.conf"
 # ---- input files ------------------------------------------------------------------
 case_ "-i missing file" 2 "-i/--input" "$tmp/none.h5" -- prc -i "$tmp/none.h5"
 case_ "-i text file" 2 "$tmp/text.h5" "not an HDF5 file" -- gamma -i "$tmp/text.h5"
 case_ "-i empty file" 2 "$tmp/empty.h5" "not an HDF5 file" -- decay -i "$tmp/empty.h5"
 case_ "-i truncated HDF5" 2 "$tmp/trunc.h5" "truncated" -- dns -i "$tmp/trunc.h5"
-case_ "-i a directory" 2 "$tmp/adir" -- statemap -i "$tmp/adir"
+case_ "-i a directory" 2 "$tmp/adir" "directory" -- statemap -i "$tmp/adir"
+case_ "-i a pipe (process substitution)" 2 "-i/--input" "not a regular file" -- gamma -i <(cat "$p")
+case_ "-i a device" 2 "-i/--input" "/dev/zero" "not a regular file" -- prc -i /dev/zero
 case_ "-i output of another stage (limitcycle for statemap)" 2 "bin/limitcycle" "bin/prc" -- statemap -i "$g/limitcycle.h5"
 case_ "-i output of another stage (prc for prc)" 2 "bin/prc" "bin/limitcycle" -- prc -i "$p"
 case_ "-i output of another stage (greens for gamma)" 2 "bin/greens" "bin/prc" -- gamma -i "$g/greens.h5"
@@ -219,6 +249,37 @@ else
   # root may write anywhere on disk; /proc refuses new files even to root
   out_case "-o in a read-only directory (/proc, as root)" 2 "/proc/es_out.h5" "/proc/es_out.h5" "read-only" -- statemap -i "$p" --n-theta1 3 --n-theta2 5
 fi
+
+# ---- a broken stdout: the results are lost, so the exit status says so ---------
+# stdout_case NAME REDIRECT PROG ARGS...: exit 1 and one line on stderr naming
+# stdout (REDIRECT is full for /dev/full, closed for >&-)
+stdout_case() {
+  local name=$1 how=$2 prog=$3 rc why=""
+  shift 3
+  if [ "$how" = full ]; then "bin/$prog" "$@" > /dev/full 2> "$tmp/err"; rc=$?
+  else "bin/$prog" "$@" >&- 2> "$tmp/err"; rc=$?; fi
+  [ "$rc" -eq 1 ] || why+=" exit status $rc, expected 1;"
+  [ "$(wc -l < "$tmp/err")" -eq 1 ] || why+=" $(wc -l < "$tmp/err") lines on stderr;"
+  grep -qF stdout "$tmp/err" || why+=" message lacks 'stdout';"
+  grep -qE 'es_[a-z_]*:|(^|[^/.a-z_])es_[a-z_]+([^a-z_.]|$)' "$tmp/err" && why+=" message shows a function name;"
+  # a closed fd 1 must not be reused for the output file, so none is made
+  [ "$how" = closed ] && [ -e "$tmp/closed.h5" ] && why+=" output file created;"
+  ncase=$((ncase + 1))
+  if [ -z "$why" ]; then ok "$prog: $name: exit $rc, '$(head -c 150 "$tmp/err")'"
+  else nok "$prog: $name:$why stderr: $(head -c 300 "$tmp/err")"; fi
+}
+stdout_case "results to /dev/full" full greens -q --at 1,1
+stdout_case "results to a closed stdout" closed gamma -q
+stdout_case "--help to /dev/full" full compliance --help
+stdout_case "--version to /dev/full" full decay --version
+stdout_case "results and -o to a closed stdout" closed limitcycle -q -n 32 -o "$tmp/closed.h5"
+
+# ---- not an error: an angle beyond 2 pi without a unit gets a warning -------
+bin/compliance --theta1 90 > /dev/null 2> "$tmp/err" && grep -q "warning: --theta1 90 .*90deg" "$tmp/err" &&
+  bin/compliance --theta1 90deg > /dev/null 2> "$tmp/err2" && ! grep -q warning "$tmp/err2" &&
+  bin/compliance -q --theta1 90 > /dev/null 2> "$tmp/err3" && [ ! -s "$tmp/err3" ] &&
+  ok "compliance: --theta1 90 runs (exit 0) with a warning suggesting 90deg; none for 90deg or -q" ||
+  nok "compliance: --theta1 90: warning suggesting deg (got: $(head -c 300 "$tmp/err"))"
 
 echo "# $ncase bad-input cases"
 [ "$ncase" -ge 30 ] && ok "the catalogue has $ncase >= 30 cases" || nok "only $ncase cases"

@@ -19,6 +19,7 @@
 #include "es_compliance.h"
 #include "es_gamma.h"
 #include "es_greens.h"
+#include "es_phase.h"
 #include "es_params.h"
 #include "es_stage.h"
 #include "es_statemap.h"
@@ -117,7 +118,7 @@ static void test_unchanged_values(void **state) {
     ES_ASSERT_REL(r->dGamma, pin[c][3], 1e-13);
     /* the roots at 0 and π are rounding-level; 1e-13 rad is far inside the
      * 0.1 rad of the classification */
-    ES_ASSERT_ABS(fabs(es_gamma_wrap(r->dphi_star - pin[c][4])), 0, 1e-13);
+    ES_ASSERT_ABS(fabs(es_phase_wrap(r->dphi_star - pin[c][4])), 0, 1e-13);
     assert_int_equal((int)r->state, (int)pin[c][5]);
   }
   es_gamma_workspace_free(ws);
@@ -169,7 +170,7 @@ static void test_mirror_cells(void **state) {
           assert_true(e <= mirror_bound(&all, a));
           worst_mirror = fmax(worst_mirror, e / all.dGamma[a]);
           if (all.state[a] != ES_STATE_INTERMEDIATE)
-            ES_ASSERT_ABS(fabs(es_gamma_wrap(all.dphi_star[b] + all.dphi_star[a])), 0, 1e-12);
+            ES_ASSERT_ABS(fabs(es_phase_wrap(all.dphi_star[b] + all.dphi_star[a])), 0, 1e-12);
           /* the symmetric map is exactly mirror-symmetric */
           assert_true(sym.dGamma[a] == sym.dGamma[b]);
           assert_int_equal(sym.state[a], sym.state[b]);

@@ -24,19 +24,18 @@ void es_statemap_free(es_statemap *m) {
 
 /* The mirror images of cell (i, j) that are grid cells. The pair is the
  * same physical configuration after
- *   exchange            (θ1, θ2) -> (θ2, θ1), θ2 <= π/2 (the cells swap labels),
- *   exchange+reflection (θ1, θ2) -> (π - θ2, π - θ1), θ2 >= π/2 (swap),
- *   reflection          (θ1, θ2) -> (π - θ1, π - θ2) ≡ (θ1, π - θ2) for θ1 = 0, π/2,
- * and a label swap turns Γ(Δφ) into -Γ(-Δφ): same ΔΓ and state, Δφ* -> -Δφ*.
- * The first two need equal steps in θ1 and θ2: n2 - 1 = 2 (n1 - 1). Returns
- * the number of images, each as a cell index with its swap flag. */
+ *   exchange            (θ1, θ2) -> (θ2, θ1), θ2 <= π/2,
+ *   exchange+reflection (θ1, θ2) -> (π - θ2, π - θ1), θ2 >= π/2,
+ * both of which swap the cells' labels, turning Γ(Δφ) into -Γ(-Δφ): same ΔΓ
+ * and state, Δφ* -> -Δφ*. The images are grid cells when the steps in θ1
+ * and θ2 are equal, n2 - 1 = 2 (n1 - 1) (the 1° maps); on other grids every
+ * cell is computed. Returns the number of images with their swap flags. */
 static int mirror_images(int n1, int n2, int i, int j, long img[3], int swap[3]) {
   int k = 0, last2 = n2 - 1, last1 = n1 - 1;
   if (last2 == 2 * last1) {
     if (j <= last1) img[k] = (long)j * n2 + i, swap[k++] = 1;
     if (j >= last1) img[k] = (long)(last2 - j) * n2 + (last2 - i), swap[k++] = 1;
   }
-  if (i == 0 || i == last1) img[k] = (long)i * n2 + (last2 - j), swap[k++] = 0;
   return k;
 }
 

@@ -2,15 +2,20 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <float.h>
 #include <getopt.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
 
 #if defined(__has_include)
 #if __has_include("revision.h")
 #include "revision.h"
+#include "es_scene.h"
+#include "es_text.h"
 #endif
 #endif
 #ifndef ES_VERSION
@@ -148,11 +153,22 @@ es_status es_params_parse_double(const char *key, const char *text, int angle,
   const char *fn = "es_params_parse_double";
   if (!text || !*text)
     return es_err_set(err, ES_EINVAL, fn, "--%s: empty value, expected a number", key);
+  /* strtod also takes hexadecimal, "inf" and "nan": parameters are decimal
+   * (and finite), so those spellings are refused before it sees them */
+  const char *q = text;
+  while (isspace((unsigned char)*q)) q++;
+  if (*q == '+' || *q == '-') q++;
+  if (q[0] == '0' && (q[1] == 'x' || q[1] == 'X'))
+    return es_err_set(err, ES_EINVAL, fn,
+                      "--%s: '%s' is not a decimal number (hexadecimal is not accepted)", key, text);
+  if (!strncasecmp(q, "inf", 3) || !strncasecmp(q, "nan", 3))
+    return es_err_set(err, ES_EINVAL, fn, "--%s: '%s' is not a finite number", key, text);
   char *end;
   errno = 0;
   double v = strtod(text, &end);
   if (end == text)
     return es_err_set(err, ES_EINVAL, fn, "--%s: '%s' is not a number", key, text);
+  int range = errno == ERANGE;
   while (isspace((unsigned char)*end)) end++;
   if (angle && strcmp(end, "deg") == 0) {
     v *= M_PI / 180.0;
@@ -161,8 +177,17 @@ es_status es_params_parse_double(const char *key, const char *text, int angle,
   if (*end)
     return es_err_set(err, ES_EINVAL, fn, "--%s: '%s' has trailing garbage '%s'%s",
                       key, text, end, angle ? " (only a 'deg' suffix is allowed)" : "");
-  if (!isfinite(v) || errno == ERANGE)
+  if (!isfinite(v) || (range && fabs(v) > 1))
     return es_err_set(err, ES_EINVAL, fn, "--%s: '%s' is not a finite number", key, text);
+  /* below DBL_MIN precision is lost bit by bit, and any product with it
+   * underflows: not a usable parameter */
+  if (v != 0 && fabs(v) < DBL_MIN)
+    return es_err_set(err, ES_EINVAL, fn,
+                      "--%s: '%s' is subnormal (below %.3g): too small to compute with", key,
+                      text, DBL_MIN);
+  if (range)
+    return es_err_set(err, ES_EINVAL, fn, "--%s: '%s' underflows to 0 (below %.3g)", key, text,
+                      DBL_MIN);
   *out = v;
   return ES_OK;
 }
@@ -197,6 +222,9 @@ static es_status set_index(es_params *p, int i, const char *value, es_err *err) 
       s = parse_int(k->name, value, (int *)(base + k->off), err);
       break;
     case K_TEXT:
+      /* "" would silently mean "not given" (no output file, default model) */
+      if (value && !*value)
+        return es_err_set(err, ES_EINVAL, "es_params_set", "--%s: empty value", k->name);
       if (!value || strlen(value) >= k->size)
         return es_err_set(err, ES_EINVAL, "es_params_set", "--%s: value %s",
                           k->name, value ? "too long" : "missing");
@@ -265,32 +293,41 @@ es_status es_params_set(es_params *p, const char *key, const char *value, es_err
 /* Precedence levels: defaults < scene/file < command line. */
 enum { LV_DEFAULT = 0, LV_FILE = 1, LV_CLI = 2 };
 
-static char *trim(char *s) {
-  while (isspace((unsigned char)*s)) s++;
-  char *e = s + strlen(s);
-  while (e > s && isspace((unsigned char)e[-1])) *--e = '\0';
-  return s;
-}
 
 static es_status read_file(es_params *p, const es_stage *st, const char *path,
-                           int *level, int *scene_level, es_err *err) {
+                           int *level, int *scene_level, int *plain, es_err *err) {
   const char *fn = "es_params_read_file";
   FILE *f = fopen(path, "r");
   if (!f)
     return es_err_set(err, ES_EINVAL, fn, "--params: cannot open '%s': %s", path,
                       strerror(errno));
-  char line[4096], unused[1024] = "";
+  char *line = NULL, unused[1024] = "";
+  size_t cap = 0;
+  ssize_t len;
   int lineno = 0, seen[NKEYS] = {0};
   es_status s = ES_OK;
-  while (s == ES_OK && fgets(line, sizeof line, f)) {
+  while (s == ES_OK && (len = getline(&line, &cap, f)) >= 0) {
     lineno++;
-    if (!strchr(line, '\n') && !feof(f)) {
-      s = es_err_set(err, ES_EINVAL, fn, "%s:%d: line too long", path, lineno);
+    /* getline gives the length, so a NUL byte (a binary or UTF-16 file) is
+     * told apart from a long line */
+    if (memchr(line, '\0', (size_t)len)) {
+      s = es_err_set(err, ES_EINVAL, fn, "%s:%d: NUL byte (not a text file?)", path, lineno);
+      break;
+    }
+    if (len > 4095) {
+      s = es_err_set(err, ES_EINVAL, fn, "%s:%d: line too long (more than 4095 bytes)", path,
+                     lineno);
+      break;
+    }
+    if (lineno == 1 && !strncmp(line, "\xEF\xBB\xBF", 3)) {
+      s = es_err_set(err, ES_EINVAL, fn,
+                     "%s:1: the file starts with a UTF-8 byte-order mark; save it without one",
+                     path);
       break;
     }
     char *hash = strchr(line, '#');
     if (hash) *hash = '\0';
-    char *t = trim(line);
+    char *t = es_text_trim(line);
     if (!*t) continue;
     char *eq = strchr(t, '=');
     if (!eq) {
@@ -299,7 +336,7 @@ static es_status read_file(es_params *p, const es_stage *st, const char *path,
       break;
     }
     *eq = '\0';
-    char *key = trim(t), *val = trim(eq + 1);
+    char *key = es_text_trim(t), *val = es_text_trim(eq + 1);
     int i = key_index(key);
     if (i < 0 || keys[i].kind == K_ACTION || key_equal(key, "params")) {
       s = es_err_set(err, ES_EINVAL, fn, "%s:%d: unknown key '%s'", path, lineno, key);
@@ -318,6 +355,7 @@ static es_status read_file(es_params *p, const es_stage *st, const char *path,
       break;
     }
     level[i] = LV_FILE;
+    plain[i] = !strstr(val, "deg");
     if (keys[i].kind == K_SCENE) *scene_level = LV_FILE;
     if (!stage_takes(st, keys[i].name) && strlen(unused) + strlen(key) + 3 < sizeof unused) {
       if (*unused) strcat(unused, ", ");
@@ -326,6 +364,7 @@ static es_status read_file(es_params *p, const es_stage *st, const char *path,
   }
   if (s == ES_OK && ferror(f)) /* e.g. a directory, which fopen accepts */
     s = es_err_set(err, ES_EINVAL, fn, "--params: cannot read '%s': %s", path, strerror(errno));
+  free(line);
   fclose(f);
   if (s == ES_OK && *unused && !p->quiet && st)
     fprintf(stderr, "%s: note: keys in %s not used by this program: %s\n", st->prog,
@@ -371,12 +410,11 @@ static void print_help(const es_stage *st) {
     printf("\n");
   }
   printf("\nA parameter file has one 'key = value' per line ('#' starts a comment);\n"
-         "options on the command line override it. Exit status: 0 success,\n"
+         "options on the command line override it. Give each option once, its name\n"
+         "in full. Exit status: 0 success,\n"
          "2 bad input, 1 runtime failure.\n");
 }
 
-static const struct { char name; double theta1, theta2, d_over_l; } scenes[] = {
-    {'A', M_PI / 2, M_PI / 2, 2.0}, {'B', 0.0, 0.0, 2.5}, {'C', M_PI / 2, 0.0, 2.0}};
 
 es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char **argv,
                               int *done, es_err *err) {
@@ -413,10 +451,25 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
   es_status s = ES_OK;
   opterr = 0;
   optind = 1;
+  int given[NKEYS] = {0}; /* argv index (+1) where each option was first given */
+  const char *given_val[NKEYS] = {0};
   while (s == ES_OK && (c = getopt_long(argc, argv, shortopts, longopts, NULL)) != -1) {
     int i = -1;
-    if (c >= 1000) i = c - 1000;
-    else if (c == '?' || c == ':') {
+    /* the element just consumed: the option, or its separate value */
+    int at = optarg && optarg == argv[optind - 1] ? optind - 2 : optind - 1;
+    if (c >= 1000) {
+      i = c - 1000;
+      /* getopt_long accepts any unambiguous prefix (--d-ov for --d-over-l);
+       * a parameter file does not, so the command line does not either */
+      const char *tok = argv[at] + 2;
+      size_t len = strcspn(tok, "=");
+      if (len != strlen(keys[i].name) || strncmp(tok, keys[i].name, len)) {
+        s = es_err_set(err, ES_EINVAL, fn,
+                       "option '--%.*s' is not known: options are not abbreviated (did you mean '--%s'?)",
+                       (int)len, tok, keys[i].name);
+        break;
+      }
+    } else if (c == '?' || c == ':') {
       const char *bad = argv[optind - 1];
       if (c == ':') s = es_err_set(err, ES_EINVAL, fn, "option '%s' needs a value", bad);
       /* getopt_long reports a value given to a flag (--quiet=yes) with the
@@ -434,6 +487,18 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
       s = es_err_set(err, ES_EINVAL, fn, "unknown option (see --help)");
       break;
     }
+    /* a repeated value would silently replace the first (a repeated key in a
+     * parameter file is refused too); a repeated flag changes nothing */
+    if (given[i] && keys[i].kind != K_FLAG && keys[i].kind != K_ACTION) {
+      char name[48];
+      if (keys[i].shortopt) snprintf(name, sizeof name, "-%c/--%s", keys[i].shortopt, keys[i].name);
+      else snprintf(name, sizeof name, "--%s", keys[i].name);
+      s = es_err_set(err, ES_EINVAL, fn, "%s: given twice ('%s', then '%s'); give it once",
+                     name, given_val[i] ? given_val[i] : "", optarg ? optarg : "");
+      break;
+    }
+    given[i] = at + 1;
+    given_val[i] = optarg;
     if (!strcmp(keys[i].name, "help")) {
       print_help(st);
       *done = 1;
@@ -441,7 +506,9 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
       printf("%s (elastosync) %s, git %s\n", st->prog, es_version, es_git_revision);
       *done = 1;
     } else if (!strcmp(keys[i].name, "params")) {
-      if (strlen(optarg) >= sizeof p->params_file)
+      if (!*optarg)
+        s = es_err_set(err, ES_EINVAL, fn, "--params: empty value, expected a file name");
+      else if (strlen(optarg) >= sizeof p->params_file)
         s = es_err_set(err, ES_EINVAL, fn, "--params: path too long");
       else strcpy(p->params_file, optarg);
     } else {
@@ -454,11 +521,13 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
     s = es_err_set(err, ES_EINVAL, fn, "unexpected argument '%s' (options start with --)", argv[optind]);
 
   int level[NKEYS] = {0}, scene_level = -1;
+  int plain[NKEYS] = {0}; /* an angle given without the deg suffix */
   if (s == ES_OK && !*done && p->params_file[0])
-    s = read_file(p, st, p->params_file, level, &scene_level, err);
+    s = read_file(p, st, p->params_file, level, &scene_level, plain, err);
   for (int k = 0; s == ES_OK && !*done && k < nset; k++) {
     s = set_index(p, idx[k], val[k], err);
     level[idx[k]] = LV_CLI;
+    plain[idx[k]] = val[k] && !strstr(val[k], "deg");
     if (keys[idx[k]].kind == K_SCENE) scene_level = LV_CLI;
   }
   free(idx);
@@ -467,14 +536,12 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
 
   int id = key_index("d"), idl = key_index("d-over-l");
   if (p->scene) {
-    for (size_t k = 0; k < sizeof scenes / sizeof scenes[0]; k++) {
-      if (scenes[k].name != p->scene) continue;
-      if (level[key_index("theta1")] < scene_level) p->theta1 = scenes[k].theta1;
-      if (level[key_index("theta2")] < scene_level) p->theta2 = scenes[k].theta2;
-      if (level[id] < scene_level && level[idl] < scene_level) {
-        p->d_over_l = scenes[k].d_over_l;
-        level[idl] = scene_level;
-      }
+    const es_scene *sc = es_scene_find(p->scene); /* validated when it was set */
+    if (sc && level[key_index("theta1")] < scene_level) p->theta1 = sc->theta1;
+    if (sc && level[key_index("theta2")] < scene_level) p->theta2 = sc->theta2;
+    if (sc && level[id] < scene_level && level[idl] < scene_level) {
+      p->d_over_l = sc->d_over_l;
+      level[idl] = scene_level;
     }
   }
   if (level[id] > LV_DEFAULT && level[id] == level[idl])
@@ -491,17 +558,46 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
     const char *m = st->methods;
     size_t len = strlen(p->method);
     int ok = 0;
-    while (*m) {
+    for (int i = 0; *m; i++) {
       const char *bar = strchr(m, '|');
       size_t n = bar ? (size_t)(bar - m) : strlen(m);
-      if (n == len && !strncmp(m, p->method, n)) ok = 1;
+      if (n == len && !strncmp(m, p->method, n)) {
+        ok = 1;
+        p->method_index = i; /* parsed once: stages switch on this */
+      }
       m += n + (bar ? 1 : 0);
     }
     if (!ok)
       return es_err_set(err, ES_EINVAL, fn, "--method: '%s' is not one of %s",
                         p->method, st->methods);
   }
-  return es_params_validate(p, err);
+  if (es_params_validate(p, err) != ES_OK) return err->status;
+  /* an angle beyond a full turn in radians is most likely meant in degrees;
+   * a note only (it is a valid angle), and only once the input is accepted */
+  for (int i = 0; i < NKEYS && !p->quiet; i++) {
+    double v = *(const double *)((const char *)p + keys[i].off);
+    if (keys[i].kind == K_ANGLE && plain[i] && fabs(v) > 2 * M_PI)
+      fprintf(stderr, "%s: warning: --%s %g is read in radians (beyond 2 pi); write %gdeg "
+              "for degrees\n", st->prog, keys[i].name, v, v);
+  }
+  return p->input[0] ? es_params_check_input(p->input, err) : ES_OK;
+}
+
+es_status es_params_check_input(const char *path, es_err *err) {
+  const char *fn = "es_params_check_input";
+  struct stat sb;
+  /* a missing or unreadable file is reported by the reader with its reason */
+  if (stat(path, &sb) != 0) return ES_OK;
+  if (S_ISDIR(sb.st_mode))
+    return es_err_set(err, ES_EINVAL, fn, "-i/--input: '%s' is a directory, not an HDF5 file",
+                      path);
+  /* HDF5 seeks in its file: a pipe (<(...)) or a device reads as garbage */
+  if (!S_ISREG(sb.st_mode))
+    return es_err_set(err, ES_EINVAL, fn,
+                      "-i/--input: '%s' is not a regular file (a pipe or device cannot be "
+                      "read: HDF5 needs a seekable file; copy it to a file first)",
+                      path);
+  return ES_OK;
 }
 
 #define CHECK(cond, ...) \
@@ -517,7 +613,24 @@ es_status es_params_validate(const es_params *p, es_err *err) {
   CHECK(p->mu <= 1000, "--mu: %g is beyond the supported range (0, 1000]", p->mu);
   CHECK(p->kprime > 0, "--kprime: %g must be positive [nN/um^3]", p->kprime);
   CHECK(p->d > 0, "--d: distance %g must be positive [um]", p->d);
+  /* Far coordinates: the closed-form kernel's anisotropic part j ~ X^-3/2,
+   * X = r^2/(4 sigma^2), becomes subnormal beyond r ~ 1e102 sigma (Kxx = Kyy
+   * at 1e110), r^2 overflows at 1e154 (NaN), and the coupling ~ (l/d)^3 is
+   * subnormal from d ~ 1e102 l at the paper's parameters. Lengths up to
+   * 1e50 sigma keep every such quantity (also those ~ (l/d)^6) normal with
+   * 100 decades left for E, k and l/sigma. */
+  const double far = ES_PARAMS_FAR_LIMIT * p->sigma;
+  CHECK(p->l <= far, "--l: %g um is beyond the computable range (at most %g sigma = %g um)",
+        p->l, ES_PARAMS_FAR_LIMIT, far);
+  CHECK(p->d <= far,
+        "--d: distance %g um is beyond the computable range (at most %g sigma = %g um; "
+        "farther, the coupling underflows)", p->d, ES_PARAMS_FAR_LIMIT, far);
+  CHECK(fabs(p->at_x) <= far && fabs(p->at_y) <= far,
+        "--at: (%g, %g) um is beyond the computable range (|X|, |Y| at most %g sigma = %g um; "
+        "farther, the kernel underflows)", p->at_x, p->at_y, ES_PARAMS_FAR_LIMIT, far);
   CHECK(p->coupling_scale >= 0, "--coupling-scale: %g must not be negative", p->coupling_scale);
+  /* Γ ≡ 0: no roots, the state and Δφ* are undefined, nothing to compute */
+  CHECK(p->coupling_scale > 0, "--coupling-scale: 0 means no coupling; give a positive factor");
   CHECK(fabs(p->x1) < p->l && fabs(p->x2) < p->l,
         "--x1/--x2: extensions (%g, %g) must be smaller than l = %g in magnitude", p->x1, p->x2, p->l);
   CHECK(!strcmp(p->cycle, "bare") || !strcmp(p->cycle, "self"),
@@ -544,7 +657,22 @@ es_status es_params_validate(const es_params *p, es_err *err) {
         (double)p->n_theta1 * p->n_theta2, (double)p->n_theta1 * p->n_theta2 * 25 / 1e6);
   CHECK(p->d_min > 0, "--d-min: %g must be positive [um]", p->d_min);
   CHECK(p->d_max > p->d_min, "--d-max: %g must be larger than --d-min %g", p->d_max, p->d_min);
+  CHECK(p->d_max <= far,
+        "--d-max: %g um is beyond the computable range (at most %g sigma = %g um; farther, the "
+        "coupling underflows)", p->d_max, ES_PARAMS_FAR_LIMIT, far);
   CHECK(p->n_d >= 2 && p->n_d <= 1000000, "--n-d: %d must lie in [2, 1000000]", p->n_d);
+  /* The slopes are differences of ln dGamma over differences of ln d; dGamma
+   * carries a relative noise of about 1e-8 (measured at the default rtol),
+   * so a slope over a step h in ln d is off by about 2e-8/h. The whole range
+   * (the fitted slope) must span h >= 1e-3 (error ~1e-5), adjacent distances
+   * h >= 1e-6 (local slopes to ~1e-2); below that they are noise or NaN. */
+  double span = log(p->d_max / p->d_min);
+  CHECK(span >= 1e-3,
+        "--d-max: %.15g is too close to --d-min %.15g: the range must span at least a factor "
+        "1.001 for the decay slopes to be resolved", p->d_max, p->d_min);
+  CHECK(span / (p->n_d - 1) >= 1e-6,
+        "--n-d: %d distances on [%g, %g] are closer than a factor 1 + 1e-6 apart: the local "
+        "slopes would be noise", p->n_d, p->d_min, p->d_max);
   return ES_OK;
 }
 

@@ -12,6 +12,9 @@
 
 #define ES_PATH_LEN 1024
 #define ES_NAME_LEN 32
+/* Largest length (--l, --d, --d-max, --at), in units of sigma, whose
+ * results keep double precision (see es_params_validate). */
+#define ES_PARAMS_FAR_LIMIT 1e50
 
 typedef struct {
   /* physical */
@@ -37,6 +40,7 @@ typedef struct {
   double tmax;           /* DNS duration [1/ω] */
   double dphi0;          /* DNS initial phase difference [rad] */
   char method[ES_NAME_LEN]; /* stage-specific method name */
+  int method_index;         /* its position in the stage's methods list (0: the first) */
   char model[ES_NAME_LEN];  /* "" (as geometry), auto, far-field, frozen, dynamic */
   double tolerance;         /* declared relative error of the auto tier */
   char cycle[ES_NAME_LEN];  /* "bare" or "self": cycle the phase reduction uses */
@@ -75,6 +79,10 @@ es_status es_params_set(es_params *p, const char *key, const char *value,
                         es_err *err);
 /* Physical and numerical range checks, naming the offending option. */
 es_status es_params_validate(const es_params *p, es_err *err);
+/* -i/--input: refuses a directory or a file that is not regular (a pipe,
+ * a device), which HDF5 cannot seek in; a missing file passes (its reader
+ * reports it). Called by es_params_parse_cli. */
+es_status es_params_check_input(const char *path, es_err *err);
 /* es_compliance_check_separation for the parameters' cells, the message
  * naming --d. */
 es_status es_params_check_separation(const es_params *p, double theta1,

@@ -22,6 +22,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -60,11 +61,14 @@ typedef struct {
   int states_agree;
   double dns_rate[3], dns_sim_rate[3]; /* steps/s, simulated time per s */
   double cell_map[2];          /* per map cell, both maps: 1 thread, 2 threads */
+  double cell_map_cpu;         /* per map cell, 1 thread, CPU time of the thread */
+  double cheb_cpu_cell;        /* the matched peer's CPU time per cell */
   double computed_fraction;    /* cells computed / cells (the rest are mirror copies) */
   int cheb_ran, cheb_cells, cheb_states_agree;
   double cheb_cell, cheb_max_rel, cheb_median_rel;
   double flops_cell;           /* operation count per computed cell */
   double mhz;
+  double dns_cpu_rate[3];              /* steps per second of this thread's CPU time */
   double load;
 } bench;
 
@@ -86,11 +90,14 @@ static es_status read_stages(const char *path, bench *b, es_err *err) {
   return ES_OK;
 }
 
-/* Both maps on t threads, min of 3 runs: seconds per map cell. */
+static double thread_cpu(void);
+
+/* Both maps on t threads, min of 3 runs: seconds per map cell (wall), and
+ * on 1 thread also of the thread's CPU time (cpu may be NULL). */
 static es_status maps_per_cell(const es_params *p, const es_limitcycle *lc, const es_prc *z,
-                               int t, double *per_cell, es_err *err) {
+                               int t, double *per_cell, double *cpu, es_err *err) {
   const double dls[NMAPS] = {2.5, 6.0};
-  double best = INFINITY;
+  double best = INFINITY, best_cpu = INFINITY;
 #ifdef _OPENMP
   int keep_t = omp_get_max_threads();
   omp_set_num_threads(t);
@@ -99,7 +106,7 @@ static es_status maps_per_cell(const es_params *p, const es_limitcycle *lc, cons
 #endif
   es_status s = ES_OK;
   for (int r = 0; r < 3 && s == ES_OK; r++) {
-    double t0 = es_cli_clock();
+    double t0 = es_cli_clock(), c0 = thread_cpu();
     for (int m = 0; m < NMAPS && s == ES_OK; m++) {
       es_statemap map;
       es_statemap_config cfg;
@@ -110,11 +117,13 @@ static es_status maps_per_cell(const es_params *p, const es_limitcycle *lc, cons
       if (s == ES_OK) es_statemap_free(&map);
     }
     best = fmin(best, es_cli_clock() - t0);
+    best_cpu = fmin(best_cpu, thread_cpu() - c0);
   }
 #ifdef _OPENMP
   omp_set_num_threads(keep_t);
 #endif
   *per_cell = best / (NMAPS * (double)p->n_theta1 * p->n_theta2);
+  if (cpu) *cpu = best_cpu / (NMAPS * (double)p->n_theta1 * p->n_theta2);
   return s;
 }
 
@@ -138,7 +147,6 @@ static double computed_fraction(int n1, int n2) {
       int k = 0;
       if (j <= n1 - 1) img[k++] = (long)j * n2 + i;
       if (j >= n1 - 1) img[k++] = (long)(n2 - 1 - j) * n2 + (n2 - 1 - i);
-      if (i == 0 || i == n1 - 1) img[k++] = (long)i * n2 + (n2 - 1 - j);
       for (int t = 0; t < k; t++)
         if (!seen[img[t]] && no < 16) seen[img[t]] = 1, orbit[no++] = img[t];
     }
@@ -248,6 +256,14 @@ static es_status subset(const es_params *p, const es_limitcycle *lc, const es_pr
   return s;
 }
 
+/* CPU time of the calling thread: on shared cores the wall time of a
+ * single-threaded run mostly measures the other processes. */
+static double thread_cpu(void) {
+  struct timespec t;
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t) != 0) return NAN;
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 static es_status dns_rates(const es_params *p, const es_limitcycle *lc, bench *b, es_err *err) {
   es_pair g;
   es_params_pair(&g, p);
@@ -258,19 +274,21 @@ static es_status dns_rates(const es_params *p, const es_limitcycle *lc, bench *b
                        .geometry = v == 1 ? ES_GEOMETRY_FROZEN : ES_GEOMETRY_DYNAMIC,
                        .method = v == 2 ? ES_DNS_ADAPTIVE : ES_DNS_RK4, .dt = 0.1,
                        .rtol = 1e-12, .tmax = tmax, .dphi0 = 1.0};
-    double best = INFINITY;
+    double best = INFINITY, best_cpu = INFINITY;
     size_t steps = 0;
-    for (int r = 0; r < 3; r++) {
+    for (int r = 0; r < 5; r++) {
       es_dns_result res;
-      double t0 = es_cli_clock();
+      double t0 = es_cli_clock(), c0 = thread_cpu();
       es_status s = es_dns_run(&c, lc, &res, err);
-      double dt = es_cli_clock() - t0;
+      double dt = es_cli_clock() - t0, dc = thread_cpu() - c0;
       if (s != ES_OK) return s;
       steps = res.steps;
       es_dns_result_free(&res);
       best = fmin(best, dt);
+      best_cpu = fmin(best_cpu, dc);
     }
     b->dns_rate[v] = (double)steps / best;
+    b->dns_cpu_rate[v] = (double)steps / best_cpu;
     b->dns_sim_rate[v] = tmax / best;
   }
   return ES_OK;
@@ -307,7 +325,7 @@ static es_status run_peer(const char *cmd, const char *scratch, const char *prc,
     b->states_agree += b->state_peer[q] == b->state_ours[q];
     if (isfinite(b->star_ours[q]) && isfinite(b->star_peer[q]))
       b->max_star_diff =
-          fmax(b->max_star_diff, fabs(es_gamma_wrap(b->star_peer[q] - b->star_ours[q])));
+          fmax(b->max_star_diff, fabs(es_phase_wrap(b->star_peer[q] - b->star_ours[q])));
   }
   return ES_OK;
 }
@@ -341,7 +359,9 @@ static es_status run_peer_cheb(const char *cmd, const char *scratch, const char 
   if (!f) return es_err_set(err, ES_EFAIL, "bench", "no peer output '%s'", out);
   double secs, *rel = malloc(sizeof(double) * (size_t)n);
   es_status s = rel ? ES_OK : fail(err, "out of memory");
-  if (s == ES_OK && fscanf(f, "# seconds %lf", &secs) != 1) s = fail(err, "peer output: no time");
+  double cpu_secs = NAN;
+  if (s == ES_OK && fscanf(f, "# seconds %lf cpu %lf", &secs, &cpu_secs) < 1)
+    s = fail(err, "peer output: no time");
   int agree = 0, c = 0;
   for (int m = 0; m < NMAPS && s == ES_OK; m++)
     for (size_t k = 0; k < (size_t)mp[m].n1 * mp[m].n2 && s == ES_OK; k++, c++) {
@@ -359,6 +379,7 @@ static es_status run_peer_cheb(const char *cmd, const char *scratch, const char 
     b->cheb_ran = 1;
     b->cheb_cells = n;
     b->cheb_cell = secs / n;
+    b->cheb_cpu_cell = cpu_secs / n;
     b->cheb_states_agree = agree;
     qsort(rel, (size_t)n, sizeof(double), cmp_double);
     b->cheb_max_rel = rel[n - 1];
@@ -405,6 +426,11 @@ static es_status write_h5(const char *path, const es_params *p, const bench *b, 
     s = es_h5_write_double(h, "/dns/rates", dns, 1, n6,
                            "steps/s (RK4 dynamic, RK4 frozen, adaptive dynamic), then simulated "
                            "time units per s (same order)", err);
+  size_t n3[1] = {3};
+  if (s == ES_OK)
+    s = es_h5_write_double(h, "/dns/cpu_rates", b->dns_cpu_rate, 1, n3,
+                           "steps per s of CPU time (RK4 dynamic, RK4 frozen, adaptive dynamic)",
+                           err);
   if (s == ES_OK) s = es_h5_write_double(h, "/peer/theta1", b->theta1, 1, nc, "rad", err);
   if (s == ES_OK) s = es_h5_write_double(h, "/peer/theta2", b->theta2, 1, nc, "rad", err);
   if (s == ES_OK) s = es_h5_write_double(h, "/peer/d", b->d, 1, nc, "um", err);
@@ -423,6 +449,8 @@ static es_status write_h5(const char *path, const es_params *p, const bench *b, 
                  b->load};
   for (int i = 0; i < 8 && s == ES_OK; i++) s = es_h5_attr_double(h, "/peer", an[i], av[i], err);
   if (s == ES_OK) s = es_h5_attr_int(h, "/peer", "states_agree", b->states_agree, err);
+  if (s == ES_OK) s = es_h5_attr_double(h, "/cell", "cell_cpu_seconds_1thread", b->cell_map_cpu, err);
+  if (s == ES_OK) s = es_h5_attr_double(h, "/cell", "peer_cheb_cpu_cell_seconds", b->cheb_cpu_cell, err);
   const char *cn[] = {"cell_seconds_1thread", "cell_seconds_2threads", "computed_fraction",
                       "computed_cell_seconds_1core", "flops_per_computed_cell",
                       "flops_per_map_cell", "cpu_mhz", "peer_cheb_cell_seconds",
@@ -484,11 +512,13 @@ static es_status write_md(const char *path, const es_params *p, const bench *b, 
   fmt_t(t1, sizeof t1, maps_total);
   fprintf(f, "| both maps (goal <= 5 s on 2 cores) | %s | %s |\n", t1,
           maps_total <= 5 ? "goal met" : "goal missed");
-  fprintf(f, "\n| DNS, scene B, t = 25000 | steps/s | simulated time / s |\n|---|---|---|\n");
+  fprintf(f, "\n| DNS, scene B, t = 25000 (best of 5) | steps/s (wall) | steps/s (CPU time) | "
+          "simulated time / s (wall) |\n|---|---|---|---|\n");
   const char *dn[3] = {"RK4 dt = 0.1, dynamic geometry", "RK4 dt = 0.1, frozen geometry",
                        "adaptive rk8pd rtol 1e-12, dynamic"};
   for (int v = 0; v < 3; v++)
-    fprintf(f, "| %s | %.3g | %.3g |\n", dn[v], b->dns_rate[v], b->dns_sim_rate[v]);
+    fprintf(f, "| %s | %.3g | %.3g | %.3g |\n", dn[v], b->dns_rate[v], b->dns_cpu_rate[v],
+            b->dns_sim_rate[v]);
   fmt_t(t1, sizeof t1, b->cell_1core);
   fprintf(f, "\nNumPy/SciPy peer (tests/bench/statemap_peer.py: i0e/i1e kernel, nodal sums "
           "over all n² node pairs, brentq roots) on %d cells of the two maps:\n\n",
@@ -516,23 +546,25 @@ static es_status write_md(const char *path, const es_params *p, const bench *b, 
   fprintf(f, "Mirror cells are copied: %.1f %% of the cells are computed (the maps' exchange and "
           "reflection symmetry), as bin/statemap does.\n\n", 100 * fr);
   fprintf(f, "| | µs per map cell | what it measures |\n|---|---|---|\n");
-  fprintf(f, "| elastosync, 1 thread | **%.2f** (goal <= 5) | es_statemap_compute on both maps, "
-          "wall time / cells |\n", 1e6 * b->cell_map[0]);
+  fprintf(f, "| elastosync, 1 thread | **%.2f** (goal <= 5); %.2f of CPU time | "
+          "es_statemap_compute on both maps, wall time (and the thread's CPU time) / cells |\n",
+          1e6 * b->cell_map[0], 1e6 * b->cell_map_cpu);
   fprintf(f, "| elastosync, 2 threads | %.2f | the same on 2 OpenMP threads |\n",
           1e6 * b->cell_map[1]);
   fprintf(f, "| elastosync, one computed cell | %.2f | es_gamma_compute alone (no symmetry), "
           "one core |\n", 1e6 * b->cell_1core);
   if (b->cheb_ran)
-    fprintf(f, "| NumPy peer, same algorithm | %.1f | statemap_peer_cheb.py: the same "
-            "Chebyshev/correlation method batched over all %d cells, one core, every cell "
-            "computed |\n", 1e6 * b->cheb_cell, b->cheb_cells);
+    fprintf(f, "| NumPy peer, same algorithm | %.1f; %.1f of CPU time | statemap_peer_cheb.py: "
+            "the same Chebyshev/correlation method batched over all %d cells, one core, every "
+            "cell computed |\n", 1e6 * b->cheb_cell, 1e6 * b->cheb_cpu_cell, b->cheb_cells);
   if (b->peer_ran)
     fprintf(f, "| NumPy peer, nodal | %.0f | statemap_peer.py: M at all n² node pairs per cell "
             "(another algorithm), one core |\n", 1e6 * b->peer_cell);
   fprintf(f, "\nRatios (peer / elastosync on 1 thread, per map cell): ");
   if (b->cheb_ran)
-    fprintf(f, "algorithm-matched peer **%.0fx** (%.0fx per computed cell, i.e. without the "
-            "symmetry, which the peer does not use); ", b->cheb_cell / b->cell_map[0],
+    fprintf(f, "algorithm-matched peer **%.0fx** (%.0fx in CPU time; %.0fx per computed cell, "
+            "i.e. without the symmetry, which the peer does not use); ",
+            b->cheb_cell / b->cell_map[0], b->cheb_cpu_cell / b->cell_map_cpu,
             b->cheb_cell / b->cell_1core);
   if (b->peer_ran)
     fprintf(f, "nodal peer %.0fx (algorithm plus implementation). ", b->peer_cell / b->cell_map[0]);
@@ -613,8 +645,8 @@ int main(int argc, char **argv) {
   if (s == ES_OK) s = maps(&p, &lc, &z, b, mp, &err);
   if (s == ES_OK) s = subset(&p, &lc, &z, mp, b, &err);
   if (s == ES_OK) fprintf(stderr, "[bench] µs per map cell on 1 and 2 threads ...\n");
-  if (s == ES_OK) s = maps_per_cell(&p, &lc, &z, 1, &b->cell_map[0], &err);
-  if (s == ES_OK) s = maps_per_cell(&p, &lc, &z, 2, &b->cell_map[1], &err);
+  if (s == ES_OK) s = maps_per_cell(&p, &lc, &z, 1, &b->cell_map[0], &b->cell_map_cpu, &err);
+  if (s == ES_OK) s = maps_per_cell(&p, &lc, &z, 2, &b->cell_map[1], NULL, &err);
   if (s == ES_OK) {
     b->computed_fraction = computed_fraction(p.n_theta1, p.n_theta2);
     b->flops_cell = flops_per_cell(p.n, p.cheb);

@@ -16,8 +16,8 @@ widest basin). Same n and degree as the C code; the mirror symmetry of the
 map is not used (every cell is computed).
 
 usage: statemap_peer_cheb.py PRC.h5 CELLS.txt OUT.txt l sigma E nu kprime cheb x_max
-CELLS.txt: "theta1 theta2 d" per line. OUT.txt: "# seconds S" (the cells
-alone, not reading the input), then "dGamma dphi_star state" per cell.
+CELLS.txt: "theta1 theta2 d" per line. OUT.txt: "# seconds S cpu C" (wall
+and CPU time of the cells alone, not reading the input), then "dGamma dphi_star state" per cell.
 Run it on one core: OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1.
 """
 import sys
@@ -220,14 +220,14 @@ def main(argv):
         X0 = np.array(f["/x"], dtype=float)
         Zy = np.array(f["/Zy"], dtype=float)
     conf = np.loadtxt(cells, ndmin=2)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     meth = Method(X0, Zy, xmax, cheb, l, sigma, E, nu, k)
     res = [meth.analyse(*meth.coefficients(*conf[s:s + CHUNK].T))
            for s in range(0, len(conf), CHUNK)]
-    seconds = time.perf_counter() - t0
+    seconds, cpu = time.perf_counter() - t0, time.process_time() - c0
     dG, star, state = (np.concatenate(v) for v in zip(*res))
     with open(out, "w") as f:
-        f.write("# seconds %.9g\n" % seconds)
+        f.write("# seconds %.9g cpu %.9g\n" % (seconds, cpu))
         for row in zip(dG, star, state):
             f.write("%.17g %.17g %d\n" % row)
     return 0
