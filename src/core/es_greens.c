@@ -41,9 +41,6 @@ static double prefactor(const es_elastic *m) {
 #define FT_XMAX 64.0
 #define AS_K 13
 static double ft_c0[FT_N][FT_K], ft_c1[FT_N][FT_K], as_g0[AS_K], as_g1[AS_K];
-/* the same coefficients interleaved, {ĩ0, j} for each power: one 16-byte
- * load serves both Horner chains of a point (the batch path) */
-static double ft_c01[FT_N][FT_K][2] __attribute__((aligned(16)));
 static pthread_once_t ft_once = PTHREAD_ONCE_INIT;
 
 static void ft_init(void) {
@@ -71,8 +68,6 @@ static void ft_init(void) {
       long double sg = n % 2 ? -1.0L : 1.0L;
       ft_c0[iv][n] = (double)(sg * S0[n] / fact);
       ft_c1[iv][n] = (double)(sg * S1[n] / fact);
-      ft_c01[iv][n][0] = ft_c0[iv][n];
-      ft_c01[iv][n][1] = ft_c1[iv][n];
     }
   }
   as_g0[0] = as_g1[0] = 1.0;
@@ -272,7 +267,7 @@ static void bessel_block_table(int nb, const double *X, double *i0, double *j) {
     int iv = (int)(2.0 * x);
     double s = x - (0.5 * iv + 0.25);
     sv[l] = (es_v2d){s, s};
-    p[l] = ft_c01[iv];
+    p[l] = ft_cj[iv]; /* {ĩ0, j} interleaved: one load for both chains */
   }
 #define ES_C(l, k) es_v2d_load(p[l][k])
   es_v2d s0 = sv[0], s1 = sv[1], s2 = sv[2], s3 = sv[3], s4 = sv[4], s5 = sv[5], s6 = sv[6],
@@ -334,7 +329,7 @@ static void bessel_block_asymptotic(int nb, const double *X, double *i0, double 
 
 void es_greens_kernel_project_n(const es_elastic *m, int n, const double *x, const double *y,
                                 const double a[2], const double b[2], double *v) {
-  pthread_once(&ft_once, ft_init);
+  pthread_once(&ft_cj_once, ft_cj_init);
   double s4 = 4.0 * m->sigma * m->sigma, nu = m->nu, C = prefactor(m);
   double ab = a[0] * b[0] + a[1] * b[1];
   enum { CH = 512 };

@@ -449,8 +449,6 @@ static es_status write_h5(const char *path, const es_params *p, const bench *b, 
                  b->load};
   for (int i = 0; i < 8 && s == ES_OK; i++) s = es_h5_attr_double(h, "/peer", an[i], av[i], err);
   if (s == ES_OK) s = es_h5_attr_int(h, "/peer", "states_agree", b->states_agree, err);
-  if (s == ES_OK) s = es_h5_attr_double(h, "/cell", "cell_cpu_seconds_1thread", b->cell_map_cpu, err);
-  if (s == ES_OK) s = es_h5_attr_double(h, "/cell", "peer_cheb_cpu_cell_seconds", b->cheb_cpu_cell, err);
   const char *cn[] = {"cell_seconds_1thread", "cell_seconds_2threads", "computed_fraction",
                       "computed_cell_seconds_1core", "flops_per_computed_cell",
                       "flops_per_map_cell", "cpu_mhz", "peer_cheb_cell_seconds",
@@ -465,6 +463,8 @@ static es_status write_h5(const char *path, const es_params *p, const bench *b, 
     s = es_h5_write_double(h, "/cell/seconds_per_map_cell", b->cell_map, 1, n2,
                            "s (1 thread, 2 threads; both 1° maps, mirror cells copied)", err);
   for (int i = 0; i < 10 && s == ES_OK; i++) s = es_h5_attr_double(h, "/cell", cn[i], cv[i], err);
+  if (s == ES_OK) s = es_h5_attr_double(h, "/cell", "cell_cpu_seconds_1thread", b->cell_map_cpu, err);
+  if (s == ES_OK) s = es_h5_attr_double(h, "/cell", "peer_cheb_cpu_cell_seconds", b->cheb_cpu_cell, err);
   if (s == ES_OK) s = es_h5_attr_int(h, "/cell", "peer_cheb_states_agree", b->cheb_states_agree, err);
   if (s == ES_OK) s = es_h5_attr_int(h, "/cell", "peer_cheb_cells", b->cheb_cells, err);
   if (s == ES_OK) s = es_h5_attr_int(h, "/peer", "ran", b->peer_ran, err);
