@@ -543,8 +543,10 @@ static es_status write_md(const char *path, const es_params *p, const bench *b, 
   double fr = b->computed_fraction, fl = b->flops_cell * fr;
   fprintf(f, "\n### State-map cell (both 1° maps, %d x %d x 2 cells, n = %d, degree %d)\n\n",
           p->n_theta1, p->n_theta2, p->n, p->cheb);
-  fprintf(f, "Mirror cells are copied: %.1f %% of the cells are computed (the maps' exchange and "
-          "reflection symmetry), as bin/statemap does.\n\n", 100 * fr);
+  fprintf(f, "Mirror cells are copied: %.1f %% of the cells are computed (exchange and "
+          "exchange+reflection of the cells), as bin/statemap does. On the shared 2-core machine "
+          "wall times measure the other processes too; the thread's CPU time is the better "
+          "single-core figure.\n\n", 100 * fr);
   fprintf(f, "| | µs per map cell | what it measures |\n|---|---|---|\n");
   fprintf(f, "| elastosync, 1 thread | **%.2f** (goal <= 5); %.2f of CPU time | "
           "es_statemap_compute on both maps, wall time (and the thread's CPU time) / cells |\n",
@@ -575,10 +577,11 @@ static es_status write_md(const char *path, const es_params *p, const bench *b, 
             "smallest ΔΓ, where Γ2 - Γ1 cancels).\n\n", b->cheb_states_agree, b->cheb_cells,
             b->cheb_median_rel, b->cheb_max_rel);
   fprintf(f, "Floor from an operation count (tests/bench/bench.c: flops_per_cell): %.0f flops per "
-          "computed cell, %.0f per map cell; at %.0f MHz with one add and one multiply a cycle "
-          "(no FMA: -ffp-contract=off) %.2f µs scalar, %.2f µs with 2-wide SSE2, %.2f µs with "
-          "4-wide SIMD per map cell.\n", b->flops_cell, fl, b->mhz, fl / (2 * b->mhz),
-          fl / (4 * b->mhz), fl / (8 * b->mhz));
+          "computed cell, %.0f per map cell; at %.0f MHz with two adds and two multiplies a "
+          "cycle (four FP pipes, as AMD Zen and recent Intel cores have; no FMA: "
+          "-ffp-contract=off) %.2f µs scalar, %.2f µs with 2-wide SSE2, %.2f µs with 4-wide "
+          "SIMD per map cell; with one add and one multiply a cycle twice that.\n",
+          b->flops_cell, fl, b->mhz, fl / (4 * b->mhz), fl / (8 * b->mhz), fl / (16 * b->mhz));
   if (fclose(f) != 0 || rename(tmp, path) != 0) {
     remove(tmp);
     return es_err_set(err, ES_EFAIL, "bench", "cannot write '%s'", path);
