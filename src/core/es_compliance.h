@@ -49,6 +49,10 @@ double es_compliance_cross(const es_pair *g, double X1, double X2);
 /* The four-term sum Σ s t e1·K(r1^s - r2^t)·e2 [µm/nN] (loses about
  * 2 log10(d/l) digits to cancellation for d >> l, doc/model.md §5). */
 double es_compliance_cross_direct(const es_pair *g, double X1, double X2);
+/* M12 at every pair (X1[i], X2[j]), i < n1, j < n2, into M12[i n2 + j]: the
+ * same values as es_compliance_cross, with the kernel evaluated in batches. */
+void es_compliance_cross_grid(const es_pair *g, int n1, const double *X1, int n2,
+                              const double *X2, double *M12);
 /* The far-field path [µm/nN]: the mixed second difference as a Gauss-Legendre
  * integral of ∂∂K (doc/model.md §5), free of cancellation; meant for
  * d >~ 5 (l + X) (the default switch d/l = 8). */

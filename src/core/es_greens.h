@@ -28,6 +28,9 @@ void es_greens_kernel(const es_elastic *m, double x, double y, double K[3]);
  * compliance sums need (no square root, finite at the origin). */
 double es_greens_kernel_project(const es_elastic *m, double x, double y,
                                 const double a[2], const double b[2]);
+/* es_greens_kernel_project at n points (x[i], y[i]) into v[i], same values. */
+void es_greens_kernel_project_n(const es_elastic *m, int n, const double *x, const double *y,
+                                const double a[2], const double b[2], double *v);
 /* K(0) = (1+ν)(2-ν)/(2√(2π) E σ) [µm/nN]: the isotropic self value. */
 double es_greens_kernel_origin(const es_elastic *m);
 /* Independent check: K = G*S [µm/nN] at (x, y) [µm] by adaptive 2-D
