@@ -1,6 +1,7 @@
 # Fig. 3: state maps over θ1 ∈ [0, π/2] (x) and θ2 ∈ [0, π] (y), one panel
 # per distance. Blue in-phase, red anti-phase, lighter = weaker coupling ΔΓ
-# on a logarithmic scale, black intermediate (neither).
+# on a logarithmic scale, black intermediate (neither), purple multistable
+# (stable roots that lock differently; drawn only where present).
 # The RGB of each cell is computed in C (bin/h5cols --statemap-rgb, i.e.
 # es_plot_state_rgb, unit-tested) and plotted here as an rgbimage; the same
 # file carries the legend ramp (index 1), so map and colour bar cannot
@@ -58,8 +59,16 @@ do for [i = 1:n] {
   set object 1 rect from screen bx, screen 0.13 to screen bx + 0.5*bw, screen 0.17 \
     fc rgb 'black' fs solid noborder
   set label 1 'intermediate' at screen bx + 0.5*bw + 0.01, screen 0.15 left
+  # a purple swatch for "multistable" (es_plot_state_rgb), only where the
+  # panel has such cells (h5cols writes the count line only then)
+  nms = system(sprintf("sed -n 's/^# multistable cells: //p' '%s'", f))
+  if (strlen(nms) > 0) {
+    set object 2 rect from screen bx, screen 0.06 to screen bx + 0.5*bw, screen 0.10 \
+      fc rgb '#963cc8' fs solid noborder
+    set label 2 'multistable' at screen bx + 0.5*bw + 0.01, screen 0.08 left
+  }
   plot f index 1 every :::0::1 using 2:1:3:4:5 with rgbimage
-  unset object 1; unset label 1; unset y2tics
+  unset object 1; unset label 1; unset object 2; unset label 2; unset y2tics
   set ytics; set xtics norotate offset 0,0
 }
 unset multiplot

@@ -8,11 +8,12 @@
 #include "es_params.h"
 
 static const char *const opts[] = {"x1", "x2", "far-switch", NULL};
+static const char *const ignores[] = {"mu", NULL};
 static const es_stage stage = {
     "compliance",
     "compliance matrix M (X = M F) of two Gaussian force dipoles at --theta1, --theta2, --d "
     "and the coefficients of the reaction force M^-1 X / k",
-    opts, NULL, NULL};
+    opts, NULL, NULL, ignores};
 
 static es_status write_out(es_h5 *h, const double M[4], const double Mi[4], double k,
                            double X1, double X2, int far, es_err *err) {

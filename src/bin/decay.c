@@ -13,12 +13,14 @@
 #include "es_params.h"
 
 static const char *const opts[] = {"input", "n", "cheb", "d-min", "d-max", "n-d",
-                                   "coupling-scale", "far-switch", "rtol", "cycle", NULL};
+                                   "coupling-scale", "far-switch", "rtol", "cycle", "accuracy",
+                                   "strict", NULL};
+static const char *const ignores[] = {"theta1", "theta2", "d", "d-over-l", "scene", NULL};
 static const es_stage stage = {
     "decay",
     "Coupling amplitude against distance for scenes A, B, C with the far-field d^-3 "
     "asymptote (input: bin/prc output; without -i the cycle is computed)",
-    opts, NULL, NULL};
+    opts, NULL, NULL, ignores};
 
 static es_status write_output(es_h5 *h, const es_decay *o, es_err *err) {
   size_t n[1] = {(size_t)o->nd};
@@ -49,9 +51,19 @@ int main(int argc, char **argv) {
   es_decay o = {0};
   es_pair pair;
   es_params_pair(&pair, p);
+  /* the cycle first: its parameters are the ones the output records */
+  es_status s = es_stage_run_cycle(&run);
+  es_pair at_min[ES_DECAY_SCENES];
+  for (int sc = 0; sc < ES_DECAY_SCENES; sc++) {
+    double t1, t2;
+    es_decay_scene_angles(sc, &t1, &t2);
+    at_min[sc] = pair;
+    es_compliance_pair_set(&at_min[sc], t1, t2, p->d_min);
+  }
+  if (s == ES_OK) s = es_stage_run_cheb(&run, at_min, ES_DECAY_SCENES);
   es_gamma_config coupling = es_params_gamma_config(p);
-  es_status s = es_stage_run_output(&run);
-  if (s == ES_OK) s = es_stage_run_cycle(&run);
+  if (s == ES_OK) s = es_stage_run_output(&run);
+  if (s == ES_OK) s = es_stage_run_resolution(&run);
   for (int sc = 0; s == ES_OK && sc < ES_DECAY_SCENES; sc++) { /* strongest at d_min */
     es_pair g = pair;
     double t1, t2;
@@ -70,6 +82,7 @@ int main(int argc, char **argv) {
     const char *consts[] = {"far_constant_A", "far_constant_B", "far_constant_C"};
     for (int i = 0; i < ES_DECAY_SCENES; i++) es_cli_print_double(names[i], o.fit_slope[i]);
     for (int i = 0; i < ES_DECAY_SCENES; i++) es_cli_print_double(consts[i], o.far_constant[i]);
+    es_stage_run_print_resolution(&run);
     es_stage_run_announce(&run, "coupling amplitude against distance");
   }
   es_decay_free(&o);

@@ -15,12 +15,13 @@
 #include "es_params.h"
 
 static const char *const opts[] = {"input", "scene", "dphi0", "tmax", "dt", "rtol", "method",
-                                   "coupling-scale", "n", "cheb", "far-switch", "cycle", NULL};
+                                   "coupling-scale", "n", "cheb", "far-switch", "cycle",
+                                   "accuracy", "strict", NULL};
 static const es_stage stage = {
     "dns",
     "Direct simulation of two coupled cells with phase read-out and the phase model "
     "(input: bin/prc output; without -i the cycle is computed)",
-    opts, "rk4", "rk4|adaptive"};
+    opts, "rk4", "rk4|adaptive", NULL};
 
 /* The methods of --method, in the order of stage.methods. */
 enum { METHOD_RK4, METHOD_ADAPTIVE };
@@ -60,8 +61,11 @@ int main(int argc, char **argv) {
   es_params_pair(&g, p);
   double k = es_params_stiffness(p);
   es_status s = es_params_check_separation(p, p->theta1, p->theta2, p->d, err);
-  if (s == ES_OK) s = es_stage_run_output(&run);
+  /* the cycle first: its parameters are the ones the output records */
   if (s == ES_OK) s = es_stage_run_cycle(&run);
+  if (s == ES_OK) s = es_stage_run_cheb(&run, &g, 1);
+  if (s == ES_OK) s = es_stage_run_output(&run);
+  if (s == ES_OK) s = es_stage_run_resolution(&run);
   const es_limitcycle *lc = &run.lc;
   if (s == ES_OK && !(p->dt <= lc->T0 / 4))
     s = es_err_set(err, ES_EINVAL, stage.prog, "--dt: %g exceeds T0/4 = %g", p->dt, lc->T0 / 4);
@@ -101,6 +105,7 @@ int main(int argc, char **argv) {
     es_cli_print_double("T_over_T0_phase_model", m.T_over_T0_phase_model);
     es_cli_print_double("T_over_T0_self_exact", m.T_over_T0_self_exact);
     es_cli_print_int("beats", (long)r.nbeats);
+    es_stage_run_print_resolution(&run);
     char what[128];
     snprintf(what, sizeof what, "direct simulation, %zu steps, %zu beats", r.steps, r.nbeats);
     es_stage_run_announce(&run, what);

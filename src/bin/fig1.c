@@ -10,11 +10,12 @@
 #include "es_plot.h"
 
 static const char *const opts[] = {NULL};
+static const char *const ignores[] = {"mu", "E", "nu", "kprime", "geometry", NULL};
 static const es_stage stage = {
     "fig1",
     "Fig. 1: geometry schematic of two force dipoles (-o FILE.pdf or FILE.png; "
     "angles and distance from --theta1 --theta2 --d-over-l)",
-    opts, NULL, NULL};
+    opts, NULL, NULL, ignores};
 
 static int ends_with(const char *s, const char *tail) {
   size_t n = strlen(s), m = strlen(tail);

@@ -16,12 +16,13 @@
 #include "es_params.h"
 
 static const char *const opts[] = {"input", "n", "cheb", "scene", "coupling-scale", "method",
-                                   "rtol", "far-switch", "cycle", "model", "tolerance", NULL};
+                                   "rtol", "far-switch", "cycle", "model", "tolerance",
+                                   "accuracy", "strict", NULL};
 static const es_stage stage = {
     "gamma",
     "Phase-coupling function of two cells (input: bin/prc output; without -i the cycle "
     "is computed from --mu, -n)",
-    opts, "chebyshev", "chebyshev|nodal"};
+    opts, "chebyshev", "chebyshev|nodal", NULL};
 
 static es_status write_output(const es_params *p, const es_gamma_result *r, double om_exact,
                               es_h5 *h, es_err *err) {
@@ -55,6 +56,7 @@ static es_status write_output(const es_params *p, const es_gamma_result *r, doub
                    r->Omega, r->dphi_star, om_exact};
   for (int i = 0; s == ES_OK && i < 9; i++) s = es_h5_attr_double(h, "/", names[i], vals[i], err);
   if (s == ES_OK) s = es_h5_attr_text(h, "/", "state", es_gamma_state_name(r->state), err);
+  if (s == ES_OK) s = es_h5_attr_int(h, "/", "n_stable", r->nstable, err);
   if (s == ES_OK)
     s = es_h5_attr_text(h, "/", "geometry",
                         p->geometry == ES_GEOMETRY_FROZEN ? "frozen" : "dynamic", err);
@@ -75,11 +77,14 @@ int main(int argc, char **argv) {
   es_model_choice ch = {ES_MODEL_DYNAMIC, 0, 0};
   double om_exact = 0;
   es_status s = es_params_check_separation(p, p->theta1, p->theta2, p->d, err);
-  if (s == ES_OK) s = es_stage_run_output(&run);
+  /* the cycle first: its parameters are the ones the output records */
   if (s == ES_OK) s = es_stage_run_cycle(&run);
   const es_limitcycle *lc = &run.lc;
   es_pair g;
   es_params_pair(&g, p);
+  if (s == ES_OK) s = es_stage_run_cheb(&run, &g, 1);
+  if (s == ES_OK) s = es_stage_run_output(&run);
+  if (s == ES_OK) s = es_stage_run_resolution(&run);
   double k = es_params_stiffness(p);
   if (s == ES_OK) s = es_stage_weak_check(p, &g, lc->x_max, stage.prog, 1, err);
   if (s == ES_OK) s = es_gamma_workspace_alloc(&ws, lc, &run.z, p->cheb, err);
@@ -104,6 +109,7 @@ int main(int argc, char **argv) {
   if (s == ES_OK) s = es_stage_run_commit(&run);
   if (s == ES_OK) {
     es_cli_print_double("dGamma", r->dGamma);
+    es_cli_print_int("n_stable", r->nstable);
     es_cli_print_list("stable", r->stable, r->nstable);
     es_cli_print_list("unstable", r->unstable, r->nunstable);
     es_cli_print_text("state", es_gamma_state_name(r->state));
@@ -113,6 +119,7 @@ int main(int argc, char **argv) {
     es_cli_print_double("Omega_self_exact", om_exact);
     if (mw) es_cli_print_text("model_used", es_model_name(ch.used));
     if (mw) es_cli_print_double("model_error_estimate", ch.error_estimate);
+    es_stage_run_print_resolution(&run);
     es_stage_run_announce(&run, "coupling function");
   }
   es_gamma_workspace_free(ws);

@@ -13,11 +13,13 @@
 #define NTAB 241
 
 static const char *const opts[] = {"at", "rtol", NULL};
+static const char *const ignores[] = {"l", "mu", "kprime", "d", "d-over-l", "theta1",
+                                      "theta2", "geometry", "scene", NULL};
 static const es_stage stage = {
     "greens",
     "Gaussian-smoothed surface Green tensor K = G*S (closed form): K at --at X,Y, "
     "and with -o a radial table with the point tensor G and a quadrature check",
-    opts, NULL, NULL};
+    opts, NULL, NULL, ignores};
 
 static es_status write_table(es_h5 *h, const es_elastic *m, double rtol, double *maxerr,
                              es_err *err) {

@@ -8,21 +8,28 @@
 #include "es_stage.h"
 #include "es_store.h"
 
-static const char *const opts[] = {"n", "rtol", NULL};
+static const char *const opts[] = {"n", "rtol", "accuracy", "strict", NULL};
+static const char *const ignores[] = {"l", "sigma", "E", "nu", "kprime", "d", "d-over-l",
+                                      "theta1", "theta2", "geometry", "scene", NULL};
 static const es_stage stage = {
     "limitcycle",
     "limit cycle of x'' - mu (1 - x'^2) x' + x = 0 by Newton shooting on the section x' = 0 "
     "(phase 0 at max x), resampled at t_k = k T0/n",
-    opts, NULL, NULL};
+    opts, NULL, NULL, ignores};
 
 int main(int argc, char **argv) {
   es_stage_run run;
   int rc = es_stage_run_begin(&run, &stage, argc, argv);
   if (rc >= 0) return rc;
   const es_params *p = &run.p;
-  es_status s = es_stage_run_output(&run);
-  if (s == ES_OK) s = es_limitcycle_compute(&run.lc, p->mu, p->n, p->rtol, NULL, NULL, &run.err);
+  /* the grid first (chosen by the estimate unless -n is given): the output
+   * records the n used */
+  es_status s = es_stage_run_limitcycle(&run, 0);
+  if (s == ES_OK) s = es_stage_run_grid_check(&run, NULL);
+  if (s == ES_OK) s = es_stage_run_output(&run);
   if (s == ES_OK) s = es_store_write_cycle(run.out, &run.lc, &run.err);
+  if (s == ES_OK && run.out)
+    s = es_h5_attr_double(run.out, "/", "resolution_error", run.grid_error, &run.err);
   if (s == ES_OK) s = es_stage_run_commit(&run);
   if (s == ES_OK) {
     char what[128];
@@ -31,6 +38,8 @@ int main(int argc, char **argv) {
     es_cli_print_double("T0", run.lc.T0);
     es_cli_print_double("x_max", run.lc.x_max);
     es_cli_print_double("floquet_exponent", run.lc.floquet);
+    es_cli_print_int("n_used", p->n);
+    es_cli_print_double("resolution_error", run.grid_error);
   }
   return es_stage_run_end(&run, s);
 }

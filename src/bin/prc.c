@@ -14,13 +14,15 @@
  * integration noise balance near rtol^(1/3) = 1e-4 at rtol 1e-12. */
 #define DIRECT_EPS 1e-4
 
-static const char *const opts[] = {"input", "method", "rtol", "n", NULL};
+static const char *const opts[] = {"input", "method", "rtol", "n", "accuracy", "strict", NULL};
+static const char *const ignores[] = {"l", "sigma", "E", "nu", "kprime", "d", "d-over-l",
+                                      "theta1", "theta2", "geometry", "scene", NULL};
 static const es_stage stage = {
     "prc",
     "phase sensitivity Z of the cycle read with -i (an output of bin/limitcycle, whose mu and n "
     "then win over --mu/-n; without -i the cycle is computed from --mu and -n), normalised "
     "Z.F = Omega0 = 2 pi/T0; --method direct kicks each node by +-1e-4 instead",
-    opts, "adjoint", "adjoint|direct"};
+    opts, "adjoint", "adjoint|direct", ignores};
 
 /* The methods of --method, in the order of stage.methods. */
 enum { METHOD_ADJOINT, METHOD_DIRECT };
@@ -33,16 +35,17 @@ int main(int argc, char **argv) {
   es_err *err = &run.err;
   es_limitcycle *lc = &run.lc;
   es_status s = ES_OK;
-  /* Read the input before creating the output: a bad -i must leave -o alone. */
-  if (p->input[0]) s = es_store_read_cycle(lc, p->input, p->rtol, err);
-  /* The file's cycle wins over --mu/-n; record what was really used. */
-  if (s == ES_OK && p->input[0]) p->mu = lc->mu, p->n = lc->n;
-  if (s == ES_OK) s = es_stage_run_output(&run);
-  if (s == ES_OK && !p->input[0]) s = es_limitcycle_compute(lc, p->mu, p->n, p->rtol, NULL, NULL, err);
+  /* The cycle before the output: from -i its mu, n and rtol are the ones
+   * used (a conflicting option is refused), and the output records them. */
+  s = es_stage_run_limitcycle(&run, 1);
   if (s == ES_OK)
     s = p->method_index == METHOD_DIRECT ? es_prc_direct(lc, DIRECT_EPS, p->rtol, &run.z, err)
                                          : es_prc_adjoint(lc, p->rtol, &run.z, err);
+  if (s == ES_OK) s = es_stage_run_grid_check(&run, &run.z);
+  if (s == ES_OK) s = es_stage_run_output(&run);
   if (s == ES_OK) s = es_store_write_prc(run.out, lc, &run.z, p->method, err);
+  if (s == ES_OK && run.out)
+    s = es_h5_attr_double(run.out, "/", "resolution_error", run.grid_error, err);
   if (s == ES_OK) s = es_stage_run_commit(&run);
   if (s == ES_OK) {
     char what[128];
@@ -51,6 +54,8 @@ int main(int argc, char **argv) {
     es_cli_print_double("Omega0", run.z.Omega0);
     es_cli_print_double("normalization_residual", run.z.residual);
     es_cli_print_double("Zy0", run.z.Zy[0]);
+    es_cli_print_int("n_used", p->n);
+    es_cli_print_double("resolution_error", run.grid_error);
   }
   return es_stage_run_end(&run, s);
 }

@@ -15,12 +15,14 @@
 #include "es_params.h"
 
 static const char *const opts[] = {"input", "n", "cheb", "n-theta1", "n-theta2",
-                                   "coupling-scale", "far-switch", "rtol", "cycle", "model", "tolerance", NULL};
+                                   "coupling-scale", "far-switch", "rtol", "cycle", "model",
+                                   "tolerance", "accuracy", "strict", NULL};
+static const char *const ignores[] = {"theta1", "theta2", "scene", NULL};
 static const es_stage stage = {
     "statemap",
     "State map over theta1 in [0, pi/2], theta2 in [0, pi] at one distance (input: bin/prc "
     "output; without -i the cycle is computed)",
-    opts, NULL, NULL};
+    opts, NULL, NULL, ignores};
 
 typedef struct {
   double start, last;
@@ -43,7 +45,9 @@ static es_status write_output(es_h5 *h, const es_statemap *m, es_err *err) {
   if (s == ES_OK) s = es_h5_write_double(h, "/theta2", m->theta2, 1, d2, "rad", err);
   if (s == ES_OK)
     s = es_h5_write_int8(h, "/state", m->state, 2, dd,
-                         "0 in-phase, 1 anti-phase, 2 intermediate", err);
+                         "0 in-phase, 1 anti-phase, 2 intermediate, 3 multistable", err);
+  if (s == ES_OK)
+    s = es_h5_write_int8(h, "/n_stable", m->n_stable, 2, dd, "stable roots of Gamma", err);
   if (s == ES_OK) s = es_h5_write_double(h, "/dGamma", m->dGamma, 2, dd, "rad/(1/omega)", err);
   if (s == ES_OK) s = es_h5_write_double(h, "/dphi_star", m->dphi_star, 2, dd, "rad", err);
   if (s == ES_OK && m->model)
@@ -51,8 +55,8 @@ static es_status write_output(es_h5 *h, const es_statemap *m, es_err *err) {
                          "tier used: 0 dynamic, 1 frozen, 2 far-field", err);
   if (s == ES_OK && m->model_error)
     s = es_h5_write_double(h, "/model_error", m->model_error, 2, dd, "relative to dGamma", err);
-  const char *names[] = {"in_phase", "anti_phase", "intermediate"};
-  for (int i = 0; s == ES_OK && i < 3; i++) s = es_h5_attr_int(h, "/", names[i], m->counts[i], err);
+  const char *names[] = {"in_phase", "anti_phase", "intermediate", "multistable"};
+  for (int i = 0; s == ES_OK && i < ES_STATE_COUNT; i++) s = es_h5_attr_int(h, "/", names[i], m->counts[i], err);
   return s;
 }
 
@@ -66,8 +70,16 @@ int main(int argc, char **argv) {
   progress_state ps = {run.t0, run.t0};
   int show = !p->quiet && isatty(STDERR_FILENO);
   es_status s = es_params_check_separation(p, 0.0, 0.0, p->d, err);
-  if (s == ES_OK) s = es_stage_run_output(&run);
+  /* the cycle first: its parameters are the ones the output records */
   if (s == ES_OK) s = es_stage_run_cycle(&run);
+  es_pair probe[3]; /* the scenes' orientations at the map's distance */
+  for (int i = 0; i < 3; i++) {
+    es_params_pair(&probe[i], p);
+    es_compliance_pair_set(&probe[i], i == 1 ? 0.0 : M_PI / 2, i == 0 ? M_PI / 2 : 0.0, p->d);
+  }
+  if (s == ES_OK) s = es_stage_run_cheb(&run, probe, 3);
+  if (s == ES_OK) s = es_stage_run_output(&run);
+  if (s == ES_OK) s = es_stage_run_resolution(&run);
   /* premises over a coarse set of orientations of the map */
   for (int a = 0; s == ES_OK && a < 3; a++)
     for (int b = 0; s == ES_OK && b < 5; b++) {
@@ -90,6 +102,8 @@ int main(int argc, char **argv) {
     es_cli_print_int("in_phase", m.counts[0]);
     es_cli_print_int("anti_phase", m.counts[1]);
     es_cli_print_int("intermediate", m.counts[2]);
+    es_cli_print_int("multistable", m.counts[3]);
+    es_stage_run_print_resolution(&run);
     char what[128];
     snprintf(what, sizeof what, "state map %d x %d at d/l = %g", m.n1, m.n2, p->d / p->l);
     es_stage_run_announce(&run, what);

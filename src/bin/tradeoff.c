@@ -16,7 +16,7 @@ static const es_stage stage = {
     "tradeoff",
     "Speed against accuracy: error (against a converged reference) and wall time of every "
     "numerical knob; -o FILE.h5 also writes the Markdown table FILE.md",
-    opts, NULL, NULL};
+    opts, NULL, NULL, NULL};
 
 /* The table goes through a temporary file and a rename, like the HDF5. */
 static es_status write_table(const char *h5path, const es_tradeoff *t, char *md, size_t n,

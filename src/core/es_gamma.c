@@ -44,10 +44,18 @@ es_state es_gamma_classify(double dphi_star) {
   return ES_STATE_INTERMEDIATE;
 }
 
+es_state es_gamma_classify_stable(const double *stable, int n, double dphi_star) {
+  double ref = fabs(es_phase_wrap(dphi_star));
+  for (int i = 0; i < n && !isnan(ref); i++)
+    if (!(fabs(fabs(es_phase_wrap(stable[i])) - ref) < 0.1)) return ES_STATE_MULTISTABLE;
+  return es_gamma_classify(dphi_star);
+}
+
 const char *es_gamma_state_name(es_state s) {
   switch (s) {
     case ES_STATE_IN_PHASE: return "in-phase";
     case ES_STATE_ANTI_PHASE: return "anti-phase";
+    case ES_STATE_MULTISTABLE: return "multistable";
     default: return "intermediate";
   }
 }
@@ -450,7 +458,7 @@ es_status es_gamma_analyse(es_gamma_workspace *ws, es_err *err) {
       r->dphi_star = all[i];
     }
   }
-  r->state = es_gamma_classify(r->dphi_star);
+  r->state = es_gamma_classify_stable(r->stable, r->nstable, r->dphi_star);
   return ES_OK;
 }
 

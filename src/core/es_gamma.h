@@ -21,7 +21,15 @@
 #include "es_phase.h"
 #include "es_prc.h"
 
-typedef enum { ES_STATE_IN_PHASE = 0, ES_STATE_ANTI_PHASE = 1, ES_STATE_INTERMEDIATE = 2 } es_state;
+/* MULTISTABLE: stable roots that lock differently (es_gamma_classify_stable). */
+typedef enum {
+  ES_STATE_IN_PHASE = 0,
+  ES_STATE_ANTI_PHASE = 1,
+  ES_STATE_INTERMEDIATE = 2,
+  ES_STATE_MULTISTABLE = 3
+} es_state;
+/* Number of state codes (counts arrays). */
+#define ES_STATE_COUNT 4
 
 typedef struct es_gamma_workspace es_gamma_workspace;
 
@@ -100,7 +108,14 @@ double es_gamma_eval(const es_gamma_result *r, int which, double dphi, double *d
  * (Δφ* in rad, wrapped first), intermediate otherwise and for NaN (no stable
  * root). */
 es_state es_gamma_classify(double dphi_star);
-/* "in-phase", "anti-phase" or "intermediate" (static strings). */
+/* The state from all n stable roots [rad] (Δφ* the widest basin's): with
+ * one stable root, or roots whose magnitudes |Δφ| (wrapped) all lie within
+ * 0.1 rad of |Δφ*| (the mirror pair ±Δφ is one lock with the cells
+ * exchanged), the paper's rule es_gamma_classify(Δφ*); otherwise
+ * ES_STATE_MULTISTABLE: the pair can lock in different states depending on
+ * where it starts (e.g. 0 and ±2.76 at μ = 10). */
+es_state es_gamma_classify_stable(const double *stable, int n, double dphi_star);
+/* "in-phase", "anti-phase", "intermediate" or "multistable" (static strings). */
 const char *es_gamma_state_name(es_state s);
 
 #endif

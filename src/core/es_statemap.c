@@ -15,6 +15,7 @@ void es_statemap_free(es_statemap *m) {
   free(m->theta1);
   free(m->theta2);
   free(m->state);
+  free(m->n_stable);
   free(m->dGamma);
   free(m->dphi_star);
   free(m->model);
@@ -37,6 +38,7 @@ es_status es_statemap_compute(const es_statemap_config *cfg, const es_limitcycle
   m->theta1 = malloc(sizeof(double) * (size_t)n1);
   m->theta2 = malloc(sizeof(double) * (size_t)n2);
   m->state = malloc(cells);
+  m->n_stable = malloc(cells);
   m->dGamma = malloc(sizeof(double) * cells);
   m->dphi_star = malloc(sizeof(double) * cells);
   int tiers = cfg->use_model;
@@ -46,7 +48,7 @@ es_status es_statemap_compute(const es_statemap_config *cfg, const es_limitcycle
     m->model = malloc(cells);
     m->model_error = malloc(sizeof(double) * cells);
   }
-  if (!m->theta1 || !m->theta2 || !m->state || !m->dGamma || !m->dphi_star ||
+  if (!m->theta1 || !m->theta2 || !m->state || !m->n_stable || !m->dGamma || !m->dphi_star ||
       (tiers && (!m->model || !m->model_error))) {
     es_statemap_free(m);
     return es_err_set(err, ES_ENOMEM, fn, "out of memory for %zu cells (%.3g MB)", cells,
@@ -91,6 +93,7 @@ es_status es_statemap_compute(const es_statemap_config *cfg, const es_limitcycle
           m->model_error[c] = ch.error_estimate;
         }
         m->state[c] = (signed char)r->state;
+        m->n_stable[c] = (signed char)(r->nstable > 127 ? 127 : r->nstable);
         m->dGamma[c] = r->dGamma;
         m->dphi_star[c] = r->dphi_star;
       }

@@ -16,11 +16,12 @@ typedef struct {
   int n1, n2;
   double d;
   double *theta1, *theta2;   /* n1, n2 */
-  signed char *state;        /* n1 x n2, row-major: 0 in-phase, 1 anti, 2 intermediate */
+  signed char *state;        /* n1 x n2, row-major: es_state (0 in-phase, 1 anti, 2 intermediate, 3 multistable) */
+  signed char *n_stable;     /* n1 x n2: number of stable roots (capped at 127) */
   double *dGamma, *dphi_star;/* n1 x n2 */
   signed char *model;        /* n1 x n2: tier used (es_model), only with p->model set */
   double *model_error;       /* n1 x n2: its error estimate (relative to ΔΓ) */
-  long counts[3];
+  long counts[ES_STATE_COUNT];
 } es_statemap;
 
 /* progress: called from one thread with the fraction done (may be NULL). */

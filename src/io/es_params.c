@@ -75,6 +75,8 @@ static const key_def keys[] = {
     {"d-max", 0, K_DOUBLE, F(d_max), 0, "um", "largest distance"},
     {"n-d", 0, K_INT, F(n_d), 0, "1", "number of log-spaced distances"},
     {"at", 0, K_XY, F(at_x), 0, "um", "evaluation point X,Y"},
+    {"accuracy", 0, K_DOUBLE, F(accuracy), 0, "1", "relative error asked of dGamma and the roots: chooses -n and --cheb unless given"},
+    {"strict", 0, K_FLAG, F(strict), 0, "", "an explicit -n or --cheb estimated too coarse for --accuracy is an error"},
     {"input", 'i', K_TEXT, TXT(input), "", "input HDF5 file"},
     {"output", 'o', K_TEXT, TXT(output), "", "output HDF5 file"},
     {"params", 0, K_TEXT, TXT(params_file), "", "parameter file of key = value lines"},
@@ -83,6 +85,7 @@ static const key_def keys[] = {
     {"version", 0, K_ACTION, 0, 0, "", "print version and git revision"},
 };
 #define NKEYS ((int)(sizeof keys / sizeof keys[0]))
+_Static_assert(sizeof keys / sizeof keys[0] <= ES_PARAMS_MAX_KEYS, "raise ES_PARAMS_MAX_KEYS");
 
 static const char *const common_keys[] = {
     "l", "sigma", "E", "nu", "mu", "kprime", "d", "d-over-l", "theta1",
@@ -116,6 +119,7 @@ void es_params_default(es_params *p) {
   p->d_min = 40.0;
   p->d_max = 120.0;
   p->n_d = 33;
+  p->accuracy = 1e-8;
 }
 
 double es_params_stiffness(const es_params *p) {
@@ -137,7 +141,26 @@ static int key_index(const char *name) {
   return -1;
 }
 
+int es_params_given(const es_params *p, const char *key) {
+  int i = key_index(key);
+  return i < 0 ? -1 : p->level[i];
+}
+
+void es_params_mark(es_params *p, const char *key, int level) {
+  int i = key_index(key);
+  if (i >= 0) p->level[i] = (signed char)level;
+}
+
+
+static int stage_ignores(const es_stage *st, const char *name) {
+  if (st && st->ignores)
+    for (const char *const *k = st->ignores; *k; k++)
+      if (key_equal(*k, name)) return 1;
+  return 0;
+}
+
 static int stage_takes(const es_stage *st, const char *name) {
+  if (stage_ignores(st, name)) return 0;
   for (const char *const *k = common_keys; *k; k++)
     if (key_equal(*k, name)) return 1;
   if (st && st->options)
@@ -361,7 +384,7 @@ static es_status read_file(es_params *p, const es_stage *st, const char *path,
     level[i] = LV_FILE;
     plain[i] = !strstr(val, "deg");
     if (keys[i].kind == K_SCENE) *scene_level = LV_FILE;
-    if (!stage_takes(st, keys[i].name) && strlen(unused) + strlen(key) + 3 < sizeof unused) {
+    if (!stage_takes(st, keys[i].name) && !stage_ignores(st, keys[i].name) && strlen(unused) + strlen(key) + 3 < sizeof unused) {
       if (*unused) strcat(unused, ", ");
       strcat(unused, key);
     }
@@ -434,7 +457,8 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
   int nl = 0, ns = 0;
   shortopts[ns++] = ':';
   for (int i = 0; i < NKEYS; i++) {
-    if (!stage_takes(st, keys[i].name)) continue;
+    /* ignored keys are parsed so that they can be refused by name */
+    if (!stage_takes(st, keys[i].name) && !stage_ignores(st, keys[i].name)) continue;
     int arg = keys[i].kind == K_FLAG || keys[i].kind == K_ACTION ? no_argument : required_argument;
     longopts[nl++] = (struct option){keys[i].name, arg, NULL, 1000 + i};
     if (keys[i].shortopt) {
@@ -469,6 +493,12 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
        * a parameter file does not, so the command line does not either */
       const char *tok = argv[at] + 2;
       size_t len = strcspn(tok, "=");
+      if (len == strlen(keys[i].name) && !strncmp(tok, keys[i].name, len) &&
+          stage_ignores(st, keys[i].name)) {
+        s = es_err_set(err, ES_EINVAL, fn, "--%s has no effect on %s (it does not use it)",
+                       keys[i].name, st->prog);
+        break;
+      }
       if (len != strlen(keys[i].name) || strncmp(tok, keys[i].name, len)) {
         s = es_err_set(err, ES_EINVAL, fn,
                        "option '--%.*s' is not known: options are not abbreviated (did you mean '--%s'?)",
@@ -538,6 +568,7 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
   }
   free(idx);
   free(val);
+  for (int k = 0; k < NKEYS; k++) p->level[k] = (signed char)level[k];
   if (s != ES_OK || *done) return s;
 
   int id = key_index("d"), idl = key_index("d-over-l");
@@ -646,6 +677,8 @@ es_status es_params_validate(const es_params *p, es_err *err) {
   CHECK(!p->model[0] || !strcmp(p->model, "auto") || !strcmp(p->model, "far-field") ||
             !strcmp(p->model, "frozen") || !strcmp(p->model, "dynamic"),
         "--model: '%s' is not one of auto, far-field, frozen, dynamic", p->model);
+  CHECK(p->accuracy >= 1e-14 && p->accuracy < 1, "--accuracy: %g must lie in [1e-14, 1)",
+        p->accuracy);
   CHECK(p->tolerance > 0 && p->tolerance < 1, "--tolerance: %g must lie in (0, 1)", p->tolerance);
   CHECK(p->n >= 8, "-n/--n: %d phase points are too few (need at least 8)", p->n);
   /* the cycle (phase, x, y) and Z (Zx, Zy) alone take 5 doubles a point */

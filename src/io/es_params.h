@@ -15,6 +15,8 @@
 /* Largest length (--l, --d, --d-max, --at), in units of sigma, whose
  * results keep double precision (see es_params_validate). */
 #define ES_PARAMS_FAR_LIMIT 1e50
+/* Room for the level of every key (es_params.c checks it). */
+#define ES_PARAMS_MAX_KEYS 64
 
 typedef struct {
   /* physical */
@@ -54,6 +56,11 @@ typedef struct {
   char output[ES_PATH_LEN];
   char params_file[ES_PATH_LEN];
   int quiet;
+  /* resolution */
+  double accuracy;          /* requested relative error of dGamma and the roots */
+  int strict;               /* an explicit -n/--cheb too coarse for accuracy is an error */
+  /* where each key's value came from (es_params_given), by key index */
+  signed char level[ES_PARAMS_MAX_KEYS];
 } es_params;
 
 /* A stage program: its name, one-line purpose and the option names it takes
@@ -64,6 +71,10 @@ typedef struct {
   const char *const *options;
   const char *default_method; /* NULL if the stage has no --method */
   const char *methods;        /* "a|b" list of allowed methods */
+  /* common keys this stage does not use (NULL-terminated, may be NULL): on
+   * the command line they are refused ("--theta1 has no effect on ..."), in
+   * a parameter file (shared by all stages) they are ignored */
+  const char *const *ignores;
 } es_stage;
 
 void es_params_default(es_params *p);
@@ -73,6 +84,12 @@ void es_params_default(es_params *p);
  * --version was handled (caller exits 0). */
 es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc,
                               char **argv, int *done, es_err *err);
+
+/* Where the value of key came from: 0 the default (or a scene), 1 a
+ * parameter file, 2 the command line; -1 for an unknown key. */
+int es_params_given(const es_params *p, const char *key);
+/* Marks key as given at level (0 default, 1 file, 2 command line). */
+void es_params_mark(es_params *p, const char *key, int level);
 
 /* Sets one key (file or option spelling, '-' and '_' equivalent). */
 es_status es_params_set(es_params *p, const char *key, const char *value,

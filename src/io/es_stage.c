@@ -2,6 +2,8 @@
  * the cycle and Z a stage computes with, and the premise check. */
 #include "es_stage.h"
 
+#include <float.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -82,8 +84,188 @@ es_status es_stage_run_output(es_stage_run *r) {
   return es_h5_create(&r->out, r->p.output, r->stage->prog, &r->p, &r->err);
 }
 
+/* A grid or degree the estimate finds too coarse: a warning, an error
+ * under --strict. */
+static es_status too_coarse(es_stage_run *r, const char *what, double est) {
+  const es_params *p = &r->p;
+  if (p->strict)
+    return es_err_set(&r->err, ES_EINVAL, r->stage->prog,
+                      "%s is too coarse for --accuracy %g: estimated relative error %.2g "
+                      "(--strict)", what, p->accuracy, est);
+  if (!p->quiet)
+    fprintf(stderr, "%s: warning: %s is too coarse for --accuracy %g: estimated relative "
+            "error %.2g\n", r->stage->prog, what, p->accuracy, est);
+  return ES_OK;
+}
+
+/* A value of the input that a parameter file or the command line contradicts. */
+static es_status conflict(es_stage_run *r, const char *key, double mine, double file) {
+  int lv = es_params_given(&r->p, key);
+  if (lv <= 0 || mine == file) return ES_OK;
+  return es_err_set(&r->err, ES_EINVAL, r->stage->prog,
+                    "%s%s = %.17g (from %s) conflicts with %s = %.17g of the input '%s', whose "
+                    "cycle is used; drop the option or recompute the input",
+                    strcmp(key, "n") ? "--" : "-n/--", key, mine,
+                    lv == 2 ? "the command line" : r->p.params_file, key, file, r->p.input);
+}
+
+es_status es_stage_run_limitcycle(es_stage_run *r, int with_z) {
+  const char *fn = "es_stage_run_limitcycle";
+  es_params *p = &r->p;
+  es_err *err = &r->err;
+  es_status s;
+  memset(&r->lc, 0, sizeof r->lc);
+  if (p->input[0]) {
+    s = es_store_read_cycle(&r->lc, p->input, p->rtol, err);
+    if (s == ES_OK) s = conflict(r, "mu", p->mu, r->lc.mu);
+    if (s == ES_OK) s = conflict(r, "n", p->n, r->lc.n);
+    if (s == ES_OK) s = conflict(r, "rtol", p->rtol, r->lc.rtol);
+    if (s == ES_OK) {
+      p->mu = r->lc.mu;
+      p->n = r->lc.n;
+      p->rtol = r->lc.rtol;
+      es_params_mark(p, "mu", 1);
+      es_params_mark(p, "n", 1);
+      es_params_mark(p, "rtol", 1);
+    }
+  } else if (es_params_given(p, "n") > 0) {
+    s = es_limitcycle_compute(&r->lc, p->mu, p->n, p->rtol, NULL, NULL, err);
+  } else {
+    es_prc z;
+    s = es_resolution_choose_cycle(p->mu, p->n, p->rtol, p->accuracy, with_z, &r->lc, &z,
+                                   &r->grid_error, err);
+    if (s == ES_OK) p->n = r->lc.n;
+    if (s == ES_OK && with_z) es_prc_free(&z);
+  }
+  if (s != ES_OK) {
+    es_limitcycle_free(&r->lc);
+    return es_err_chain(err, fn);
+  }
+  return ES_OK;
+}
+
+es_status es_stage_run_grid_check(es_stage_run *r, const es_prc *z) {
+  es_params *p = &r->p;
+  es_status s = es_resolution_cycle_error(&r->lc, z, &r->grid_error, &r->err);
+  if (s != ES_OK || !(r->grid_error > p->accuracy)) return s;
+  char what[ES_PATH_LEN + 96];
+  if (p->input[0]) snprintf(what, sizeof what, "the input '%s' (n = %d)", p->input, p->n);
+  else if (es_params_given(p, "n") > 0) snprintf(what, sizeof what, "-n %d", p->n);
+  else snprintf(what, sizeof what, "the largest grid n = %d", p->n);
+  return too_coarse(r, what, r->grid_error);
+}
+
 es_status es_stage_run_cycle(es_stage_run *r) {
-  return es_stage_prepare_gamma(&r->p, &r->self, &r->lc, &r->z, &r->T0_bare, &r->err);
+  const char *fn = "es_stage_run_cycle";
+  es_params *p = &r->p;
+  es_err *err = &r->err;
+  es_status s;
+  memset(&r->lc, 0, sizeof r->lc);
+  memset(&r->z, 0, sizeof r->z);
+  char what[ES_PATH_LEN + 96];
+  if (p->input[0]) {
+    s = es_store_read_prc(p->input, p->rtol, &r->lc, &r->z, err);
+    if (s == ES_OK) s = conflict(r, "mu", p->mu, r->lc.mu);
+    if (s == ES_OK) s = conflict(r, "n", p->n, r->lc.n);
+    if (s == ES_OK) s = conflict(r, "rtol", p->rtol, r->lc.rtol);
+    if (s == ES_OK) {
+      p->mu = r->lc.mu;
+      p->n = r->lc.n;
+      p->rtol = r->lc.rtol;
+      es_params_mark(p, "mu", 1);
+      es_params_mark(p, "n", 1);
+      es_params_mark(p, "rtol", 1);
+    }
+    snprintf(what, sizeof what, "the input '%s' (n = %d)", p->input, p->n);
+  } else if (es_params_given(p, "n") > 0) {
+    s = es_limitcycle_compute(&r->lc, p->mu, p->n, p->rtol, NULL, NULL, err);
+    if (s == ES_OK) s = es_prc_adjoint(&r->lc, p->rtol, &r->z, err);
+    snprintf(what, sizeof what, "-n %d", p->n);
+  } else {
+    s = es_resolution_choose_cycle(p->mu, p->n, p->rtol, p->accuracy, 1, &r->lc, &r->z,
+                                   &r->grid_error, err);
+    if (s == ES_OK) p->n = r->lc.n;
+    snprintf(what, sizeof what, "the largest grid n = %d", p->n);
+  }
+  if (s == ES_OK) s = es_resolution_cycle_error(&r->lc, &r->z, &r->grid_error, err);
+  if (s == ES_OK && r->grid_error > p->accuracy) s = too_coarse(r, what, r->grid_error);
+  if (s == ES_OK) r->T0_bare = r->lc.T0;
+  if (s == ES_OK && !strcmp(p->cycle, "self")) {
+    es_pair g;
+    es_params_pair(&g, p);
+    es_selfcycle_init(&r->self, &g, es_params_stiffness(p), p->geometry);
+    double mu = r->lc.mu, rtol = r->lc.rtol;
+    int n = r->lc.n;
+    es_prc_free(&r->z);
+    es_limitcycle_free(&r->lc);
+    s = es_selfcycle_compute(&r->self, mu, n, rtol, &r->lc, &r->z, err);
+  }
+  if (s != ES_OK) {
+    es_prc_free(&r->z);
+    es_limitcycle_free(&r->lc);
+    return es_err_chain(err, fn);
+  }
+  return ES_OK;
+}
+
+/* Relative difference of two results: ΔΓ and the stable roots (1 when the
+ * number of stable roots differs: unresolved). */
+static double result_difference(const es_gamma_result *a, const es_gamma_result *b) {
+  if (a->nstable != b->nstable) return 1.0;
+  double d = fabs(a->dGamma - b->dGamma) / fmax(fabs(b->dGamma), DBL_MIN);
+  for (int i = 0; i < a->nstable; i++)
+    d = fmax(d, fabs(es_phase_wrap(a->stable[i] - b->stable[i])) / M_PI);
+  return d;
+}
+
+es_status es_stage_run_cheb(es_stage_run *r, const es_pair *g, int npairs) {
+  const char *fn = "es_stage_run_cheb";
+  es_params *p = &r->p;
+  r->cheb_error = 0;
+  if (p->geometry == ES_GEOMETRY_FROZEN) return ES_OK;
+  int given = es_params_given(p, "cheb") > 0;
+  double k = es_params_stiffness(p);
+  for (;;) {
+    int hi = p->cheb * 2 > 64 ? 64 : p->cheb * 2;
+    double worst = 0;
+    es_status s = ES_OK;
+    for (int c = 0; s == ES_OK && c < npairs && hi > p->cheb; c++) {
+      es_gamma_workspace *a = NULL, *b = NULL;
+      s = es_gamma_workspace_alloc(&a, &r->lc, &r->z, p->cheb, &r->err);
+      if (s == ES_OK) s = es_gamma_workspace_alloc(&b, &r->lc, &r->z, hi, &r->err);
+      if (s == ES_OK) s = es_gamma_compute(a, &g[c], k, p->geometry, p->coupling_scale, &r->err);
+      if (s == ES_OK) s = es_gamma_compute(b, &g[c], k, p->geometry, p->coupling_scale, &r->err);
+      if (s == ES_OK)
+        worst = fmax(worst, result_difference(es_gamma_workspace_result(a),
+                                              es_gamma_workspace_result(b)));
+      es_gamma_workspace_free(a);
+      es_gamma_workspace_free(b);
+    }
+    if (s != ES_OK) return es_err_chain(&r->err, fn);
+    r->cheb_error = worst;
+    if (worst <= p->accuracy || hi <= p->cheb) break;
+    if (given) {
+      char what[64];
+      snprintf(what, sizeof what, "--cheb %d", p->cheb);
+      return too_coarse(r, what, worst);
+    }
+    p->cheb = hi;
+  }
+  return ES_OK;
+}
+
+es_status es_stage_run_resolution(es_stage_run *r) {
+  const es_params *p = &r->p;
+  double e = r->grid_error + r->cheb_error;
+  if (!p->quiet && (p->n != 128 || (p->cheb != 8 && p->geometry != ES_GEOMETRY_FROZEN)))
+    fprintf(stderr, "%s: resolution: n = %d phase points, Chebyshev degree %d, estimated "
+            "relative error %.2g (--accuracy %g)\n", r->stage->prog, p->n, p->cheb, e,
+            p->accuracy);
+  es_status s = ES_OK;
+  if (r->out) s = es_h5_attr_int(r->out, "/", "n_used", p->n, &r->err);
+  if (s == ES_OK && r->out) s = es_h5_attr_int(r->out, "/", "cheb_used", p->cheb, &r->err);
+  if (s == ES_OK && r->out) s = es_h5_attr_double(r->out, "/", "resolution_error", e, &r->err);
+  return s;
 }
 
 es_status es_stage_run_commit(es_stage_run *r) {
@@ -103,4 +285,10 @@ int es_stage_run_end(es_stage_run *r, es_status s) {
   es_prc_free(&r->z);
   es_limitcycle_free(&r->lc);
   return s == ES_OK ? 0 : es_cli_fail(r->stage->prog, &r->err);
+}
+
+void es_stage_run_print_resolution(const es_stage_run *r) {
+  es_cli_print_int("n_used", r->p.n);
+  es_cli_print_int("cheb_used", r->p.cheb);
+  es_cli_print_double("resolution_error", r->grid_error + r->cheb_error);
 }

@@ -11,6 +11,7 @@
 #include "es_model.h"
 #include "es_params.h"
 #include "es_prc.h"
+#include "es_resolution.h"
 #include "es_selfcycle.h"
 #include "es_statemap.h"
 #include "es_weak.h"
@@ -39,6 +40,8 @@ typedef struct {
   es_prc z;
   es_selfcycle self;
   double T0_bare;   /* period of the bare cycle [1/ω] */
+  double grid_error; /* estimated relative error from the phase grid (es_resolution) */
+  double cheb_error; /* estimated relative error from the Chebyshev degree (0: frozen) */
 } es_stage_run;
 
 /* Start-up of a stage: es_init, the command line, the clock. Returns -1 to
@@ -46,8 +49,38 @@ typedef struct {
 int es_stage_run_begin(es_stage_run *r, const es_stage *st, int argc, char **argv);
 /* Creates the output file when -o was given (records the parameters). */
 es_status es_stage_run_output(es_stage_run *r);
-/* The cycle and Z the coupling function is built on (es_stage_prepare_gamma). */
+/* The cycle and Z the coupling function is built on (es_stage_prepare_gamma),
+ * with what was used recorded in r->p (call before es_stage_run_output):
+ *  - from -i, the file's mu, n and rtol are the ones used; a value given
+ *    in a parameter file or on the command line that differs is refused
+ *    (ES_EINVAL naming the option and both values);
+ *  - computed, n grows from -n (default 128) by doubling until the
+ *    es_resolution estimate is at most --accuracy, unless -n was given;
+ *  - a grid (explicit or from -i) whose estimate exceeds --accuracy gets a
+ *    warning on stderr naming the estimate (ES_EINVAL under --strict).
+ * r->grid_error receives the estimate. */
 es_status es_stage_run_cycle(es_stage_run *r);
+/* The cycle alone (bin/limitcycle, bin/prc) by the rules of
+ * es_stage_run_cycle: from -i (an output of bin/limitcycle) with its mu, n,
+ * rtol (conflicts refused), at an explicit -n, or on the grid the estimate
+ * chooses (with_z != 0: the adjoint Z enters the estimate). */
+es_status es_stage_run_limitcycle(es_stage_run *r, int with_z);
+/* The estimate of the cycle r->lc (and z, may be NULL) into r->grid_error,
+ * with the warning (or the --strict error) when it exceeds --accuracy. */
+es_status es_stage_run_grid_check(es_stage_run *r, const es_prc *z);
+/* The Chebyshev degree for the dynamic geometry: ΔΓ and the stable roots of
+ * the n pairs g[] at degree p and 2p; unless --cheb was given p doubles (up
+ * to 64) while their difference relative to ΔΓ exceeds --accuracy; an
+ * explicit degree that is too low is warned about (ES_EINVAL under
+ * --strict). Sets r->p.cheb and r->cheb_error (0 in the frozen geometry).
+ * Errors of es_gamma_compute. */
+es_status es_stage_run_cheb(es_stage_run *r, const es_pair *g, int npairs);
+/* Prints (unless -q) the resolution used on stderr and records it in the
+ * output as root attributes n_used, cheb_used, resolution_error. */
+es_status es_stage_run_resolution(es_stage_run *r);
+/* The resolution as result lines on stdout: n_used, cheb_used,
+ * resolution_error. */
+void es_stage_run_print_resolution(const es_stage_run *r);
 /* Commits the output file, if any (after the stage wrote its data). */
 es_status es_stage_run_commit(es_stage_run *r);
 /* One line on stderr (unless -q): what was computed and how long it took. */

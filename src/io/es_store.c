@@ -53,6 +53,37 @@ static es_status read_vector(es_h5 *h, const char *name, int *n, double **out, e
   return ES_OK;
 }
 
+/* The stored cycle must be a solution of its ODE: every node, advanced by
+ * one grid step T0/n, lands on the next node (the last on node 0: the
+ * periodicity) to the stored tolerance. The bound, 1e3 rtol (plus 1e-12)
+ * times the amplitude, leaves room for the integrator's accumulated error
+ * over a step and is far below any edit that changes a result. */
+static es_status check_flow(const es_limitcycle *lc, const char *path, es_err *err) {
+  const char *fn = "es_store_read_cycle";
+  es_limitcycle_flow *w = NULL;
+  es_status s = es_limitcycle_flow_alloc(&w, lc, 0, err);
+  double scale = 0;
+  for (int k = 0; k < lc->n; k++) scale = fmax(scale, fmax(fabs(lc->x[k]), fabs(lc->y[k])));
+  double tol = (1e3 * lc->rtol + 1e-12) * scale, worst = 0;
+  int at = 0;
+  for (int k = 0; s == ES_OK && k < lc->n; k++) {
+    double q[2] = {lc->x[k], lc->y[k]};
+    s = es_limitcycle_flow_advance(w, q, NULL, lc->T0 / lc->n, err);
+    int j = (k + 1) % lc->n;
+    double e = fmax(fabs(q[0] - lc->x[j]), fabs(q[1] - lc->y[j]));
+    if (s == ES_OK && !(e <= worst)) worst = e, at = k;
+  }
+  es_limitcycle_flow_free(w);
+  if (s != ES_OK) return s;
+  if (!(worst <= tol))
+    return es_err_set(err, ES_EFAIL, fn,
+                      "-i/--input: '%s': check of the cycle's ODE failed: node %d advanced by "
+                      "T0/n misses node %d by %.3g (tolerance %.3g at rtol %g; the file was "
+                      "edited, is corrupt or has another mu)",
+                      path, at, (at + 1) % lc->n, worst, tol, lc->rtol);
+  return ES_OK;
+}
+
 es_status es_store_read_cycle_h5(es_limitcycle *lc, es_h5 *h, double rtol, es_err *err) {
   const char *fn = "es_store_read_cycle";
   const char *path = es_h5_path(h);
@@ -90,6 +121,22 @@ es_status es_store_read_cycle_h5(es_limitcycle *lc, es_h5 *h, double rtol, es_er
     s = es_err_set(err, ES_EINVAL, fn,
                    "-i/--input: '%s': node 0 (%g, %g) is not the maximum x_max = %g of x", path,
                    x[0], y[0], xm);
+  /* The tolerance the cycle was computed with (its /parameters), when
+   * recorded: the flow of a read cycle integrates at that tolerance. */
+  if (s == ES_OK) {
+    es_err tmp;
+    es_err_clear(&tmp);
+    double r;
+    if (es_h5_read_attr_double(h, "/parameters", "rtol", &r, &tmp) == ES_OK && r >= 1e-15 &&
+        r <= 1e-2)
+      rtol = r;
+  }
+  /* x_max is the maximum of the data (node 0 holds it by construction) */
+  for (int k = 0; s == ES_OK && k < n; k++)
+    if (x[k] > xm * (1 + 1e-9))
+      s = es_err_set(err, ES_EFAIL, fn,
+                     "-i/--input: '%s': check of x_max failed: x[%d] = %g exceeds the stored "
+                     "maximum x_max = %g (the file was edited or is corrupt)", path, k, x[k], xm);
   if (s == ES_OK) s = es_limitcycle_alloc(lc, mu, n, rtol, err);
   if (s == ES_OK) {
     memcpy(lc->x, x, sizeof(double) * (size_t)n);
@@ -99,9 +146,11 @@ es_status es_store_read_cycle_h5(es_limitcycle *lc, es_h5 *h, double rtol, es_er
     lc->floquet = fl;
     lc->closure = closure;
   }
+  if (s == ES_OK) s = check_flow(lc, path, err);
   free(ph);
   free(x);
   free(y);
+  if (s != ES_OK) es_limitcycle_free(lc);
   return s == ES_OK ? ES_OK : es_err_chain(err, fn);
 }
 
@@ -146,6 +195,19 @@ es_status es_store_read_prc(const char *path_in, double rtol, es_limitcycle *lc,
   for (int k = 0; s == ES_OK && k < lc->n; k++)
     if (!isfinite(zx[k]) || !isfinite(zy[k]))
       s = es_err_set(err, ES_EINVAL, fn, "-i/--input: '%s': Z[%d] is not finite", path, k);
+  /* Z must be normalised on this cycle: Z·dq0/dτ = Ω0 at every node. The
+   * adjoint method meets it to ~1e-12, the direct one to ~1e-8; 1e-6 Ω0
+   * separates that from a Z that belongs to another cycle or was scaled. */
+  for (int k = 0; s == ES_OK && k < lc->n; k++) {
+    double q[2] = {lc->x[k], lc->y[k]}, F[2];
+    es_limitcycle_field(lc, q, F);
+    double zf = zx[k] * F[0] + zy[k] * F[1];
+    if (!(fabs(zf - Om) <= 1e-6 * Om))
+      s = es_err_set(err, ES_EFAIL, fn,
+                     "-i/--input: '%s': check of the normalisation Z.dq0/dt = Omega0 failed: "
+                     "%.6g at node %d against Omega0 = %.6g (the file was edited or is corrupt)",
+                     path, zf, k, Om);
+  }
   if (s == ES_OK) s = es_prc_alloc(z, lc->n, err);
   if (s == ES_OK) {
     memcpy(z->Zx, zx, sizeof(double) * (size_t)lc->n);

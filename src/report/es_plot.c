@@ -129,7 +129,14 @@ void es_plot_state_rgb(int state, double dg, double dg_max, double decades,
   const double *c;
   if (state == ES_STATE_IN_PHASE) c = blue;
   else if (state == ES_STATE_ANTI_PHASE) c = red;
-  else {
+  else if (state == ES_STATE_MULTISTABLE) {
+    /* one flat hue, apart from blue, red, black and the grey of "missing":
+     * the state itself is the message, not its strength */
+    rgb[0] = ES_PLOT_MULTISTABLE_R;
+    rgb[1] = ES_PLOT_MULTISTABLE_G;
+    rgb[2] = ES_PLOT_MULTISTABLE_B;
+    return;
+  } else {
     unsigned char v = state == ES_STATE_INTERMEDIATE ? 0 : 160;
     rgb[0] = rgb[1] = rgb[2] = v;
     return;
@@ -152,11 +159,11 @@ es_status es_plot_statemap_rgb(FILE *out, es_h5 *h, double dg_max, double decade
   if (s == ES_OK && (rank != 2 || dims[0] != n1 || dims[1] != n2))
     s = es_err_set(err, ES_EINVAL, fn, "'%s': /state is not %zu x %zu", es_h5_path(h), n1, n2);
   if (s == ES_OK) {
-    long count[4] = {0};
+    long count[5] = {0};
     double file_max = 0.0;
     for (size_t k = 0; k < n1 * n2; k++) {
       int state = (int)st[k];
-      count[state >= 0 && state <= 2 ? state : 3]++;
+      count[state >= 0 && state <= 3 ? state : 4]++;
       if (state <= ES_STATE_ANTI_PHASE && state >= 0 && dg[k] > file_max) file_max = dg[k];
     }
     if (!(dg_max > 0)) dg_max = file_max;
@@ -164,7 +171,9 @@ es_status es_plot_statemap_rgb(FILE *out, es_h5 *h, double dg_max, double decade
             "# state map of %s: dGamma_max = %.6g, decades = %g (colour strength "
             "1 + log10(dGamma/dGamma_max)/decades)\n# cells: in-phase %ld, anti-phase %ld, "
             "intermediate %ld, other %ld\n",
-            es_h5_path(h), dg_max, decades, count[0], count[1], count[2], count[3]);
+            es_h5_path(h), dg_max, decades, count[0], count[1], count[2], count[4]);
+    /* only when present: fig3.gp draws the legend entry from this line */
+    if (count[3]) fprintf(out, "# multistable cells: %ld\n", count[3]);
     unsigned char c[3];
     for (size_t i = 0; i < n1; i++) {
       for (size_t j = 0; j < n2; j++) {

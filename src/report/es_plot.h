@@ -32,8 +32,12 @@ double es_plot_strength(double dg, double dg_max, double decades);
 /* RGB (0..255) of one state-map cell: in-phase blue, anti-phase red, mixed
  * with white by the strength (lighter = weaker; the weakest still carries a
  * tint of ES_PLOT_TINT_MIN so that blue and red stay distinguishable);
- * intermediate black; any other state (missing) mid grey. */
+ * intermediate black; multistable (several distinct stable locks) a flat
+ * purple; any other state (missing) mid grey. */
 #define ES_PLOT_TINT_MIN 0.12
+#define ES_PLOT_MULTISTABLE_R 150
+#define ES_PLOT_MULTISTABLE_G 60
+#define ES_PLOT_MULTISTABLE_B 200
 void es_plot_state_rgb(int state, double dg, double dg_max, double decades,
                        unsigned char rgb[3]);
 /* Prints the state map of a bin/statemap file as gnuplot rgbimage data:

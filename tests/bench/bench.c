@@ -362,7 +362,7 @@ int main(int argc, char **argv) {
   es_err_clear(&err);
   es_params p;
   static const char *const opts[] = {"input", NULL};
-  static const es_stage st = {"bench", "benchmarks", opts, NULL, NULL};
+  static const es_stage st = {"bench", "benchmarks", opts, NULL, NULL, NULL};
   char *av[] = {"bench", "--params", (char *)params, "-i", (char *)prc, "-q", NULL};
   int done = 0;
   es_status s = es_init(&err);
