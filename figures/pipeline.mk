@@ -16,17 +16,26 @@ ES_BIN := $(or $(BINDIR),bin)
 
 # ---- parameter files -----------------------------------------------------------
 # paper.conf is in the stages' own `key = value` format and passed to every
-# stage with --params. The other files (same format) are read here: a key's
-# value with $(call es_conf,FILE,KEY), a whole file as --key=value options
-# with $(call es_conf_args,FILE).
+# stage with --params; cycle.conf, fig1.conf and fig4.conf go to their stages
+# as a second --params, so the stages' own parser reads them (n_d, "30 deg",
+# a repeated key: all as on the command line of the stage). Only the lists
+# make itself needs to know (dphi0 of fig2-*.conf, the panel distances and
+# grid of fig3.conf, dt/tmax of fig2, decades) are read here, with
+# $(call es_conf,FILE,KEY), which refuses a key given twice.
 es_hash := \#
+# A key is matched with '-' and '_' alike, as the stages do.
+es_conf_key = $(subst -,[-_],$(2))
+es_conf_count = $(shell sed -e 's/[[:space:]]*$(es_hash).*//' $(PARAMS)/$(1).conf 2>/dev/null | \
+  grep -c '^[[:space:]]*$(es_conf_key)[[:space:]]*=')
 es_conf_raw = $(strip $(shell sed -n -e 's/[[:space:]]*$(es_hash).*//' \
-  -e 's/^[[:space:]]*$(2)[[:space:]]*=[[:space:]]*//p' $(PARAMS)/$(1).conf 2>/dev/null))
-es_conf = $(or $(call es_conf_raw,$(1),$(2)),$(error $(PARAMS)/$(1).conf: no value for '$(2)'))
-es_conf_args = $(shell sed -e 's/[[:space:]]*$(es_hash).*//' -e '/^[[:space:]]*$$/d' \
-  -e 's/^[[:space:]]*\([^=[:space:]]*\)[[:space:]]*=[[:space:]]*\(.*\)$$/--\1=\2/' \
-  $(PARAMS)/$(1).conf)
+  -e 's/^[[:space:]]*$(es_conf_key)[[:space:]]*=[[:space:]]*//p' $(PARAMS)/$(1).conf 2>/dev/null))
+es_conf = $(if $(filter-out 0 1,$(call es_conf_count,$(1),$(2))),$(error \
+  $(PARAMS)/$(1).conf: key '$(2)' given more than once))$(or $(call \
+  es_conf_raw,$(1),$(2)),$(error $(PARAMS)/$(1).conf: no value for '$(2)'))
 PAPER := --params $(PARAMS)/paper.conf
+# The stages that read data/prc.h5 get cycle.conf too: they check the
+# input's mu, n and rtol against it and refuse a file made otherwise.
+PAPER_CYCLE := $(PAPER) --params $(PARAMS)/cycle.conf
 
 SCENES := A B C
 # Runs of Fig. 2 (known when the makefile is read): $(DATA)/dns_<scene>_<k>.h5,
@@ -41,13 +50,13 @@ MAP_DS := $(call es_conf,fig3,d-over-l)
 # The first stage of every chain creates $(DATA) (the top Makefile's `data`
 # rule cannot serve as an order-only prerequisite: `data` is also a goal here).
 $(DATA)/limitcycle.h5: $(ES_BIN)/limitcycle $(PARAMS)/paper.conf $(PARAMS)/cycle.conf
-	$(Q)mkdir -p $(DATA) && $(ES_BIN)/limitcycle $(PAPER) $(call es_conf_args,cycle) -o $@ >/dev/null
+	$(Q)mkdir -p $(DATA) && $(ES_BIN)/limitcycle $(PAPER) --params $(PARAMS)/cycle.conf -o $@ >/dev/null
 
 $(DATA)/prc.h5: $(ES_BIN)/prc $(DATA)/limitcycle.h5 $(PARAMS)/paper.conf $(PARAMS)/cycle.conf
-	$(Q)$(ES_BIN)/prc $(PAPER) $(call es_conf_args,cycle) -i $(DATA)/limitcycle.h5 -o $@ >/dev/null
+	$(Q)$(ES_BIN)/prc $(PAPER) --params $(PARAMS)/cycle.conf -i $(DATA)/limitcycle.h5 -o $@ >/dev/null
 
 $(DATA)/gamma_%.h5: $(ES_BIN)/gamma $(DATA)/prc.h5 $(PARAMS)/paper.conf
-	$(Q)$(ES_BIN)/gamma $(PAPER) -i $(DATA)/prc.h5 --scene $* -o $@ >/dev/null
+	$(Q)$(ES_BIN)/gamma $(PAPER_CYCLE) -i $(DATA)/prc.h5 --scene $* -o $@ >/dev/null
 
 # dns_<S>_<k>.h5: scene S, k-th initial phase difference of fig2-S.conf.
 es_scene = $(firstword $(subst _, ,$(1)))
@@ -55,18 +64,18 @@ es_run = $(lastword $(subst _, ,$(1)))
 .SECONDEXPANSION:
 $(DATA)/dns_%.h5: $(ES_BIN)/dns $(DATA)/prc.h5 $(PARAMS)/paper.conf \
                   $(PARAMS)/fig2-$$(call es_scene,$$*).conf
-	$(Q)$(ES_BIN)/dns $(PAPER) -i $(DATA)/prc.h5 --scene $(call es_scene,$*) \
+	$(Q)$(ES_BIN)/dns $(PAPER_CYCLE) -i $(DATA)/prc.h5 --scene $(call es_scene,$*) \
 	  --dt $(call es_conf,fig2-$(call es_scene,$*),dt) \
 	  --tmax $(call es_conf,fig2-$(call es_scene,$*),tmax) \
 	  --dphi0 $(word $(call es_run,$*),$(call es_dphi0,$(call es_scene,$*))) -o $@ >/dev/null
 
 $(DATA)/statemap_%.h5: $(ES_BIN)/statemap $(DATA)/prc.h5 $(PARAMS)/paper.conf $(PARAMS)/fig3.conf
-	$(Q)$(ES_BIN)/statemap $(PAPER) -i $(DATA)/prc.h5 --d-over-l $* \
+	$(Q)$(ES_BIN)/statemap $(PAPER_CYCLE) -i $(DATA)/prc.h5 --d-over-l $* \
 	  --n-theta1 $(call es_conf,fig3,n-theta1) --n-theta2 $(call es_conf,fig3,n-theta2) \
 	  -o $@ >/dev/null
 
 $(DATA)/decay.h5: $(ES_BIN)/decay $(DATA)/prc.h5 $(PARAMS)/paper.conf $(PARAMS)/fig4.conf
-	$(Q)$(ES_BIN)/decay $(PAPER) -i $(DATA)/prc.h5 $(call es_conf_args,fig4) -o $@ >/dev/null
+	$(Q)$(ES_BIN)/decay $(PAPER_CYCLE) -i $(DATA)/prc.h5 --params $(PARAMS)/fig4.conf -o $@ >/dev/null
 
 # ---- text columns for gnuplot ------------------------------------------------------
 # Written to a temporary file and renamed by h5cols -o, like the stages'
@@ -102,7 +111,7 @@ es_gnuplot = mkdir -p $(FIGDIR) && trap 'rm -f $@.tmp.$$$$' INT TERM HUP && \
 
 $(FIGDIR)/fig1.pdf $(FIGDIR)/fig1.png: $(FIGDIR)/fig1.%: $(ES_BIN)/fig1 $(PARAMS)/paper.conf \
                                       $(PARAMS)/fig1.conf
-	$(Q)mkdir -p $(FIGDIR) && $(ES_BIN)/fig1 $(PAPER) $(call es_conf_args,fig1) -o $@
+	$(Q)mkdir -p $(FIGDIR) && $(ES_BIN)/fig1 $(PAPER) --params $(PARAMS)/fig1.conf -o $@
 
 FIG2_IN := $(foreach s,$(SCENES),$(DATA)/gamma_$(s).txt $(DATA)/stable_$(s).txt \
              $(DATA)/unstable_$(s).txt) \

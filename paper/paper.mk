@@ -8,18 +8,13 @@
 CLAIMS_DATA   := $(DATA)/claims
 CLAIMS_LEDGER := paper/claims.conf
 CLAIMS_PARAMS := paper/params
-# key = value file of paper/params/ as --key=value options
-es_pconf_args = $(shell sed -e 's/[[:space:]]*$(es_hash).*//' -e '/^[[:space:]]*$$/d' \
-  -e 's/^[[:space:]]*\([^=[:space:]]*\)[[:space:]]*=[[:space:]]*\(.*\)$$/--\1=\2/' \
-  $(CLAIMS_PARAMS)/$(1).conf)
-
 # ---- extra runs of the ledger (what the paper leaves ambiguous) ---------------------
 # Coupling functions in the frozen geometry and on the self-response cycle.
 $(CLAIMS_DATA)/gamma_%_frozen.h5: $(ES_BIN)/gamma $(DATA)/prc.h5 $(PARAMS)/paper.conf
-	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/gamma $(PAPER) -i $(DATA)/prc.h5 --scene $* \
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/gamma $(PAPER_CYCLE) -i $(DATA)/prc.h5 --scene $* \
 	  --geometry frozen -o $@ >/dev/null
 $(CLAIMS_DATA)/gamma_%_self.h5: $(ES_BIN)/gamma $(DATA)/prc.h5 $(PARAMS)/paper.conf
-	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/gamma $(PAPER) -i $(DATA)/prc.h5 --scene $* \
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/gamma $(PAPER_CYCLE) -i $(DATA)/prc.h5 --scene $* \
 	  --cycle self -o $@ >/dev/null
 # One direct simulation per scene (the first Δφ0 of fig2-<S>.conf, same dt
 # and duration as Fig. 2) in the frozen geometry and with the phase model on
@@ -28,27 +23,27 @@ es_dns_args = --scene $(1) --dt $(call es_conf,fig2-$(1),dt) --tmax $(call es_co
   --dphi0 $(firstword $(call es_dphi0,$(1)))
 $(CLAIMS_DATA)/dns_%_frozen.h5: $(ES_BIN)/dns $(DATA)/prc.h5 $(PARAMS)/paper.conf \
                                 $(PARAMS)/fig2-$$*.conf
-	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/dns $(PAPER) -i $(DATA)/prc.h5 \
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/dns $(PAPER_CYCLE) -i $(DATA)/prc.h5 \
 	  $(call es_dns_args,$*) --geometry frozen -o $@ >/dev/null
 $(CLAIMS_DATA)/dns_%_self.h5: $(ES_BIN)/dns $(DATA)/prc.h5 $(PARAMS)/paper.conf \
                               $(PARAMS)/fig2-$$*.conf
-	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/dns $(PAPER) -i $(DATA)/prc.h5 \
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/dns $(PAPER_CYCLE) -i $(DATA)/prc.h5 \
 	  $(call es_dns_args,$*) --cycle self -o $@ >/dev/null
 # State maps of Fig. 3 in the frozen geometry.
 $(CLAIMS_DATA)/statemap_%_frozen.h5: $(ES_BIN)/statemap $(DATA)/prc.h5 $(PARAMS)/paper.conf \
                                      $(PARAMS)/fig3.conf
-	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/statemap $(PAPER) -i $(DATA)/prc.h5 --d-over-l $* \
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/statemap $(PAPER_CYCLE) -i $(DATA)/prc.h5 --d-over-l $* \
 	  --n-theta1 $(call es_conf,fig3,n-theta1) --n-theta2 $(call es_conf,fig3,n-theta2) \
 	  --geometry frozen -o $@ >/dev/null
 # Fig. 4's sweep in the frozen geometry, and a sweep far beyond it.
 $(CLAIMS_DATA)/decay_frozen.h5: $(ES_BIN)/decay $(DATA)/prc.h5 $(PARAMS)/paper.conf \
                                 $(PARAMS)/fig4.conf
-	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/decay $(PAPER) -i $(DATA)/prc.h5 \
-	  $(call es_conf_args,fig4) --geometry frozen -o $@ >/dev/null
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/decay $(PAPER_CYCLE) -i $(DATA)/prc.h5 \
+	  --params $(PARAMS)/fig4.conf --geometry frozen -o $@ >/dev/null
 $(CLAIMS_DATA)/decay_far.h5: $(ES_BIN)/decay $(DATA)/prc.h5 $(PARAMS)/paper.conf \
                              $(CLAIMS_PARAMS)/decay-far.conf
-	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/decay $(PAPER) -i $(DATA)/prc.h5 \
-	  $(call es_pconf_args,decay-far) -o $@ >/dev/null
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/decay $(PAPER_CYCLE) -i $(DATA)/prc.h5 \
+	  --params $(CLAIMS_PARAMS)/decay-far.conf -o $@ >/dev/null
 
 CLAIMS_H5 := $(foreach s,$(SCENES),$(foreach v,frozen self,$(CLAIMS_DATA)/gamma_$(s)_$(v).h5 \
                $(CLAIMS_DATA)/dns_$(s)_$(v).h5)) \

@@ -51,6 +51,18 @@ es_status es_resolution_cycle_error(const es_limitcycle *lc, const es_prc *z, do
   return ES_OK;
 }
 
+/* The factor (a power of 2, 2 to 8) by which n grows: in the geometric
+ * regime est(n') = est(n)^(n'/n), so n' = n log(acc)/log(est) would do;
+ * rounded up to a power of 2 and capped at 8 because before that regime
+ * (est near 1) the extrapolation means nothing. */
+static int next_factor(double est, double accuracy) {
+  if (!(est > 0 && est < 1)) return 2;
+  double want = log(accuracy) / log(est);
+  int f = 2;
+  while (f < 8 && f < want) f *= 2;
+  return f;
+}
+
 es_status es_resolution_choose_cycle(double mu, int n0, double rtol, double accuracy,
                                      int want_z, es_limitcycle *lc, es_prc *z, double *est,
                                      es_err *err) {
@@ -58,7 +70,7 @@ es_status es_resolution_choose_cycle(double mu, int n0, double rtol, double accu
   memset(lc, 0, sizeof *lc);
   if (z) memset(z, 0, sizeof *z);
   if (want_z && !z) return es_err_set(err, ES_EINVAL, fn, "no place for Z");
-  for (int n = n0;; n *= 2) {
+  for (int n = n0;; n *= next_factor(*est, accuracy)) {
     es_status s = es_limitcycle_compute(lc, mu, n, rtol, NULL, NULL, err);
     if (s == ES_OK && want_z) s = es_prc_adjoint(lc, rtol, z, err);
     if (s == ES_OK) s = es_resolution_cycle_error(lc, want_z ? z : NULL, est, err);
@@ -68,6 +80,7 @@ es_status es_resolution_choose_cycle(double mu, int n0, double rtol, double accu
       return es_err_chain(err, fn);
     }
     if (*est <= accuracy || 2 * n > ES_RESOLUTION_MAX_N) return ES_OK;
+    while (n * next_factor(*est, accuracy) > ES_RESOLUTION_MAX_N) *est = sqrt(*est);
     es_limitcycle_free(lc);
     if (want_z) es_prc_free(z);
   }

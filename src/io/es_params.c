@@ -79,7 +79,7 @@ static const key_def keys[] = {
     {"strict", 0, K_FLAG, F(strict), 0, "", "an explicit -n or --cheb estimated too coarse for --accuracy is an error"},
     {"input", 'i', K_TEXT, TXT(input), "", "input HDF5 file"},
     {"output", 'o', K_TEXT, TXT(output), "", "output HDF5 file"},
-    {"params", 0, K_TEXT, TXT(params_file), "", "parameter file of key = value lines"},
+    {"params", 0, K_TEXT, TXT(params_file), "", "parameter file of key = value lines (up to 4 files, read in order)"},
     {"quiet", 'q', K_FLAG, F(quiet), 0, "", "no progress or notes on stderr"},
     {"help", 'h', K_ACTION, 0, 0, "", "print this help"},
     {"version", 0, K_ACTION, 0, 0, "", "print version and git revision"},
@@ -322,7 +322,8 @@ static char *trim(char *s) {
 }
 
 static es_status read_file(es_params *p, const es_stage *st, const char *path,
-                           int *level, int *scene_level, int *plain, es_err *err) {
+                           int *level, int *scene_level, int *plain, int *seen,
+                           const char **seen_in, es_err *err) {
   const char *fn = "es_params_read_file";
   FILE *f = fopen(path, "r");
   if (!f)
@@ -331,7 +332,7 @@ static es_status read_file(es_params *p, const es_stage *st, const char *path,
   char *line = NULL, unused[1024] = "";
   size_t cap = 0;
   ssize_t len;
-  int lineno = 0, seen[NKEYS] = {0};
+  int lineno = 0;
   es_status s = ES_OK;
   while (s == ES_OK && (len = getline(&line, &cap, f)) >= 0) {
     lineno++;
@@ -370,11 +371,16 @@ static es_status read_file(es_params *p, const es_stage *st, const char *path,
       break;
     }
     if (seen[i]) {
-      s = es_err_set(err, ES_EINVAL, fn, "%s:%d: key '%s' given twice (first on line %d)",
-                     path, lineno, key, seen[i]);
+      if (seen_in[i] == path)
+        s = es_err_set(err, ES_EINVAL, fn, "%s:%d: key '%s' given twice (first on line %d)",
+                       path, lineno, key, seen[i]);
+      else
+        s = es_err_set(err, ES_EINVAL, fn, "%s:%d: key '%s' is also given in %s (line %d); "
+                       "give it in one file", path, lineno, key, seen_in[i], seen[i]);
       break;
     }
     seen[i] = lineno;
+    seen_in[i] = path;
     if ((s = set_index(p, i, val, err)) != ES_OK) {
       char where[ES_PATH_LEN + 32];
       snprintf(where, sizeof where, "%s:%d", path, lineno);
@@ -525,7 +531,8 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
     }
     /* a repeated value would silently replace the first (a repeated key in a
      * parameter file is refused too); a repeated flag changes nothing */
-    if (given[i] && keys[i].kind != K_FLAG && keys[i].kind != K_ACTION) {
+    int more = !strcmp(keys[i].name, "params") && given[i]; /* a further --params file */
+    if (given[i] && !more && keys[i].kind != K_FLAG && keys[i].kind != K_ACTION) {
       char name[48];
       if (keys[i].shortopt) snprintf(name, sizeof name, "-%c/--%s", keys[i].shortopt, keys[i].name);
       else snprintf(name, sizeof name, "--%s", keys[i].name);
@@ -533,8 +540,10 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
                      name, given_val[i] ? given_val[i] : "", optarg ? optarg : "");
       break;
     }
-    given[i] = at + 1;
-    given_val[i] = optarg;
+    if (!given[i]) {
+      given[i] = at + 1;
+      given_val[i] = optarg;
+    }
     if (!strcmp(keys[i].name, "help")) {
       print_help(st);
       *done = 1;
@@ -546,7 +555,14 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
         s = es_err_set(err, ES_EINVAL, fn, "--params: empty value, expected a file name");
       else if (strlen(optarg) >= sizeof p->params_file)
         s = es_err_set(err, ES_EINVAL, fn, "--params: path too long");
-      else strcpy(p->params_file, optarg);
+      else if (!more) strcpy(p->params_file, optarg);
+      else {
+        int f = 0;
+        while (f < ES_PARAMS_MAX_FILES - 1 && p->params_more[f][0]) f++;
+        if (f == ES_PARAMS_MAX_FILES - 1)
+          s = es_err_set(err, ES_EINVAL, fn, "--params: at most %d files", ES_PARAMS_MAX_FILES);
+        else strcpy(p->params_more[f], optarg);
+      }
     } else {
       if (keys[i].kind == K_FLAG && !strcmp(keys[i].name, "quiet")) p->quiet = 1;
       idx[nset] = i;
@@ -558,8 +574,12 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
 
   int level[NKEYS] = {0}, scene_level = -1;
   int plain[NKEYS] = {0}; /* an angle given without the deg suffix */
+  int seen[NKEYS] = {0};
+  const char *seen_in[NKEYS] = {0};
   if (s == ES_OK && !*done && p->params_file[0])
-    s = read_file(p, st, p->params_file, level, &scene_level, plain, err);
+    s = read_file(p, st, p->params_file, level, &scene_level, plain, seen, seen_in, err);
+  for (int f = 0; s == ES_OK && !*done && f < ES_PARAMS_MAX_FILES - 1 && p->params_more[f][0]; f++)
+    s = read_file(p, st, p->params_more[f], level, &scene_level, plain, seen, seen_in, err);
   for (int k = 0; s == ES_OK && !*done && k < nset; k++) {
     s = set_index(p, idx[k], val[k], err);
     level[idx[k]] = LV_CLI;

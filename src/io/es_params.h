@@ -17,6 +17,9 @@
 #define ES_PARAMS_FAR_LIMIT 1e50
 /* Room for the level of every key (es_params.c checks it). */
 #define ES_PARAMS_MAX_KEYS 64
+/* --params may be given this often (files read in order; a key may appear
+ * in only one of them). */
+#define ES_PARAMS_MAX_FILES 4
 
 typedef struct {
   /* physical */
@@ -54,7 +57,8 @@ typedef struct {
   /* files and behaviour */
   char input[ES_PATH_LEN];
   char output[ES_PATH_LEN];
-  char params_file[ES_PATH_LEN];
+  char params_file[ES_PATH_LEN]; /* the first --params file */
+  char params_more[ES_PARAMS_MAX_FILES - 1][ES_PATH_LEN]; /* further ones, in order */
   int quiet;
   /* resolution */
   double accuracy;          /* requested relative error of dGamma and the roots */

@@ -101,6 +101,14 @@ static es_status too_coarse(es_stage_run *r, const char *what, double est) {
 /* A value of the input that a parameter file or the command line contradicts. */
 static es_status conflict(es_stage_run *r, const char *key, double mine, double file) {
   int lv = es_params_given(&r->p, key);
+  /* --accuracy given but not -n (as data/params/cycle.conf does): the grid
+   * is the one the estimate chooses, never below the default, so a coarser
+   * input was not made with these parameters */
+  if (lv <= 0 && !strcmp(key, "n") && file < mine && es_params_given(&r->p, "accuracy") > 0)
+    return es_err_set(&r->err, ES_EINVAL, r->stage->prog,
+                      "the input '%s' has n = %.17g phase points, fewer than the grid n = %.17g "
+                      "the estimate starts from (--accuracy given, -n not); recompute the input or give -n",
+                      r->p.input, file, mine);
   if (lv <= 0 || mine == file) return ES_OK;
   return es_err_set(&r->err, ES_EINVAL, r->stage->prog,
                     "%s%s = %.17g (from %s) conflicts with %s = %.17g of the input '%s', whose "
