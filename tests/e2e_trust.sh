@@ -88,10 +88,9 @@ refuse "--theta1 has no effect on statemap" -- bin/statemap --theta1 1
 refuse "--mu has no effect on greens" -- bin/greens --mu 2
 refuse "--theta1 has no effect on decay" -- bin/decay --theta1 1
 refuse "--theta1 has no effect on limitcycle" -- bin/limitcycle --theta1 1
-bin/limitcycle -q -n 128 -o "$tmp/lc128.h5" > /dev/null
-bin/prc -q -n 128 -i "$tmp/lc128.h5" -o "$tmp/prc128.h5" > /dev/null
-bin/gamma -q -i "$tmp/prc128.h5" -n 128 -o "$tmp/g.h5" > /dev/null &&
-  [ "$(h5dump -a /parameters/n "$tmp/g.h5" | sed -n 's/^ *(0): //p')" = 128 ] &&
+bin/prc -q -i "$tmp/lc64.h5" -o "$tmp/prc64.h5" > /dev/null
+bin/gamma -q -i "$tmp/prc64.h5" -o "$tmp/g.h5" > /dev/null &&
+  [ "$(h5dump -a /parameters/n "$tmp/g.h5" | sed -n 's/^ *(0): //p')" = 64 ] &&
   ok "gamma -i records the input's n in /parameters" || nok "gamma -i: /parameters/n not the input's"
 
 # ---- parameter files read by the stages' own parser (as make passes them) --------
