@@ -14,6 +14,8 @@
 #if defined(__has_include)
 #if __has_include("revision.h")
 #include "revision.h"
+#include "es_scene.h"
+#include "es_text.h"
 #endif
 #endif
 #ifndef ES_VERSION
@@ -74,6 +76,10 @@ static const key_def keys[] = {
     {"d-min", 0, K_DOUBLE, F(d_min), 0, "um", "smallest distance"},
     {"d-max", 0, K_DOUBLE, F(d_max), 0, "um", "largest distance"},
     {"n-d", 0, K_INT, F(n_d), 0, "1", "number of log-spaced distances"},
+    {"D", 0, K_DOUBLE, F(noise_D), 0, "1/omega", "noise intensity on each cell's velocity equation (or --beat-cv)"},
+    {"beat-cv", 0, K_DOUBLE, F(beat_cv), 0, "1", "free cell's beat-interval CV, converted to --D by the phase diffusion"},
+    {"realisations", 0, K_INT, F(realisations), 0, "1", "Langevin realisations (at least 2)"},
+    {"seed", 0, K_INT, F(seed), 0, "1", "random seed of the Langevin streams (>= 0)"},
     {"at", 0, K_XY, F(at_x), 0, "um", "evaluation point X,Y"},
     {"accuracy", 0, K_DOUBLE, F(accuracy), 0, "1", "relative error asked of dGamma and the roots: chooses -n and --cheb unless given"},
     {"strict", 0, K_FLAG, F(strict), 0, "", "an explicit -n or --cheb estimated too coarse for --accuracy is an error"},
@@ -120,6 +126,10 @@ void es_params_default(es_params *p) {
   p->d_max = 120.0;
   p->n_d = 33;
   p->accuracy = 1e-8;
+  p->noise_D = NAN;
+  p->beat_cv = NAN;
+  p->realisations = 16;
+  p->seed = 1;
 }
 
 double es_params_stiffness(const es_params *p) {
@@ -314,12 +324,6 @@ es_status es_params_set(es_params *p, const char *key, const char *value, es_err
 /* Precedence levels: defaults < scene/file < command line. */
 enum { LV_DEFAULT = 0, LV_FILE = 1, LV_CLI = 2 };
 
-static char *trim(char *s) {
-  while (isspace((unsigned char)*s)) s++;
-  char *e = s + strlen(s);
-  while (e > s && isspace((unsigned char)e[-1])) *--e = '\0';
-  return s;
-}
 
 static es_status read_file(es_params *p, const es_stage *st, const char *path,
                            int *level, int *scene_level, int *plain, int *seen,
@@ -355,7 +359,7 @@ static es_status read_file(es_params *p, const es_stage *st, const char *path,
     }
     char *hash = strchr(line, '#');
     if (hash) *hash = '\0';
-    char *t = trim(line);
+    char *t = es_text_trim(line);
     if (!*t) continue;
     char *eq = strchr(t, '=');
     if (!eq) {
@@ -364,7 +368,7 @@ static es_status read_file(es_params *p, const es_stage *st, const char *path,
       break;
     }
     *eq = '\0';
-    char *key = trim(t), *val = trim(eq + 1);
+    char *key = es_text_trim(t), *val = es_text_trim(eq + 1);
     int i = key_index(key);
     if (i < 0 || keys[i].kind == K_ACTION || key_equal(key, "params")) {
       s = es_err_set(err, ES_EINVAL, fn, "%s:%d: unknown key '%s'", path, lineno, key);
@@ -438,7 +442,7 @@ static void print_help(const es_stage *st) {
     }
     printf("  %-22s %s", opt, help);
     if (*k->unit && strcmp(k->unit, "1")) printf(" [%s]", k->unit);
-    if (*def && !strcmp(k->name, "d-over-l")) printf(" (default: unset)");
+    if (*def && (!strcmp(k->name, "d-over-l") || !strcmp(def, "nan"))) printf(" (default: unset)");
     else if (*def) printf(" (default: %s)", def);
     printf("\n");
   }
@@ -448,8 +452,6 @@ static void print_help(const es_stage *st) {
          "2 bad input, 1 runtime failure.\n");
 }
 
-static const struct { char name; double theta1, theta2, d_over_l; } scenes[] = {
-    {'A', M_PI / 2, M_PI / 2, 2.0}, {'B', 0.0, 0.0, 2.5}, {'C', M_PI / 2, 0.0, 2.0}};
 
 es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char **argv,
                               int *done, es_err *err) {
@@ -593,14 +595,12 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
 
   int id = key_index("d"), idl = key_index("d-over-l");
   if (p->scene) {
-    for (size_t k = 0; k < sizeof scenes / sizeof scenes[0]; k++) {
-      if (scenes[k].name != p->scene) continue;
-      if (level[key_index("theta1")] < scene_level) p->theta1 = scenes[k].theta1;
-      if (level[key_index("theta2")] < scene_level) p->theta2 = scenes[k].theta2;
-      if (level[id] < scene_level && level[idl] < scene_level) {
-        p->d_over_l = scenes[k].d_over_l;
-        level[idl] = scene_level;
-      }
+    const es_scene *sc = es_scene_find(p->scene); /* validated when it was set */
+    if (sc && level[key_index("theta1")] < scene_level) p->theta1 = sc->theta1;
+    if (sc && level[key_index("theta2")] < scene_level) p->theta2 = sc->theta2;
+    if (sc && level[id] < scene_level && level[idl] < scene_level) {
+      p->d_over_l = sc->d_over_l;
+      level[idl] = scene_level;
     }
   }
   if (level[id] > LV_DEFAULT && level[id] == level[idl])
@@ -734,6 +734,14 @@ es_status es_params_validate(const es_params *p, es_err *err) {
   CHECK(span / (p->n_d - 1) >= 1e-6,
         "--n-d: %d distances on [%g, %g] are closer than a factor 1 + 1e-6 apart: the local "
         "slopes would be noise", p->n_d, p->d_min, p->d_max);
+  CHECK(isnan(p->noise_D) || p->noise_D >= 0, "--D: noise intensity %g must not be negative",
+        p->noise_D);
+  CHECK(isnan(p->beat_cv) || (p->beat_cv >= 0 && p->beat_cv <= 0.5),
+        "--beat-cv: %g must lie in [0, 0.5]", p->beat_cv);
+  CHECK(!(!isnan(p->noise_D) && !isnan(p->beat_cv)), "give --D or --beat-cv, not both");
+  CHECK(p->realisations >= 2 && p->realisations <= 1000000,
+        "--realisations: %d must lie in [2, 1000000]", p->realisations);
+  CHECK(p->seed >= 0, "--seed: %d must not be negative", p->seed);
   return ES_OK;
 }
 
