@@ -27,7 +27,7 @@ schema_tool=$BUILD/tests/test_h5_schema
 # ---- good outputs of every stage (small grids), the files to protect --------
 g=$tmp/good
 mkdir -p "$g"
-bin/limitcycle -q -n 32 -o "$g/limitcycle.h5" > /dev/null &&
+bin/limitcycle -q -n 64 -o "$g/limitcycle.h5" > /dev/null &&
   bin/prc -q -i "$g/limitcycle.h5" -o "$g/prc.h5" > /dev/null &&
   bin/greens -q -o "$g/greens.h5" > /dev/null &&
   bin/compliance -q -o "$g/compliance.h5" > /dev/null &&
@@ -151,7 +151,7 @@ case_ "-n 12.5" 2 "-n" "not an integer" -- limitcycle -n 12.5
 case_ "--n-theta1 1e99" 2 "--n-theta1" "not an integer" -- statemap -i "$p" --n-theta1 1e99
 case_ "--n-d 99999999999" 2 "--n-d" "out of range" -- decay -i "$p" --n-d 99999999999
 case_ "--d 0x32 (hexadecimal)" 2 "--d" "decimal" -- compliance --d 0x32
-case_ "--l infinity" 2 "--l" "finite" -- greens --l infinity
+case_ "--sigma infinity" 2 "--sigma" "finite" -- greens --sigma infinity
 case_ "--coupling-scale 1e-310 (subnormal)" 2 "--coupling-scale" "subnormal" -- gamma -i "$p" --coupling-scale 1e-310
 case_ "--coupling-scale 0" 2 "--coupling-scale: 0 means no coupling" -- gamma -i "$p" --coupling-scale 0
 # ---- lengths, ranges ------------------------------------------------------------
@@ -218,7 +218,7 @@ case_ "params: an action as key" 2 "$tmp/action.conf:1" "'help'" -- decay -i "$p
 case_ "params: nested params key" 2 "$tmp/nested.conf:1" "'params'" -- dns -i "$p" --params "$tmp/nested.conf"
 case_ "params: overflowing number" 2 "$tmp/overflow.conf:1" "--sigma" "finite" -- greens --params "$tmp/overflow.conf"
 case_ "params: a directory" 2 "--params" "$tmp/adir" -- prc --params "$tmp/adir"
-case_ "--params given twice, the first missing" 2 "--params" "$tmp/none.conf" "given twice" -- prc --params "$tmp/none.conf" --params "$tmp/dup.conf"
+case_ "--params twice, the first missing" 2 "--params" "$tmp/none.conf" "cannot open" -- prc --params "$tmp/none.conf" --params "$tmp/dup.conf"
 case_ "--params empty" 2 "--params" "empty" -- limitcycle --params ""
 case_ "params: a NUL byte" 2 "$tmp/nul.conf:2" "NUL byte" -- limitcycle --params "$tmp/nul.conf"
 case_ "params: a UTF-8 byte-order mark" 2 "$tmp/bom.conf:1" "byte-order mark" -- limitcycle --params "$tmp/bom.conf"

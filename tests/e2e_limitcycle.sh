@@ -15,7 +15,8 @@ if "$prog" -q -o "$tmp/lc.h5" > "$tmp/out" 2> "$tmp/err"; then ok "runs with def
 check "T0 matches the van der Pol period 6.66328685932313" near "$(val T0 "$tmp/out")" 6.6632868593231301897 1e-11
 check "x_max = 1.2544168353076" near "$(val x_max "$tmp/out")" 1.2544168353076 1e-10
 check "floquet_exponent = -1.059376994841855" near "$(val floquet_exponent "$tmp/out")" -1.059376994841855 1e-8
-check "stdout has exactly the three result lines" [ "$(grep -c ' = ' "$tmp/out")" -eq 3 ]
+check "stdout has exactly the five result lines (with n_used, resolution_error)" [ "$(grep -c ' = ' "$tmp/out")" -eq 5 ]
+check "n_used = 128 at mu = 1 (the estimate keeps the default)" [ "$(val n_used "$tmp/out")" = 128 ]
 check "-q keeps stderr empty" [ ! -s "$tmp/err" ]
 h5dump -H "$tmp/lc.h5" > "$tmp/head" 2>&1
 for d in phase x y; do

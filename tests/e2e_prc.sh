@@ -20,7 +20,7 @@ om=$(val Omega0 "$tmp/out")
 check "Omega0 = 2 pi/T0" near "$om" "$(awk 'BEGIN { printf "%.17g", 2 * 3.141592653589793 / 6.6632868593231301897 }')" 1e-11
 check "normalization_residual <= 1e-10" below "$(val normalization_residual "$tmp/out")" 1e-10
 check "Zy0 = -Omega0/x_max" near "$(val Zy0 "$tmp/out")" "$(awk -v o="$om" -v x="$xmax" 'BEGIN { printf "%.17g", -o / x }')" 1e-10
-check "stdout has exactly the three result lines" [ "$(grep -c ' = ' "$tmp/out")" -eq 3 ]
+check "stdout has exactly the five result lines (with n_used, resolution_error)" [ "$(grep -c ' = ' "$tmp/out")" -eq 5 ]
 h5dump -H "$tmp/prc.h5" > "$tmp/head" 2>&1
 for d in phase x y Zx Zy; do check "dataset /$d" grep -q "DATASET \"$d\"" "$tmp/head"; done
 check "datasets are vectors of n = 128" [ "$(grep -c 'SIMPLE { ( 128 )' "$tmp/head")" -eq 5 ]
