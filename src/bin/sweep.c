@@ -25,7 +25,7 @@ static const es_stage stage = {
     "theta1, theta2, d, d-over-l, mu, nu, sigma, coupling-scale; angles in rad or with deg), "
     "--dphi0-list A,B,... (dns starts, default -2.5,-1,0.5,2), --tile N (points per tile), "
     "--checkpoint DIR (keep finished tiles; a rerun resumes), --dry-run (cost of the job)",
-    opts, "phase", "phase|dns"};
+    opts, "phase", "phase|dns", NULL};
 
 typedef struct {
   const char *axes[ES_SWEEP_AXES + 1];
