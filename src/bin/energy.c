@@ -23,7 +23,7 @@ static const es_stage stage = {
     "Elastic energy of the substrate against the phase difference (H_X displacement-, H_F "
     "force-controlled), energetic and dynamical states, gradient split of Zy (input: bin/prc "
     "output; without -i the cycle is computed from --mu, -n)",
-    opts, NULL, NULL};
+    opts, NULL, NULL, NULL};
 
 static const char *flow_name(double c) {
   return c > 0 ? "descends H_X" : c < 0 ? "ascends H_X" : "neither";

@@ -28,7 +28,7 @@ static const es_stage stage = {
     "energymu",
     "Energetic (H_X, H_F) against dynamical selection across mu: agreement over the state map "
     "at one distance, multistable cells, projection of Zy on dX0/dpsi, gradient share",
-    opts, NULL, NULL};
+    opts, NULL, NULL, NULL};
 
 enum { C_MU, C_N, C_C, C_COS, C_AX, C_AF, C_AXS, C_AFS, C_MULTI, C_INTER, C_IN, C_ANTI,
        C_GSMED, C_GSA, C_GSB, C_GSC, C_HXIN, C_HFIN, C_WEAK, NCOL };

@@ -16,11 +16,13 @@
 #define NTAB 241
 
 static const char *const opts[] = {"at", "rtol", "quad-check", NULL};
+static const char *const ignores[] = {"l", "mu", "kprime", "d", "d-over-l", "theta1",
+                                      "theta2", "geometry", "scene", NULL};
 static const es_stage stage = {
     "greens",
     "Gaussian-smoothed surface Green tensor K = G*S (closed form): K at --at X,Y, "
     "and with -o a radial table with the point tensor G (--quad-check: checked against quadrature)",
-    opts, NULL, NULL};
+    opts, NULL, NULL, ignores};
 
 static es_status write_table(es_h5 *h, const es_elastic *m, double rtol, int check,
                              double *maxerr, es_err *err) {

@@ -27,7 +27,7 @@ static const es_stage stage = {
     "Synchronisation through noise: R, <cos dphi>, slip rate and P(dphi) of a noisy pair "
     "(phase model, or a Langevin ensemble of the full model; input: bin/prc output; without "
     "-i the cycle is computed)",
-    opts, "phase", "phase|langevin|free"};
+    opts, "phase", "phase|langevin|free", NULL};
 
 #define NBINS 64
 #define R_HALF 0.5

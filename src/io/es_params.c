@@ -85,14 +85,17 @@ static const key_def keys[] = {
     {"n-mu", 0, K_INT, F(n_mu), 0, "1", "number of log-spaced values of mu"},
     {"at", 0, K_XY, F(at_x), 0, "um", "evaluation point X,Y"},
     {"quad-check", 0, K_FLAG, F(quad_check), 0, "", "check the -o table against adaptive quadrature (~1 s)"},
+    {"accuracy", 0, K_DOUBLE, F(accuracy), 0, "1", "relative error asked of dGamma and the roots: chooses -n and --cheb unless given"},
+    {"strict", 0, K_FLAG, F(strict), 0, "", "an explicit -n or --cheb estimated too coarse for --accuracy is an error"},
     {"input", 'i', K_TEXT, TXT(input), "", "input HDF5 file"},
     {"output", 'o', K_TEXT, TXT(output), "", "output HDF5 file"},
-    {"params", 0, K_TEXT, TXT(params_file), "", "parameter file of key = value lines"},
+    {"params", 0, K_TEXT, TXT(params_file), "", "parameter file of key = value lines (up to 4 files, read in order)"},
     {"quiet", 'q', K_FLAG, F(quiet), 0, "", "no progress or notes on stderr"},
     {"help", 'h', K_ACTION, 0, 0, "", "print this help"},
     {"version", 0, K_ACTION, 0, 0, "", "print version and git revision"},
 };
 #define NKEYS ((int)(sizeof keys / sizeof keys[0]))
+_Static_assert(sizeof keys / sizeof keys[0] <= ES_PARAMS_MAX_KEYS, "raise ES_PARAMS_MAX_KEYS");
 
 static const char *const common_keys[] = {
     "l", "sigma", "E", "nu", "mu", "kprime", "d", "d-over-l", "theta1",
@@ -126,6 +129,7 @@ void es_params_default(es_params *p) {
   p->d_min = 40.0;
   p->d_max = 120.0;
   p->n_d = 33;
+  p->accuracy = 1e-8;
   p->noise_D = NAN;
   p->beat_cv = NAN;
   p->realisations = 16;
@@ -154,7 +158,26 @@ static int key_index(const char *name) {
   return -1;
 }
 
+int es_params_given(const es_params *p, const char *key) {
+  int i = key_index(key);
+  return i < 0 ? -1 : p->level[i];
+}
+
+void es_params_mark(es_params *p, const char *key, int level) {
+  int i = key_index(key);
+  if (i >= 0) p->level[i] = (signed char)level;
+}
+
+
+static int stage_ignores(const es_stage *st, const char *name) {
+  if (st && st->ignores)
+    for (const char *const *k = st->ignores; *k; k++)
+      if (key_equal(*k, name)) return 1;
+  return 0;
+}
+
 static int stage_takes(const es_stage *st, const char *name) {
+  if (stage_ignores(st, name)) return 0;
   for (const char *const *k = common_keys; *k; k++)
     if (key_equal(*k, name)) return 1;
   if (st && st->options)
@@ -310,7 +333,8 @@ enum { LV_DEFAULT = 0, LV_FILE = 1, LV_CLI = 2 };
 
 
 static es_status read_file(es_params *p, const es_stage *st, const char *path,
-                           int *level, int *scene_level, int *plain, es_err *err) {
+                           int *level, int *scene_level, int *plain, int *seen,
+                           const char **seen_in, es_err *err) {
   const char *fn = "es_params_read_file";
   FILE *f = fopen(path, "r");
   if (!f)
@@ -319,7 +343,7 @@ static es_status read_file(es_params *p, const es_stage *st, const char *path,
   char *line = NULL, unused[1024] = "";
   size_t cap = 0;
   ssize_t len;
-  int lineno = 0, seen[NKEYS] = {0};
+  int lineno = 0;
   es_status s = ES_OK;
   while (s == ES_OK && (len = getline(&line, &cap, f)) >= 0) {
     lineno++;
@@ -358,11 +382,16 @@ static es_status read_file(es_params *p, const es_stage *st, const char *path,
       break;
     }
     if (seen[i]) {
-      s = es_err_set(err, ES_EINVAL, fn, "%s:%d: key '%s' given twice (first on line %d)",
-                     path, lineno, key, seen[i]);
+      if (seen_in[i] == path)
+        s = es_err_set(err, ES_EINVAL, fn, "%s:%d: key '%s' given twice (first on line %d)",
+                       path, lineno, key, seen[i]);
+      else
+        s = es_err_set(err, ES_EINVAL, fn, "%s:%d: key '%s' is also given in %s (line %d); "
+                       "give it in one file", path, lineno, key, seen_in[i], seen[i]);
       break;
     }
     seen[i] = lineno;
+    seen_in[i] = path;
     if ((s = set_index(p, i, val, err)) != ES_OK) {
       char where[ES_PATH_LEN + 32];
       snprintf(where, sizeof where, "%s:%d", path, lineno);
@@ -372,7 +401,7 @@ static es_status read_file(es_params *p, const es_stage *st, const char *path,
     level[i] = LV_FILE;
     plain[i] = !strstr(val, "deg");
     if (keys[i].kind == K_SCENE) *scene_level = LV_FILE;
-    if (!stage_takes(st, keys[i].name) && strlen(unused) + strlen(key) + 3 < sizeof unused) {
+    if (!stage_takes(st, keys[i].name) && !stage_ignores(st, keys[i].name) && strlen(unused) + strlen(key) + 3 < sizeof unused) {
       if (*unused) strcat(unused, ", ");
       strcat(unused, key);
     }
@@ -443,7 +472,8 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
   int nl = 0, ns = 0;
   shortopts[ns++] = ':';
   for (int i = 0; i < NKEYS; i++) {
-    if (!stage_takes(st, keys[i].name)) continue;
+    /* ignored keys are parsed so that they can be refused by name */
+    if (!stage_takes(st, keys[i].name) && !stage_ignores(st, keys[i].name)) continue;
     int arg = keys[i].kind == K_FLAG || keys[i].kind == K_ACTION ? no_argument : required_argument;
     longopts[nl++] = (struct option){keys[i].name, arg, NULL, 1000 + i};
     if (keys[i].shortopt) {
@@ -478,6 +508,12 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
        * a parameter file does not, so the command line does not either */
       const char *tok = argv[at] + 2;
       size_t len = strcspn(tok, "=");
+      if (len == strlen(keys[i].name) && !strncmp(tok, keys[i].name, len) &&
+          stage_ignores(st, keys[i].name)) {
+        s = es_err_set(err, ES_EINVAL, fn, "--%s has no effect on %s (it does not use it)",
+                       keys[i].name, st->prog);
+        break;
+      }
       if (len != strlen(keys[i].name) || strncmp(tok, keys[i].name, len)) {
         s = es_err_set(err, ES_EINVAL, fn,
                        "option '--%.*s' is not known: options are not abbreviated (did you mean '--%s'?)",
@@ -504,7 +540,8 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
     }
     /* a repeated value would silently replace the first (a repeated key in a
      * parameter file is refused too); a repeated flag changes nothing */
-    if (given[i] && keys[i].kind != K_FLAG && keys[i].kind != K_ACTION) {
+    int more = !strcmp(keys[i].name, "params") && given[i]; /* a further --params file */
+    if (given[i] && !more && keys[i].kind != K_FLAG && keys[i].kind != K_ACTION) {
       char name[48];
       if (keys[i].shortopt) snprintf(name, sizeof name, "-%c/--%s", keys[i].shortopt, keys[i].name);
       else snprintf(name, sizeof name, "--%s", keys[i].name);
@@ -512,8 +549,10 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
                      name, given_val[i] ? given_val[i] : "", optarg ? optarg : "");
       break;
     }
-    given[i] = at + 1;
-    given_val[i] = optarg;
+    if (!given[i]) {
+      given[i] = at + 1;
+      given_val[i] = optarg;
+    }
     if (!strcmp(keys[i].name, "help")) {
       print_help(st);
       *done = 1;
@@ -525,7 +564,14 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
         s = es_err_set(err, ES_EINVAL, fn, "--params: empty value, expected a file name");
       else if (strlen(optarg) >= sizeof p->params_file)
         s = es_err_set(err, ES_EINVAL, fn, "--params: path too long");
-      else strcpy(p->params_file, optarg);
+      else if (!more) strcpy(p->params_file, optarg);
+      else {
+        int f = 0;
+        while (f < ES_PARAMS_MAX_FILES - 1 && p->params_more[f][0]) f++;
+        if (f == ES_PARAMS_MAX_FILES - 1)
+          s = es_err_set(err, ES_EINVAL, fn, "--params: at most %d files", ES_PARAMS_MAX_FILES);
+        else strcpy(p->params_more[f], optarg);
+      }
     } else {
       if (keys[i].kind == K_FLAG && !strcmp(keys[i].name, "quiet")) p->quiet = 1;
       idx[nset] = i;
@@ -537,8 +583,12 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
 
   int level[NKEYS] = {0}, scene_level = -1;
   int plain[NKEYS] = {0}; /* an angle given without the deg suffix */
+  int seen[NKEYS] = {0};
+  const char *seen_in[NKEYS] = {0};
   if (s == ES_OK && !*done && p->params_file[0])
-    s = read_file(p, st, p->params_file, level, &scene_level, plain, err);
+    s = read_file(p, st, p->params_file, level, &scene_level, plain, seen, seen_in, err);
+  for (int f = 0; s == ES_OK && !*done && f < ES_PARAMS_MAX_FILES - 1 && p->params_more[f][0]; f++)
+    s = read_file(p, st, p->params_more[f], level, &scene_level, plain, seen, seen_in, err);
   for (int k = 0; s == ES_OK && !*done && k < nset; k++) {
     s = set_index(p, idx[k], val[k], err);
     level[idx[k]] = LV_CLI;
@@ -547,6 +597,7 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
   }
   free(idx);
   free(val);
+  for (int k = 0; k < NKEYS; k++) p->level[k] = (signed char)level[k];
   if (s != ES_OK || *done) return s;
 
   int id = key_index("d"), idl = key_index("d-over-l");
@@ -653,6 +704,8 @@ es_status es_params_validate(const es_params *p, es_err *err) {
   CHECK(!p->model[0] || !strcmp(p->model, "auto") || !strcmp(p->model, "far-field") ||
             !strcmp(p->model, "frozen") || !strcmp(p->model, "dynamic"),
         "--model: '%s' is not one of auto, far-field, frozen, dynamic", p->model);
+  CHECK(p->accuracy >= 1e-14 && p->accuracy < 1, "--accuracy: %g must lie in [1e-14, 1)",
+        p->accuracy);
   CHECK(p->tolerance > 0 && p->tolerance < 1, "--tolerance: %g must lie in (0, 1)", p->tolerance);
   CHECK(p->n >= 8, "-n/--n: %d phase points are too few (need at least 8)", p->n);
   /* the cycle (phase, x, y) and Z (Zx, Zy) alone take 5 doubles a point */
