@@ -2,7 +2,7 @@
  * the far-field formula and its (l/d)² approach, the far path against an
  * independent quadruple-precision four-term sum (d/l from 5 to 1e7), the
  * continuity of the automatic switch, the inverse and the force split, the
- * paper's self-response coefficient, and timings. */
+ * paper's self-response coefficient, the pole-span factor, and timings. */
 #include <gsl/gsl_errno.h>
 #include <stdlib.h>
 #include <string.h>
@@ -372,6 +372,38 @@ static void test_timing(void **state) {
   assert_true(isfinite(s));
 }
 
+/* Pole span p = 2 (poles at ±(l+X)) is the pair of cell length 2l evaluated
+ * at extension 2X: a_i = (0.5·2)(l + X) and 0.5(2l + 2X) are the same double
+ * (scaling by 2 is exact), so M agrees bit for bit on every path (direct
+ * sum, far field, self part, leading asymptote); p = 2 with X = 0 is l -> 2l.
+ * The overlap check uses the spanned length: scene B's cells (θ = 0, d = 50)
+ * touch at 2σ. */
+static void test_pole_span(void **state) {
+  (void)state;
+  double X[3][2] = {{0, 0}, {1.25, -0.7}, {-1.1, 0.4}};
+  double dl[3] = {2.0, 2.5, 12.0}; /* 12: the far path */
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) {
+      es_pair g2 = paper_pair(0.3 * a + 0.2, 1.1 * b, dl[b]), gl = g2;
+      g2.span = 2.0;
+      gl.l = 2.0 * g2.l;
+      gl.far_switch = g2.far_switch / 2.0; /* the same path at the same d */
+      double M2[4], Ml[4];
+      es_compliance_matrix(&g2, X[a][0], X[a][1], M2);
+      es_compliance_matrix(&gl, 2 * X[a][0], 2 * X[a][1], Ml);
+      for (int i = 0; i < 4; i++) assert_true(M2[i] == Ml[i]);
+      assert_true(es_compliance_cross_asymptotic(&g2, X[a][0], X[a][1]) ==
+                  es_compliance_cross_asymptotic(&gl, 2 * X[a][0], 2 * X[a][1]));
+      assert_true(es_compliance_half_span(&g2, X[a][0]) == g2.l + X[a][0]);
+    }
+  es_pair g = paper_pair(0, 0, 2.5);
+  es_err e;
+  assert_int_equal(es_compliance_check_separation(&g, 0, 0, 50.0, &e), ES_OK);
+  g.span = 2.0;
+  assert_int_equal(es_compliance_check_separation(&g, 0, 0, 50.0, &e), ES_EINVAL);
+  assert_non_null(strstr(e.msg, "cells overlap"));
+}
+
 int main(void) {
   gsl_set_error_handler_off();
   const struct CMUnitTest tests[] = {
@@ -382,6 +414,7 @@ int main(void) {
       cmocka_unit_test(test_far_convergence),     cmocka_unit_test(test_paper_self),
       cmocka_unit_test(test_self_dynamic),        cmocka_unit_test(test_inverse),
       cmocka_unit_test(test_force),               cmocka_unit_test(test_timing),
+      cmocka_unit_test(test_pole_span),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

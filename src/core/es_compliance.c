@@ -1,6 +1,6 @@
 /* es_compliance: compliance matrix of two Gaussian force dipoles (NOTES).
  * M_ij = Σ_{s,t} s t e_i·K(r_i^s - r_j^t)·e_j with r_i^± = r_ic ± a_i e_i,
- * a_i = (l + X_i)/2, r_2c - r_1c = D = (d, 0). */
+ * a_i = p (l + X_i)/2, r_2c - r_1c = D = (d, 0). */
 #include "es_compliance.h"
 
 #include <float.h>
@@ -21,7 +21,13 @@ void es_compliance_pair_init(es_pair *g, const es_elastic *medium, double l, dou
   g->medium = *medium;
   g->l = l;
   g->far_switch = far_switch;
+  g->span = 1.0;
   es_compliance_pair_set(g, theta1, theta2, d);
+}
+
+double es_compliance_half_span(const es_pair *g, double X) {
+  /* (0.5 p)(l + X): with p = 1 bit for bit the paper's (l + X)/2 */
+  return 0.5 * g->span * (g->l + X);
 }
 
 double es_compliance_stiffness(double sigma, double kprime) {
@@ -55,7 +61,7 @@ static double segment_distance(const double a0[2], const double a1[2], const dou
 
 es_status es_compliance_check_separation(const es_pair *g, double theta1, double theta2,
                                          double d, es_err *err) {
-  double h = g->l / 2;
+  double h = es_compliance_half_span(g, 0.0);
   double a0[2] = {-h * cos(theta1), -h * sin(theta1)}, a1[2] = {h * cos(theta1), h * sin(theta1)};
   double b0[2] = {d - h * cos(theta2), -h * sin(theta2)}, b1[2] = {d + h * cos(theta2), h * sin(theta2)};
   double gap = segment_distance(a0, a1, b0, b1);
@@ -69,13 +75,13 @@ es_status es_compliance_check_separation(const es_pair *g, double theta1, double
 
 double es_compliance_self(const es_pair *g, double X) {
   double kpar, kperp;
-  es_greens_kernel_radial(&g->medium, g->l + X, &kpar, &kperp);
+  es_greens_kernel_radial(&g->medium, 2.0 * es_compliance_half_span(g, X), &kpar, &kperp);
   return 2.0 * (es_greens_kernel_origin(&g->medium) - kpar);
 }
 
 double es_compliance_cross_direct(const es_pair *g, double X1, double X2) {
   const double *e1 = g->e1, *e2 = g->e2;
-  double a1 = 0.5 * (g->l + X1), a2 = 0.5 * (g->l + X2);
+  double a1 = es_compliance_half_span(g, X1), a2 = es_compliance_half_span(g, X2);
   double sum = 0.0;
   /* r1^s - r2^t = -D + s a1 e1 - t a2 e2; the terms are added in a fixed
    * order (++, --, then the two mixed ones) so that pairs of similar size
@@ -92,7 +98,7 @@ double es_compliance_cross_direct(const es_pair *g, double X1, double X2) {
 double es_compliance_cross_far(const es_pair *g, double X1, double X2) {
   /* Σ s t e1·K(-D + s a1 e1 - t a2 e2)·e2 = -Σ s t e1·K(-D + s a1 e1 + t a2 e2)·e2
    * (t -> -t), which es_greens_mixed_difference integrates as ∫∫ ∂u∂v. */
-  double a1 = 0.5 * (g->l + X1), a2 = 0.5 * (g->l + X2);
+  double a1 = es_compliance_half_span(g, X1), a2 = es_compliance_half_span(g, X2);
   return -es_greens_mixed_difference(&g->medium, -g->d, 0.0, g->e1, a1, g->e2, a2);
 }
 
@@ -101,7 +107,7 @@ double es_compliance_cross_asymptotic(const es_pair *g, double X1, double X2) {
   double t1 = g->theta1, t2 = g->theta2;
   double br = 2.0 * (1.0 - nu) + 6.0 * (1.0 - nu) * (cos(2.0 * t1) + cos(2.0 * t2)) +
               15.0 * nu * cos(2.0 * (t1 + t2)) + (2.0 - nu) * cos(2.0 * (t1 - t2));
-  return -(g->l + X1) * (g->l + X2) * (1.0 + nu) / (8.0 * M_PI * E * d * d * d) * br;
+  return -(2.0 * es_compliance_half_span(g, X1)) * (2.0 * es_compliance_half_span(g, X2)) * (1.0 + nu) / (8.0 * M_PI * E * d * d * d) * br;
 }
 
 int es_compliance_uses_far(const es_pair *g) { return fabs(g->d) >= g->far_switch * g->l; }

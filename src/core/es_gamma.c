@@ -27,13 +27,13 @@ struct es_gamma_workspace {
   es_gamma_result res;
   /* Ω depends only on the medium, l and k: cached across configurations */
   int omega_valid;
-  double om_key[6];
+  double om_key[7];
   int cycle_has_self;    /* the cycle already includes the self-response */
   int halfwave;          /* X0(ψ+π) = -X0(ψ), Zy(ψ+π) = -Zy(ψ): half the spectra vanish */
   double *Mself;         /* M11 at the Chebyshev nodes, cached for one medium */
   double *roots, *slopes;/* scratch ns: roots of Γ and Γ' there */
   int mself_valid;
-  double ms_key[4];
+  double ms_key[5];
 };
 
 
@@ -252,7 +252,7 @@ static es_status interaction_coefficient(const es_pair *g, double X1, double X2,
 /* Ω = Ω0 + ⟨Zy (-X0/(M11(X0) k))⟩: the single-cell self-response. */
 static es_status self_frequency(es_gamma_workspace *ws, const es_pair *g, double k,
                                 es_geometry geometry, es_err *err) {
-  double key[6] = {g->medium.sigma, g->medium.nu, g->medium.E, g->l, k, (double)geometry};
+  double key[7] = {g->medium.sigma, g->medium.nu, g->medium.E, g->l, g->span, k, (double)geometry};
   if (ws->omega_valid && !memcmp(key, ws->om_key, sizeof key)) return ES_OK;
   if (ws->cycle_has_self) {
     ws->res.Omega = ws->Omega0;
@@ -517,7 +517,7 @@ es_status es_gamma_compute_custom(es_gamma_workspace *ws, const es_pair *g,
     ws->Cg[1 * q] = m * ws->h;   /* T_1(ξ1) T_0(ξ2) */
   } else if (coef == full_coefficient) {
     /* the full model: M11 at the nodes depends on the medium only */
-    double key[4] = {g->medium.sigma, g->medium.nu, g->medium.E, g->l};
+    double key[5] = {g->medium.sigma, g->medium.nu, g->medium.E, g->l, g->span};
     if (!ws->mself_valid || memcmp(key, ws->ms_key, sizeof key)) {
       for (int i = 0; i < q; i++) ws->Mself[i] = es_compliance_self(g, ws->c + ws->h * ws->Tn[q + i]);
       memcpy(ws->ms_key, key, sizeof key);

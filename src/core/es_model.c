@@ -82,10 +82,10 @@ static es_status far_coefficient(void *ctx, double X1, double X2, double *m, es_
  * may vanish while the next does not). The coefficient 5 covers the measured
  * ratios (at most ~0.7 after normalising by the angular factor). */
 static double far_field_bound(const es_pair *g, double x_max) {
-  double nu = g->medium.nu, L = g->l + 2 * x_max, s = g->medium.sigma, d = g->d;
+  double nu = g->medium.nu, L = g->span * (g->l + 2 * x_max), s = g->medium.sigma, d = g->d;
   double bmax = 2 * fabs(1 - nu) + 12 * fabs(1 - nu) + 15 * fabs(nu) + fabs(2 - nu);
   double lead = fabs(es_compliance_cross_asymptotic(g, 0, 0)) * 8 * M_PI * g->medium.E * d * d *
-                d / (g->l * g->l * (1 + nu));
+                d / (g->span * g->l * g->span * g->l * (1 + nu));
   if (!(lead > 0)) return INFINITY;
   return 5 * (L * L + 4 * s * s) / (d * d) * (bmax / lead);
 }

@@ -96,7 +96,7 @@ double es_quad_cross(const es_pair *g, double X1, double X2) {
   pthread_once(&q_once, q_init);
   qd sig = g->medium.sigma, nu = g->medium.nu, E = g->medium.E;
   qd C = (1 + nu) / (q_sqrt(2 * QPI) * E * sig);
-  qd a1 = ((qd)g->l + X1) / 2, a2 = ((qd)g->l + X2) / 2, d = g->d;
+  qd a1 = (qd)g->span * ((qd)g->l + X1) / 2, a2 = (qd)g->span * ((qd)g->l + X2) / 2, d = g->d;
   qd e1x = g->e1[0], e1y = g->e1[1], e2x = g->e2[0], e2y = g->e2[1];
   qd c12 = e1x * e2x + e1y * e2y, sum = 0;
   for (int s = -1; s <= 1; s += 2)

@@ -28,7 +28,8 @@ static double self_force_derivative(double x, void *vctx) {
   const es_selfcycle *c = vctx;
   if (c->geometry == ES_GEOMETRY_FROZEN) return 1 / (c->M0 * c->k);
   double M11 = es_compliance_self(&c->g, x);
-  double dM11 = -2 * kpar_derivative(&c->g.medium, c->g.l + x);
+  /* d/dx of the pole separation p(l + x) is p */
+  double dM11 = -2 * c->g.span * kpar_derivative(&c->g.medium, 2.0 * es_compliance_half_span(&c->g, x));
   return (1 - x * dM11 / M11) / (M11 * c->k);
 }
 

@@ -54,6 +54,7 @@ static const key_def keys[] = {
     {"x1", 0, K_DOUBLE, F(x1), 0, "um", "extension X1 of cell 1 (dynamic geometry)"},
     {"x2", 0, K_DOUBLE, F(x2), 0, "um", "extension X2 of cell 2 (dynamic geometry)"},
     {"coupling-scale", 0, K_DOUBLE, F(coupling_scale), 0, "1", "factor on the interaction force (studies, tests)"},
+    {"pole-span", 0, K_DOUBLE, F(pole_span), 0, "1", "poles at +-p(l+X)/2 along the cell axis (1: the paper's; 2: poles at +-(l+X))"},
     {"scene", 0, K_SCENE, F(scene), 0, "", "paper's scene A, B or C: sets theta1, theta2 and d"},
     {"n", 'n', K_INT, F(n), 0, "1", "points of the uniform phase grid"},
     {"cheb", 0, K_INT, F(cheb), 0, "1", "Chebyshev degree in X1, X2 for the dynamic geometry"},
@@ -83,7 +84,7 @@ static const key_def keys[] = {
 
 static const char *const common_keys[] = {
     "l", "sigma", "E", "nu", "mu", "kprime", "d", "d-over-l", "theta1",
-    "theta2", "geometry", "scene", "params", "output", "help", "version", "quiet", NULL};
+    "theta2", "geometry", "pole-span", "scene", "params", "output", "help", "version", "quiet", NULL};
 
 void es_params_default(es_params *p) {
   memset(p, 0, sizeof *p);
@@ -99,6 +100,7 @@ void es_params_default(es_params *p) {
   p->theta2 = M_PI / 2;
   p->geometry = ES_GEOMETRY_DYNAMIC;
   p->coupling_scale = 1.0;
+  p->pole_span = 1.0;
   p->n = 128;
   p->cheb = 8;
   p->far_switch = 8.0;
@@ -518,6 +520,7 @@ es_status es_params_validate(const es_params *p, es_err *err) {
   CHECK(p->kprime > 0, "--kprime: %g must be positive [nN/um^3]", p->kprime);
   CHECK(p->d > 0, "--d: distance %g must be positive [um]", p->d);
   CHECK(p->coupling_scale >= 0, "--coupling-scale: %g must not be negative", p->coupling_scale);
+  CHECK(p->pole_span > 0 && p->pole_span <= 10, "--pole-span: %g must lie in (0, 10]", p->pole_span);
   CHECK(fabs(p->x1) < p->l && fabs(p->x2) < p->l,
         "--x1/--x2: extensions (%g, %g) must be smaller than l = %g in magnitude", p->x1, p->x2, p->l);
   CHECK(!strcmp(p->cycle, "bare") || !strcmp(p->cycle, "self"),
@@ -561,6 +564,7 @@ es_status es_params_check_separation(const es_params *p, double theta1, double t
 void es_params_pair(es_pair *g, const es_params *p) {
   es_elastic m = {p->sigma, p->nu, p->E};
   es_compliance_pair_init(g, &m, p->l, p->far_switch, p->theta1, p->theta2, p->d);
+  g->span = p->pole_span;
 }
 
 es_gamma_config es_params_gamma_config(const es_params *p) {

@@ -27,6 +27,7 @@ typedef struct {
   double x1, x2;         /* extensions used by `compliance` [µm] */
   es_geometry geometry;  /* dynamic (poles move with X) or frozen */
   double coupling_scale; /* multiplies the interaction force (studies) */
+  double pole_span;      /* poles at ±p(l+X)/2 (1: the paper's equation) */
   char scene;            /* 'A', 'B', 'C' or 0 */
   /* numerical */
   int n;                 /* phase grid points */
