@@ -50,9 +50,9 @@ TEST_SRC := $(wildcard tests/test_*.c)
 TESTS    := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 
 GIT_REV := $(shell git describe --always --dirty 2>/dev/null || echo unknown)
-$(shell mkdir -p $(BUILD) && echo '#define ES_GIT_REVISION "$(GIT_REV)"' > $(BUILD)/revision.h.new && \
-  (cmp -s $(BUILD)/revision.h.new $(BUILD)/revision.h || mv $(BUILD)/revision.h.new $(BUILD)/revision.h); \
-  rm -f $(BUILD)/revision.h.new)
+$(shell mkdir -p $(BUILD) && echo '#define ES_GIT_REVISION "$(GIT_REV)"' > $(BUILD)/revision.h.new.$$$$ && \
+  (cmp -s $(BUILD)/revision.h.new.$$$$ $(BUILD)/revision.h || mv $(BUILD)/revision.h.new.$$$$ $(BUILD)/revision.h); \
+  rm -f $(BUILD)/revision.h.new.$$$$)
 
 .PHONY: all programs check clean distclean bench
 .DEFAULT_GOAL := all

@@ -27,6 +27,10 @@ es_conf_args = $(shell sed -e 's/[[:space:]]*$(es_hash).*//' -e '/^[[:space:]]*$
   -e 's/^[[:space:]]*\([^=[:space:]]*\)[[:space:]]*=[[:space:]]*\(.*\)$$/--\1=\2/' \
   $(PARAMS)/$(1).conf)
 PAPER := --params $(PARAMS)/paper.conf
+# A command prefix of every stage run (empty: run the stage). The hypothesis
+# runs of paper/paper.mk set it to paper/hyprun.sh, which turns a premise
+# refusal into a refusal record.
+ES_RUN ?=
 
 SCENES := A B C
 # Runs of Fig. 2 (known when the makefile is read): $(DATA)/dns_<scene>_<k>.h5,
@@ -41,13 +45,13 @@ MAP_DS := $(call es_conf,fig3,d-over-l)
 # The first stage of every chain creates $(DATA) (the top Makefile's `data`
 # rule cannot serve as an order-only prerequisite: `data` is also a goal here).
 $(DATA)/limitcycle.h5: $(ES_BIN)/limitcycle $(PARAMS)/paper.conf $(PARAMS)/cycle.conf
-	$(Q)mkdir -p $(DATA) && $(ES_BIN)/limitcycle $(PAPER) $(call es_conf_args,cycle) -o $@ >/dev/null
+	$(Q)mkdir -p $(DATA) && $(ES_RUN)$(ES_BIN)/limitcycle $(PAPER) $(call es_conf_args,cycle) -o $@ >/dev/null
 
 $(DATA)/prc.h5: $(ES_BIN)/prc $(DATA)/limitcycle.h5 $(PARAMS)/paper.conf $(PARAMS)/cycle.conf
-	$(Q)$(ES_BIN)/prc $(PAPER) $(call es_conf_args,cycle) -i $(DATA)/limitcycle.h5 -o $@ >/dev/null
+	$(Q)$(ES_RUN)$(ES_BIN)/prc $(PAPER) $(call es_conf_args,cycle) -i $(DATA)/limitcycle.h5 -o $@ >/dev/null
 
 $(DATA)/gamma_%.h5: $(ES_BIN)/gamma $(DATA)/prc.h5 $(PARAMS)/paper.conf
-	$(Q)$(ES_BIN)/gamma $(PAPER) -i $(DATA)/prc.h5 --scene $* -o $@ >/dev/null
+	$(Q)$(ES_RUN)$(ES_BIN)/gamma $(PAPER) -i $(DATA)/prc.h5 --scene $* -o $@ >/dev/null
 
 # dns_<S>_<k>.h5: scene S, k-th initial phase difference of fig2-S.conf.
 es_scene = $(firstword $(subst _, ,$(1)))
@@ -55,18 +59,18 @@ es_run = $(lastword $(subst _, ,$(1)))
 .SECONDEXPANSION:
 $(DATA)/dns_%.h5: $(ES_BIN)/dns $(DATA)/prc.h5 $(PARAMS)/paper.conf \
                   $(PARAMS)/fig2-$$(call es_scene,$$*).conf
-	$(Q)$(ES_BIN)/dns $(PAPER) -i $(DATA)/prc.h5 --scene $(call es_scene,$*) \
+	$(Q)$(ES_RUN)$(ES_BIN)/dns $(PAPER) -i $(DATA)/prc.h5 --scene $(call es_scene,$*) \
 	  --dt $(call es_conf,fig2-$(call es_scene,$*),dt) \
 	  --tmax $(call es_conf,fig2-$(call es_scene,$*),tmax) \
 	  --dphi0 $(word $(call es_run,$*),$(call es_dphi0,$(call es_scene,$*))) -o $@ >/dev/null
 
 $(DATA)/statemap_%.h5: $(ES_BIN)/statemap $(DATA)/prc.h5 $(PARAMS)/paper.conf $(PARAMS)/fig3.conf
-	$(Q)$(ES_BIN)/statemap $(PAPER) -i $(DATA)/prc.h5 --d-over-l $* \
+	$(Q)$(ES_RUN)$(ES_BIN)/statemap $(PAPER) -i $(DATA)/prc.h5 --d-over-l $* \
 	  --n-theta1 $(call es_conf,fig3,n-theta1) --n-theta2 $(call es_conf,fig3,n-theta2) \
 	  -o $@ >/dev/null
 
 $(DATA)/decay.h5: $(ES_BIN)/decay $(DATA)/prc.h5 $(PARAMS)/paper.conf $(PARAMS)/fig4.conf
-	$(Q)$(ES_BIN)/decay $(PAPER) -i $(DATA)/prc.h5 $(call es_conf_args,fig4) -o $@ >/dev/null
+	$(Q)$(ES_RUN)$(ES_BIN)/decay $(PAPER) -i $(DATA)/prc.h5 $(call es_conf_args,fig4) -o $@ >/dev/null
 
 # ---- text columns for gnuplot ------------------------------------------------------
 # Written to a temporary file and renamed by h5cols -o, like the stages'

@@ -16,10 +16,10 @@ es_pconf_args = $(shell sed -e 's/[[:space:]]*$(es_hash).*//' -e '/^[[:space:]]*
 # ---- extra runs of the ledger (what the paper leaves ambiguous) ---------------------
 # Coupling functions in the frozen geometry and on the self-response cycle.
 $(CLAIMS_DATA)/gamma_%_frozen.h5: $(ES_BIN)/gamma $(DATA)/prc.h5 $(PARAMS)/paper.conf
-	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/gamma $(PAPER) -i $(DATA)/prc.h5 --scene $* \
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_RUN)$(ES_BIN)/gamma $(PAPER) -i $(DATA)/prc.h5 --scene $* \
 	  --geometry frozen -o $@ >/dev/null
 $(CLAIMS_DATA)/gamma_%_self.h5: $(ES_BIN)/gamma $(DATA)/prc.h5 $(PARAMS)/paper.conf
-	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/gamma $(PAPER) -i $(DATA)/prc.h5 --scene $* \
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_RUN)$(ES_BIN)/gamma $(PAPER) -i $(DATA)/prc.h5 --scene $* \
 	  --cycle self -o $@ >/dev/null
 # One direct simulation per scene (the first Δφ0 of fig2-<S>.conf, same dt
 # and duration as Fig. 2) in the frozen geometry and with the phase model on
@@ -28,26 +28,26 @@ es_dns_args = --scene $(1) --dt $(call es_conf,fig2-$(1),dt) --tmax $(call es_co
   --dphi0 $(firstword $(call es_dphi0,$(1)))
 $(CLAIMS_DATA)/dns_%_frozen.h5: $(ES_BIN)/dns $(DATA)/prc.h5 $(PARAMS)/paper.conf \
                                 $(PARAMS)/fig2-$$*.conf
-	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/dns $(PAPER) -i $(DATA)/prc.h5 \
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_RUN)$(ES_BIN)/dns $(PAPER) -i $(DATA)/prc.h5 \
 	  $(call es_dns_args,$*) --geometry frozen -o $@ >/dev/null
 $(CLAIMS_DATA)/dns_%_self.h5: $(ES_BIN)/dns $(DATA)/prc.h5 $(PARAMS)/paper.conf \
                               $(PARAMS)/fig2-$$*.conf
-	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/dns $(PAPER) -i $(DATA)/prc.h5 \
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_RUN)$(ES_BIN)/dns $(PAPER) -i $(DATA)/prc.h5 \
 	  $(call es_dns_args,$*) --cycle self -o $@ >/dev/null
 # State maps of Fig. 3 in the frozen geometry.
 $(CLAIMS_DATA)/statemap_%_frozen.h5: $(ES_BIN)/statemap $(DATA)/prc.h5 $(PARAMS)/paper.conf \
                                      $(PARAMS)/fig3.conf
-	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/statemap $(PAPER) -i $(DATA)/prc.h5 --d-over-l $* \
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_RUN)$(ES_BIN)/statemap $(PAPER) -i $(DATA)/prc.h5 --d-over-l $* \
 	  --n-theta1 $(call es_conf,fig3,n-theta1) --n-theta2 $(call es_conf,fig3,n-theta2) \
 	  --geometry frozen -o $@ >/dev/null
 # Fig. 4's sweep in the frozen geometry, and a sweep far beyond it.
 $(CLAIMS_DATA)/decay_frozen.h5: $(ES_BIN)/decay $(DATA)/prc.h5 $(PARAMS)/paper.conf \
                                 $(PARAMS)/fig4.conf
-	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/decay $(PAPER) -i $(DATA)/prc.h5 \
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_RUN)$(ES_BIN)/decay $(PAPER) -i $(DATA)/prc.h5 \
 	  $(call es_conf_args,fig4) --geometry frozen -o $@ >/dev/null
 $(CLAIMS_DATA)/decay_far.h5: $(ES_BIN)/decay $(DATA)/prc.h5 $(PARAMS)/paper.conf \
                              $(CLAIMS_PARAMS)/decay-far.conf
-	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/decay $(PAPER) -i $(DATA)/prc.h5 \
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_RUN)$(ES_BIN)/decay $(PAPER) -i $(DATA)/prc.h5 \
 	  $(call es_pconf_args,decay-far) -o $@ >/dev/null
 
 CLAIMS_H5 := $(foreach s,$(SCENES),$(foreach v,frozen self,$(CLAIMS_DATA)/gamma_$(s)_$(v).h5 \
@@ -55,12 +55,50 @@ CLAIMS_H5 := $(foreach s,$(SCENES),$(foreach v,frozen self,$(CLAIMS_DATA)/gamma_
              $(foreach x,$(MAP_DS),$(CLAIMS_DATA)/statemap_$(x)_frozen.h5) \
              $(CLAIMS_DATA)/decay_frozen.h5 $(CLAIMS_DATA)/decay_far.h5
 
+# ---- declared hypotheses (paper/hypotheses.conf) -------------------------------------
+# Each hypothesis, and each point of the factor scan, is the whole ledger's
+# data again under changed parameters: a sub-make of this pipeline with
+# DATA = $(CLAIMS_DATA)/<id>, PARAMS = $(CLAIMS_DATA)/<id>/params (written by
+# paper/hypparams.sh only where their content changes, so make reruns only the
+# stages a change touches) and ES_RUN = paper/hyprun.sh (a premise refusal
+# becomes a refusal record). Its verdicts go to $(CLAIMS_DATA)/<id>/claims.tsv,
+# rewritten only when they change.
+HYP_CONF   := paper/hypotheses.conf
+HYP_IDS    := $(shell paper/hypparams.sh ids $(HYP_CONF))
+HYP_TSV    := $(foreach h,$(HYP_IDS),$(CLAIMS_DATA)/$(h)/claims.tsv)
+HYP_SCRIPTS := paper/hypparams.sh paper/hyprun.sh
+.PHONY: $(addprefix es-hyp-,$(HYP_IDS))
+$(addprefix es-hyp-,$(HYP_IDS)): es-hyp-%: $(HYP_SCRIPTS) | programs
+	$(Q)paper/hypparams.sh params $(HYP_CONF) $* $(PARAMS) $(CLAIMS_DATA)/$*/params
+	$(Q)$(MAKE) --no-print-directory -s DATA=$(CLAIMS_DATA)/$* PARAMS=$(CLAIMS_DATA)/$*/params \
+	  'ES_RUN=paper/hyprun.sh $$@ ' claims-data
+$(CLAIMS_DATA)/%/claims.tsv: es-hyp-% $(ES_BIN)/claims $(CLAIMS_LEDGER)
+	$(Q)$(ES_BIN)/claims -q --data $(CLAIMS_DATA)/$* --tsv $@.new $(CLAIMS_LEDGER) && \
+	  { cmp -s $@.new $@ && rm -f $@.new || mv $@.new $@; }
+
 # ---- the ledger ---------------------------------------------------------------------------
+# bin/claims writes the literal model's table and verdicts; paper/hypreport.sh
+# adds the hypothesis columns, the hypotheses, the findings, the factor scan
+# and the paragraph "why it differs" (also quoted into README.md) from the
+# verdict files, paper/hypotheses.conf and paper/findings.conf.
 .PHONY: claims claims-data paper
 claims-data: $(DATA_H5) $(CLAIMS_H5)
-paper/claims.md: $(ES_BIN)/claims $(CLAIMS_LEDGER) $(DATA_H5) $(CLAIMS_H5)
-	$(Q)$(ES_BIN)/claims --data $(DATA) -o $@ $(CLAIMS_LEDGER)
-claims: paper/claims.md
+CLAIMS_LIT := $(CLAIMS_DATA)/literal.md $(CLAIMS_DATA)/literal.tsv
+$(CLAIMS_DATA)/literal.md: $(ES_BIN)/claims $(CLAIMS_LEDGER) $(DATA_H5) $(CLAIMS_H5)
+	$(Q)$(ES_BIN)/claims --data $(DATA) -o $@ --tsv $(CLAIMS_DATA)/literal.tsv $(CLAIMS_LEDGER)
+$(CLAIMS_DATA)/literal.tsv: $(CLAIMS_DATA)/literal.md
+$(CLAIMS_DATA)/scan.txt: paper/hypreport.sh $(HYP_CONF) $(HYP_TSV) | $(CLAIMS_DATA)/literal.md
+	$(Q)paper/hypreport.sh scan $(HYP_CONF) $(CLAIMS_LEDGER) $(CLAIMS_DATA) > $@.tmp.$$$$ && \
+	  mv $@.tmp.$$$$ $@ || { rm -f $@.tmp.$$$$; false; }
+CLAIMS_FIG := $(FIGDIR)/claims-scan.pdf $(FIGDIR)/claims-scan.png
+$(CLAIMS_FIG): $(FIGDIR)/claims-scan.%: figures/claims-scan.gp $(CLAIMS_DATA)/scan.txt $(ES_BIN)/pdfdate
+	$(Q)$(call es_gnuplot,$*,claims_scan='$(CLAIMS_DATA)/scan.txt')
+paper/claims.md: paper/hypreport.sh $(HYP_CONF) paper/findings.conf $(CLAIMS_LIT) $(HYP_TSV) \
+                 $(CLAIMS_DATA)/scan.txt
+	$(Q)paper/hypreport.sh md $(HYP_CONF) $(CLAIMS_LEDGER) $(CLAIMS_DATA) > $@.tmp.$$$$ && \
+	  mv $@.tmp.$$$$ $@ || { rm -f $@.tmp.$$$$; false; }
+	$(Q)paper/hypreport.sh readme $@ README.md
+claims: paper/claims.md $(CLAIMS_FIG)
 
 # ---- the report ---------------------------------------------------------------------------
 # paper/numbers.tex: every number of the text, from the data (bin/claims on

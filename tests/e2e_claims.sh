@@ -177,19 +177,109 @@ bad_case "needs one of %e %f %g" "format without a conversion" $'[x]\nclaim = c\
 $C -q --data "$d" --frobnicate "$tmp/crit.conf" > /dev/null 2> "$tmp/opt.err"
 check '[ $? -eq 2 ] && grep -q "bad option" "$tmp/opt.err"' "an unknown option: exit 2"
 
+# ---- hypotheses: parameter sets, refusal records, the assembled table ---------------
+# A reduced configuration: the hypothesis machinery on the small data above,
+# no pipeline run (make claims does the full one).
+hc=$tmp/hyp.conf
+cat > "$hc" <<'HEOF'
+[literal]
+title = H0 literal
+reason = as written
+[double]
+title = H1 double
+reason = a test reading
+set = coupling-scale = 2
+set = kprime = 0.5
+[scan]
+key = coupling-scale
+from = 1
+to = 100
+points = 3
+mark = 10
+mark-label = ten
+show = pass-approx
+HEOF
+mkdir -p "$tmp/src"
+printf 'l = 20\nkprime = 1\ngeometry = dynamic\n' > "$tmp/src/paper.conf"
+printf 'dt = 0.1\ntmax = 1000\ndphi0 = 1 2\n' > "$tmp/src/fig2-A.conf"
+check '[ "$(paper/hypparams.sh ids "$hc" | tr "\n" " ")" = "double scan-01 scan-02 scan-03 " ]' \
+  "hypparams.sh lists the hypotheses and the scan points"
+check '[ "$(paper/hypparams.sh scan "$hc" | awk "{print \$2}" | tr "\n" " ")" = "1 10 100 " ]' "the scan is a log grid"
+paper/hypparams.sh params "$hc" double "$tmp/src" "$tmp/pd"
+check 'grep -qx "coupling-scale = 2" "$tmp/pd/paper.conf" && grep -qx "kprime = 0.5" "$tmp/pd/paper.conf" && ! grep -qx "kprime = 1" "$tmp/pd/paper.conf" && cmp -s "$tmp/src/fig2-A.conf" "$tmp/pd/fig2-A.conf"' \
+  "a hypothesis replaces paper.conf's keys and copies the rest"
+touch -d '2000-01-01' "$tmp/pd/paper.conf"
+paper/hypparams.sh params "$hc" double "$tmp/src" "$tmp/pd"
+check '[ "$(stat -c %Y "$tmp/pd/paper.conf")" = "$(date -d 2000-01-01 +%s)" ]' "an unchanged parameter file keeps its time stamp (make reruns nothing)"
+paper/hypparams.sh params "$hc" scan-03 "$tmp/src" "$tmp/ps"
+check 'grep -q "^tmax = 10 " "$tmp/ps/fig2-A.conf" && grep -qx "coupling-scale = 100" "$tmp/ps/paper.conf"' "a scan point sets f and runs the simulations tmax/f"
+# a premise refusal becomes a record, a bad option stays a failure
+paper/hyprun.sh "$d/gr.h5" bin/gamma -q -i "$d/prc.h5" --scene B --coupling-scale 1000 -o "$d/gr.h5" 2> "$tmp/hr.err"
+check '[ $? -eq 0 ] && head -1 "$d/gr.h5" | grep -qx "# elastosync refusal record" && grep -q "weak-coupling premise fails" "$d/gr.h5"' \
+  "hyprun.sh: a premise refusal of bin/gamma leaves a refusal record and exits 0"
+paper/hyprun.sh "$d/gx.h5" bin/gamma -q --frobnicate -o "$d/gx.h5" 2> /dev/null
+check '[ $? -eq 2 ] && [ ! -e "$d/gx.h5" ]' "hyprun.sh: bad input still fails (exit 2, nothing written)"
+cat "$tmp/base.conf" - > "$tmp/ref.conf" <<'EOF2'
+file gr = gamma gr.h5
+[ref]
+claim = reads the refused file
+paper = x
+criterion = gt 0
+value = gr@dGamma
+[ok]
+claim = reads a good file
+paper = x
+criterion = gt 0
+value = g@dGamma
+EOF2
+$C -q --data "$d" --tsv "$tmp/ref.tsv" -o "$tmp/ref.md" "$tmp/ref.conf"
+check '[ $? -eq 0 ] && grep -q "^ref	refused (premise)	—	refused (premise) by bin/gamma: weak-coupling" "$tmp/ref.tsv" && grep -q "^ok	reproduced	" "$tmp/ref.tsv"' \
+  "a claim reading a refusal record is 'refused (premise)'; the others are judged"
+check 'grep -q "2 claims: 1 reproduced, 0 differ, 0 not checkable, 1 refused (premise)" "$tmp/ref.md"' "the summary counts refusals"
+# the assembled table: hypothesis columns, hypotheses, findings, scan, why
+cd_=$tmp/cdir
+mkdir -p "$cd_"
+$C -q --data "$d" -o "$cd_/literal.md" --tsv "$cd_/literal.tsv" "$tmp/crit.conf"
+for h in double scan-01 scan-02 scan-03; do mkdir -p "$cd_/$h"; done
+cp "$cd_/literal.tsv" "$cd_/scan-01/claims.tsv"
+sed 's/^pass-approx\treproduced/pass-approx\tdiffers/; s/^fail-approx\tdiffers/fail-approx\treproduced/' "$cd_/literal.tsv" > "$cd_/double/claims.tsv"
+cp "$cd_/double/claims.tsv" "$cd_/scan-02/claims.tsv"; cp "$cd_/double/claims.tsv" "$cd_/scan-03/claims.tsv"
+printf 'note = a | finding a\nwhy = H1 is {title:double}; pass-approx holds at f = {scanf:pass-approx}; ours {ours:pass-approx@double}.\n' > "$tmp/findings.conf"
+paper/hypreport.sh scan "$hc" "$tmp/crit.conf" "$cd_" > "$cd_/scan.txt"
+check '[ "$(grep -v "^#" "$cd_/scan.txt" | awk "{print \$1, \$NF}" | tr "\n" " ")" = "1 1 10 0 100 0 " ]' "the scan columns give each shown claim's verdict per f"
+paper/hypreport.sh md "$hc" "$tmp/crit.conf" "$cd_" > "$tmp/hyp.md"
+check '[ $? -eq 0 ] && grep -q "^| id | claim | geometry | paper | ours | verdict | H1 double | reason |" "$tmp/hyp.md"' "claims.md gains one verdict column per hypothesis"
+check 'grep -q "^| pass-approx | .* | reproduced | \*\*differs\*\*: 1.0605 |" "$tmp/hyp.md"' "a changed verdict shows the hypothesis' value"
+check 'grep -q "^| H1 double | a test reading | .coupling-scale = 2., .kprime = 0.5. | .* | fail-approx | pass-approx |" "$tmp/hyp.md"' \
+  "the hypotheses table names the changes, what each fixes and what it breaks"
+check 'grep -q "^9 claims: 5 reproduced, 2 differ, 2 not checkable" "$tmp/hyp.md"' "the headline stays the literal model's count"
+check 'grep -q "^H1 is H1 double; pass-approx holds at f = 1; ours 1.0605.$" "$tmp/hyp.md"' "the paragraph 'why it differs' is filled from the verdicts"
+printf 'x\n<!-- why-it-differs -->\nold\n<!-- /why-it-differs -->\ny\n' > "$tmp/README.md"
+paper/hypreport.sh readme "$tmp/hyp.md" "$tmp/README.md"
+check '[ "$(sed -n 3p "$tmp/README.md")" = "H1 is H1 double; pass-approx holds at f = 1; ours 1.0605." ] && [ "$(wc -l < "$tmp/README.md")" = 5 ]' \
+  "the paragraph is quoted into README between its markers"
+
 # ---- paper/claims.md against the data of `make all` and `make claims` -----------
 ledger=paper/claims.conf
-missing=$(awk '$1 == "file" {print $5}' "$ledger" | while read -r f; do [ -f "data/$f" ] || echo "data/$f"; done)
+hconf=paper/hypotheses.conf
+missing=$(awk '$1 == "file" {print $5}' "$ledger" | while read -r f; do [ -f "data/$f" ] || echo "data/$f"; done
+  for h in $(paper/hypparams.sh ids "$hconf"); do [ -f "data/claims/$h/claims.tsv" ] || echo "data/claims/$h/claims.tsv"; done
+  [ -f data/claims/scan.txt ] || echo data/claims/scan.txt)
 if [ ! -f paper/claims.md ]; then
   nok "paper/claims.md is missing (run make claims)"
 elif [ -n "$missing" ]; then
   echo "ok - skipped: paper/claims.md not compared with the data, $(echo "$missing" | wc -l) of its files are not there (first: $(echo "$missing" | head -1)); run make all && make claims # SKIP"
 else
-  $C -q --data data -o "$tmp/claims.md" "$ledger" 2> "$tmp/claims.err"
+  lc=$tmp/lit
+  mkdir -p "$lc"
+  $C -q --data data -o "$lc/literal.md" --tsv "$lc/literal.tsv" "$ledger" 2> "$tmp/claims.err"
   rc=$?
   check "[ $rc -eq 0 ]" "paper/claims.conf evaluates against data/ ($(grep -c '^\[' "$ledger") claims)"
   if [ $rc -ne 0 ]; then sed 's/^/#   /' "$tmp/claims.err"; fi
   if [ $rc -eq 0 ]; then
+    for h in $(paper/hypparams.sh ids "$hconf"); do mkdir -p "$lc/$h"; cp "data/claims/$h/claims.tsv" "$lc/$h/"; done
+    cp data/claims/scan.txt "$lc/"
+    paper/hypreport.sh md "$hconf" "$ledger" "$lc" > "$tmp/claims.md"
     if cmp -s "$tmp/claims.md" paper/claims.md; then
       ok "paper/claims.md is up to date with data/ ($(sed -n 's/^\([0-9]* claims: .*\)\. A .*/\1/p' paper/claims.md))"
     else

@@ -15,10 +15,11 @@
 
 static void usage(FILE *f) {
   fprintf(f,
-          "usage: claims [--data DIR] [-o FILE.md] [--tex FILE.tex] [--eval EXPR] LEDGER...\n"
+          "usage: claims [--data DIR] [-o FILE.md] [--tex FILE.tex] [--tsv FILE] [--eval EXPR] LEDGER...\n"
           "Evaluates the claims ledger(s) against the HDF5 outputs under DIR (default data).\n"
           "  -o FILE.md      the verdict table (claim | paper | ours | verdict | reason)\n"
           "  --tex FILE.tex  \\esdefval / \\esdefclaim macros for paper/reproduction.tex\n"
+          "  --tsv FILE      one line a claim: id, verdict, ours, reason (tab-separated)\n"
           "  --eval EXPR     print the value of one expression (uses the ledgers' aliases)\n"
           "  -q, --quiet     no summary on stderr\n"
           "Without -o, --tex or --eval the table goes to stdout. A 'differs' verdict is a\n"
@@ -50,10 +51,11 @@ int main(int argc, char **argv) {
                                      {"output", required_argument, 0, 'o'},
                                      {"tex", required_argument, 0, 't'},
                                      {"eval", required_argument, 0, 'e'},
+                                     {"tsv", required_argument, 0, 'T'},
                                      {"quiet", no_argument, 0, 'q'},
                                      {"help", no_argument, 0, 'h'},
                                      {0, 0, 0, 0}};
-  const char *data = "data", *md = NULL, *tex = NULL, *expr = NULL;
+  const char *data = "data", *md = NULL, *tex = NULL, *expr = NULL, *tsv = NULL;
   int quiet = 0, c;
   es_err err;
   es_err_clear(&err);
@@ -65,6 +67,7 @@ int main(int argc, char **argv) {
       case 'o': md = optarg; break;
       case 't': tex = optarg; break;
       case 'e': expr = optarg; break;
+      case 'T': tsv = optarg; break;
       case 'q': quiet = 1; break;
       case 'h': usage(stdout); return 0;
       case ':':
@@ -93,12 +96,15 @@ int main(int argc, char **argv) {
   if (s == ES_OK) s = es_claims_evaluate(cl, data, &err);
   if (s == ES_OK && md) s = write_atomic(md, es_claims_write_md, cl, &err);
   if (s == ES_OK && tex) s = write_atomic(tex, es_claims_write_tex, cl, &err);
-  if (s == ES_OK && !md && !tex) s = es_claims_write_md(cl, stdout, &err);
+  if (s == ES_OK && tsv) s = write_atomic(tsv, es_claims_write_tsv, cl, &err);
+  if (s == ES_OK && !md && !tex && !tsv) s = es_claims_write_md(cl, stdout, &err);
   if (s == ES_OK && !quiet) {
-    int cnt[3] = {0, 0, 0}, n = es_claims_count(cl);
+    int cnt[ES_VERDICT_COUNT] = {0, 0, 0, 0}, n = es_claims_count(cl);
     for (int i = 0; i < n; i++) cnt[es_claims_verdict(cl, i)]++;
-    fprintf(stderr, "[claims] %d claims: %d reproduced, %d differ, %d not checkable\n", n,
-            cnt[0], cnt[1], cnt[2]);
+    fprintf(stderr, "[claims] %d claims: %d reproduced, %d differ, %d not checkable", n, cnt[0],
+            cnt[1], cnt[2]);
+    if (cnt[3]) fprintf(stderr, ", %d refused (premise)", cnt[3]);
+    fputc('\n', stderr);
   }
   es_claims_free(cl);
   return s == ES_OK ? 0 : fail(&err);

@@ -17,6 +17,7 @@
 typedef struct {
   char *alias, *schema, *path;
   es_h5 *h;
+  char *refusal; /* "program: message" when the file is a refusal record */
   int used; /* touched by the claim being evaluated */
 } cl_file;
 
@@ -34,6 +35,7 @@ typedef struct {
 
 typedef struct {
   char *id, *claim, *paper, *criterion, *value, *format, *geometry, *note;
+  char *finding; /* the finding the claim belongs to (variants share one) */
   const char *src;
   int line;
   double *v;
@@ -55,6 +57,7 @@ struct es_claims {
   char **srcs; /* ledger file names */
   int nsrcs;
   char *data_dir;
+  char refused[CL_REASON]; /* set when an evaluation touched a refusal record */
 };
 
 /* ---- small helpers ----------------------------------------------------------- */
@@ -159,6 +162,25 @@ static cl_file *find_file(es_claims *c, const char *alias) {
   return NULL;
 }
 
+/* "bin/program: message" of a refusal record, NULL if path is not one. */
+static char *read_refusal(const char *path) {
+  FILE *in = fopen(path, "r");
+  if (!in) return NULL;
+  char line[1024], prog[128] = "a stage", msg[900] = "";
+  int is = fgets(line, sizeof line, in) && !strncmp(line, ES_CLAIMS_REFUSAL_MAGIC,
+                                                    strlen(ES_CLAIMS_REFUSAL_MAGIC));
+  while (is && fgets(line, sizeof line, in)) {
+    line[strcspn(line, "\n")] = 0;
+    if (!strncmp(line, "program = ", 10)) snprintf(prog, sizeof prog, "bin/%.100s", line + 10);
+    else if (!strncmp(line, "message = ", 10)) snprintf(msg, sizeof msg, "%.899s", line + 10);
+  }
+  fclose(in);
+  if (!is) return NULL;
+  char buf[1100];
+  snprintf(buf, sizeof buf, "%s: %s", prog, msg);
+  return dupstr(buf);
+}
+
 static int open_file(px *x, cl_file *f) {
   f->used = 1;
   if (f->h) return 1;
@@ -171,6 +193,13 @@ static int open_file(px *x, cl_file *f) {
     fail(x, "data file '%s' (alias %s) is missing: run `make claims`", full, f->alias);
     free(full);
     return 0;
+  }
+  if (!f->refusal) f->refusal = read_refusal(full);
+  if (f->refusal) {
+    free(full);
+    if (!x->c->refused[0])
+      snprintf(x->c->refused, sizeof x->c->refused, "refused (premise) by %s", f->refusal);
+    return fail(x, "data file '%s' is a refusal record", f->path);
   }
   es_status s = es_h5_open(&f->h, full, f->schema, x->err);
   free(full);
@@ -921,9 +950,9 @@ static int valid_id(const char *s) {
 static es_status set_key(cl_claim *cl, const char *key, const char *value, const char *src,
                          int line, es_err *err) {
   static const char *const keys[] = {"claim", "paper", "criterion", "value",
-                                     "format", "geometry", "note", NULL};
+                                     "format", "geometry", "note", "finding", NULL};
   char **slots[] = {&cl->claim, &cl->paper, &cl->criterion, &cl->value,
-                    &cl->format, &cl->geometry, &cl->note};
+                    &cl->format, &cl->geometry, &cl->note, &cl->finding};
   for (int i = 0; keys[i]; i++) {
     if (strcmp(key, keys[i])) continue;
     if (*slots[i]) return lerr(err, src, line, "[%s]: '%s' given twice", cl->id, key);
@@ -931,7 +960,7 @@ static es_status set_key(cl_claim *cl, const char *key, const char *value, const
     return ES_OK;
   }
   return lerr(err, src, line, "[%s]: unknown key '%s' (claim, paper, criterion, value, format, "
-              "geometry, note)", cl->id, key);
+              "geometry, note, finding)", cl->id, key);
 }
 
 static es_status check_claim(const cl_claim *cl, es_err *err) {
@@ -1131,7 +1160,17 @@ es_status es_claims_evaluate(es_claims *c, const char *data_dir, es_err *err) {
     cl->files_used = NULL;
     if (cl->value) {
       val r = {0};
+      c->refused[0] = 0;
       es_status s = eval_top(c, cl->value, &r, err);
+      if (s != ES_OK && c->refused[0]) { /* a premise refusal is a verdict, not an error */
+        val_free(&r);
+        cl->verdict = ES_VERDICT_REFUSED;
+        snprintf(cl->reason, sizeof cl->reason, "%s", c->refused);
+        if (!(cl->files_used = files_used(c)))
+          return es_err_set(err, ES_ENOMEM, "es_claims_evaluate", "out of memory");
+        es_err_clear(err);
+        continue;
+      }
       if (s != ES_OK) return prefix_err(err, "%s:%d: [%s] value: ", cl->src, cl->line, cl->id);
       cl->v = r.v;
       cl->n = r.n;
@@ -1145,8 +1184,15 @@ es_status es_claims_evaluate(es_claims *c, const char *data_dir, es_err *err) {
   for (int i = 0; i < c->nnumbers; i++) {
     cl_number *nb = &c->numbers[i];
     val r = {0};
+    c->refused[0] = 0;
     es_status s = eval_top(c, nb->expr, &r, err);
-    if (s != ES_OK) return prefix_err(err, "%s:%d: number %s: ", nb->src, nb->line, nb->name);
+    if (s != ES_OK && c->refused[0]) { /* refused: an empty value */
+      es_err_clear(err);
+      val_free(&r);
+      r = (val){0};
+    } else if (s != ES_OK) {
+      return prefix_err(err, "%s:%d: number %s: ", nb->src, nb->line, nb->name);
+    }
     char buf[1024];
     free(nb->text);
     free(nb->tex);
@@ -1183,8 +1229,10 @@ es_status es_claims_eval(es_claims *c, const char *data_dir, const char *expr, d
 /* ---- output ------------------------------------------------------------------------- */
 
 const char *es_claims_verdict_name(es_verdict v) {
-  return v == ES_VERDICT_REPRODUCED ? "reproduced" : v == ES_VERDICT_DIFFERS ? "differs"
-                                                                             : "not checkable";
+  return v == ES_VERDICT_REPRODUCED ? "reproduced"
+         : v == ES_VERDICT_DIFFERS  ? "differs"
+         : v == ES_VERDICT_REFUSED  ? "refused (premise)"
+                                    : "not checkable";
 }
 
 int es_claims_count(const es_claims *c) { return c->nclaims; }
@@ -1205,7 +1253,7 @@ static void reason_text(const cl_claim *cl, char *buf, size_t len) {
 }
 
 es_status es_claims_write_md(const es_claims *c, FILE *f, es_err *err) {
-  int cnt[3] = {0, 0, 0};
+  int cnt[ES_VERDICT_COUNT] = {0, 0, 0, 0};
   for (int i = 0; i < c->nclaims; i++) cnt[c->claims[i].verdict]++;
   fprintf(f, "# Claims ledger: the paper against this reproduction\n\n");
   fprintf(f, "Generated by `make claims` (bin/claims) from ");
@@ -1213,9 +1261,11 @@ es_status es_claims_write_md(const es_claims *c, FILE *f, es_err *err) {
   fprintf(f, " and the HDF5 outputs under `%s/`; do not edit by hand. "
              "`make check` fails when this file is out of date with the data.\n\n",
           c->data_dir ? c->data_dir : "data");
-  fprintf(f, "%d claims: %d reproduced, %d differ, %d not checkable. A *differs* verdict is a "
-             "finding of the reproduction, not a failure of the build.\n\n",
-          c->nclaims, cnt[0], cnt[1], cnt[2]);
+  fprintf(f, "%d claims: %d reproduced, %d differ, %d not checkable", c->nclaims, cnt[0], cnt[1],
+          cnt[2]);
+  if (cnt[3]) fprintf(f, ", %d refused (premise)", cnt[3]);
+  fprintf(f, ". A *differs* verdict is a finding of the reproduction, not a failure of the "
+             "build.\n\n");
   fprintf(f, "| id | claim | geometry | paper | ours | verdict | reason |\n");
   fprintf(f, "|---|---|---|---|---|---|---|\n");
   for (int i = 0; i < c->nclaims; i++) {
@@ -1255,8 +1305,30 @@ static void tex_field(FILE *f, const char *s) {
   fprintf(f, "{%s}", buf);
 }
 
+static void tsv_cell(FILE *f, const char *s) {
+  for (; s && *s; s++) fputc(*s == '\t' || *s == '\n' ? ' ' : *s, f);
+}
+
+es_status es_claims_write_tsv(const es_claims *c, FILE *f, es_err *err) {
+  for (int i = 0; i < c->nclaims; i++) {
+    const cl_claim *cl = &c->claims[i];
+    char ours[1024], reason[2048];
+    if (cl->value && cl->verdict != ES_VERDICT_REFUSED)
+      es_claims_format(cl->format, cl->v, cl->n, 0, ours, sizeof ours);
+    else snprintf(ours, sizeof ours, "—");
+    reason_text(cl, reason, sizeof reason);
+    fprintf(f, "%s\t%s\t", cl->id, es_claims_verdict_name(cl->verdict));
+    tsv_cell(f, ours);
+    fputc('\t', f);
+    tsv_cell(f, reason);
+    fputc('\n', f);
+  }
+  if (ferror(f)) return es_err_set(err, ES_EFAIL, "es_claims_write_tsv", "write error");
+  return ES_OK;
+}
+
 es_status es_claims_write_tex(const es_claims *c, FILE *f, es_err *err) {
-  int cnt[3] = {0, 0, 0};
+  int cnt[ES_VERDICT_COUNT] = {0, 0, 0, 0};
   for (int i = 0; i < c->nclaims; i++) cnt[c->claims[i].verdict]++;
   fprintf(f, "%% Generated by bin/claims from the HDF5 outputs; do not edit.\n");
   for (int i = 0; i < c->nnumbers; i++)
@@ -1289,6 +1361,7 @@ void es_claims_free(es_claims *c) {
   if (!c) return;
   for (int i = 0; i < c->nfiles; i++) {
     es_h5_close(c->files[i].h);
+    free(c->files[i].refusal);
     free(c->files[i].alias);
     free(c->files[i].schema);
     free(c->files[i].path);
@@ -1318,6 +1391,7 @@ void es_claims_free(es_claims *c) {
     free(cl->format);
     free(cl->geometry);
     free(cl->note);
+    free(cl->finding);
     free(cl->v);
     free(cl->files_used);
   }

@@ -9,7 +9,8 @@
  *   def NAME = EXPR               a named sub-expression
  *   number NAME = EXPR [; FMT]    a value for the report (TeX macro only)
  *   [ID]                          starts a claim; its keys follow as KEY = VALUE:
- *     claim, paper, criterion, value, format, geometry, note
+ *     claim, paper, criterion, value, format, geometry, note, finding (the
+ *     finding a claim belongs to, shared by its variants; not in the table)
  * Expressions: numbers, pi, inf, + - * / ^, comparisons (< <= > >= == !=,
  * giving 0/1), ALIAS@attr (root attribute), ALIAS@/obj/attr, ALIAS:/dataset,
  * NAME of a def, and functions (see es_claims.c: min max sum mean median count
@@ -25,7 +26,7 @@
  * Criteria: approx P TOL | rel P RTOL | between LO HI | lt X | le X | gt X |
  * ge X | inphase | antiphase | decades LO HI TOL | true | none REASON.
  * Every element of the value must meet the criterion; an empty value is
- * "not checkable". */
+ * "not checkable"; a value reading a refusal record is "refused (premise)". */
 #ifndef ES_CLAIMS_H
 #define ES_CLAIMS_H
 
@@ -37,8 +38,17 @@
 typedef enum {
   ES_VERDICT_REPRODUCED = 0,
   ES_VERDICT_DIFFERS = 1,
-  ES_VERDICT_NOT_CHECKABLE = 2
+  ES_VERDICT_NOT_CHECKABLE = 2,
+  /* a file the claim reads is a refusal record (paper/hyprun.sh): the stage
+   * refused the configuration on a premise (weak coupling, overlapping
+   * cells), so the claim has no value under it */
+  ES_VERDICT_REFUSED = 3
 } es_verdict;
+#define ES_VERDICT_COUNT 4
+
+/* First line of a refusal record: a text file standing where a stage's HDF5
+ * output would be, with "program = ..." and "message = ..." lines. */
+#define ES_CLAIMS_REFUSAL_MAGIC "# elastosync refusal record"
 
 typedef struct es_claims es_claims;
 
@@ -48,6 +58,9 @@ es_status es_claims_load(es_claims **out, const char *const *files, int nfiles, 
 es_status es_claims_evaluate(es_claims *c, const char *data_dir, es_err *err);
 /* The verdict table and the per-claim sources (deterministic: no dates). */
 es_status es_claims_write_md(const es_claims *c, FILE *f, es_err *err);
+/* One line a claim: id TAB verdict TAB ours TAB reason (tabs and line
+ * breaks inside fields become spaces). */
+es_status es_claims_write_tsv(const es_claims *c, FILE *f, es_err *err);
 /* \esdefval{name}{value} for numbers, \esdefclaim{id}{...} for claims. */
 es_status es_claims_write_tex(const es_claims *c, FILE *f, es_err *err);
 void es_claims_free(es_claims *c);
