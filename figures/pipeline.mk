@@ -36,6 +36,10 @@ PAPER := --params $(PARAMS)/paper.conf
 # The stages that read data/prc.h5 get cycle.conf too: they check the
 # input's mu, n and rtol against it and refuse a file made otherwise.
 PAPER_CYCLE := $(PAPER) --params $(PARAMS)/cycle.conf
+# A command prefix of every stage run (empty: run the stage). The hypothesis
+# runs of paper/paper.mk set it to paper/hyprun.sh, which turns a premise
+# refusal into a refusal record.
+ES_RUN ?=
 
 SCENES := A B C
 # Runs of Fig. 2 (known when the makefile is read): $(DATA)/dns_<scene>_<k>.h5,
@@ -50,13 +54,13 @@ MAP_DS := $(call es_conf,fig3,d-over-l)
 # The first stage of every chain creates $(DATA) (the top Makefile's `data`
 # rule cannot serve as an order-only prerequisite: `data` is also a goal here).
 $(DATA)/limitcycle.h5: $(ES_BIN)/limitcycle $(PARAMS)/paper.conf $(PARAMS)/cycle.conf
-	$(Q)mkdir -p $(DATA) && $(ES_BIN)/limitcycle $(PAPER) --params $(PARAMS)/cycle.conf -o $@ >/dev/null
+	$(Q)mkdir -p $(DATA) && $(ES_RUN)$(ES_BIN)/limitcycle $(PAPER) --params $(PARAMS)/cycle.conf -o $@ >/dev/null
 
-$(DATA)/prc.h5: $(ES_BIN)/prc $(DATA)/limitcycle.h5 $(PARAMS)/paper.conf $(PARAMS)/cycle.conf
-	$(Q)$(ES_BIN)/prc $(PAPER) --params $(PARAMS)/cycle.conf -i $(DATA)/limitcycle.h5 -o $@ >/dev/null
+$(DATA)/prc.h5: $(ES_RUN)$(ES_BIN)/prc $(DATA)/limitcycle.h5 $(PARAMS)/paper.conf $(PARAMS)/cycle.conf
+	$(Q)$(ES_RUN)$(ES_BIN)/prc $(PAPER) --params $(PARAMS)/cycle.conf -i $(DATA)/limitcycle.h5 -o $@ >/dev/null
 
-$(DATA)/gamma_%.h5: $(ES_BIN)/gamma $(DATA)/prc.h5 $(PARAMS)/paper.conf
-	$(Q)$(ES_BIN)/gamma $(PAPER_CYCLE) -i $(DATA)/prc.h5 --scene $* -o $@ >/dev/null
+$(DATA)/gamma_%.h5: $(ES_RUN)$(ES_BIN)/gamma $(DATA)/prc.h5 $(PARAMS)/paper.conf
+	$(Q)$(ES_RUN)$(ES_BIN)/gamma $(PAPER_CYCLE) -i $(DATA)/prc.h5 --scene $* -o $@ >/dev/null
 
 # dns_<S>_<k>.h5: scene S, k-th initial phase difference of fig2-S.conf.
 es_scene = $(firstword $(subst _, ,$(1)))
@@ -64,13 +68,13 @@ es_run = $(lastword $(subst _, ,$(1)))
 .SECONDEXPANSION:
 $(DATA)/dns_%.h5: $(ES_BIN)/dns $(DATA)/prc.h5 $(PARAMS)/paper.conf \
                   $(PARAMS)/fig2-$$(call es_scene,$$*).conf
-	$(Q)$(ES_BIN)/dns $(PAPER_CYCLE) -i $(DATA)/prc.h5 --scene $(call es_scene,$*) \
+	$(Q)$(ES_RUN)$(ES_BIN)/dns $(PAPER_CYCLE) -i $(DATA)/prc.h5 --scene $(call es_scene,$*) \
 	  --dt $(call es_conf,fig2-$(call es_scene,$*),dt) \
 	  --tmax $(call es_conf,fig2-$(call es_scene,$*),tmax) \
 	  --dphi0 $(word $(call es_run,$*),$(call es_dphi0,$(call es_scene,$*))) -o $@ >/dev/null
 
 $(DATA)/statemap_%.h5: $(ES_BIN)/statemap $(DATA)/prc.h5 $(PARAMS)/paper.conf $(PARAMS)/fig3.conf
-	$(Q)$(ES_BIN)/statemap $(PAPER_CYCLE) -i $(DATA)/prc.h5 --d-over-l $* \
+	$(Q)$(ES_RUN)$(ES_BIN)/statemap $(PAPER_CYCLE) -i $(DATA)/prc.h5 --d-over-l $* \
 	  --n-theta1 $(call es_conf,fig3,n-theta1) --n-theta2 $(call es_conf,fig3,n-theta2) \
 	  -o $@ >/dev/null
 
@@ -79,7 +83,7 @@ $(DATA)/energy_%.h5: $(ES_BIN)/energy $(DATA)/prc.h5 $(PARAMS)/paper.conf
 	$(Q)$(ES_BIN)/energy $(PAPER) -i $(DATA)/prc.h5 --scene $* -o $@ >/dev/null
 
 $(DATA)/decay.h5: $(ES_BIN)/decay $(DATA)/prc.h5 $(PARAMS)/paper.conf $(PARAMS)/fig4.conf
-	$(Q)$(ES_BIN)/decay $(PAPER_CYCLE) -i $(DATA)/prc.h5 --params $(PARAMS)/fig4.conf -o $@ >/dev/null
+	$(Q)$(ES_RUN)$(ES_BIN)/decay $(PAPER_CYCLE) -i $(DATA)/prc.h5 --params $(PARAMS)/fig4.conf -o $@ >/dev/null
 
 # ---- text columns for gnuplot ------------------------------------------------------
 # Written to a temporary file and renamed by h5cols -o, like the stages'
@@ -146,7 +150,7 @@ $(FIGDIR)/fig5.pdf $(FIGDIR)/fig5.png: $(FIGDIR)/fig5.%: figures/fig5.gp \
 # ---- the μ sweep of the energetic selection (not in `make all`: ~1 min) ----------------
 # make energy-mu: $(DATA)/energy_mu_{frozen,dynamic}.h5 and $(FIGDIR)/fig_mu.{pdf,png}
 $(DATA)/energy_mu_%.h5: $(ES_BIN)/energymu $(PARAMS)/paper.conf $(PARAMS)/energy-mu.conf
-	$(Q)mkdir -p $(DATA) && $(ES_BIN)/energymu $(PAPER) $(call es_conf_args,energy-mu) --geometry $* -o $@ >/dev/null
+	$(Q)mkdir -p $(DATA) && $(ES_BIN)/energymu $(PAPER) --params $(PARAMS)/energy-mu.conf --geometry $* -o $@ >/dev/null
 $(DATA)/energy_mu_%.txt: $(DATA)/energy_mu_%.h5 $(ES_BIN)/h5cols
 	$(Q)$(call es_cols,--schema energymu $< /mu /projection_cosine /agree_HX /agree_HF \
 	  /agree_HX_single /agree_HF_single /multistable /intermediate /gradient_share_median \
