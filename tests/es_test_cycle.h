@@ -1,5 +1,7 @@
 /* The fixture shared by the tests that need the paper's limit cycle and its
- * phase sensitivity: P (defaults), LC and Z, set up once per test group. */
+ * phase sensitivity: P (defaults), LC and Z, set up once per test group by
+ * es_test_cycle_setup (a group setup; a file with more to set up calls it
+ * from its own) and freed by es_test_cycle_teardown. */
 #ifndef ES_TEST_CYCLE_H
 #define ES_TEST_CYCLE_H
 
@@ -12,7 +14,7 @@ static es_params P;
 static es_limitcycle LC;
 static es_prc Z;
 
-static int setup(void **state) {
+static inline int es_test_cycle_setup(void **state) {
   (void)state;
   es_err err;
   if (es_init(&err) != ES_OK) return -1;
@@ -22,7 +24,7 @@ static int setup(void **state) {
   return 0;
 }
 
-static int teardown(void **state) {
+static inline int es_test_cycle_teardown(void **state) {
   (void)state;
   es_prc_free(&Z);
   es_limitcycle_free(&LC);

@@ -9,25 +9,14 @@
 #include <unistd.h>
 
 #include "es_test.h"
+#include "es_test_tmp.h"
 
 #include "es_claims.h"
 #include "es_gamma.h"
 #include "es_h5.h"
 #include "es_params.h"
 
-static char dir[64];
 static es_claims *L; /* the ledger of the temporary directory */
-
-static void path_in(char *buf, size_t n, const char *name) { snprintf(buf, n, "%s/%s", dir, name); }
-
-static void write_text(const char *name, const char *text) {
-  char p[256];
-  path_in(p, sizeof p, name);
-  FILE *f = fopen(p, "w");
-  assert_non_null(f);
-  fputs(text, f);
-  fclose(f);
-}
 
 static const char *ledger =
     "# a ledger for the tests\n"
@@ -63,8 +52,7 @@ static int setup(void **state) {
   es_err err;
   es_err_clear(&err);
   if (es_init(&err) != ES_OK) return -1;
-  snprintf(dir, sizeof dir, "/tmp/es_test_claims.XXXXXX");
-  if (!mkdtemp(dir)) return -1;
+  if (es_test_tmp_make("claims") != 0) return -1;
   /* t.h5: /x = 1 2 3 4 (attribute scale = 10 on it), /m a 2 x 3 map, k = 2.5 */
   es_params p;
   es_params_default(&p);
@@ -96,9 +84,7 @@ static int setup(void **state) {
 static int teardown(void **state) {
   (void)state;
   es_claims_free(L);
-  char cmd[128];
-  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-  return system(cmd) == 0 ? 0 : -1;
+  return es_test_tmp_remove();
 }
 
 /* Evaluates expr; fails the test on an error; returns the length, values in v. */
@@ -511,14 +497,6 @@ static void test_load_errors(void **state) {
   es_claims_free(c);
 }
 
-int main(void) {
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_precedence), cmocka_unit_test(test_unary),
-      cmocka_unit_test(test_comparisons), cmocka_unit_test(test_functions),
-      cmocka_unit_test(test_ieee),        cmocka_unit_test(test_errors),
-      cmocka_unit_test(test_hdf5),        cmocka_unit_test(test_judge),
-      cmocka_unit_test(test_format),      cmocka_unit_test(test_ledger),
-      cmocka_unit_test(test_load_errors),
-  };
-  return cmocka_run_group_tests(tests, setup, teardown);
-}
+ES_TEST_MAIN(setup, teardown, test_precedence, test_unary, test_comparisons, test_functions,
+             test_ieee, test_errors, test_hdf5, test_judge, test_format, test_ledger,
+             test_load_errors)

@@ -403,16 +403,7 @@ static void test_timing(void **state) {
   assert_true(isfinite(s));
 }
 
-int main(void) {
-  gsl_set_error_handler_off();
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_quad_reference_sane), cmocka_unit_test(test_reciprocity),
-      cmocka_unit_test(test_self_isotropy),       cmocka_unit_test(test_far_formula),
-      cmocka_unit_test(test_far_large),           cmocka_unit_test(test_crossover),
-      cmocka_unit_test(test_overlap),             cmocka_unit_test(test_far_accuracy),
-      cmocka_unit_test(test_far_convergence),     cmocka_unit_test(test_paper_self),
-      cmocka_unit_test(test_self_dynamic),        cmocka_unit_test(test_inverse), cmocka_unit_test(test_matrix_batch_bitwise),
-      cmocka_unit_test(test_force),               cmocka_unit_test(test_timing),
-  };
-  return cmocka_run_group_tests(tests, NULL, NULL);
-}
+ES_TEST_MAIN(es_test_setup_init, NULL, test_quad_reference_sane, test_reciprocity,
+             test_self_isotropy, test_far_formula, test_far_large, test_crossover, test_overlap,
+             test_far_accuracy, test_far_convergence, test_paper_self, test_self_dynamic,
+             test_inverse, test_matrix_batch_bitwise, test_force, test_timing)

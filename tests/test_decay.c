@@ -202,12 +202,5 @@ static void test_refusals(void **state) {
   assert_non_null(strstr(err.msg, "25"));
 }
 
-int main(void) {
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_distances),
-      cmocka_unit_test(test_far_constant_frozen),
-      cmocka_unit_test(test_far_field_dynamic),
-      cmocka_unit_test(test_refusals),
-  };
-  return cmocka_run_group_tests(tests, setup, teardown);
-}
+ES_TEST_MAIN(es_test_cycle_setup, es_test_cycle_teardown, test_distances, test_far_constant_frozen,
+             test_far_field_dynamic, test_refusals)

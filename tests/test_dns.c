@@ -3,6 +3,7 @@
  * scenes, the coupled period against the predicted frequency, and RK4
  * against the adaptive integrator. */
 #include "es_test.h"
+#include "es_test_cycle.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -15,18 +16,14 @@
 #include "es_prc.h"
 #include "es_selfcycle.h"
 
-static es_params P;
-static es_limitcycle LC, LCS; /* bare cycle; cycle with the self-response */
-static es_prc Z, ZS;
+/* LC, Z: the bare cycle (es_test_cycle.h); LCS, ZS: with the self-response */
+static es_limitcycle LCS;
+static es_prc ZS;
 static es_selfcycle SELF;
 
 static int setup(void **state) {
-  (void)state;
+  if (es_test_cycle_setup(state) != 0) return -1;
   es_err err;
-  if (es_init(&err) != ES_OK) return -1;
-  es_params_default(&P);
-  if (es_limitcycle_compute(&LC, P.mu, P.n, P.rtol, NULL, NULL, &err) != ES_OK) return -1;
-  if (es_prc_adjoint(&LC, P.rtol, &Z, &err) != ES_OK) return -1;
   es_pair g;
   es_params_pair(&g, &P);
   es_selfcycle_init(&SELF, &g, es_params_stiffness(&P), ES_GEOMETRY_DYNAMIC);
@@ -35,12 +32,9 @@ static int setup(void **state) {
 }
 
 static int teardown(void **state) {
-  (void)state;
-  es_prc_free(&Z);
-  es_limitcycle_free(&LC);
   es_prc_free(&ZS);
   es_limitcycle_free(&LCS);
-  return 0;
+  return es_test_cycle_teardown(state);
 }
 
 typedef struct {
@@ -244,14 +238,6 @@ static void test_rk4_against_adaptive(void **state) {
   release(&b);
 }
 
-int main(void) {
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_sync_time_rule),
-      cmocka_unit_test(test_readout_sign_and_conservation),
-      cmocka_unit_test(test_follows_phase_model),
-      cmocka_unit_test(test_coupled_period),
-      cmocka_unit_test(test_rk4_against_adaptive),
-      cmocka_unit_test(test_scenes_lock),
-  };
-  return cmocka_run_group_tests(tests, setup, teardown);
-}
+ES_TEST_MAIN(setup, teardown, test_sync_time_rule, test_readout_sign_and_conservation,
+             test_follows_phase_model, test_coupled_period, test_rk4_against_adaptive,
+             test_scenes_lock)

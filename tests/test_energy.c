@@ -335,13 +335,6 @@ static void test_bad_input(void **state) {
   assert_non_null(strstr(err.msg, "angle grid"));
 }
 
-int main(void) {
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_frozen_closed_form), cmocka_unit_test(test_dynamic_nodal),
-      cmocka_unit_test(test_symmetry),           cmocka_unit_test(test_split_sum),
-      cmocka_unit_test(test_gradient_identity),  cmocka_unit_test(test_isochronous),
-      cmocka_unit_test(test_multistable),        cmocka_unit_test(test_map),
-      cmocka_unit_test(test_bad_input),
-  };
-  return cmocka_run_group_tests(tests, setup, teardown);
-}
+ES_TEST_MAIN(es_test_cycle_setup, es_test_cycle_teardown, test_frozen_closed_form,
+             test_dynamic_nodal, test_symmetry, test_split_sum, test_gradient_identity,
+             test_isochronous, test_multistable, test_map, test_bad_input)

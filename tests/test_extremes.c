@@ -548,12 +548,6 @@ static void test_angles_wrapped(void **state) {
   es_gamma_workspace_free(ws);
 }
 
-int main(void) {
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_sigma_range),      cmocka_unit_test(test_far_distance),
-      cmocka_unit_test(test_mu_small),         cmocka_unit_test(test_mu_large),
-      cmocka_unit_test(test_poisson_limits),   cmocka_unit_test(test_state_boundary),
-      cmocka_unit_test(test_dns_unstable_root), cmocka_unit_test(test_angles_wrapped),
-  };
-  return cmocka_run_group_tests(tests, setup, teardown);
-}
+ES_TEST_MAIN(es_test_cycle_setup, es_test_cycle_teardown, test_sigma_range, test_far_distance,
+             test_mu_small, test_mu_large, test_poisson_limits, test_state_boundary,
+             test_dns_unstable_root, test_angles_wrapped)

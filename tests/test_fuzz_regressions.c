@@ -97,11 +97,8 @@ static void test_params_regressions_and_seeds(void **state) {
 }
 
 int main(void) {
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_h5_regressions_are_refused),
-      cmocka_unit_test(test_h5content_regressions_and_corpus),
-      cmocka_unit_test(test_params_regressions_and_seeds),
-  };
+  ES_TEST_GROUP(test_h5_regressions_are_refused, test_h5content_regressions_and_corpus,
+                test_params_regressions_and_seeds);
   int rc = cmocka_run_group_tests(tests, NULL, NULL);
   if (es_fuzz_h5_tmp[0]) unlink(es_fuzz_h5_tmp);
   if (es_fuzz_content_tmp[0]) unlink(es_fuzz_content_tmp);

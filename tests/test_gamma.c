@@ -279,17 +279,6 @@ static void test_self_frequency(void **state) {
   assert_true(errs[0] / errs[1] > 0.5 * (kap[0] / kap[1]) * (kap[0] / kap[1]));
 }
 
-int main(void) {
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_classify),
-      cmocka_unit_test(test_synthetic_roots),
-      cmocka_unit_test(test_frozen_is_odd),
-      cmocka_unit_test(test_paper_scenes),
-      cmocka_unit_test(test_nodal_agreement),
-      cmocka_unit_test(test_exchange_symmetry),
-      cmocka_unit_test(test_coupling_scale_is_linear),
-      cmocka_unit_test(test_self_frequency),
-      cmocka_unit_test(test_convergence),
-  };
-  return cmocka_run_group_tests(tests, setup, teardown);
-}
+ES_TEST_MAIN(es_test_cycle_setup, es_test_cycle_teardown, test_classify, test_synthetic_roots,
+             test_frozen_is_odd, test_paper_scenes, test_nodal_agreement, test_exchange_symmetry,
+             test_coupling_scale_is_linear, test_self_frequency, test_convergence)

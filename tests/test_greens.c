@@ -384,14 +384,6 @@ static void test_timing(void **state) {
   assert_true(isfinite(s));
 }
 
-int main(void) {
-  gsl_set_error_handler_off();
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_quadrature),      cmocka_unit_test(test_origin),
-      cmocka_unit_test(test_far_field),       cmocka_unit_test(test_extreme),
-      cmocka_unit_test(test_isotropy),        cmocka_unit_test(test_bessel_derivs),
-      cmocka_unit_test(test_kernel_dd),       cmocka_unit_test(test_mixed_difference),
-      cmocka_unit_test(test_fast_bessel), cmocka_unit_test(test_bessel_batch_bitwise),     cmocka_unit_test(test_timing),
-  };
-  return cmocka_run_group_tests(tests, NULL, NULL);
-}
+ES_TEST_MAIN(es_test_setup_init, NULL, test_quadrature, test_origin, test_far_field, test_extreme,
+             test_isotropy, test_bessel_derivs, test_kernel_dd, test_mixed_difference,
+             test_fast_bessel, test_bessel_batch_bitwise, test_timing)

@@ -126,14 +126,5 @@ static void test_bad_grid(void **state) {
   assert_int_equal(es_greens_fft_alloc(&g, &bad, 256, 64, &err), ES_EINVAL);
 }
 
-int main(void) {
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_offset),
-      cmocka_unit_test(test_compliance_convergence),
-      cmocka_unit_test(test_symmetry_and_h),
-      cmocka_unit_test(test_bad_grid),
-  };
-  es_err err;
-  if (es_init(&err) != ES_OK) return 1;
-  return cmocka_run_group_tests(tests, NULL, NULL);
-}
+ES_TEST_MAIN(es_test_setup_init, NULL, test_offset, test_compliance_convergence,
+             test_symmetry_and_h, test_bad_grid)

@@ -132,12 +132,8 @@ int main(int argc, char **argv) {
     }
     return 0;
   }
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_current_version_opens),
-      cmocka_unit_test(test_newer_version_is_refused_naming_the_program),
-      cmocka_unit_test(test_older_version_is_refused),
-      cmocka_unit_test(test_other_stage_is_refused_naming_both),
-      cmocka_unit_test(test_not_hdf5_and_missing_are_refused),
-  };
+  ES_TEST_GROUP(test_current_version_opens, test_newer_version_is_refused_naming_the_program,
+                test_older_version_is_refused, test_other_stage_is_refused_naming_both,
+                test_not_hdf5_and_missing_are_refused);
   return cmocka_run_group_tests(tests, setup, teardown);
 }

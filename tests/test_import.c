@@ -9,33 +9,21 @@
 #include <unistd.h>
 
 #include "es_test.h"
+#include "es_test_tmp.h"
 
 #include "es_import.h"
 
-static char dir[64];
-
 static int setup(void **state) {
   (void)state;
-  snprintf(dir, sizeof dir, "/tmp/es_test_import.XXXXXX");
-  return mkdtemp(dir) ? 0 : -1;
-}
-
-static int teardown(void **state) {
-  (void)state;
-  char cmd[128];
-  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-  return system(cmd) == 0 ? 0 : -1;
+  return es_test_tmp_make("import");
 }
 
 /* Writes text to dir/name and reads its column col (NULL: the whole table). */
 static es_status table(const char *name, const char *text, const char *col, es_array *a,
                        es_err *err) {
   char p[256];
-  snprintf(p, sizeof p, "%s/%s", dir, name);
-  FILE *f = fopen(p, "w");
-  assert_non_null(f);
-  fputs(text, f);
-  fclose(f);
+  write_text(name, text);
+  path_in(p, sizeof p, name);
   es_err_clear(err);
   return es_import_table(p, col, a, err);
 }
@@ -142,11 +130,5 @@ static void test_malformed(void **state) {
   free(wide);
 }
 
-int main(void) {
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_quoted_delimiter), cmocka_unit_test(test_doubled_quotes),
-      cmocka_unit_test(test_quoted_values),    cmocka_unit_test(test_line_breaks),
-      cmocka_unit_test(test_malformed),
-  };
-  return cmocka_run_group_tests(tests, setup, teardown);
-}
+ES_TEST_MAIN(setup, es_test_tmp_teardown, test_quoted_delimiter, test_doubled_quotes, test_quoted_values,
+             test_line_breaks, test_malformed)

@@ -356,19 +356,6 @@ static void test_h5_round_trip(void **state) {
   es_limitcycle_free(&lc);
 }
 
-static int setup(void **state) {
-  (void)state;
-  es_err err;
-  return es_init(&err) == ES_OK ? 0 : -1;
-}
-
-int main(void) {
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_mu1_oracles),        cmocka_unit_test(test_small_mu_series),
-      cmocka_unit_test(test_large_mu_asymptote), cmocka_unit_test(test_mu_range),
-      cmocka_unit_test(test_timing),             cmocka_unit_test(test_state_between_nodes),
-      cmocka_unit_test(test_spectrum_documents_n), cmocka_unit_test(test_force_hook_scaling),
-      cmocka_unit_test(test_h5_round_trip),
-  };
-  return cmocka_run_group_tests(tests, setup, NULL);
-}
+ES_TEST_MAIN(es_test_setup_init, NULL, test_mu1_oracles, test_small_mu_series, test_large_mu_asymptote,
+             test_mu_range, test_timing, test_state_between_nodes, test_spectrum_documents_n,
+             test_force_hook_scaling, test_h5_round_trip)

@@ -67,10 +67,5 @@ static void test_auto_meets_declared_error(void **state) {
   es_model_workspace_free(ref);
 }
 
-int main(void) {
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_parse),
-      cmocka_unit_test(test_auto_meets_declared_error),
-  };
-  return cmocka_run_group_tests(tests, setup, teardown);
-}
+ES_TEST_MAIN(es_test_cycle_setup, es_test_cycle_teardown, test_parse,
+             test_auto_meets_declared_error)

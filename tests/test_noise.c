@@ -6,6 +6,7 @@
  * seed at any thread count, and the free cell's beat-interval CV against
  * the phase-diffusion prediction. */
 #include "es_test.h"
+#include "es_test_cycle.h"
 
 #include <gsl/gsl_linalg.h>
 #include <gsl/gsl_randist.h>
@@ -21,19 +22,12 @@
 #include "es_params.h"
 #include "es_prc.h"
 
-static es_params P;
-static es_limitcycle LC;
-static es_prc Z;
 static es_gamma_workspace *WS;
 static es_pair PC; /* scene C */
 
 static int setup(void **state) {
-  (void)state;
+  if (es_test_cycle_setup(state) != 0) return -1;
   es_err err;
-  if (es_init(&err) != ES_OK) return -1;
-  es_params_default(&P);
-  if (es_limitcycle_compute(&LC, P.mu, P.n, P.rtol, NULL, NULL, &err) != ES_OK) return -1;
-  if (es_prc_adjoint(&LC, P.rtol, &Z, &err) != ES_OK) return -1;
   if (es_gamma_workspace_alloc(&WS, &LC, &Z, P.cheb, &err) != ES_OK) return -1;
   P.theta1 = M_PI / 2;
   P.theta2 = 0;
@@ -43,11 +37,8 @@ static int setup(void **state) {
 }
 
 static int teardown(void **state) {
-  (void)state;
   es_gamma_workspace_free(WS);
-  es_prc_free(&Z);
-  es_limitcycle_free(&LC);
-  return 0;
+  return es_test_cycle_teardown(state);
 }
 
 /* ---- Ornstein–Uhlenbeck: dX = −θX dτ + √(2D) dW, stationary variance D/θ ---- */
@@ -345,16 +336,7 @@ static void test_free_cell_cv(void **state) {
   }
 }
 
-int main(void) {
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_ou_variance),
-      cmocka_unit_test(test_zero_noise_is_deterministic_order2),
-      cmocka_unit_test(test_small_noise_scales_as_sqrt_D),
-      cmocka_unit_test(test_sinusoidal_closed_form),
-      cmocka_unit_test(test_density_against_fokker_planck),
-      cmocka_unit_test(test_phase_model_vs_langevin),
-      cmocka_unit_test(test_same_seed_same_bytes),
-      cmocka_unit_test(test_free_cell_cv),
-  };
-  return cmocka_run_group_tests(tests, setup, teardown);
-}
+ES_TEST_MAIN(setup, teardown, test_ou_variance, test_zero_noise_is_deterministic_order2,
+             test_small_noise_scales_as_sqrt_D, test_sinusoidal_closed_form,
+             test_density_against_fokker_planck, test_phase_model_vs_langevin,
+             test_same_seed_same_bytes, test_free_cell_cv)

@@ -9,24 +9,12 @@
 #include <unistd.h>
 
 #include "es_test.h"
+#include "es_test_tmp.h"
 
 #include "es_h5.h"
 #include "es_import.h"
 #include "es_npy.h"
 #include "es_params.h"
-
-static char dir[64];
-
-static void path_in(char *buf, size_t n, const char *name) { snprintf(buf, n, "%s/%s", dir, name); }
-
-static void write_text(const char *name, const char *text) {
-  char p[256];
-  path_in(p, sizeof p, name);
-  FILE *f = fopen(p, "w");
-  assert_non_null(f);
-  fputs(text, f);
-  fclose(f);
-}
 
 /* A .npy file with a hand-made header (version major, dict text) and raw
  * data bytes, the header padded to a multiple of 64 as NumPy does. */
@@ -421,27 +409,8 @@ static void test_manifest(void **state) {
 }
 
 static int setup(void **state) {
-  (void)state;
-  snprintf(dir, sizeof dir, "/tmp/es_test_npy.XXXXXX");
-  return mkdtemp(dir) ? 0 : -1;
+  return es_test_setup_init(state) == 0 ? es_test_tmp_make("npy") : -1;
 }
 
-static int teardown(void **state) {
-  (void)state;
-  char cmd[128];
-  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-  return system(cmd) == 0 ? 0 : -1;
-}
-
-int main(void) {
-  es_err err;
-  es_err_clear(&err);
-  if (es_init(&err) != ES_OK) return 1;
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_npy_round_trip), cmocka_unit_test(test_npy_dtypes),
-      cmocka_unit_test(test_npy_fortran),    cmocka_unit_test(test_npy_errors),
-      cmocka_unit_test(test_table),          cmocka_unit_test(test_h5_and_specs),
-      cmocka_unit_test(test_compare),        cmocka_unit_test(test_manifest),
-  };
-  return cmocka_run_group_tests(tests, setup, teardown);
-}
+ES_TEST_MAIN(setup, es_test_tmp_teardown, test_npy_round_trip, test_npy_dtypes, test_npy_fortran,
+             test_npy_errors, test_table, test_h5_and_specs, test_compare, test_manifest)

@@ -316,13 +316,7 @@ static void test_h5_roundtrip(void **state) {
   unlink(path);
 }
 
-int main(void) {
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_defaults_are_the_papers), cmocka_unit_test(test_options_and_units),
-      cmocka_unit_test(test_scene_and_precedence),    cmocka_unit_test(test_bad_options),
-      cmocka_unit_test(test_bad_files),               cmocka_unit_test(test_separation),
-      cmocka_unit_test(test_h5_roundtrip),            cmocka_unit_test(test_repeated_and_abbreviated),
-      cmocka_unit_test(test_number_spellings),        cmocka_unit_test(test_file_messages),
-  };
-  return cmocka_run_group_tests(tests, NULL, NULL);
-}
+ES_TEST_MAIN(NULL, NULL, test_defaults_are_the_papers, test_options_and_units,
+             test_scene_and_precedence, test_bad_options, test_bad_files, test_separation,
+             test_h5_roundtrip, test_repeated_and_abbreviated, test_number_spellings,
+             test_file_messages)

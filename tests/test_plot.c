@@ -5,16 +5,11 @@
 #include <unistd.h>
 
 #include "es_test.h"
+#include "es_test_tmp.h"
 
 #include "es_h5.h"
 #include "es_params.h"
 #include "es_plot.h"
-
-static char dir[64];
-
-static void path_in(char *buf, size_t n, const char *name) {
-  snprintf(buf, n, "%s/%s", dir, name);
-}
 
 /* A small file as a stage would write it: /a = 0.1, 1/3, -2e300 (values that
  * need all 17 digits), /b = 1, 2, 3, /c (2 elements), /m (2 x 3), /ax (2),
@@ -193,13 +188,6 @@ static void test_source_date(void **state) {
   unsetenv("SOURCE_DATE_EPOCH");
 }
 
-static void write_text(const char *path, const char *text) {
-  FILE *f = fopen(path, "wb");
-  assert_non_null(f);
-  fputs(text, f);
-  fclose(f);
-}
-
 static char *read_text(const char *path) {
   FILE *f = fopen(path, "rb");
   assert_non_null(f);
@@ -217,7 +205,7 @@ static void test_pdf_date(void **state) {
   const char *in =
       "%PDF-1.5\n1 0 obj\n<< /Producer (cairo)\n   /CreationDate (D:20261212142741Z)\n"
       "   /ModDate (D:20261212152741+01'00')\n>>\nendobj\n/CreationDate 5 0 R\n%%EOF\n";
-  write_text(f, in);
+  write_text("t.pdf", in);
   int n = 0;
   es_err err;
   es_err_clear(&err);
@@ -231,9 +219,9 @@ static void test_pdf_date(void **state) {
   free(out);
   /* idempotent */
   assert_int_equal(es_plot_pdf_set_date(f, "D:20260101000000", &n, &err), ES_OK);
-  write_text(f, "%PDF-1.5\nno dates here\n");
+  write_text("t.pdf", "%PDF-1.5\nno dates here\n");
   assert_int_equal(es_plot_pdf_set_date(f, "D:20260101000000", &n, &err), ES_EFAIL);
-  write_text(f, "GIF89a\n/CreationDate (D:20261212142741Z)\n");
+  write_text("t.pdf", "GIF89a\n/CreationDate (D:20261212142741Z)\n");
   assert_int_equal(es_plot_pdf_set_date(f, "D:20260101000000", &n, &err), ES_EINVAL);
   out = read_text(f); /* a rejected file is not touched */
   assert_non_null(strstr(out, "D:20261212142741Z"));
@@ -291,17 +279,10 @@ static void test_statemap_rgb(void **state) {
   free(buf);
 }
 
-int main(void) {
-  snprintf(dir, sizeof dir, "/tmp/es_test_plot.XXXXXX");
-  if (!mkdtemp(dir)) return 1;
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_open_any),        cmocka_unit_test(test_columns),
-      cmocka_unit_test(test_strength_and_colours), cmocka_unit_test(test_source_date),
-      cmocka_unit_test(test_pdf_date),        cmocka_unit_test(test_statemap_rgb),
-  };
-  int rc = cmocka_run_group_tests(tests, NULL, NULL);
-  char cmd[128];
-  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-  if (system(cmd) != 0) rc = 1;
-  return rc;
+static int setup(void **state) {
+  (void)state;
+  return es_test_tmp_make("plot");
 }
+
+ES_TEST_MAIN(setup, es_test_tmp_teardown, test_open_any, test_columns, test_strength_and_colours,
+             test_source_date, test_pdf_date, test_statemap_rgb)

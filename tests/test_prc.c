@@ -307,19 +307,6 @@ static void test_prepare(void **state) {
   es_limitcycle_free(&lc);
 }
 
-static int setup(void **state) {
-  (void)state;
-  es_err err;
-  return es_init(&err) == ES_OK ? 0 : -1;
-}
-
-int main(void) {
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_adjoint_mu1),     cmocka_unit_test(test_direct_mu1),
-      cmocka_unit_test(test_direct_small_mu), cmocka_unit_test(test_direct_relaxation),
-      cmocka_unit_test(test_large_mu),        cmocka_unit_test(test_weakly_nonlinear),
-      cmocka_unit_test(test_force_scaling),   cmocka_unit_test(test_spectrum),
-      cmocka_unit_test(test_prepare),
-  };
-  return cmocka_run_group_tests(tests, setup, NULL);
-}
+ES_TEST_MAIN(es_test_setup_init, NULL, test_adjoint_mu1, test_direct_mu1, test_direct_small_mu,
+             test_direct_relaxation, test_large_mu, test_weakly_nonlinear, test_force_scaling,
+             test_spectrum, test_prepare)

@@ -129,12 +129,5 @@ static void test_decay_far_field(void **state) {
   es_decay_free(&o);
 }
 
-int main(void) {
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_symmetries),
-      cmocka_unit_test(test_frozen_has_no_intermediate),
-      cmocka_unit_test(test_counts_under_refinement),
-      cmocka_unit_test(test_decay_far_field),
-  };
-  return cmocka_run_group_tests(tests, setup, teardown);
-}
+ES_TEST_MAIN(es_test_cycle_setup, es_test_cycle_teardown, test_symmetries,
+             test_frozen_has_no_intermediate, test_counts_under_refinement, test_decay_far_field)

@@ -204,11 +204,5 @@ static void test_bad_arguments(void **state) {
   }
 }
 
-int main(void) {
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_paper_frozen), cmocka_unit_test(test_paper_dynamic),
-      cmocka_unit_test(test_thresholds),   cmocka_unit_test(test_stretch),
-      cmocka_unit_test(test_bad_arguments),
-  };
-  return cmocka_run_group_tests(tests, setup, teardown);
-}
+ES_TEST_MAIN(es_test_cycle_setup, es_test_cycle_teardown, test_paper_frozen, test_paper_dynamic,
+             test_thresholds, test_stretch, test_bad_arguments)
