@@ -7,19 +7,11 @@
  * HDF5 file to libhdf5's parser, whose memory errors on damaged files we
  * cannot fix. Seeds are real outputs of bin/limitcycle and bin/prc; shared
  * with tests/test_fuzz_regressions.c. */
-#include <stddef.h>
-#include <stdint.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
+#include "es_fuzz.h"
 #include "es_h5.h"
-#include "es_limitcycle.h"
-#include "es_params.h"
-#include "es_prc.h"
-#include "es_stage.h"
-#include "es_store.h"
 
 /* The temporary file the input is written to (one per process). */
 static char es_fuzz_h5_tmp[80];
@@ -27,39 +19,12 @@ static char es_fuzz_h5_tmp[80];
 /* Returns 0; *status receives es_prc_prepare's status, msg its message. */
 static int es_fuzz_h5_one(const uint8_t *data, size_t size, es_status *status, char *msg,
                           size_t msglen) {
-  char *path = es_fuzz_h5_tmp;
-  if (!path[0]) {
-    /* $ES_FUZZ_TMP (set by make fuzz, removed after the run), else a
-     * RAM-backed directory when there is one: one file write per input */
-    const char *dir = getenv("ES_FUZZ_TMP");
-    if (!dir || !*dir) dir = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "/tmp";
-    snprintf(es_fuzz_h5_tmp, sizeof es_fuzz_h5_tmp, "%.40s/es_fuzz_h5.%ld.h5", dir,
-             (long)getpid());
-  }
-  FILE *f = fopen(path, "wb");
-  if (!f) abort();
-  if (size && fwrite(data, 1, size, f) != size) abort();
-  fclose(f);
-
-  es_params p;
-  es_params_default(&p);
-  snprintf(p.input, sizeof p.input, "%s", path);
-  es_err err;
-  es_err_clear(&err);
-  es_limitcycle lc;
-  es_prc z;
-  es_status s = es_stage_prepare_cycle(&p, &lc, &z, &err);
-  if (s == ES_OK) {
-    es_prc_free(&z);
-    es_limitcycle_free(&lc);
-  }
-  if (status) *status = s;
-  if (msg) snprintf(msg, msglen, "%s", s == ES_OK ? "" : err.msg);
-
-  es_err_clear(&err);
-  if (es_store_read_cycle(&lc, path, p.rtol, &err) == ES_OK) es_limitcycle_free(&lc);
+  const char *path = es_fuzz_h5_tmp;
+  es_fuzz_write_input(es_fuzz_h5_tmp, "es_fuzz_h5", ".h5", 1, data, size);
+  es_fuzz_read_cycle(path, 0, status, msg, msglen);
 
   es_h5 *h = NULL;
+  es_err err;
   es_err_clear(&err);
   if (es_h5_open(&h, path, "prc", &err) == ES_OK) {
     static const char *const names[] = {"/phase", "/x", "/y", "/Zx", "/Zy", "/state", NULL};

@@ -8,19 +8,11 @@
  * statemap and decay do) and es_limitcycle_read (what prc does): every edit
  * must be either accepted or refused with a message, never crash. */
 #include <math.h>
-#include <stddef.h>
-#include <stdint.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
+#include "es_fuzz.h"
 #include "es_h5.h"
-#include "es_limitcycle.h"
-#include "es_params.h"
-#include "es_prc.h"
-#include "es_stage.h"
-#include "es_store.h"
 
 #define ES_FUZZ_NB 8   /* points of the base cycle */
 #define ES_FUZZ_MAXN 64 /* longest fuzzed dataset (x 3 columns) */
@@ -169,12 +161,9 @@ static es_status es_fuzz_write(const char *path, const es_fuzz_field *fl, const 
  * could not be written), msg its message. */
 static int es_fuzz_h5content_one(const uint8_t *data, size_t size, es_status *status, char *msg,
                                  size_t msglen) {
-  char *path = es_fuzz_content_tmp;
+  const char *path = es_fuzz_content_tmp;
   if (!path[0]) {
-    const char *dir = getenv("ES_FUZZ_TMP");
-    if (!dir || !*dir) dir = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "/tmp";
-    snprintf(es_fuzz_content_tmp, sizeof es_fuzz_content_tmp, "%.40s/es_fuzz_h5c.%ld.h5", dir,
-             (long)getpid());
+    es_fuzz_write_input(es_fuzz_content_tmp, "es_fuzz_h5c", ".h5", 1, NULL, 0); /* names it */
     es_fuzz_init_base();
   }
   es_fuzz_field fl[NF];
@@ -188,25 +177,8 @@ static int es_fuzz_h5content_one(const uint8_t *data, size_t size, es_status *st
     if (msg) snprintf(msg, msglen, "cannot write: %s", err.msg);
     return 0;
   }
-  es_params p;
-  es_params_default(&p);
-  snprintf(p.input, sizeof p.input, "%s", path);
-  es_limitcycle lc;
-  es_prc z;
-  es_err_clear(&err);
-  s = es_stage_prepare_cycle(&p, &lc, &z, &err);
-  if (s == ES_OK) {
-    /* what the stages then rely on */
-    if (lc.n < 8 || z.n != lc.n || !isfinite(lc.T0) || !(lc.T0 > 0)) abort();
-    for (int k = 0; k < lc.n; k++)
-      if (!isfinite(z.Zx[k]) || !isfinite(z.Zy[k]) || !isfinite(lc.x[k])) abort();
-    es_prc_free(&z);
-    es_limitcycle_free(&lc);
-  }
-  if (status) *status = s;
-  if (msg) snprintf(msg, msglen, "%s", s == ES_OK ? "" : err.msg);
-  es_err_clear(&err);
-  if (es_store_read_cycle(&lc, path, p.rtol, &err) == ES_OK) es_limitcycle_free(&lc);
+  /* strict: an accepted cycle must be what the stages then rely on */
+  es_fuzz_read_cycle(path, 1, status, msg, msglen);
   return 0;
 }
 

@@ -5,13 +5,9 @@
  * first '=' or blank and fed to es_params_set as key and value. Shared with
  * tests/test_fuzz_regressions.c, which replays stored inputs without
  * libFuzzer. */
-#include <stddef.h>
-#include <stdint.h>
-#include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
+#include "es_fuzz.h"
 #include "es_params.h"
 
 /* Every option a stage can take, so no "not used" note is printed. */
@@ -28,16 +24,7 @@ static char es_fuzz_params_tmp[80];
 static int es_fuzz_params_one(const uint8_t *data, size_t size, es_status *status,
                               char *msg, size_t msglen) {
   char *path = es_fuzz_params_tmp;
-  if (!path[0]) {
-    const char *dir = getenv("ES_FUZZ_TMP"); /* set by make fuzz */
-    if (!dir || !*dir) dir = "/tmp";
-    snprintf(es_fuzz_params_tmp, sizeof es_fuzz_params_tmp, "%.40s/es_fuzz_params.%ld", dir,
-             (long)getpid());
-  }
-  FILE *f = fopen(path, "wb");
-  if (!f) abort();
-  if (size && fwrite(data, 1, size, f) != size) abort();
-  fclose(f);
+  es_fuzz_write_input(es_fuzz_params_tmp, "es_fuzz_params", "", 0, data, size);
 
   es_params p;
   es_err err;
