@@ -29,7 +29,16 @@ CPPFLAGS := $(addprefix -Isrc/,$(LAYERS)) -Ibuild $(shell pkg-config --cflags gs
 # --as-needed: a program records only the shared libraries it calls (the
 # stages that draw nothing do not load cairo).
 LIBS_CORE := $(shell pkg-config --libs gsl) -lm
-LDLIBS  := -Wl,--as-needed $(shell pkg-config --libs gsl hdf5 cairo) -lm
+# HDF5 from its static archive where Debian ships one (libhdf5-dev does):
+# the shared libhdf5 loads libcurl, GnuTLS, Kerberos and LDAP for its S3
+# driver, 30 libraries that cost ~25 ms at every start of every stage (the
+# tests start the stages ~1000 times). Same library code, same files.
+ES_HDF5_LIBS := $(shell pkg-config --libs hdf5)
+ES_HDF5_A := $(firstword $(wildcard $(addsuffix /libhdf5.a,$(patsubst -L%,%,$(filter -L%,$(ES_HDF5_LIBS))))))
+ifneq ($(ES_HDF5_A),)
+  ES_HDF5_LIBS := $(ES_HDF5_A) -lsz -lz -ldl
+endif
+LDLIBS  := -Wl,--as-needed $(shell pkg-config --libs gsl cairo) $(ES_HDF5_LIBS) -lm
 LDFLAGS += -fopenmp
 BUILD   ?= build
 # Where the programs go (the -O0 and sanitizer builds put theirs elsewhere).
@@ -51,9 +60,10 @@ TEST_SRC := $(wildcard tests/test_*.c)
 TESTS    := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 
 GIT_REV := $(shell git describe --always --dirty 2>/dev/null || echo unknown)
-$(shell mkdir -p $(BUILD) && echo '#define ES_GIT_REVISION "$(GIT_REV)"' > $(BUILD)/revision.h.new && \
-  (cmp -s $(BUILD)/revision.h.new $(BUILD)/revision.h || mv $(BUILD)/revision.h.new $(BUILD)/revision.h); \
-  rm -f $(BUILD)/revision.h.new)
+# (a temporary name of its own: tests run makes in this tree side by side)
+$(shell mkdir -p $(BUILD) && echo '#define ES_GIT_REVISION "$(GIT_REV)"' > $(BUILD)/revision.h.new.$$$$ && \
+  (cmp -s $(BUILD)/revision.h.new.$$$$ $(BUILD)/revision.h || mv $(BUILD)/revision.h.new.$$$$ $(BUILD)/revision.h); \
+  rm -f $(BUILD)/revision.h.new.$$$$)
 
 .PHONY: all programs check clean distclean bench
 .DEFAULT_GOAL := all
@@ -83,7 +93,14 @@ $(BINDIR)/%: $(BUILD)/bin/%.o $(LIB) | $(BINDIR)
 $(BUILD)/tests/%: tests/%.c $(LIB) tests/es_test.h | $(BUILD)/tests
 	$(CC) $(CPPFLAGS) $(CFLAGS) -Itests -MMD -MP $< $(LIB) $(LDLIBS) -lcmocka -o $@
 
-check: $(LIB) $(BINS) $(TESTS)
+# The test programs are built by a make of their own with one job a core
+# unless this make was given -j (then its jobserver is shared); the tests
+# themselves run side by side too (tests/run_tests.sh, TEST_JOBS).
+ES_JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+.PHONY: es-check-build
+es-check-build: $(LIB) $(BINS) $(TESTS)
+check:
+	@$(MAKE) --no-print-directory $(if $(filter -j%,$(MAKEFLAGS)),,-j$(ES_JOBS)) es-check-build
 	@BUILD=$(BUILD) tests/run_tests.sh
 
 clean:

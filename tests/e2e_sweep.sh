@@ -31,12 +31,22 @@ for n in 1 2 3; do
   OMP_NUM_THREADS=1 mpi "$n" "$BIN"/sweep -q "${grid[@]}" -o "$tmp/r$n.h5" > /dev/null 2>&1
   check "phase sweep on $n rank(s): the same bytes as without mpirun" cmp -s "$tmp/plain.h5" "$tmp/r$n.h5"
 done
-"$BIN"/statemap -q --n-theta1 4 --n-theta2 7 --d-over-l 3 -o "$tmp/map.h5" > /dev/null
 raw() { h5dump -d "$2" -b LE -o "$3" "$1" > /dev/null 2>&1; }
-raw "$tmp/map.h5" /dGamma "$tmp/a.bin"; raw "$tmp/plain.h5" /dGamma "$tmp/b.bin"
-check "phase sweep: dGamma equal to bin/statemap's, cell for cell (bitwise)" cmp -s "$tmp/a.bin" "$tmp/b.bin"
+# On a grid with equal steps in θ1 and θ2 (4 x 7: 30°) bin/statemap copies
+# mirror cells, which agree with the cells computed alone to rounding; on
+# 4 x 8 it computes every cell, bit for bit as the sweep does.
+"$BIN"/statemap -q --n-theta1 4 --n-theta2 7 --d-over-l 3 -o "$tmp/map.h5" > /dev/null
+dbl() { raw "$1" /dGamma "$2.bin" && od -An -v -t f8 "$2.bin" | awk '{ for (i = 1; i <= NF; i++) print $i }' > "$2"; }
+dbl "$tmp/map.h5" "$tmp/a.txt"; dbl "$tmp/plain.h5" "$tmp/b.txt"
+check "phase sweep: dGamma of bin/statemap's mirror-copied map within 1e-12 relative, cell for cell" \
+  awk 'NR == FNR { a[FNR] = $1; n++; next } { d = $1 - a[FNR]; if (d < 0) d = -d; if (d > 1e-12 * $1) bad = 1; m++ }
+       END { exit bad || n != 28 || m != 28 }' "$tmp/a.txt" "$tmp/b.txt"
 raw "$tmp/map.h5" /state "$tmp/a.bin"; raw "$tmp/plain.h5" /state "$tmp/b.bin"
 check "phase sweep: state equal to bin/statemap's" cmp -s "$tmp/a.bin" "$tmp/b.bin"
+"$BIN"/sweep -q --axis theta1=0:90deg:4 --axis theta2=0:180deg:8 --d-over-l 3 -o "$tmp/p8.h5" > /dev/null
+"$BIN"/statemap -q --n-theta1 4 --n-theta2 8 --d-over-l 3 -o "$tmp/map8.h5" > /dev/null
+raw "$tmp/map8.h5" /dGamma "$tmp/a.bin"; raw "$tmp/p8.h5" /dGamma "$tmp/b.bin"
+check "phase sweep: dGamma equal to bin/statemap's on a grid without mirror cells (bitwise)" cmp -s "$tmp/a.bin" "$tmp/b.bin"
 
 # ---- kill and resume (direct simulations, one point a tile) --------------------------
 dns=(-q --method dns --axis theta1=0:90deg:3 --axis theta2=0:90deg:2 --d-over-l 2.5
@@ -45,9 +55,13 @@ OMP_NUM_THREADS=1 "$BIN"/sweep "${dns[@]}" -o "$tmp/dns_ref.h5" > /dev/null
 OMP_NUM_THREADS=1 mpi 2 "$BIN"/sweep "${dns[@]}" --checkpoint "$tmp/ck" -o "$tmp/dns.h5" > /dev/null 2>&1 &
 pid=$!
 pids+=("$pid")
-for _ in $(seq 200); do [ "$(ls "$tmp/ck" 2>/dev/null | grep -c '^tile-')" -ge 2 ] && break; sleep 0.05; done
-kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
+# (polled for up to a minute: under load, with other tests beside it,
+# mpirun and the first simulations may take more than the 10 s once allowed)
+for _ in $(seq 1200); do [ "$(ls "$tmp/ck" 2>/dev/null | grep -c '^tile-')" -ge 2 ] && break; sleep 0.05; done
+# the ranks first (all at once, by their command line, which mpirun's shares):
+# killing mpirun alone leaves them running to the end while it is waited for
 pkill -9 -f "sweep.*$tmp/ck" 2>/dev/null
+kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
 have=$(ls "$tmp/ck" | grep -c '^tile-')
 check "killed mid-run: some tiles kept ($have of 6), no output" [ "$have" -ge 1 -a ! -e "$tmp/dns.h5" ]
 OMP_NUM_THREADS=1 mpi 3 "$BIN"/sweep "${dns[@]}" --checkpoint "$tmp/ck" -o "$tmp/dns.h5" > "$tmp/out" 2>&1

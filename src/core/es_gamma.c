@@ -16,6 +16,15 @@ struct es_gamma_workspace {
   double *Are, *Aim;     /* spectra of Zy·T_a(ξ(X0)), (p+1) x nm */
   double *Bre, *Bim;     /* spectra of T_a(ξ(X0)) */
   double *Tn;            /* T_a(ξ_k) at the Chebyshev nodes, (p+1) x (p+1) */
+  double *Xn;            /* X = c + h ξ_k at the nodes, p+1 */
+  double *W;             /* weights of the 2-D Chebyshev transform, (p+1)² */
+  double *M12;           /* scratch (p+1)²: M12 at the node pairs */
+  /* with half-wave symmetry: the spectra of parity m0 = (a + par) & 1 only,
+   * packed (entry t is harmonic m0 + 2t), so the correlations run over
+   * contiguous arrays; npk[P] harmonics of parity P */
+  int npk[2], pstride;   /* rows of pstride (even) entries, zero-padded */
+  double *Apre, *Apim, *Bpre, *Bpim; /* (p+1) x (nm/2 + 1) */
+  double *pore, *poim;   /* scratch, packed output of one parity */
   double *F, *D, *Cc, *Cg; /* scratch (p+1)² */
   double *sre, *sim;     /* scratch nm */
   double *buf;           /* scratch max(n, ns) for FFTs */
@@ -56,7 +65,8 @@ void es_gamma_workspace_free(es_gamma_workspace *ws) {
   if (!ws) return;
   free(ws->x0); free(ws->zy);
   free(ws->Are); free(ws->Aim); free(ws->Bre); free(ws->Bim);
-  free(ws->Tn); free(ws->F); free(ws->D); free(ws->Cc); free(ws->Cg);
+  free(ws->Tn); free(ws->Xn); free(ws->W); free(ws->M12); free(ws->F);
+  free(ws->Apre); free(ws->Apim); free(ws->Bpre); free(ws->Bpim); free(ws->pore); free(ws->poim); free(ws->D); free(ws->Cc); free(ws->Cg);
   free(ws->sre); free(ws->sim); free(ws->buf); free(ws->Mself);
   free(ws->roots); free(ws->slopes);
   if (ws->rwt) gsl_fft_real_wavetable_free(ws->rwt);
@@ -101,6 +111,10 @@ static void synthesis(const es_gamma_workspace *ws, double *re) {
   if (ws->n % 2 == 0) re[ws->nm - 1] *= 0.5;
 }
 
+/* GCC's generic vector of two doubles (SSE2): element-wise IEEE operations,
+ * each lane rounds exactly as the scalar code. */
+typedef double es_v2d __attribute__((vector_size(16)));
+
 static void chebyshev_T(int p, double xi, double *T) {
   T[0] = 1;
   if (p >= 1) T[1] = xi;
@@ -133,8 +147,19 @@ es_status es_gamma_workspace_alloc(es_gamma_workspace **out, const es_limitcycle
   ws->Bre = malloc(sizeof(double) * qm);
   ws->Bim = malloc(sizeof(double) * qm);
   ws->Tn = malloc(sizeof(double) * qq);
+  ws->Xn = malloc(sizeof(double) * (size_t)q);
+  ws->W = malloc(sizeof(double) * qq);
+  ws->M12 = malloc(sizeof(double) * qq);
+  size_t npk = (size_t)((nm / 2 + 2) & ~1);
+  ws->pstride = (int)npk;
+  ws->Apre = calloc((size_t)q * npk, sizeof(double));
+  ws->Apim = calloc((size_t)q * npk, sizeof(double));
+  ws->Bpre = calloc((size_t)q * npk, sizeof(double));
+  ws->Bpim = calloc((size_t)q * npk, sizeof(double));
+  ws->pore = malloc(sizeof(double) * 2 * npk);
+  ws->poim = malloc(sizeof(double) * 2 * npk);
   ws->F = malloc(sizeof(double) * qq);
-  ws->D = malloc(sizeof(double) * qq);
+  ws->D = malloc(sizeof(double) * 2 * qq);
   ws->Cc = malloc(sizeof(double) * qq);
   ws->Cg = malloc(sizeof(double) * qq);
   ws->Mself = malloc(sizeof(double) * (size_t)q);
@@ -151,6 +176,8 @@ es_status es_gamma_workspace_alloc(es_gamma_workspace **out, const es_limitcycle
   r->nmodes = nm;
   double **arrays[] = {&r->g1re, &r->g1im, &r->g2re, &r->g2im, &r->gre, &r->gim};
   int ok = ws->x0 && ws->zy && ws->Are && ws->Aim && ws->Bre && ws->Bim && ws->Tn && ws->F &&
+           ws->Xn && ws->W && ws->M12 && ws->Apre && ws->Apim && ws->Bpre && ws->Bpim &&
+           ws->pore && ws->poim &&
            ws->D && ws->Cc && ws->Cg && ws->Mself && ws->roots && ws->slopes && ws->sre && ws->sim && ws->buf && ws->rwt && ws->rws &&
            ws->hwt && ws->hws;
   for (size_t i = 0; i < sizeof arrays / sizeof arrays[0]; i++)
@@ -203,6 +230,10 @@ es_status es_gamma_workspace_alloc(es_gamma_workspace **out, const es_limitcycle
     chebyshev_T(p, xi, T);
     for (int a = 0; a < q; a++) ws->Tn[a * q + k] = T[a];
   }
+  for (int k = 0; k < q; k++) ws->Xn[k] = ws->c + ws->h * ws->Tn[q + k];
+  for (int a = 0; a < q; a++)
+    for (int bb = 0; bb < q; bb++)
+      ws->W[a * q + bb] = (2.0 / q) * (2.0 / q) * (a == 0 ? 0.5 : 1.0) * (bb == 0 ? 0.5 : 1.0);
   /* spectra of the cycle-only functions */
   double *fa = malloc(sizeof(double) * (size_t)n * 2 * (size_t)q);
   if (!fa) {
@@ -228,6 +259,19 @@ es_status es_gamma_workspace_alloc(es_gamma_workspace **out, const es_limitcycle
   if (s != ES_OK) {
     es_gamma_workspace_free(ws);
     return es_err_chain(err, fn);
+  }
+  /* packed spectra: Zy·T_a has harmonics of parity a + 1, T_a of parity a */
+  for (int P = 0; P < 2; P++) ws->npk[P] = P < nm ? (nm - 1 - P) / 2 + 1 : 0;
+  for (int a = 0; a < q; a++) {
+    int pa = (a + 1) & 1, pb = a & 1;
+    for (int t = 0; t < ws->npk[pa]; t++) {
+      ws->Apre[(size_t)a * npk + t] = ws->Are[(size_t)a * nm + pa + 2 * t];
+      ws->Apim[(size_t)a * npk + t] = ws->Aim[(size_t)a * nm + pa + 2 * t];
+    }
+    for (int t = 0; t < ws->npk[pb]; t++) {
+      ws->Bpre[(size_t)a * npk + t] = ws->Bre[(size_t)a * nm + pb + 2 * t];
+      ws->Bpim[(size_t)a * npk + t] = ws->Bim[(size_t)a * nm + pb + 2 * t];
+    }
   }
   *out = ws;
   return ES_OK;
@@ -291,6 +335,34 @@ static void series_eval(const double *re, const double *im, int nm, double x, do
   if (d2) *d2 = s2;
 }
 
+/* series_eval at two points at once, each lane with exactly the scalar
+ * operations: the two rotation recurrences are independent chains, so
+ * together they take about the time of one. */
+static void series_eval2(const double *re, const double *im, int nm, const double x[2],
+                         double v[2], double d1[2], double d2[2]) {
+  double s0a = re[0], s1a = 0, s2a = 0, s0b = re[0], s1b = 0, s2b = 0;
+  double cra = cos(x[0]), cia = sin(x[0]), era = 1, eia = 0;
+  double crb = cos(x[1]), cib = sin(x[1]), erb = 1, eib = 0;
+  for (int m = 1; m < nm; m++) {
+    double ta = era * cra - eia * cia, tb = erb * crb - eib * cib;
+    eia = era * cia + eia * cra;
+    eib = erb * cib + eib * crb;
+    era = ta;
+    erb = tb;
+    double rpa = re[m] * era - im[m] * eia, rpb = re[m] * erb - im[m] * eib;
+    double ipa = re[m] * eia + im[m] * era, ipb = re[m] * eib + im[m] * erb;
+    s0a += 2 * rpa;
+    s0b += 2 * rpb;
+    s1a += -2 * m * ipa;
+    s1b += -2 * m * ipb;
+    s2a += -2.0 * m * m * rpa;
+    s2b += -2.0 * m * m * rpb;
+  }
+  v[0] = s0a, v[1] = s0b;
+  d1[0] = s1a, d1[1] = s1b;
+  d2[0] = s2a, d2[1] = s2b;
+}
+
 double es_gamma_eval(const es_gamma_result *r, int which, double dphi, double *deriv) {
   const double *re = which == 1 ? r->g1re : which == 2 ? r->g2re : r->gre;
   const double *im = which == 1 ? r->g1im : which == 2 ? r->g2im : r->gim;
@@ -315,9 +387,9 @@ static int active_modes(const es_gamma_result *r) {
  * series, rounded differently, may put a root lying on a node (e.g. exactly
  * at π) just outside it: then the endpoint nearer to zero is the root. */
 static double polish_root(const es_gamma_result *r, int nm, double a, double b, double *slope) {
-  double fa, fb, da, db;
-  series_eval(r->gre, r->gim, nm, a, &fa, &da, NULL);
-  series_eval(r->gre, r->gim, nm, b, &fb, &db, NULL);
+  double ab[2] = {a, b}, f2[2], g2[2], h2[2];
+  series_eval2(r->gre, r->gim, nm, ab, f2, g2, h2);
+  double fa = f2[0], fb = f2[1], da = g2[0], db = g2[1];
   if (fa == 0 || ((fa > 0) == (fb > 0) && fabs(fa) <= fabs(fb))) {
     *slope = da;
     return a;
@@ -343,19 +415,36 @@ static double polish_root(const es_gamma_result *r, int nm, double a, double b, 
   return x;
 }
 
-/* Newton on Γ' = 0 from a sampled extremum; keeps the sample if it fails. */
-static double polish_extremum(const es_gamma_result *r, int nm, double x0, double h, double v0) {
-  double x = x0, v, d1, d2;
-  for (int it = 0; it < 20; it++) {
-    series_eval(r->gre, r->gim, nm, x, &v, &d1, &d2);
-    if (d2 == 0) break;
-    double step = d1 / d2;
-    x -= step;
-    if (fabs(x - x0) > h) return v0;
-    if (fabs(step) < 1e-15) break;
+/* Newton on Γ' = 0 from a sampled extremum; keeps the sample if it fails.
+ * The maximum and the minimum are polished side by side (polish_extrema),
+ * each lane exactly as polish_extremum would. */
+static void polish_extrema(const es_gamma_result *r, int nm, const double x0[2], double h,
+                           const double v0[2], double out[2]) {
+  double x[2] = {x0[0], x0[1]}, v[2], d1[2], d2[2];
+  int run[2] = {1, 1}, far[2] = {0, 0};
+  for (int it = 0; it < 20 && (run[0] || run[1]); it++) {
+    if (run[0] && run[1]) series_eval2(r->gre, r->gim, nm, x, v, d1, d2);
+    else {
+      int l = run[0] ? 0 : 1;
+      series_eval(r->gre, r->gim, nm, x[l], &v[l], &d1[l], &d2[l]);
+    }
+    for (int l = 0; l < 2; l++) {
+      if (!run[l]) continue;
+      if (d2[l] == 0) {
+        run[l] = 0;
+        continue;
+      }
+      double step = d1[l] / d2[l];
+      x[l] -= step;
+      if (fabs(x[l] - x0[l]) > h) far[l] = 1, run[l] = 0;
+      else if (fabs(step) < 1e-15) run[l] = 0;
+    }
   }
-  series_eval(r->gre, r->gim, nm, x, &v, NULL, NULL);
-  return v;
+  if (!far[0] && !far[1]) series_eval2(r->gre, r->gim, nm, x, v, d1, d2);
+  else
+    for (int l = 0; l < 2; l++)
+      if (!far[l]) series_eval(r->gre, r->gim, nm, x[l], &v[l], NULL, NULL);
+  for (int l = 0; l < 2; l++) out[l] = far[l] ? v0[l] : v[l];
 }
 
 /* Samples Γ, finds each root once (half-open sign tests on the circle),
@@ -371,7 +460,8 @@ es_status es_gamma_analyse(es_gamma_workspace *ws, es_err *err) {
    * backward transform of the halfcomplex array z gives
    * Σ_k z_k e^{2πiki/ns} with z_{-k} = conj z_k, so z_k = (-1)^k c_k. */
   double *b = ws->buf;
-  memset(b, 0, sizeof(double) * (size_t)ns);
+  /* entries 0..2nm-2 are set below; the rest is the zero padding */
+  memset(b + 2 * nm - 1, 0, sizeof(double) * (size_t)(ns - 2 * nm + 1));
   b[0] = r->gre[0];
   for (int m = 1; m < nm; m++) {
     double sg = (m & 1) ? -1.0 : 1.0;
@@ -381,14 +471,36 @@ es_status es_gamma_analyse(es_gamma_workspace *ws, es_err *err) {
   int st = gsl_fft_halfcomplex_backward(b, 1, (size_t)ns, ws->hwt, ws->hws);
   if (st) return es_err_gsl(err, st, "es_gamma_analyse", "inverse FFT");
   double h = 2 * M_PI / ns;
+  /* the first index of the largest (smallest) sample, as a running strict
+   * comparison finds it: the extreme value from four independent partial
+   * scans (no chain of dependent compares), then its first occurrence */
   int imax = 0, imin = 0;
-  for (int i = 1; i < ns; i++) {
-    if (b[i] > b[imax]) imax = i;
-    if (b[i] < b[imin]) imin = i;
+  double mx[4] = {b[0], b[0], b[0], b[0]}, mn[4] = {b[0], b[0], b[0], b[0]};
+  int i4 = 1;
+  for (; i4 + 3 < ns; i4 += 4)
+    for (int t = 0; t < 4; t++) {
+      double v = b[i4 + t];
+      mx[t] = v > mx[t] ? v : mx[t];
+      mn[t] = v < mn[t] ? v : mn[t];
+    }
+  for (; i4 < ns; i4++) {
+    mx[0] = b[i4] > mx[0] ? b[i4] : mx[0];
+    mn[0] = b[i4] < mn[0] ? b[i4] : mn[0];
   }
+  double bmax = mx[0], bmin = mn[0];
+  for (int t = 1; t < 4; t++) {
+    bmax = mx[t] > bmax ? mx[t] : bmax;
+    bmin = mn[t] < bmin ? mn[t] : bmin;
+  }
+  while (imax < ns && !(b[imax] == bmax)) imax++;
+  while (imin < ns && !(b[imin] == bmin)) imin++;
+  if (imax == ns) imax = 0; /* b[0] is NaN: the strict scan never moves */
+  if (imin == ns) imin = 0;
   int na = active_modes(r);
-  r->Gamma_max = polish_extremum(r, na, -M_PI + imax * h, h, b[imax]);
-  r->Gamma_min = polish_extremum(r, na, -M_PI + imin * h, h, b[imin]);
+  double ex0[2] = {-M_PI + imax * h, -M_PI + imin * h}, ev0[2] = {b[imax], b[imin]}, ev[2];
+  polish_extrema(r, na, ex0, h, ev0, ev);
+  r->Gamma_max = ev[0];
+  r->Gamma_min = ev[1];
   if (r->Gamma_max < b[imax]) r->Gamma_max = b[imax];
   if (r->Gamma_min > b[imin]) r->Gamma_min = b[imin];
   r->dGamma = r->Gamma_max - r->Gamma_min;
@@ -406,11 +518,12 @@ es_status es_gamma_analyse(es_gamma_workspace *ws, es_err *err) {
   int nroot = 0;
   double *all = ws->roots, *slope = ws->slopes;
   for (int i = 0; i < ns; i++) {
-    double a = b[i], c = b[(i + 1) % ns];
+    double a = b[i], c = i + 1 < ns ? b[i + 1] : b[0];
+    /* non-short-circuit: one well-predicted branch a sample */
+    if (!((a == 0) | ((a < 0) & (c > 0)) | ((a > 0) & (c < 0)))) continue;
     double xa = -M_PI + i * h, x, d;
     if (a == 0) series_eval(r->gre, r->gim, na, x = xa, &c, &d, NULL);
-    else if ((a < 0 && c > 0) || (a > 0 && c < 0)) x = polish_root(r, na, xa, xa + h, &d);
-    else continue;
+    else x = polish_root(r, na, xa, xa + h, &d);
     x = es_phase_wrap(x);
     /* a root at the seam is π: -π + rounding must not stand for it */
     if (x < -M_PI + 16 * 2.2e-16 * M_PI) x = M_PI;
@@ -488,6 +601,58 @@ static void correlate(es_gamma_workspace *ws, int q, const double *C, const doub
   }
 }
 
+/* correlate() on the packed spectra (half-wave symmetry): the same sums in
+ * the same order, over contiguous arrays the compiler vectorises. */
+static void correlate_packed(es_gamma_workspace *ws, int q, const double *C, const double *Lre,
+                             const double *Lim, int lpar, const double *Rre, const double *Rim,
+                             int rpar, double factor, double *outre, double *outim) {
+  int st = ws->pstride;
+  double *pr[2] = {ws->pore, ws->pore + st}, *pi[2] = {ws->poim, ws->poim + st};
+  for (int P = 0; P < 2; P++)
+    for (int t = 0; t < st; t++) pr[P][t] = pi[P][t] = 0;
+  for (int a = 0; a < q; a++) {
+    int par = (a + lpar) & 1, np = ws->npk[par], nb = 0;
+    double cb[65];
+    const double *rr[65], *ri[65];
+    for (int bb = 0; bb < q; bb++) {
+      if (((bb + rpar) & 1) != par) continue;
+      double cab = C[a * q + bb];
+      if (cab == 0) continue;
+      cb[nb] = cab;
+      rr[nb] = Rre + (size_t)bb * st;
+      ri[nb++] = Rim + (size_t)bb * st;
+    }
+    const double *restrict lr = Lre + (size_t)a * st, *restrict li = Lim + (size_t)a * st;
+    double *restrict orr = pr[par], *restrict oi = pi[par];
+    /* Σ_b C_ab R_b,t accumulated in registers, b ascending from 0 as in
+     * correlate() */
+    for (int t = 0; t < np; t += 2) { /* two harmonics a step (rows padded to even) */
+      es_v2d sr = {0, 0}, si = {0, 0};
+      for (int k = 0; k < nb; k++) {
+        es_v2d c = {cb[k], cb[k]}, vr, vi;
+        memcpy(&vr, rr[k] + t, sizeof vr);
+        memcpy(&vi, ri[k] + t, sizeof vi);
+        sr += c * vr;
+        si += c * vi;
+      }
+      es_v2d l_r, l_i, o_r, o_i;
+      memcpy(&l_r, lr + t, sizeof l_r);
+      memcpy(&l_i, li + t, sizeof l_i);
+      memcpy(&o_r, orr + t, sizeof o_r);
+      memcpy(&o_i, oi + t, sizeof o_i);
+      o_r += l_r * sr + l_i * si;
+      o_i += l_r * si - l_i * sr;
+      memcpy(orr + t, &o_r, sizeof o_r);
+      memcpy(oi + t, &o_i, sizeof o_i);
+    }
+  }
+  for (int P = 0; P < 2; P++)
+    for (int t = 0; t < ws->npk[P]; t++) {
+      outre[P + 2 * t] = pr[P][t] * factor;
+      outim[P + 2 * t] = pi[P][t] * factor;
+    }
+}
+
 static es_status full_coefficient(void *ctx, double X1, double X2, double *m, es_err *err) {
   return interaction_coefficient(ctx, X1, X2, m, err);
 }
@@ -522,10 +687,11 @@ es_status es_gamma_compute_custom(es_gamma_workspace *ws, const es_pair *g,
       memcpy(ws->ms_key, key, sizeof key);
       ws->mself_valid = 1;
     }
+    es_compliance_cross_grid(g, q, ws->Xn, q, ws->Xn, ws->M12);
     for (int i = 0; i < q; i++)
       for (int j = 0; j < q; j++) {
-        double X1 = ws->c + ws->h * ws->Tn[q + i], X2 = ws->c + ws->h * ws->Tn[q + j];
-        double M12 = es_compliance_cross(g, X1, X2);
+        double X1 = ws->Xn[i], X2 = ws->Xn[j];
+        double M12 = ws->M12[i * q + j];
         double det = ws->Mself[i] * ws->Mself[j] - M12 * M12;
         if (!(det > 0) || !isfinite(det))
           return es_err_set(err, ES_EINVAL, fn,
@@ -545,31 +711,45 @@ es_status es_gamma_compute_custom(es_gamma_workspace *ws, const es_pair *g,
     }
   }
   if (geometry != ES_GEOMETRY_FROZEN) {
-    /* 2-D Chebyshev transform of c = m X2 and g = m X1 at the nodes */
-    for (int pass = 0; pass < 2; pass++) {
-      double *C = pass == 0 ? ws->Cc : ws->Cg;
-      for (int a = 0; a < q; a++)
-        for (int j = 0; j < q; j++) {
-          double sum = 0;
-          for (int i = 0; i < q; i++) {
-            double X = ws->c + ws->h * ws->Tn[1 * q + (pass == 0 ? j : i)];
-            sum += ws->Tn[a * q + i] * ws->F[i * q + j] * X;
-          }
-          ws->D[a * q + j] = sum;
+    /* 2-D Chebyshev transform of c = m X2 and g = m X1 at the nodes; the
+     * sums run in the order of the plain triple loop (i, then j), written
+     * so that the innermost loop is contiguous */
+    const double *restrict Tn = ws->Tn, *restrict F = ws->F, *restrict Xn = ws->Xn;
+    double *restrict D0 = ws->D, *restrict D1 = ws->D + q * q;
+    /* both passes share the products T_a(ξ_i) m_ij */
+    for (int a = 0; a < q; a++)
+      for (int j = 0; j < q; j++) {
+        double s0 = 0, s1 = 0;
+        for (int i = 0; i < q; i++) {
+          double tf = Tn[a * q + i] * F[i * q + j];
+          s0 += tf * Xn[j];
+          s1 += tf * Xn[i];
         }
+        D0[a * q + j] = s0;
+        D1[a * q + j] = s1;
+      }
+    for (int pass = 0; pass < 2; pass++) {
+      double *restrict C = pass == 0 ? ws->Cc : ws->Cg;
+      const double *restrict D = pass == 0 ? D0 : D1;
       for (int a = 0; a < q; a++)
         for (int bb = 0; bb < q; bb++) {
           double sum = 0;
-          for (int j = 0; j < q; j++) sum += ws->D[a * q + j] * ws->Tn[bb * q + j];
-          double w = (2.0 / q) * (2.0 / q) * (a == 0 ? 0.5 : 1.0) * (bb == 0 ? 0.5 : 1.0);
-          C[a * q + bb] = w * sum;
+          for (int j = 0; j < q; j++) sum += D[a * q + j] * Tn[bb * q + j];
+          C[a * q + bb] = ws->W[a * q + bb] * sum;
         }
     }
   }
   es_gamma_result *r = &ws->res;
   double factor = -scale / k;
-  correlate(ws, q, ws->Cc, ws->Are, ws->Aim, 1, ws->Bre, ws->Bim, 0, factor, r->g1re, r->g1im);
-  correlate(ws, q, ws->Cg, ws->Bre, ws->Bim, 0, ws->Are, ws->Aim, 1, factor, r->g2re, r->g2im);
+  if (ws->halfwave) {
+    correlate_packed(ws, q, ws->Cc, ws->Apre, ws->Apim, 1, ws->Bpre, ws->Bpim, 0, factor,
+                     r->g1re, r->g1im);
+    correlate_packed(ws, q, ws->Cg, ws->Bpre, ws->Bpim, 0, ws->Apre, ws->Apim, 1, factor,
+                     r->g2re, r->g2im);
+  } else {
+    correlate(ws, q, ws->Cc, ws->Are, ws->Aim, 1, ws->Bre, ws->Bim, 0, factor, r->g1re, r->g1im);
+    correlate(ws, q, ws->Cg, ws->Bre, ws->Bim, 0, ws->Are, ws->Aim, 1, factor, r->g2re, r->g2im);
+  }
   synthesis(ws, r->g1re);
   synthesis(ws, r->g2re);
   if ((s = es_gamma_analyse(ws, err)) != ES_OK) return es_err_chain(err, fn);

@@ -1,7 +1,8 @@
 /* es_statemap: the paper's orientation-dependent state map at one distance,
  * θ1 on [0, π/2] and θ2 on [0, π] (endpoints included), in parallel with
- * OpenMP; each cell is computed independently into its own slot, so the
- * result is the same bit for bit at any thread count (doc/model.md §9). */
+ * OpenMP; each cell (one of each mirror orbit; the others are copied) is
+ * computed independently into its own slot, so the result is the same bit
+ * for bit at any thread count (doc/model.md §9). */
 #ifndef ES_STATEMAP_H
 #define ES_STATEMAP_H
 
@@ -33,6 +34,7 @@ typedef struct {
   int use_model;            /* 1: the model tier below chooses per cell (es_model) */
   es_model model;
   double tolerance;         /* declared relative error of the auto tier */
+  int no_symmetry;          /* 1: compute every cell (0: mirror cells are copied) */
 } es_statemap_config;
 
 /* The map at distance d [µm] on n1 x n2 >= 2 x 2 angles (θ1_i = (π/2) i/(n1-1),
