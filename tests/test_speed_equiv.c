@@ -192,12 +192,5 @@ static void test_mirror_cells(void **state) {
   }
 }
 
-int main(void) {
-  const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_kernel_batch_bits),
-      cmocka_unit_test(test_fast_equals_scalar_path),
-      cmocka_unit_test(test_unchanged_values),
-      cmocka_unit_test(test_mirror_cells),
-  };
-  return cmocka_run_group_tests(tests, setup, teardown);
-}
+ES_TEST_MAIN(es_test_cycle_setup, es_test_cycle_teardown, test_kernel_batch_bits,
+             test_fast_equals_scalar_path, test_unchanged_values, test_mirror_cells)
