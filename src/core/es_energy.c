@@ -11,6 +11,7 @@
 #endif
 
 #include "es_phase.h"
+#include "es_series.h"
 
 struct es_energy_workspace {
   int n, nm, p, ns;
@@ -32,12 +33,6 @@ struct es_energy_workspace {
   es_energy_result res;
 };
 
-static void chebyshev_T(int p, double xi, double *T) {
-  T[0] = 1;
-  if (p >= 1) T[1] = xi;
-  for (int a = 2; a <= p; a++) T[a] = 2 * xi * T[a - 1] - T[a - 2];
-}
-
 void es_energy_workspace_free(es_energy_workspace *ws) {
   if (!ws) return;
   free(ws->x0); free(ws->Bre); free(ws->Bim); free(ws->Tn); free(ws->M11);
@@ -58,22 +53,7 @@ es_energy_result *es_energy_workspace_result(es_energy_workspace *ws) { return &
 /* c_m = (1/n) Σ_j f_j e^{-imψ_j}, m = 0..nm-1 (the Nyquist mode unhalved). */
 static es_status spectrum(es_energy_workspace *ws, const double *f, double *re, double *im,
                           es_err *err) {
-  int n = ws->n;
-  memcpy(ws->buf, f, sizeof(double) * (size_t)n);
-  int st = gsl_fft_real_transform(ws->buf, 1, (size_t)n, ws->rwt, ws->rws);
-  if (st) return es_err_gsl(err, st, "es_energy_spectrum", "real FFT");
-  re[0] = ws->buf[0] / n;
-  im[0] = 0;
-  for (int m = 1; m < ws->nm; m++) {
-    if (2 * m == n) {
-      re[m] = ws->buf[n - 1] / n;
-      im[m] = 0;
-    } else {
-      re[m] = ws->buf[2 * m - 1] / n;
-      im[m] = ws->buf[2 * m] / n;
-    }
-  }
-  return ES_OK;
+  return es_series_spectrum(ws->n, ws->nm, f, ws->buf, ws->rwt, ws->rws, re, im, "es_energy_spectrum", err);
 }
 
 es_status es_energy_workspace_alloc(es_energy_workspace **out, const es_limitcycle *lc, int cheb,
@@ -144,7 +124,7 @@ es_status es_energy_workspace_alloc(es_energy_workspace **out, const es_limitcyc
   }
   for (int k = 0; k < q; k++) {
     double T[65];
-    chebyshev_T(p, cos(M_PI * (k + 0.5) / q), T);
+    es_series_chebyshev(p, cos(M_PI * (k + 0.5) / q), T);
     for (int a = 0; a < q; a++) ws->Tn[a * q + k] = T[a];
   }
   double *fb = malloc(sizeof(double) * (size_t)n * q);
@@ -154,7 +134,7 @@ es_status es_energy_workspace_alloc(es_energy_workspace **out, const es_limitcyc
   }
   for (int j = 0; j < n; j++) {
     double T[65];
-    chebyshev_T(p, (ws->x0[j] - ws->c) / ws->h, T);
+    es_series_chebyshev(p, (ws->x0[j] - ws->c) / ws->h, T);
     for (int a = 0; a < q; a++) fb[(size_t)a * n + j] = T[a];
   }
   es_status s = ES_OK;
@@ -169,27 +149,9 @@ es_status es_energy_workspace_alloc(es_energy_workspace **out, const es_limitcyc
   return ES_OK;
 }
 
-static void series_eval(const double *re, const double *im, int nm, double x, double *v,
-                        double *d1, double *d2) {
-  double s0 = re[0], s1 = 0, s2 = 0;
-  double cr = cos(x), ci = sin(x), er = 1, ei = 0;
-  for (int m = 1; m < nm; m++) {
-    double t = er * cr - ei * ci;
-    ei = er * ci + ei * cr;
-    er = t;
-    double rp = re[m] * er - im[m] * ei, ip = re[m] * ei + im[m] * er;
-    s0 += 2 * rp;
-    s1 += -2 * m * ip;
-    s2 += -2.0 * m * m * rp;
-  }
-  *v = s0;
-  if (d1) *d1 = s1;
-  if (d2) *d2 = s2;
-}
-
 double es_energy_eval(const es_energy_result *r, es_energy_kind kind, double dphi, double *deriv) {
   double v;
-  series_eval(r->re[kind], r->im[kind], r->nmodes, dphi, &v, deriv, NULL);
+  es_series_eval(r->re[kind], r->im[kind], r->nmodes, dphi, &v, deriv, NULL);
   return v + r->constant[kind];
 }
 
@@ -271,13 +233,13 @@ static es_status analyse(es_energy_workspace *ws, int e, es_err *err) {
   double hstep = 2 * M_PI / ns, x0 = -M_PI + imin * hstep, x = x0, v, d1, d2;
   double vmin = b[imin], xmin = x0;
   for (int it = 0; it < 30; it++) {
-    series_eval(r->re[e], r->im[e], nm, x, &v, &d1, &d2);
+    es_series_eval(r->re[e], r->im[e], nm, x, &v, &d1, &d2);
     if (!(d2 > 0)) break;
     double step = d1 / d2;
     x -= step;
     if (fabs(x - x0) > hstep) break;
     if (fabs(step) < 1e-15) {
-      series_eval(r->re[e], r->im[e], nm, x, &v, NULL, NULL);
+      es_series_eval(r->re[e], r->im[e], nm, x, &v, NULL, NULL);
       if (v <= vmin) vmin = v, xmin = x;
       break;
     }
@@ -288,8 +250,8 @@ static es_status analyse(es_energy_workspace *ws, int e, es_err *err) {
   r->min[e] = vmin + r->constant[e];
   r->max[e] = b[imax] + r->constant[e];
   double h0, hpi;
-  series_eval(r->re[e], r->im[e], nm, 0.0, &h0, NULL, NULL);
-  series_eval(r->re[e], r->im[e], nm, M_PI, &hpi, NULL, NULL);
+  es_series_eval(r->re[e], r->im[e], nm, 0.0, &h0, NULL, NULL);
+  es_series_eval(r->re[e], r->im[e], nm, M_PI, &hpi, NULL, NULL);
   r->in_minus_anti[e] = h0 - hpi;
   r->state[e] = es_gamma_classify(xmin);
   return ES_OK;

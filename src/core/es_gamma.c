@@ -1,4 +1,5 @@
 #include "es_gamma.h"
+#include "es_series.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_fft_halfcomplex.h>
@@ -97,22 +98,7 @@ int es_gamma_workspace_degree(const es_gamma_workspace *ws) { return ws->p; }
  * uniform formula. Products of spectra need the unhalved values. */
 static es_status spectrum(es_gamma_workspace *ws, const double *f, double *re, double *im,
                           es_err *err) {
-  int n = ws->n;
-  memcpy(ws->buf, f, sizeof(double) * (size_t)n);
-  int st = gsl_fft_real_transform(ws->buf, 1, (size_t)n, ws->rwt, ws->rws);
-  if (st) return es_err_gsl(err, st, "es_gamma_spectrum", "real FFT");
-  re[0] = ws->buf[0] / n;
-  im[0] = 0;
-  for (int m = 1; m < ws->nm; m++) {
-    if (2 * m == n) {
-      re[m] = ws->buf[n - 1] / n;
-      im[m] = 0;
-    } else {
-      re[m] = ws->buf[2 * m - 1] / n;
-      im[m] = ws->buf[2 * m] / n;
-    }
-  }
-  return ES_OK;
+  return es_series_spectrum(ws->n, ws->nm, f, ws->buf, ws->rwt, ws->rws, re, im, "es_gamma_spectrum", err);
 }
 
 static void synthesis(const es_gamma_workspace *ws, double *re) {
@@ -122,12 +108,6 @@ static void synthesis(const es_gamma_workspace *ws, double *re) {
 /* GCC's generic vector of two doubles (SSE2): element-wise IEEE operations,
  * each lane rounds exactly as the scalar code. */
 typedef double es_v2d __attribute__((vector_size(16)));
-
-static void chebyshev_T(int p, double xi, double *T) {
-  T[0] = 1;
-  if (p >= 1) T[1] = xi;
-  for (int a = 2; a <= p; a++) T[a] = 2 * xi * T[a - 1] - T[a - 2];
-}
 
 es_status es_gamma_workspace_alloc(es_gamma_workspace **out, const es_limitcycle *lc,
                                    const es_prc *z, int cheb, es_err *err) {
@@ -235,7 +215,7 @@ es_status es_gamma_workspace_alloc(es_gamma_workspace **out, const es_limitcycle
   for (int k = 0; k < q; k++) {
     double xi = cos(M_PI * (k + 0.5) / q);
     double T[65];
-    chebyshev_T(p, xi, T);
+    es_series_chebyshev(p, xi, T);
     for (int a = 0; a < q; a++) ws->Tn[a * q + k] = T[a];
   }
   for (int k = 0; k < q; k++) ws->Xn[k] = ws->c + ws->h * ws->Tn[q + k];
@@ -251,7 +231,7 @@ es_status es_gamma_workspace_alloc(es_gamma_workspace **out, const es_limitcycle
   double *fb = fa + (size_t)n * (size_t)q;
   for (int j = 0; j < n; j++) {
     double T[65];
-    chebyshev_T(p, (ws->x0[j] - ws->c) / ws->h, T);
+    es_series_chebyshev(p, (ws->x0[j] - ws->c) / ws->h, T);
     for (int a = 0; a < q; a++) {
       fa[(size_t)a * n + j] = ws->zy[j] * T[a];
       fb[(size_t)a * n + j] = T[a];
@@ -323,26 +303,6 @@ static es_status self_frequency(es_gamma_workspace *ws, const es_pair *g, double
   return ES_OK;
 }
 
-static void series_eval(const double *re, const double *im, int nm, double x, double *v,
-                        double *d1, double *d2) {
-  double s0 = re[0], s1 = 0, s2 = 0;
-  double cr = cos(x), ci = sin(x), er = 1, ei = 0;
-  for (int m = 1; m < nm; m++) {
-    /* e^{imx} by rotation; rounding grows like m·eps, harmless for m <= n/2 */
-    double t = er * cr - ei * ci;
-    ei = er * ci + ei * cr;
-    er = t;
-    double rp = re[m] * er - im[m] * ei; /* Re(c e^{imx}) */
-    double ip = re[m] * ei + im[m] * er; /* Im(c e^{imx}) */
-    s0 += 2 * rp;
-    s1 += -2 * m * ip;
-    s2 += -2.0 * m * m * rp;
-  }
-  *v = s0;
-  if (d1) *d1 = s1;
-  if (d2) *d2 = s2;
-}
-
 /* series_eval at two points at once, each lane with exactly the scalar
  * operations: the two rotation recurrences are independent chains, so
  * together they take about the time of one. */
@@ -375,7 +335,7 @@ double es_gamma_eval(const es_gamma_result *r, int which, double dphi, double *d
   const double *re = which == 1 ? r->g1re : which == 2 ? r->g2re : r->gre;
   const double *im = which == 1 ? r->g1im : which == 2 ? r->g2im : r->gim;
   double v;
-  series_eval(re, im, r->nmodes, dphi, &v, deriv, NULL);
+  es_series_eval(re, im, r->nmodes, dphi, &v, deriv, NULL);
   return v;
 }
 
@@ -408,7 +368,7 @@ static double polish_root(const es_gamma_result *r, int nm, double a, double b, 
   }
   double x = a - fa * (b - a) / (fb - fa), fx, dx = 0; /* secant start */
   for (int it = 0; it < 60; it++) {
-    series_eval(r->gre, r->gim, nm, x, &fx, &dx, NULL);
+    es_series_eval(r->gre, r->gim, nm, x, &fx, &dx, NULL);
     if (fx == 0) break;
     if ((fx > 0) == (fa > 0)) a = x, fa = fx;
     else b = x;
@@ -418,7 +378,7 @@ static double polish_root(const es_gamma_result *r, int nm, double a, double b, 
     x = xn;
     if (step <= 2e-16 * (1 + fabs(x)) || b - a <= 4e-16 * (1 + fabs(x))) break;
   }
-  series_eval(r->gre, r->gim, nm, x, &fx, &dx, NULL);
+  es_series_eval(r->gre, r->gim, nm, x, &fx, &dx, NULL);
   *slope = dx;
   return x;
 }
@@ -434,7 +394,7 @@ static void polish_extrema(const es_gamma_result *r, int nm, const double x0[2],
     if (run[0] && run[1]) series_eval2(r->gre, r->gim, nm, x, v, d1, d2);
     else {
       int l = run[0] ? 0 : 1;
-      series_eval(r->gre, r->gim, nm, x[l], &v[l], &d1[l], &d2[l]);
+      es_series_eval(r->gre, r->gim, nm, x[l], &v[l], &d1[l], &d2[l]);
     }
     for (int l = 0; l < 2; l++) {
       if (!run[l]) continue;
@@ -451,7 +411,7 @@ static void polish_extrema(const es_gamma_result *r, int nm, const double x0[2],
   if (!far[0] && !far[1]) series_eval2(r->gre, r->gim, nm, x, v, d1, d2);
   else
     for (int l = 0; l < 2; l++)
-      if (!far[l]) series_eval(r->gre, r->gim, nm, x[l], &v[l], NULL, NULL);
+      if (!far[l]) es_series_eval(r->gre, r->gim, nm, x[l], &v[l], NULL, NULL);
   for (int l = 0; l < 2; l++) out[l] = far[l] ? v0[l] : v[l];
 }
 
@@ -530,7 +490,7 @@ es_status es_gamma_analyse(es_gamma_workspace *ws, es_err *err) {
     /* non-short-circuit: one well-predicted branch a sample */
     if (!((a == 0) | ((a < 0) & (c > 0)) | ((a > 0) & (c < 0)))) continue;
     double xa = -M_PI + i * h, x, d;
-    if (a == 0) series_eval(r->gre, r->gim, na, x = xa, &c, &d, NULL);
+    if (a == 0) es_series_eval(r->gre, r->gim, na, x = xa, &c, &d, NULL);
     else x = polish_root(r, na, xa, xa + h, &d);
     x = es_phase_wrap(x);
     /* a root at the seam is π: -π + rounding must not stand for it */
