@@ -105,9 +105,7 @@ static es_status push(es_dns_result *r, double t, double dphi, es_err *err) {
   return ES_OK;
 }
 
-/* Root in [0, h] of the cubic Hermite interpolant of y with slopes s0, s1:
- * fourth-order accurate, matching RK4's global error. */
-static double hermite_root(double y0, double s0, double y1, double s1, double h) {
+double es_dns_hermite_root(double y0, double s0, double y1, double s1, double h) {
   double a = 0, b = 1, fa = y0;
   for (int it = 0; it < 60; it++) {
     double m = 0.5 * (a + b), m2 = m * m, m3 = m2 * m;
@@ -120,7 +118,7 @@ static double hermite_root(double y0, double s0, double y1, double s1, double h)
       b = m;
     }
   }
-  return 0.5 * (a + b) * h;
+  return 0.5 * (a + b);
 }
 
 /* Beat bookkeeping: maxima of x_i are downward zero crossings of y_i. */
@@ -198,7 +196,7 @@ es_status es_dns_run(const es_dns_config *c, const es_limitcycle *lc, es_dns_res
       double tc[2] = {NAN, NAN};
       for (int cell = 0; cell < 2; cell++) {
         int iy = 2 * cell + 1;
-        if (q[iy] > 0 && qn[iy] <= 0) tc[cell] = t + hermite_root(q[iy], k1[iy], qn[iy], dqn[iy], h);
+        if (q[iy] > 0 && qn[iy] <= 0) tc[cell] = t + es_dns_hermite_root(q[iy], k1[iy], qn[iy], dqn[iy], h) * h;
       }
       int first = (!isnan(tc[1]) && (isnan(tc[0]) || tc[1] < tc[0])) ? 1 : 0;
       for (int o = 0; o < 2 && s == ES_OK; o++) {

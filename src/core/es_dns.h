@@ -63,6 +63,12 @@ double es_dns_sync_time(const double *t, const double *dphi, size_t n, double to
 es_status es_dns_phase_model(const es_gamma_result *g, double dphi0, double tmax, double every,
                              double **t, double **dphi, size_t *n, es_err *err);
 
+/* Where in a step of length h [1/ω] the cubic Hermite interpolant of y
+ * (values y0, y1 with y0 > 0 >= y1 or the reverse, slopes s0, s1) crosses
+ * zero, as the fraction in [0, 1] of the step (60 bisections: to rounding);
+ * fourth-order accurate, matching RK4's global error. */
+double es_dns_hermite_root(double y0, double s0, double y1, double s1, double h);
+
 /* What a direct simulation and its phase model say together. */
 typedef struct {
   double T_over_T0;             /* locked period of the simulation / bare T0 */

@@ -1,5 +1,6 @@
 #include "es_noise.h"
 #include "es_phase.h"
+#include "es_dns.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_fft_complex.h>
@@ -598,23 +599,6 @@ static int free_field(void *vctx, const double *q, double *f) {
   return 0;
 }
 
-/* Root in [0, h] of the cubic Hermite interpolant (values y0, y1, slopes s0, s1). */
-static double hermite_root(double y0, double s0, double y1, double s1, double h) {
-  double a = 0, b = 1, fa = y0;
-  for (int it = 0; it < 60; it++) {
-    double m = 0.5 * (a + b), m2 = m * m, m3 = m2 * m;
-    double v = (2 * m3 - 3 * m2 + 1) * y0 + (m3 - 2 * m2 + m) * h * s0 +
-               (-2 * m3 + 3 * m2) * y1 + (m3 - m2) * h * s1;
-    if ((v > 0) == (fa > 0)) {
-      a = m;
-      fa = v;
-    } else {
-      b = m;
-    }
-  }
-  return 0.5 * (a + b);
-}
-
 typedef struct {
   double s1, s2, i1, i2; /* sums of intervals and squares: raw, isochron-corrected */
   long n;
@@ -656,7 +640,7 @@ es_status es_noise_free_run(const es_limitcycle *lc, const es_prc *z, double D, 
       double qa[2] = {q[0], q[1]}, fa[2] = {f0[0], f0[1]};
       es_noise_heun_step(free_field, &fc, 2, amp, q, f0, dt, r, work);
       if (!(qa[1] > 0 && q[1] <= 0 && q[0] > 0)) continue;
-      double u = hermite_root(qa[1], fa[1], q[1], f0[1], dt);
+      double u = es_dns_hermite_root(qa[1], fa[1], q[1], f0[1], dt);
       double tc = ((double)i + u) * dt, xc = qa[0] + u * (q[0] - qa[0]);
       if (!isnan(last) && tc - last < lc->T0 / 4) continue; /* noise re-crossing */
       double tiso = tc - zx0 * (xc - x_max) / Om;
