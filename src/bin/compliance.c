@@ -6,6 +6,7 @@
 #include "es_compliance.h"
 #include "es_h5.h"
 #include "es_params.h"
+#include "es_stage.h"
 
 static const char *const opts[] = {"x1", "x2", "far-switch", NULL};
 static const char *const ignores[] = {"mu", NULL};
@@ -31,40 +32,39 @@ static es_status write_out(es_h5 *h, const double M[4], const double Mi[4], doub
   return s;
 }
 
-int main(int argc, char **argv) {
-  es_params p;
-  es_err err;
-  int rc = es_cli_begin(&p, &err, &stage, argc, argv);
-  if (rc >= 0) return rc;
-  if (es_params_check_separation(&p, p.theta1, p.theta2, p.d, &err) != ES_OK) {
-    return es_cli_fail(stage.prog, &err);
+/* The stage between parsing and the exit code. */
+static es_status run_stage(es_stage_run *run) {
+  es_params *p = &run->p;
+  es_err *err = &run->err;
+  if (es_params_check_separation(p, p->theta1, p->theta2, p->d, err) != ES_OK) {
+    return es_err_status(err);
   }
   es_h5 *h = NULL;
-  if (p.output[0] && es_h5_create(&h, p.output, stage.prog, &p, &err) != ES_OK)
-    return es_cli_fail(stage.prog, &err);
+  if (p->output[0] && es_h5_create(&h, p->output, stage.prog, p, err) != ES_OK)
+    return es_err_status(err);
   double t0 = es_cli_clock();
   es_pair g;
-  es_params_pair(&g, &p);
+  es_params_pair(&g, p);
   /* frozen geometry: the poles do not move, X = 0 inside M */
-  int frozen = p.geometry == ES_GEOMETRY_FROZEN;
-  double X1 = frozen ? 0.0 : p.x1, X2 = frozen ? 0.0 : p.x2;
-  double M[4], Mi[4], k = es_params_stiffness(&p);
+  int frozen = p->geometry == ES_GEOMETRY_FROZEN;
+  double X1 = frozen ? 0.0 : p->x1, X2 = frozen ? 0.0 : p->x2;
+  double M[4], Mi[4], k = es_params_stiffness(p);
   int far = es_compliance_uses_far(&g);
   es_compliance_matrix(&g, X1, X2, M);
-  es_status s = es_compliance_inverse(M, Mi, &err);
-  if (s == ES_OK && h) s = write_out(h, M, Mi, k, X1, X2, far, &err);
+  es_status s = es_compliance_inverse(M, Mi, err);
+  if (s == ES_OK && h) s = write_out(h, M, Mi, k, X1, X2, far, err);
   if (s == ES_OK && h) {
-    s = es_h5_commit(h, &err);
+    s = es_h5_commit(h, err);
     h = NULL;
   }
   if (s != ES_OK) {
     es_h5_discard(h);
-    return es_cli_fail(stage.prog, &err);
+    return es_err_status(err);
   }
   char what[160];
-  snprintf(what, sizeof what, "compliance at d = %g um (d/l = %g), %s geometry, %s path", p.d,
-           p.d / p.l, frozen ? "frozen" : "dynamic", far ? "far-field" : "direct");
-  es_cli_announce(&p, stage.prog, what, es_cli_clock() - t0);
+  snprintf(what, sizeof what, "compliance at d = %g um (d/l = %g), %s geometry, %s path", p->d,
+           p->d / p->l, frozen ? "frozen" : "dynamic", far ? "far-field" : "direct");
+  es_cli_announce(p, stage.prog, what, es_cli_clock() - t0);
   es_cli_print_double("M11", M[0]);
   es_cli_print_double("M12", M[1]);
   es_cli_print_double("M21", M[2]);
@@ -74,5 +74,11 @@ int main(int argc, char **argv) {
   es_cli_print_double("self_coefficient_2", Mi[3] / k);
   es_cli_print_double("interaction_coefficient_21", Mi[2] / k);
   es_cli_print_int("far_field_path", far);
-  return 0;
+  return ES_OK;
+}
+
+int main(int argc, char **argv) {
+  es_stage_run run;
+  int rc = es_stage_run_begin(&run, &stage, argc, argv);
+  return rc >= 0 ? rc : es_stage_run_end(&run, run_stage(&run));
 }

@@ -92,11 +92,10 @@ static es_status write_output(es_h5 *h, const es_params *p, const es_limitcycle 
   return s;
 }
 
-int main(int argc, char **argv) {
-  es_params p;
-  es_err err;
-  int rc = es_cli_begin(&p, &err, &stage, argc, argv);
-  if (rc >= 0) return rc;
+/* The stage between parsing and the exit code. */
+static es_status run_stage(es_stage_run *run) {
+  es_params *p = &run->p;
+  es_err *err = &run->err;
   double t0 = es_cli_clock();
   es_limitcycle lc = {0};
   es_prc z = {0};
@@ -106,22 +105,22 @@ int main(int argc, char **argv) {
   es_energy_split_workspace *sw = NULL;
   es_energy_split sp;
   es_h5 *h = NULL;
-  es_status s = es_params_check_separation(&p, p.theta1, p.theta2, p.d, &err);
-  if (s == ES_OK && p.output[0]) s = es_h5_create(&h, p.output, stage.prog, &p, &err);
-  if (s == ES_OK) s = es_stage_prepare_gamma(&p, &self, &lc, &z, &T0, &err);
+  es_status s = es_params_check_separation(p, p->theta1, p->theta2, p->d, err);
+  if (s == ES_OK && p->output[0]) s = es_h5_create(&h, p->output, stage.prog, p, err);
+  if (s == ES_OK) s = es_stage_prepare_gamma(p, &self, &lc, &z, &T0, err);
   es_pair g;
-  es_params_pair(&g, &p);
-  double k = es_params_stiffness(&p);
-  if (s == ES_OK) s = es_stage_weak_check(&p, &g, lc.x_max, stage.prog, 1, &err);
-  if (s == ES_OK) s = es_energy_workspace_alloc(&ew, &lc, p.cheb, &err);
-  if (s == ES_OK) s = es_energy_compute(ew, &g, k, p.geometry, &err);
-  if (s == ES_OK) s = es_energy_split_alloc(&sw, &lc, &z, p.cheb, &err);
+  es_params_pair(&g, p);
+  double k = es_params_stiffness(p);
+  if (s == ES_OK) s = es_stage_weak_check(p, &g, lc.x_max, stage.prog, 1, err);
+  if (s == ES_OK) s = es_energy_workspace_alloc(&ew, &lc, p->cheb, err);
+  if (s == ES_OK) s = es_energy_compute(ew, &g, k, p->geometry, err);
+  if (s == ES_OK) s = es_energy_split_alloc(&sw, &lc, &z, p->cheb, err);
   const es_energy_result *en = ew ? es_energy_workspace_result(ew) : NULL;
   if (s == ES_OK)
-    s = es_energy_split_compute(sw, &g, k, p.geometry, p.coupling_scale, en, &sp, &err);
-  if (s == ES_OK && h) s = write_output(h, &p, &lc, &z, en, sw, &sp, &err);
+    s = es_energy_split_compute(sw, &g, k, p->geometry, p->coupling_scale, en, &sp, err);
+  if (s == ES_OK && h) s = write_output(h, p, &lc, &z, en, sw, &sp, err);
   if (s == ES_OK && h) {
-    s = es_h5_commit(h, &err);
+    s = es_h5_commit(h, err);
     h = NULL;
   }
   if (s == ES_OK) {
@@ -143,12 +142,18 @@ int main(int argc, char **argv) {
     es_cli_print_double("descent_HX", sp.descent[0]);
     es_cli_print_double("descent_HF", sp.descent[1]);
     es_cli_print_text("gradient_flow", flow_name(sp.c));
-    es_cli_announce(&p, stage.prog, "elastic energies", es_cli_clock() - t0);
+    es_cli_announce(p, stage.prog, "elastic energies", es_cli_clock() - t0);
   }
   es_h5_discard(h);
   es_energy_workspace_free(ew);
   es_energy_split_free(sw);
   es_prc_free(&z);
   es_limitcycle_free(&lc);
-  return s == ES_OK ? 0 : es_cli_fail(stage.prog, &err);
+  return s;
+}
+
+int main(int argc, char **argv) {
+  es_stage_run run;
+  int rc = es_stage_run_begin(&run, &stage, argc, argv);
+  return rc >= 0 ? rc : es_stage_run_end(&run, run_stage(&run));
 }

@@ -21,6 +21,7 @@
 #include "es_prc.h"
 #include "es_scene.h"
 #include "es_weak.h"
+#include "es_stage.h"
 
 static const char *const opts[] = {"n", "cheb", "n-theta1", "n-theta2", "mu-min", "mu-max",
                                    "n-mu", "rtol", "far-switch", "coupling-scale", NULL};
@@ -140,36 +141,35 @@ static es_status one_mu(const es_params *p, double mu, double *row, es_err *err)
   return ES_OK;
 }
 
-int main(int argc, char **argv) {
-  es_params p;
-  es_err err;
-  int rc = es_cli_begin(&p, &err, &stage, argc, argv);
-  if (rc >= 0) return rc;
+/* The stage between parsing and the exit code. */
+static es_status run_stage(es_stage_run *run) {
+  es_params *p = &run->p;
+  es_err *err = &run->err;
   double t0 = es_cli_clock();
   es_h5 *h = NULL;
-  int nmu = p.n_mu;
+  int nmu = p->n_mu;
   double *tab = calloc((size_t)nmu * NCOL, sizeof(double));
   double *col = malloc(sizeof(double) * (size_t)nmu);
-  es_status s = tab && col ? ES_OK : es_err_set(&err, ES_ENOMEM, stage.prog, "out of memory");
-  if (s == ES_OK) s = es_params_check_separation(&p, 0.0, 0.0, p.d, &err);
-  if (s == ES_OK && p.output[0]) s = es_h5_create(&h, p.output, stage.prog, &p, &err);
+  es_status s = tab && col ? ES_OK : es_err_set(err, ES_ENOMEM, stage.prog, "out of memory");
+  if (s == ES_OK) s = es_params_check_separation(p, 0.0, 0.0, p->d, err);
+  if (s == ES_OK && p->output[0]) s = es_h5_create(&h, p->output, stage.prog, p, err);
   for (int i = 0; s == ES_OK && i < nmu; i++) {
-    double mu = nmu == 1 ? p.mu_min
-                         : p.mu_min * pow(p.mu_max / p.mu_min, (double)i / (nmu - 1));
-    s = one_mu(&p, mu, tab + (size_t)i * NCOL, &err);
+    double mu = nmu == 1 ? p->mu_min
+                         : p->mu_min * pow(p->mu_max / p->mu_min, (double)i / (nmu - 1));
+    s = one_mu(p, mu, tab + (size_t)i * NCOL, err);
   }
   size_t dims[1] = {(size_t)nmu};
   for (int c = 0; s == ES_OK && h && c < NCOL; c++) {
     for (int i = 0; i < nmu; i++) col[i] = tab[(size_t)i * NCOL + c];
-    s = es_h5_write_double(h, col_name[c], col, 1, dims, col_unit[c], &err);
+    s = es_h5_write_double(h, col_name[c], col, 1, dims, col_unit[c], err);
   }
   if (s == ES_OK && h)
-    s = es_h5_attr_int(h, "/", "cells", (long)p.n_theta1 * p.n_theta2, &err);
+    s = es_h5_attr_int(h, "/", "cells", (long)p->n_theta1 * p->n_theta2, err);
   if (s == ES_OK && h)
     s = es_h5_attr_text(h, "/", "geometry",
-                        p.geometry == ES_GEOMETRY_FROZEN ? "frozen" : "dynamic", &err);
+                        p->geometry == ES_GEOMETRY_FROZEN ? "frozen" : "dynamic", err);
   if (s == ES_OK && h) {
-    s = es_h5_commit(h, &err);
+    s = es_h5_commit(h, err);
     h = NULL;
   }
   if (s == ES_OK) {
@@ -178,12 +178,18 @@ int main(int argc, char **argv) {
       es_cli_print_list(col_name[c] + 1, col, nmu);
     }
     char what[96];
-    snprintf(what, sizeof what, "%d values of mu, %d x %d maps at d/l = %g", nmu, p.n_theta1,
-             p.n_theta2, p.d / p.l);
-    es_cli_announce(&p, stage.prog, what, es_cli_clock() - t0);
+    snprintf(what, sizeof what, "%d values of mu, %d x %d maps at d/l = %g", nmu, p->n_theta1,
+             p->n_theta2, p->d / p->l);
+    es_cli_announce(p, stage.prog, what, es_cli_clock() - t0);
   }
   es_h5_discard(h);
   free(tab);
   free(col);
-  return s == ES_OK ? 0 : es_cli_fail(stage.prog, &err);
+  return s;
+}
+
+int main(int argc, char **argv) {
+  es_stage_run run;
+  int rc = es_stage_run_begin(&run, &stage, argc, argv);
+  return rc >= 0 ? rc : es_stage_run_end(&run, run_stage(&run));
 }

@@ -12,6 +12,7 @@
 #include "es_cli.h"
 #include "es_greens.h"
 #include "es_h5.h"
+#include "es_stage.h"
 
 #define NTAB 241
 
@@ -55,41 +56,46 @@ static es_status write_table(es_h5 *h, const es_elastic *m, double rtol, int che
   return s;
 }
 
-int main(int argc, char **argv) {
-  es_params p;
-  es_err err;
-  int rc = es_cli_begin(&p, &err, &stage, argc, argv);
-  if (rc >= 0) return rc;
-  es_elastic m = {p.sigma, p.nu, p.E};
+/* The stage between parsing and the exit code. */
+static es_status run_stage(es_stage_run *run) {
+  es_params *p = &run->p;
+  es_err *err = &run->err;
+  es_elastic m = {p->sigma, p->nu, p->E};
   es_h5 *h = NULL;
   double maxerr = 0, t0 = es_cli_clock();
-  if (p.output[0]) {
-    if (es_h5_create(&h, p.output, stage.prog, &p, &err) != ES_OK)
-      return es_cli_fail(stage.prog, &err);
-    es_status s = write_table(h, &m, p.rtol, p.quad_check, &maxerr, &err);
+  if (p->output[0]) {
+    if (es_h5_create(&h, p->output, stage.prog, p, err) != ES_OK)
+      return es_err_status(err);
+    es_status s = write_table(h, &m, p->rtol, p->quad_check, &maxerr, err);
     if (s == ES_OK) {
-      s = es_h5_commit(h, &err);
+      s = es_h5_commit(h, err);
       h = NULL;
     }
     if (s != ES_OK) {
       es_h5_discard(h);
-      return es_cli_fail(stage.prog, &err);
+      return es_err_status(err);
     }
     char what[160];
-    if (p.quad_check)
+    if (p->quad_check)
       snprintf(what, sizeof what, "table of K on %d radii to 100 sigma, max |closed - quadrature| "
                "= %.2g", NTAB, maxerr);
     else
       snprintf(what, sizeof what, "table of K on %d radii to 100 sigma", NTAB);
-    es_cli_announce(&p, stage.prog, what, es_cli_clock() - t0);
+    es_cli_announce(p, stage.prog, what, es_cli_clock() - t0);
   }
-  if (p.have_at || !p.output[0]) { /* without -o: K at --at (default: the origin) */
+  if (p->have_at || !p->output[0]) { /* without -o: K at --at (default: the origin) */
     double K[3];
-    es_greens_kernel(&m, p.at_x, p.at_y, K);
+    es_greens_kernel(&m, p->at_x, p->at_y, K);
     es_cli_print_double("Kxx", K[0]);
     es_cli_print_double("Kxy", K[1]);
     es_cli_print_double("Kyy", K[2]);
   }
-  if (p.output[0] && p.quad_check) es_cli_print_double("quad_max_rel_error", maxerr);
-  return 0;
+  if (p->output[0] && p->quad_check) es_cli_print_double("quad_max_rel_error", maxerr);
+  return ES_OK;
+}
+
+int main(int argc, char **argv) {
+  es_stage_run run;
+  int rc = es_stage_run_begin(&run, &stage, argc, argv);
+  return rc >= 0 ? rc : es_stage_run_end(&run, run_stage(&run));
 }

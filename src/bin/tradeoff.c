@@ -10,6 +10,7 @@
 #include "es_h5.h"
 #include "es_tradeoff.h"
 #include "es_atomic.h"
+#include "es_stage.h"
 
 static const char *const opts[] = {NULL};
 static const es_stage stage = {
@@ -35,27 +36,26 @@ static es_status write_table(const char *h5path, const es_tradeoff *t, char *md,
   return s;
 }
 
-int main(int argc, char **argv) {
-  es_params p;
-  es_err err;
-  int rc = es_cli_begin(&p, &err, &stage, argc, argv);
-  if (rc >= 0) return rc;
+/* The stage between parsing and the exit code. */
+static es_status run_stage(es_stage_run *run) {
+  es_params *p = &run->p;
+  es_err *err = &run->err;
   es_status s = ES_OK;
-  size_t len = strlen(p.output);
-  if (len < 4 || strcmp(p.output + len - 3, ".h5"))
-    s = es_err_set(&err, ES_EINVAL, stage.prog, "-o/--output: need FILE.h5 (got '%s')", p.output);
+  size_t len = strlen(p->output);
+  if (len < 4 || strcmp(p->output + len - 3, ".h5"))
+    s = es_err_set(err, ES_EINVAL, stage.prog, "-o/--output: need FILE.h5 (got '%s')", p->output);
   es_h5 *h = NULL;
-  if (s == ES_OK) s = es_h5_create(&h, p.output, stage.prog, &p, &err);
+  if (s == ES_OK) s = es_h5_create(&h, p->output, stage.prog, p, err);
   es_tradeoff *t = calloc(1, sizeof *t);
-  if (s == ES_OK && !t) s = es_err_set(&err, ES_ENOMEM, stage.prog, "out of memory");
-  if (s == ES_OK) s = es_tradeoff_run(&p, !p.quiet, t, &err);
-  if (s == ES_OK) s = es_tradeoff_write(h, t, &err);
+  if (s == ES_OK && !t) s = es_err_set(err, ES_ENOMEM, stage.prog, "out of memory");
+  if (s == ES_OK) s = es_tradeoff_run(p, !p->quiet, t, err);
+  if (s == ES_OK) s = es_tradeoff_write(h, t, err);
   if (s == ES_OK) {
-    s = es_h5_commit(h, &err);
+    s = es_h5_commit(h, err);
     h = NULL;
   }
   char md[ES_PATH_LEN + 8];
-  if (s == ES_OK) s = write_table(p.output, t, md, sizeof md, &err);
+  if (s == ES_OK) s = write_table(p->output, t, md, sizeof md, err);
   if (s == ES_OK) {
     for (int a = 0; a < t->nknobs; a++) {
       const es_tradeoff_knob *K = &t->knob[a];
@@ -67,9 +67,15 @@ int main(int argc, char **argv) {
       es_cli_print_int(key, K->on_front);
     }
     es_cli_print_text("table", md);
-    es_cli_announce(&p, stage.prog, "trade-off study", t->seconds);
+    es_cli_announce(p, stage.prog, "trade-off study", t->seconds);
   }
   es_h5_discard(h);
   free(t);
-  return s == ES_OK ? 0 : es_cli_fail(stage.prog, &err);
+  return s;
+}
+
+int main(int argc, char **argv) {
+  es_stage_run run;
+  int rc = es_stage_run_begin(&run, &stage, argc, argv);
+  return rc >= 0 ? rc : es_stage_run_end(&run, run_stage(&run));
 }

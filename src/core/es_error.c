@@ -43,6 +43,10 @@ void es_err_clear(es_err *err) {
   err->trace[0] = '\0';
 }
 
+es_status es_err_status(const es_err *err) {
+  return err && err->status != ES_OK ? err->status : ES_EFAIL;
+}
+
 int es_err_exit_code(es_status status) {
   switch (status) {
     case ES_OK: return 0;

@@ -42,6 +42,9 @@ es_status es_err_chain(es_err *err, const char *func);
 es_status es_err_context(es_err *err, const char *context);
 /* Resets err to ES_OK with empty texts (NULL: no-op). */
 void es_err_clear(es_err *err);
+/* The status recorded in err, ES_EFAIL when none was (a failure must not
+ * read as success). */
+es_status es_err_status(const es_err *err);
 /* Exit code for a status: 0 (ES_OK), 2 (ES_EINVAL: usage/input) or 1
  * (ES_EFAIL, ES_ENOMEM: runtime). */
 int es_err_exit_code(es_status status);
