@@ -49,8 +49,12 @@ static int replay(const char *dir, one_fn one, int *refused) {
     if (s != ES_OK) {
       if (!msg[0]) fail_msg("%s: refused without a message", path);
       /* damaged input is the user's: exit status 2, not a runtime failure
-       * (fuzz_h5content's own writer may refuse an edit: not a reader case) */
-      if (s != ES_EINVAL && strncmp(msg, "cannot write", 12)) fail_msg("%s: status %d, expected ES_EINVAL: %s", path, s, msg);
+       * (fuzz_h5content's own writer may refuse an edit: not a reader case);
+       * a well-formed file whose numbers fail a consistency check of the
+       * cycle or Z (ODE, periodicity, normalisation) is exit status 1 */
+      int consistency = s == ES_EFAIL && strstr(msg, "check of") != NULL;
+      if (s != ES_EINVAL && !consistency && strncmp(msg, "cannot write", 12))
+        fail_msg("%s: status %d, expected ES_EINVAL: %s", path, s, msg);
       (*refused)++;
     }
     ES_LOG("%s: %s", e->d_name, s == ES_OK ? "accepted" : msg);
