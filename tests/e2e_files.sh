@@ -126,3 +126,22 @@ long=$(printf 'a%.0s' $(seq 247)).h5
 bin/limitcycle -q -n 64 -o "$tmp/$long" > /dev/null 2> "$tmp/err"
 check "a 250-byte file name is written" [ -f "$tmp/$long" ]
 check "no temporary file left after all cases" eval '! temps "$tmp"'
+
+# ---- 14. inputs from other writers: an h5jam user block, an h5py string -----------------
+ref=$(bin/gamma -q -i "$tmp/prc.h5" | grep '^dGamma')
+if command -v h5jam > /dev/null; then
+  printf 'a user block' > "$tmp/ub.txt"
+  h5jam -i "$tmp/prc.h5" -u "$tmp/ub.txt" -o "$tmp/jam.h5" > /dev/null 2>&1
+  check "an input with an h5jam user block is read (same dGamma)" \
+    sh -c "[ \"\$(bin/gamma -q -i '$tmp/jam.h5' 2>&1 | grep '^dGamma')\" = '$ref' ]"
+else
+  ok "# SKIP user block: h5jam is not installed"
+fi
+if /usr/bin/python3 -c 'import h5py' 2> /dev/null; then
+  cp "$tmp/prc.h5" "$tmp/vlen.h5"
+  /usr/bin/python3 -c "import h5py,sys; f=h5py.File(sys.argv[1],'r+'); del f.attrs['schema']; f.attrs['schema']='prc'; f.close()" "$tmp/vlen.h5"
+  check "a variable-length (h5py) schema attribute is read (same dGamma)" \
+    sh -c "[ \"\$(bin/gamma -q -i '$tmp/vlen.h5' 2>&1 | grep '^dGamma')\" = '$ref' ]"
+else
+  ok "# SKIP h5py string: python3-h5py is not installed"
+fi

@@ -271,7 +271,22 @@ static es_status read_text_attr(hid_t obj, const char *name, char *buf, size_t n
   hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
   hid_t t = H5Aget_type(a);
   es_status s = ES_EFAIL;
-  if (H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t)) {
+  hid_t sp = H5Aget_space(a);
+  int scalar = sp >= 0 && H5Sget_simple_extent_npoints(sp) == 1;
+  if (sp >= 0) H5Sclose(sp);
+  if (scalar && H5Tget_class(t) == H5T_STRING && H5Tis_variable_str(t) > 0) {
+    /* variable-length, as h5py writes strings */
+    hid_t mt = H5Tcopy(H5T_C_S1);
+    H5Tset_size(mt, H5T_VARIABLE);
+    H5Tset_cset(mt, H5Tget_cset(t)); /* h5py writes UTF-8: no conversion */
+    char *p = NULL;
+    if (H5Aread(a, mt, &p) >= 0 && p) {
+      snprintf(buf, n, "%s", p);
+      s = ES_OK;
+    }
+    if (p) H5free_memory(p);
+    H5Tclose(mt);
+  } else if (scalar && H5Tget_class(t) == H5T_STRING) {
     size_t sz = H5Tget_size(t);
     char *tmp = calloc(sz + 1, 1);
     hid_t mt = H5Tcopy(H5T_C_S1);
@@ -301,14 +316,23 @@ static es_status read_long_attr(hid_t obj, const char *name, long *v) {
  * the object headers' ones) HDF5 verifies on reading. Older versions carry
  * no checksums, and HDF5 1.10's parser has memory errors on damaged files of
  * that kind (found by tests/fuzz): such files are refused before parsing. */
+/* The superblock sits at offset 0 or, after a user block (h5jam), at 512,
+ * 1024, 2048, ...: the version byte follows the 8-byte signature. */
 static int checksummed(const char *path) {
   static const unsigned char sig[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
-  unsigned char b[9];
   FILE *f = fopen(path, "rb");
   if (!f) return 0;
-  size_t n = fread(b, 1, sizeof b, f);
+  int ok = 0;
+  for (long off = 0; off <= (1L << 30); off = off ? 2 * off : 512) {
+    unsigned char b[9];
+    if (fseek(f, off, SEEK_SET) != 0 || fread(b, 1, sizeof b, f) != sizeof b) break;
+    if (!memcmp(b, sig, sizeof sig)) {
+      ok = b[8] >= 2;
+      break;
+    }
+  }
   fclose(f);
-  return n == sizeof b && !memcmp(b, sig, sizeof sig) && b[8] >= 2;
+  return ok;
 }
 
 /* schema == NULL (es_h5_open_any) skips the schema and version checks. */
