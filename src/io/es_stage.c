@@ -117,6 +117,24 @@ static es_status conflict(es_stage_run *r, const char *key, double mine, double 
                     lv == 2 ? "the command line" : r->p.params_file, key, file, r->p.input);
 }
 
+/* The cycle read with -i defines mu, n and rtol: a different value given on
+ * the command line or in a parameter file is refused (conflict), otherwise
+ * the input's values become the ones used and recorded. */
+static es_status adopt_input_cycle(es_stage_run *r) {
+  es_params *p = &r->p;
+  es_status s = conflict(r, "mu", p->mu, r->lc.mu);
+  if (s == ES_OK) s = conflict(r, "n", p->n, r->lc.n);
+  if (s == ES_OK) s = conflict(r, "rtol", p->rtol, r->lc.rtol);
+  if (s != ES_OK) return s;
+  p->mu = r->lc.mu;
+  p->n = r->lc.n;
+  p->rtol = r->lc.rtol;
+  es_params_mark(p, "mu", 1);
+  es_params_mark(p, "n", 1);
+  es_params_mark(p, "rtol", 1);
+  return ES_OK;
+}
+
 es_status es_stage_run_limitcycle(es_stage_run *r, int with_z) {
   const char *fn = "es_stage_run_limitcycle";
   es_params *p = &r->p;
@@ -125,17 +143,7 @@ es_status es_stage_run_limitcycle(es_stage_run *r, int with_z) {
   memset(&r->lc, 0, sizeof r->lc);
   if (p->input[0]) {
     s = es_store_read_cycle(&r->lc, p->input, p->rtol, err);
-    if (s == ES_OK) s = conflict(r, "mu", p->mu, r->lc.mu);
-    if (s == ES_OK) s = conflict(r, "n", p->n, r->lc.n);
-    if (s == ES_OK) s = conflict(r, "rtol", p->rtol, r->lc.rtol);
-    if (s == ES_OK) {
-      p->mu = r->lc.mu;
-      p->n = r->lc.n;
-      p->rtol = r->lc.rtol;
-      es_params_mark(p, "mu", 1);
-      es_params_mark(p, "n", 1);
-      es_params_mark(p, "rtol", 1);
-    }
+    if (s == ES_OK) s = adopt_input_cycle(r);
   } else if (es_params_given(p, "n") > 0) {
     s = es_limitcycle_compute(&r->lc, p->mu, p->n, p->rtol, NULL, NULL, err);
   } else {
@@ -173,17 +181,7 @@ es_status es_stage_run_cycle(es_stage_run *r) {
   char what[ES_PATH_LEN + 96];
   if (p->input[0]) {
     s = es_store_read_prc(p->input, p->rtol, &r->lc, &r->z, err);
-    if (s == ES_OK) s = conflict(r, "mu", p->mu, r->lc.mu);
-    if (s == ES_OK) s = conflict(r, "n", p->n, r->lc.n);
-    if (s == ES_OK) s = conflict(r, "rtol", p->rtol, r->lc.rtol);
-    if (s == ES_OK) {
-      p->mu = r->lc.mu;
-      p->n = r->lc.n;
-      p->rtol = r->lc.rtol;
-      es_params_mark(p, "mu", 1);
-      es_params_mark(p, "n", 1);
-      es_params_mark(p, "rtol", 1);
-    }
+    if (s == ES_OK) s = adopt_input_cycle(r);
     snprintf(what, sizeof what, "the input '%s' (n = %d)", p->input, p->n);
   } else if (es_params_given(p, "n") > 0) {
     s = es_limitcycle_compute(&r->lc, p->mu, p->n, p->rtol, NULL, NULL, err);
