@@ -97,8 +97,6 @@ static es_status run_stage(es_stage_run *run) {
   es_params *p = &run->p;
   es_err *err = &run->err;
   double t0 = es_cli_clock();
-  es_limitcycle lc = {0};
-  es_prc z = {0};
   es_selfcycle self;
   double T0 = 0;
   es_energy_workspace *ew = NULL;
@@ -107,18 +105,18 @@ static es_status run_stage(es_stage_run *run) {
   es_h5 *h = NULL;
   es_status s = es_params_check_separation(p, p->theta1, p->theta2, p->d, err);
   if (s == ES_OK && p->output[0]) s = es_h5_create(&h, p->output, stage.prog, p, err);
-  if (s == ES_OK) s = es_stage_prepare_gamma(p, &self, &lc, &z, &T0, err);
+  if (s == ES_OK) s = es_stage_prepare_gamma(p, &self, &run->lc, &run->z, &T0, err);
   es_pair g;
   es_params_pair(&g, p);
   double k = es_params_stiffness(p);
-  if (s == ES_OK) s = es_stage_weak_check(p, &g, lc.x_max, stage.prog, 1, err);
-  if (s == ES_OK) s = es_energy_workspace_alloc(&ew, &lc, p->cheb, err);
+  if (s == ES_OK) s = es_stage_weak_check(p, &g, run->lc.x_max, stage.prog, 1, err);
+  if (s == ES_OK) s = es_energy_workspace_alloc(&ew, &run->lc, p->cheb, err);
   if (s == ES_OK) s = es_energy_compute(ew, &g, k, p->geometry, err);
-  if (s == ES_OK) s = es_energy_split_alloc(&sw, &lc, &z, p->cheb, err);
+  if (s == ES_OK) s = es_energy_split_alloc(&sw, &run->lc, &run->z, p->cheb, err);
   const es_energy_result *en = ew ? es_energy_workspace_result(ew) : NULL;
   if (s == ES_OK)
     s = es_energy_split_compute(sw, &g, k, p->geometry, p->coupling_scale, en, &sp, err);
-  if (s == ES_OK && h) s = write_output(h, p, &lc, &z, en, sw, &sp, err);
+  if (s == ES_OK && h) s = write_output(h, p, &run->lc, &run->z, en, sw, &sp, err);
   if (s == ES_OK && h) {
     s = es_h5_commit(h, err);
     h = NULL;
@@ -147,8 +145,6 @@ static es_status run_stage(es_stage_run *run) {
   es_h5_discard(h);
   es_energy_workspace_free(ew);
   es_energy_split_free(sw);
-  es_prc_free(&z);
-  es_limitcycle_free(&lc);
   return s;
 }
 

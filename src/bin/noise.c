@@ -38,8 +38,6 @@ static es_status run_stage(es_stage_run *run) {
   es_err *err = &run->err;
   double t0 = es_cli_clock();
   int langevin = p->method[0] == 'l', free_cell = p->method[0] == 'f';
-  es_limitcycle lc = {0};
-  es_prc z = {0};
   es_gamma_workspace *ws = NULL;
   es_noise_stationary st = {0};
   es_noise_langevin_result lr = {0};
@@ -64,7 +62,7 @@ static es_status run_stage(es_stage_run *run) {
     if (s != ES_OK) es_err_context(err, "--d-min");
   }
   if (s == ES_OK && p->output[0]) s = es_h5_create(&h, p->output, stage.prog, p, err);
-  if (s == ES_OK) s = es_stage_prepare_cycle(p, &lc, &z, err);
+  if (s == ES_OK) s = es_stage_prepare_cycle(p, &run->lc, &run->z, err);
   es_pair g;
   es_params_pair(&g, p);
   double k = es_params_stiffness(p);
@@ -74,20 +72,20 @@ static es_status run_stage(es_stage_run *run) {
   if (s == ES_OK) {
     es_err e;
     es_err_clear(&e);
-    es_weak_check(&g, k, lc.x_max, p->geometry, p->coupling_scale, &rep, &e);
+    es_weak_check(&g, k, run->lc.x_max, p->geometry, p->coupling_scale, &rep, &e);
     if (rep.verdict != ES_WEAK_OK && !p->quiet)
       fprintf(stderr, "%s: %s%s\n", stage.prog, rep.verdict == ES_WEAK_FAIL ? "warning: " : "",
               rep.message);
   }
   double zy2 = 0, D = 0, cv = 0, D_dphi = 0, D_phi = 0;
   if (s == ES_OK) {
-    zy2 = es_noise_zy2(&z);
-    D = isnan(p->noise_D) ? es_noise_D_from_cv(p->beat_cv, zy2, lc.T0) : p->noise_D;
-    cv = es_noise_beat_cv(D, zy2, lc.T0);
+    zy2 = es_noise_zy2(&run->z);
+    D = isnan(p->noise_D) ? es_noise_D_from_cv(p->beat_cv, zy2, run->lc.T0) : p->noise_D;
+    cv = es_noise_beat_cv(D, zy2, run->lc.T0);
     D_phi = D * zy2;
     D_dphi = 2 * D_phi;
   }
-  if (s == ES_OK) s = es_gamma_workspace_alloc(&ws, &lc, &z, p->cheb, err);
+  if (s == ES_OK) s = es_gamma_workspace_alloc(&ws, &run->lc, &run->z, p->cheb, err);
   if (s == ES_OK) s = es_gamma_compute(ws, &g, k, p->geometry, p->coupling_scale, err);
   const es_gamma_result *gr = ws ? es_gamma_workspace_result(ws) : NULL;
   double dGamma = gr ? gr->dGamma : 0;
@@ -96,19 +94,19 @@ static es_status run_stage(es_stage_run *run) {
     s = es_noise_stationary_compute(gr, D_dphi, &st, err);
     if (s != ES_OK) es_err_context(err, isnan(p->noise_D) ? "--beat-cv" : "--D");
   }
-  if (s == ES_OK) s = es_noise_cv_at_R(gr, zy2, lc.T0, R_HALF, &cv_half, err);
+  if (s == ES_OK) s = es_noise_cv_at_R(gr, zy2, run->lc.T0, R_HALF, &cv_half, err);
   if (s == ES_OK && langevin) {
-    es_noise_langevin_config c = {.pair = &g, .mu = lc.mu, .k = k, .scale = p->coupling_scale,
+    es_noise_langevin_config c = {.pair = &g, .mu = run->lc.mu, .k = k, .scale = p->coupling_scale,
                                   .geometry = p->geometry, .D = D, .dt = p->dt, .tmax = p->tmax,
                                   /* at the lock: the stationary density is centred there,
                                    * so the discarded first tenth covers the transient */
                                   .dphi0 = isnan(gr->dphi_star) ? 0 : gr->dphi_star, .seed = (unsigned long)p->seed,
                                   .realisations = p->realisations, .nbins = NBINS};
-    s = es_noise_langevin_run(&c, &lc, &z, &lr, err);
+    s = es_noise_langevin_run(&c, &run->lc, &run->z, &lr, err);
   }
   es_noise_free_result fr = {0};
   if (s == ES_OK && free_cell)
-    s = es_noise_free_run(&lc, &z, D, p->dt, p->tmax, (unsigned long)p->seed, p->realisations, &fr, err);
+    s = es_noise_free_run(&run->lc, &run->z, D, p->dt, p->tmax, (unsigned long)p->seed, p->realisations, &fr, err);
   /* R against distance at this noise (phase model), and where it crosses 0.5 */
   int nd = p->n_d;
   if (s == ES_OK && D_dphi > 0) {
@@ -152,7 +150,7 @@ static es_status run_stage(es_stage_run *run) {
                            "Zy2", "T0", "dGamma", "mean_Gamma", "barrier", "R_phase_model",
                            "cos_mean_phase_model", "slip_rate_phase_model", "cv_R_half",
                            "d_R_half", "theta1", "theta2", "d"};
-    double vals[] = {R, cosm, slip, cv, D, D_phi, D_dphi, zy2, lc.T0, dGamma,
+    double vals[] = {R, cosm, slip, cv, D, D_phi, D_dphi, zy2, run->lc.T0, dGamma,
                      gr ? gr->gre[0] : NAN, st.n ? st.barrier : NAN, st.n ? st.R : NAN,
                      st.n ? st.cos_mean : NAN, st.n ? st.slip_rate : NAN, cv_half, d_half,
                      p->theta1, p->theta2, p->d};
@@ -198,7 +196,7 @@ static es_status run_stage(es_stage_run *run) {
       es_cli_print_double("beat_cv_measured_stderr", fr.cv_stderr);
       es_cli_print_double("beat_cv_isochron", fr.cv_iso);
       es_cli_print_double("beat_cv_isochron_stderr", fr.cv_iso_stderr);
-      es_cli_print_double("mean_interval_over_T0", fr.mean_interval / lc.T0);
+      es_cli_print_double("mean_interval_over_T0", fr.mean_interval / run->lc.T0);
       es_cli_print_int("beats", fr.beats);
     }
     es_cli_print_double("D", D);
@@ -224,8 +222,6 @@ static es_status run_stage(es_stage_run *run) {
   es_noise_stationary_free(&st);
   es_noise_langevin_free(&lr);
   es_gamma_workspace_free(ws);
-  es_prc_free(&z);
-  es_limitcycle_free(&lc);
   return s;
 }
 
