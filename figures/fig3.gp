@@ -23,24 +23,42 @@ bot = 0.11; top = 0.92
 mw = (top - bot) * H / W / 2.0
 slot = 0.98 / n
 
+# The states that are not on the colour bars (intermediate: black) are also
+# marked by a dot a few cells wide: a single 1° cell is invisible at column
+# width. One key for them under the last colour bar. A further state gets a
+# name, a colour (as es_plot_state_rgb draws it) and a point type here.
+mark_names = 'intermediate'
+array mark_rgb[1] = [0]          # 0xRRGGBB of the state's cells
+array mark_pt[1] = [7]
+nmark = words(mark_names)
+rgb(r, g, b) = int(r)*65536 + int(g)*256 + int(b)
+is_mark(r, g, b, m) = rgb(r, g, b) == mark_rgb[m] ? 1 : NaN
+MPS = fmt eq 'pdf' ? 0.8 : 1.6  # pdfcairo points are about twice pngcairo's
+
 set multiplot
-set tics out scale 0.6
 do for [i = 1:n] {
   D = word(maps, i)
   f = sprintf('%s/statemap_%s_rgb.txt', dir, D)
   x0 = 0.075 + (i - 1) * slot
-  # ---- the map ----
+  # ---- the map (every tic option given: the colour bar's must not carry over) ----
   set lmargin at screen x0; set rmargin at screen x0 + mw
   set bmargin at screen bot; set tmargin at screen top
   set title sprintf('(%s)  d/l = %s', letter(i), D) offset 0,-0.5
   set xrange [0:pi/2]; set yrange [0:pi]
-  set xtics ('0' 0, 'π/8' pi/8, 'π/4' pi/4, '3π/8' 3*pi/8, 'π/2' pi/2) nomirror
-  set ytics ('0' 0, 'π/4' pi/4, 'π/2' pi/2, '3π/4' 3*pi/4, 'π' pi) nomirror
+  set xtics ('0' 0, 'π/8' pi/8, 'π/4' pi/4, '3π/8' 3*pi/8, 'π/2' pi/2) \
+    out scale 0.6 nomirror norotate center offset 0,0
+  set ytics ('0' 0, 'π/4' pi/4, 'π/2' pi/2, '3π/4' 3*pi/4, 'π' pi) \
+    out scale 0.6 nomirror norotate right offset 0,0
+  unset y2tics
   set xlabel 'θ_1' offset 0,0.5
   set ylabel 'θ_2' offset 1.5,0
   set border 15
   unset key
-  plot f index 0 using 1:2:3:4:5 with rgbimage
+  plot f index 0 using 1:2:3:4:5 with rgbimage, \
+       for [m = 1:nmark] f index 0 using 1:($2*is_mark($3, $4, $5, m)) \
+         with points pt mark_pt[m] ps MPS lc rgb 'white', \
+       for [m = 1:nmark] f index 0 using 1:($2*is_mark($3, $4, $5, m)) \
+         with points pt mark_pt[m] ps 0.65*MPS lc rgb sprintf('#%06x', mark_rgb[m])
   # ---- its colour bar: log10 ΔΓ against state (0 in-phase, 1 anti-phase) ----
   set xrange [*:*]; set yrange [*:*]  # stats honours the ranges
   stats f index 1 using 1 nooutput
@@ -51,15 +69,29 @@ do for [i = 1:n] {
   set title 'ΔΓ' offset 0,-0.6
   set xrange [-0.5:1.5]; set yrange [lo:hi]
   set xtics ('in-phase' 0, 'anti-phase' 1) scale 0 rotate by 90 right offset 0,0.2
-  unset ytics; set y2tics 1 format '10^{%.0f}' scale 0.6 nomirror
+  # ΔΓ labelled at 1, 2 and 5 of every decade, minor tics at the others
+  unset ytics
+  set y2tics () out scale 0.6,0.35 nomirror
+  do for [e = floor(lo):ceil(hi)] {
+    do for [k = 1:9] {
+      y = e + log10(k)
+      if (y >= lo - 1e-9 && y <= hi + 1e-9) {
+        if (k == 1) { set y2tics add (sprintf('10^{%d}', e) y 0) }
+        if (k == 2 || k == 5) { set y2tics add (sprintf('%d·10^{%d}', k, e) y 0) }
+        if (k != 1 && k != 2 && k != 5) { set y2tics add ('' y 1) }
+      }
+    }
+  }
   set y2range [lo:hi]
   unset xlabel; unset ylabel
-  # the black swatch for "intermediate", under the bar's labels
-  set object 1 rect from screen bx, screen 0.13 to screen bx + 0.5*bw, screen 0.17 \
-    fc rgb 'black' fs solid noborder
-  set label 1 'intermediate' at screen bx + 0.5*bw + 0.01, screen 0.15 left
+  # the key of the marked states, once, under the last bar
+  if (i == n) {
+    do for [m = 1:nmark] {
+      set label 100 + m word(mark_names, m) at screen bx, screen 0.19 - 0.05*m left \
+        point pt mark_pt[m] ps MPS lc rgb sprintf('#%06x', mark_rgb[m]) offset 1.2,0
+    }
+  }
   plot f index 1 every :::0::1 using 2:1:3:4:5 with rgbimage
-  unset object 1; unset label 1; unset y2tics
-  set ytics; set xtics norotate offset 0,0
+  unset label
 }
 unset multiplot
