@@ -72,12 +72,14 @@ do for [i = 1:n] {
   # ΔΓ labelled at 1, 2 and 5 of every decade, minor tics at the others
   unset ytics
   set y2tics () out scale 0.6,0.35 nomirror
+  # (sprintf writes a hyphen: the exponent's minus sign is written out)
+  pow10(e) = e < 0 ? sprintf('10^{−%d}', -e) : sprintf('10^{%d}', e)
   do for [e = floor(lo):ceil(hi)] {
     do for [k = 1:9] {
       y = e + log10(k)
       if (y >= lo - 1e-9 && y <= hi + 1e-9) {
-        if (k == 1) { set y2tics add (sprintf('10^{%d}', e) y 0) }
-        if (k == 2 || k == 5) { set y2tics add (sprintf('%d·10^{%d}', k, e) y 0) }
+        if (k == 1) { set y2tics add (pow10(e) y 0) }
+        if (k == 2 || k == 5) { set y2tics add (sprintf('%d·', k).pow10(e) y 0) }
         if (k != 1 && k != 2 && k != 5) { set y2tics add ('' y 1) }
       }
     }

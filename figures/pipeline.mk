@@ -107,7 +107,7 @@ $(FIGDIR)/fig1.pdf $(FIGDIR)/fig1.png: $(FIGDIR)/fig1.%: $(ES_BIN)/fig1 $(PARAMS
 FIG2_IN := $(foreach s,$(SCENES),$(DATA)/gamma_$(s).txt $(DATA)/stable_$(s).txt \
              $(DATA)/unstable_$(s).txt) \
            $(foreach r,$(DNS_IDS),$(DATA)/dns_$(r).txt $(DATA)/model_$(r).txt)
-FIG2_VARS := $(foreach s,$(SCENES),n$(s)=$(words $(call es_dphi0,$(s)));)
+FIG2_VARS := $(foreach s,$(SCENES),d$(s)='$(call es_dphi0,$(s))'; t$(s)=$(call es_conf,fig2-$(s),tmax);)
 $(FIGDIR)/fig2.pdf $(FIGDIR)/fig2.png: $(FIGDIR)/fig2.%: figures/fig2.gp $(FIG2_IN) \
                                       $(ES_BIN)/pdfdate
 	$(Q)$(call es_gnuplot,$*,$(FIG2_VARS))
