@@ -1,6 +1,7 @@
 # Fig. 4: coupling amplitude ΔΓ against the distance d (log-log) for the
 # orientations of scenes A, B, C: points = ΔΓ(d), thin lines = the exact
-# far-field asymptote C/d³ (itself of slope −3), dashed = a slope −3 guide
+# far-field asymptote a/d³ (itself of slope −3; a is the dataset far_constant_S,
+# not called C here: C is a scene), dashed = a slope −3 guide
 # placed in the empty lower left, clear of the data and of the far-field
 # lines (guides through the data would fall onto the other scenes' lines).
 # Lower panel: the local slope d ln ΔΓ / d ln d with the dashed −3 it tends to.
@@ -38,10 +39,11 @@ l = 20.0  # l_cell of the paper, for the d/l axis on top (µm)
 
 set multiplot
 set tics out scale 0.6
+set minussign   # U+2212 in the tick labels (%g and %T), not a hyphen
 set lmargin at screen 0.15; set rmargin at screen 0.96
 set logscale x
 set xrange [dmin*0.97 : dmax*1.03]
-set xtics (40, 50, 60, 70, 80, 100, 120) nomirror
+set xtics (40, 50, 60, 70, 80, 90, 100, 120) nomirror
 set format x ''
 
 # ---- ΔΓ(d) ----
@@ -60,7 +62,7 @@ set label 1 'slope −3' at dmin*1.45, guide(dmin*1.45)*1.5 left
 plot for [s = 1:3] f using 1:(column(1 + s)) with points pt 7 ps 0.7*P lc rgb col[s] title desc[s], \
      for [s = 1:3] f using 1:(column(4 + s)) with lines lw 0.8 lc rgb col[s] notitle, \
      '+' using 1:(guide($1)) with lines dt 2 lw 1.2 lc rgb '#555555' notitle, \
-     NaN with lines lw 0.8 lc rgb 'black' title 'far field C/d^3'
+     NaN with lines lw 0.8 lc rgb 'black' title 'far field a/d^3'
 
 # ---- local slope ----
 unset x2tics; unset x2label; unset logscale x2; unset label 1
