@@ -56,7 +56,7 @@ while IFS='|' read -r name file expr; do
   if [ -n "$v" ]; then
     echo "\\esdefval{log-$name}{$(totex "$v")}"
   else
-    echo "\\esdefval{log-$name}{\\esmissing{$file}}"
+    echo "\\esdefval{log-$name}{\\esmissing{${file//_/\\_}}}"  # test_greens: TeX needs \\_
     echo "lognumbers: no value for log-$name in $logs/$file.log (run make check)" >&2
     missing=$((missing + 1))
   fi

@@ -425,6 +425,13 @@ static void test_format(void **state) {
   assert_string_equal(b, "\\ensuremath{1.5\\times10^{-7}}");
   es_claims_format("%.3f", &z, 1, 0, b, sizeof b); /* no "-0.000" */
   assert_string_equal(b, "0.000");
+  /* the ledger's notation in TeX: ~ is \sim (not an accent), _ after a
+   * non-ASCII letter a subscript, a name's _ literal */
+  es_claims_format("%.0f: τ_sync ~ 1/ΔΓ_A2, T_over_T0", v, 1, 1, b, sizeof b);
+  assert_string_equal(b, "\\ensuremath{1}: τ\\textsubscript{sync} \\ensuremath{\\sim} "
+                         "1/ΔΓ\\textsubscript{A2}, T\\_over\\_T0");
+  es_claims_format("%.0f ΔΓ_ and Γ_{x}", v, 1, 1, b, sizeof b); /* nothing to subscript */
+  assert_string_equal(b, "\\ensuremath{1} ΔΓ\\_ and Γ\\_\\{x\\}");
 }
 
 /* The whole ledger: verdicts, the Markdown table and the TeX macros. */

@@ -798,11 +798,24 @@ static int split_fmt(const char *fmt, char *pre, char *conv, char *suf, size_t l
   return 1;
 }
 
-/* TeX escapes of text (Unicode passes through: the report declares it). */
+/* TeX escapes of text (Unicode passes through: the report declares it).
+ * The ledger's plain-text notation is typeset: "~" (within a factor, as in
+ * "τ_sync ~ 1/ΔΓ") as \sim, not an accent, and "_" after a non-ASCII letter
+ * followed by letters or digits ("ΔΓ_A", "τ_sync") as a subscript. Other "_"
+ * (names of datasets and attributes: T_over_T0) stay literal. */
 static void tex_escape(const char *s, char *out, size_t len) {
   size_t k = 0;
-  for (; *s && k + 16 < len; s++) {
+  const char *s0 = s;
+  for (; *s && k + 20 < len; s++) {
     const char *r = NULL;
+    if (*s == '_' && s > s0 && (unsigned char)s[-1] >= 0x80 && isalnum((unsigned char)s[1])) {
+      size_t run = 1;
+      while (isalnum((unsigned char)s[run + 1])) run++;
+      if (k + 20 + run >= len) break;
+      k += (size_t)snprintf(out + k, len - k, "\\textsubscript{%.*s}", (int)run, s + 1);
+      s += run;
+      continue;
+    }
     switch (*s) {
       case '\\': r = "\\textbackslash{}"; break;
       case '{': r = "\\{"; break;
@@ -813,7 +826,7 @@ static void tex_escape(const char *s, char *out, size_t len) {
       case '#': r = "\\#"; break;
       case '_': r = "\\_"; break;
       case '^': r = "\\^{}"; break;
-      case '~': r = "\\~{}"; break;
+      case '~': r = "\\ensuremath{\\sim}"; break;
       case '|': r = "\\textbar{}"; break;
       case '<': r = "\\textless{}"; break;
       case '>': r = "\\textgreater{}"; break;
