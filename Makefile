@@ -86,7 +86,7 @@ check: $(LIB) $(BINS) $(TESTS)
 	@BUILD=$(BUILD) tests/run_tests.sh
 
 clean:
-	rm -rf $(BUILD) bin figures/*.pdf figures/*.png
+	rm -rf $(BUILD) bin figures/*.pdf figures/*.png paper/reproduction.pdf paper/numbers.tex
 	find data -mindepth 1 -maxdepth 1 ! -name params -exec rm -rf {} +
 
 -include $(wildcard $(foreach l,$(LAYERS) bin tests,$(BUILD)/$(l)/*.d))
