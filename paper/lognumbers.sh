@@ -64,7 +64,7 @@ while IFS='|' read -r name file expr; do
   if [ -n "$v" ]; then
     echo "\\esdefval{log-$name}{$(totex "$v")}"
   else
-    echo "\\esdefval{log-$name}{\\esmissing{${file//_/\\_}}}"  # test_greens: TeX needs \\_
+    echo "\\esdefval{log-$name}{\\esmissing{not in the ${file//_/\\_} log}}"  # test_greens: TeX needs \\_
     [ -n "$quiet" ] || echo "lognumbers: no value for log-$name in $logs/$file.log (run make check)" >&2
     missing=$((missing + 1))
   fi
@@ -78,6 +78,6 @@ if ls "$logs"/*.log > /dev/null 2>&1; then
   echo "\\esdefval{log-e2e-passed}{$e2e}"
   echo "\\esdefval{log-failed}{$bad}"
 else
-  for k in unit-passed e2e-passed failed; do echo "\\esdefval{log-$k}{\\esmissing{test logs}}"; done
+  for k in unit-passed e2e-passed failed; do echo "\\esdefval{log-$k}{\\esmissing{no test logs}}"; done
 fi
 exit 0
