@@ -42,8 +42,14 @@ h5dump -H -d /state "$tmp/sm.h5" | grep -q "H5T_STD_I8LE" && ok "statemap /state
 
 bin/decay -q -i "$tmp/prc.h5" --d-min 400 --d-max 4000 --n-d 5 -o "$tmp/decay.h5" > "$tmp/decay.txt"
 for s in A B C; do
-  v=$(value "$tmp/decay.txt" slope_$s)
-  awk -v v="$v" 'BEGIN {exit !(v < -2.99 && v > -3.01)}' && ok "decay slope_$s = $v" || no "decay slope_$s = $v"
+  v=$(value "$tmp/decay.txt" fit_slope_$s)
+  awk -v v="$v" 'BEGIN {exit !(v < -2.99 && v > -3.01)}' && ok "decay fit_slope_$s = $v" || no "decay fit_slope_$s = $v"
+  # the printed local slope at d_max is the last element of /slope_S, to the bit
+  e=$(value "$tmp/decay.txt" slope_at_dmax_$s)
+  last=$(bin/h5cols "$tmp/decay.h5" /slope_$s | tail -1)
+  a=$(bin/h5cols --attr fit_slope_$s "$tmp/decay.h5")
+  [ -n "$e" ] && [ "$e" = "$last" ] && [ "$a" = "$v" ] && ok "decay slope_at_dmax_$s = /slope_$s[end], attribute fit_slope_$s = printed" \
+    || no "decay slope_at_dmax_$s '$e' vs /slope_$s[end] '$last', fit_slope_$s attribute '$a' vs '$v'"
 done
 
 # bad inputs: exit 2, message naming the option, no output, existing output untouched

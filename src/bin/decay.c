@@ -34,7 +34,8 @@ static es_status write_output(es_h5 *h, const es_decay *o, es_err *err) {
     if (s == ES_OK) s = es_h5_write_double(h, name, o->slope[i], 1, n, "1", err);
     snprintf(name, sizeof name, "far_constant_%c", sc[i]);
     if (s == ES_OK) s = es_h5_attr_double(h, "/", name, o->far_constant[i], err);
-    snprintf(name, sizeof name, "slope_%c", sc[i]);
+    /* fit_slope_S, not slope_S: the dataset /slope_S is the local slope */
+    snprintf(name, sizeof name, "fit_slope_%c", sc[i]);
     if (s == ES_OK) s = es_h5_attr_double(h, "/", name, o->fit_slope[i], err);
   }
   return s;
@@ -66,9 +67,15 @@ int main(int argc, char **argv) {
   if (s == ES_OK && run.out) s = write_output(run.out, &o, err);
   if (s == ES_OK) s = es_stage_run_commit(&run);
   if (s == ES_OK) {
-    const char *names[] = {"slope_A", "slope_B", "slope_C"};
+    /* two slopes, named apart: the least-squares fit of ln ΔΓ on ln d over
+     * the upper third of the range, and the local slope d ln ΔΓ/d ln d at
+     * d_max (the last element of the dataset /slope_S) */
+    const char *fits[] = {"fit_slope_A", "fit_slope_B", "fit_slope_C"};
+    const char *ends[] = {"slope_at_dmax_A", "slope_at_dmax_B", "slope_at_dmax_C"};
     const char *consts[] = {"far_constant_A", "far_constant_B", "far_constant_C"};
-    for (int i = 0; i < ES_DECAY_SCENES; i++) es_cli_print_double(names[i], o.fit_slope[i]);
+    for (int i = 0; i < ES_DECAY_SCENES; i++) es_cli_print_double(fits[i], o.fit_slope[i]);
+    for (int i = 0; i < ES_DECAY_SCENES; i++)
+      es_cli_print_double(ends[i], o.slope[i][o.nd - 1]);
     for (int i = 0; i < ES_DECAY_SCENES; i++) es_cli_print_double(consts[i], o.far_constant[i]);
     es_stage_run_announce(&run, "coupling amplitude against distance");
   }
