@@ -23,9 +23,14 @@ es_zplot = TZ=UTC gnuplot -e "fmt='$(2)'; out='$(ZFIGDIR)/fig$(1).$(2).tmp'; dir
   zen='$(ZOVERLAY)'; $(3)" zenodo/fig$(1).gp && \
   $(if $(filter pdf,$(2)),$(ES_BIN)/pdfdate $(ZFIGDIR)/fig$(1).$(2).tmp &&) \
   mv $(ZFIGDIR)/fig$(1).$(2).tmp $(ZFIGDIR)/fig$(1).$(2)
+# A record is present when DIR holds at least one file the manifest names;
+# otherwise (no DIR, or an empty one) nothing is computed or plotted.
+es_zfiles = awk '!/^[[:space:]]*($(es_hash)|$$)/ {f = $$2; sub(/$(es_hash).*/, "", f); print f}' $(ZMANIFEST)
 compare-zenodo: $(ES_BIN)/zcompare
-	$(Q)if [ -z "$(ZENODO)" ] || [ ! -d "$(ZENODO)" ]; then \
-	  echo "compare-zenodo: skipped: record not present (ZENODO='$(ZENODO)'; fetch one with zenodo/fetch -o DIR 19547028, then make compare-zenodo ZENODO=DIR)"; \
+	$(Q)found=; if [ -n "$(ZENODO)" ] && [ -d "$(ZENODO)" ]; then \
+	  for f in $$($(es_zfiles) | sort -u); do [ -e "$(ZENODO)/$$f" ] && found=1; done; fi; \
+	if [ -z "$$found" ]; then \
+	  echo "compare-zenodo: skipped: record not present (ZENODO='$(ZENODO)' holds none of the files of $(ZMANIFEST); fetch one with zenodo/fetch -o DIR 19547028, then make compare-zenodo ZENODO=DIR)"; \
 	else \
 	  $(MAKE) --no-print-directory data claims-data $(foreach s,$(SCENES),$(DATA)/gamma_$(s).txt) \
 	    $(DATA)/decay.txt $(foreach x,$(MAP_DS),$(DATA)/statemap_$(x)_rgb.txt) $(ES_BIN)/pdfdate && \
