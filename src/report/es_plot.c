@@ -347,6 +347,22 @@ static void label(cairo_t *cr, double x, double y, const char *main, const char 
   }
 }
 
+/* Width and height (device) of what label() draws. */
+static void label_size(cairo_t *cr, const char *main, const char *sub, double *w, double *h) {
+  cairo_text_extents_t em, es = {0};
+  cairo_select_font_face(cr, "DejaVu Serif", CAIRO_FONT_SLANT_ITALIC, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, FIG1_FONT_MAIN);
+  cairo_text_extents(cr, main, &em);
+  if (sub) {
+    cairo_select_font_face(cr, "DejaVu Serif", CAIRO_FONT_SLANT_NORMAL,
+                           CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, FIG1_FONT_SUB);
+    cairo_text_extents(cr, sub, &es);
+  }
+  *w = em.x_advance + (sub ? es.x_advance + 0.5 : 0);
+  *h = FIG1_FONT_MAIN + (sub ? 0.3 * FIG1_FONT_SUB : 0);
+}
+
 static void plain_text(cairo_t *cr, double x, double y, const char *text) {
   cairo_text_extents_t e;
   cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
@@ -356,20 +372,27 @@ static void plain_text(cairo_t *cr, double x, double y, const char *text) {
   cairo_show_text(cr, text);
 }
 
+/* Radius (µm) of the θ arcs: beyond the body's tip and the pole's dot, so
+ * that the arrowhead lands on the bare cell axis. */
+static double fig1_arc_radius(const es_plot_geometry *g) { return 0.5 * g->l + 1.2 * g->sigma; }
+
 /* One cell: elongated body, the two Gaussian poles at ±l/2 along e, and the
  * contractile pole forces (the cell pulls the substrate inwards). */
 static void draw_cell(const frame *f, const es_plot_geometry *g, double cx, double theta,
                       const char *fsub) {
   cairo_t *cr = f->cr;
   double ex = cos(theta), ey = sin(theta), s = f->scale;
-  double a = 0.5 * g->l + 0.9 * g->sigma, b = 0.27 * g->l;
-  /* cell axis, extended beyond the body: the reference of θ */
+  /* the body is l long, pole to pole (l is the cell length of the model;
+   * the poles sit at its ends) */
+  double a = 0.5 * g->l, b = 0.3 * g->l;
+  /* cell axis, extended beyond the body and the θ arc: the reference of θ */
+  double ext = fig1_arc_radius(g) + 2.5 - a;
   cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
   cairo_set_line_width(cr, 0.8);
   double dash[] = {4.0, 3.0};
   cairo_set_dash(cr, dash, 2, 0);
-  cairo_move_to(cr, px(f, cx - (a + 2.5) * ex), py(f, -(a + 2.5) * ey));
-  cairo_line_to(cr, px(f, cx + (a + 2.5) * ex), py(f, (a + 2.5) * ey));
+  cairo_move_to(cr, px(f, cx - (a + ext) * ex), py(f, -(a + ext) * ey));
+  cairo_line_to(cr, px(f, cx + (a + ext) * ex), py(f, (a + ext) * ey));
   cairo_stroke(cr);
   cairo_set_dash(cr, NULL, 0, 0);
   /* body */
@@ -406,9 +429,11 @@ static void draw_cell(const frame *f, const es_plot_geometry *g, double cx, doub
     cairo_arc(cr, qx, qy, 1.8, 0, 2 * M_PI);
     cairo_fill(cr);
   }
-  /* force label beyond the + pole, on the cell axis */
-  double lf = a + 5.5;
-  label(cr, px(f, cx + lf * ex), py(f, lf * ey), "F", fsub);
+  /* force label beside the + pole's arrow (at its middle, off the axis on
+   * the side away from the x axis) */
+  double mid = 0.5 * (0.5 * g->l + (0.5 * g->l - 1.15 * g->sigma));
+  double nx = -ey, ny = ex, side = (ny >= 0 ? 1.0 : -1.0) * 0.42 * b;
+  label(cr, px(f, cx + mid * ex + side * nx), py(f, mid * ey + side * ny), "F", fsub);
   /* centre */
   cairo_arc(cr, px(f, cx), py(f, 0), 2.2, 0, 2 * M_PI);
   cairo_fill(cr);
@@ -440,17 +465,36 @@ static void dimension(cairo_t *cr, double x0, double y0, double x1, double y1, d
   double mx = 0.5 * (x0 + x1), my = 0.5 * (y0 + y1);
   arrow(cr, mx, my, x0, y0, 7.0);
   arrow(cr, mx, my, x1, y1, 7.0);
-  label(cr, mx + 11 * nx, my + 11 * ny, main, sub);
+  /* the label's box clear of the line: its extent along the normal, plus a gap */
+  double lw, lh;
+  label_size(cr, main, sub, &lw, &lh);
+  double off = 0.5 * lw * fabs(nx) + 0.5 * lh * fabs(ny) + 3.0;
+  label(cr, mx + off * nx, my + off * ny, main, sub);
 }
 
 static void draw_fig1(cairo_t *cr, const es_plot_geometry *g, double w, double h,
                       double scale, double x0, double y1) {
   frame f = {cr, x0, y1, scale};
   double d = g->d, l = g->l;
-  (void)w;
-  (void)h;
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr); /* the whole surface, including a partial last pixel */
+  /* the elastic substrate the cells sit on: a tinted sheet under everything */
+  cairo_set_source_rgb(cr, 0.93, 0.95, 0.97);
+  cairo_rectangle(cr, 4, 4, w - 8, h - 8);
+  cairo_fill_preserve(cr);
+  cairo_set_source_rgb(cr, 0.72, 0.77, 0.83);
+  cairo_set_line_width(cr, 0.8);
+  cairo_stroke(cr);
+  cairo_set_source_rgb(cr, 0.35, 0.40, 0.48);
+  {
+    cairo_text_extents_t e;
+    const char *t = "elastic substrate (E, \xce\xbd)"; /* ν */
+    cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, 10);
+    cairo_text_extents(cr, t, &e);
+    cairo_move_to(cr, w - 10 - e.x_advance, h - 10);
+    cairo_show_text(cr, t);
+  }
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
   /* d dimension below the cells, with extension lines from the centres */
   double yd = -0.5 * l - 2.6 * g->sigma;
@@ -470,12 +514,22 @@ static void draw_fig1(cairo_t *cr, const es_plot_geometry *g, double w, double h
   label(cr, px(&f, d + 0.5 * l + 3 * g->sigma) + 2, py(&f, 0) - 12, "x", NULL);
   draw_cell(&f, g, 0.0, g->theta1, "1");
   draw_cell(&f, g, d, g->theta2, "2");
-  draw_angle(&f, 0.0, g->theta1, 0.7 * l, "1");
-  draw_angle(&f, d, g->theta2, 0.45 * l, "2");
+  draw_angle(&f, 0.0, g->theta1, fig1_arc_radius(g), "1");
+  draw_angle(&f, d, g->theta2, fig1_arc_radius(g), "2");
   /* l: pole-to-pole length of cell 1, offset to its upper left */
   double e1x = cos(g->theta1), e1y = sin(g->theta1), nx = -e1y, ny = e1x, off = 1.9 * g->sigma;
   double ax = -0.5 * l * e1x + off * nx, ay = -0.5 * l * e1y + off * ny;
   double bx = 0.5 * l * e1x + off * nx, by = 0.5 * l * e1y + off * ny;
+  /* extension lines from the pole centres to just beyond the dimension line */
+  cairo_set_source_rgb(cr, 0.55, 0.55, 0.55);
+  cairo_set_line_width(cr, 0.6);
+  for (int sg = -1; sg <= 1; sg += 2) {
+    double qx = sg * 0.5 * l * e1x, qy = sg * 0.5 * l * e1y, gap = 0.35 * g->sigma;
+    cairo_move_to(cr, px(&f, qx + gap * nx), py(&f, qy + gap * ny));
+    cairo_line_to(cr, px(&f, qx + (off + 0.4 * g->sigma) * nx),
+                  py(&f, qy + (off + 0.4 * g->sigma) * ny));
+  }
+  cairo_stroke(cr);
   dimension(cr, px(&f, ax), py(&f, ay), px(&f, bx), py(&f, by), nx, -ny, "l", "cell");
   cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
   plain_text(cr, px(&f, 0), py(&f, 0.5 * l + 2.6 * g->sigma), "cell 1");
