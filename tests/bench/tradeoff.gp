@@ -1,11 +1,13 @@
 # The trade-off figure: error against wall time (log-log), one curve per
-# numerical knob of bin/tradeoff, the default of each knob ringed. Each
-# knob's error is its own measure (see data/tradeoff.md): relative error of
-# Γ for the kernel, tolerance, grid and degree knobs, of M12 for the
-# far-field switch, the phase difference in rad for the DNS integrators and
-# the misclassified area fraction for the state-map grid. Errors of exactly
-# zero (bitwise equal to the reference) sit on the dotted floor line; the
-# references themselves are left out.
+# numerical knob of bin/tradeoff, the default of each knob ringed. One panel
+# per kind of error (see data/tradeoff.md), so that an axis never mixes
+# measures: (a) relative errors (of Γ for the kernel, tolerance, grid and
+# degree knobs, of M12 for the far-field switch), (b) the phase difference
+# in rad of the DNS integrators, (c) the misclassified area fraction of the
+# state-map grid. Errors of exactly zero (bitwise equal to the reference)
+# cannot sit on a log axis: they are drawn as down-pointing triangles on the
+# lower edge, with a key entry saying so. The references themselves are left
+# out. Keys sit inside the panels.
 # Called by tests/bench/bench.mk as
 #   gnuplot -e "fmt='pdf|png'; out='FILE'; dir='DATA';" tradeoff.gp
 # reading DATA/tradeoff_<knob>.txt: time, error, is_default, is_reference.
@@ -20,29 +22,55 @@ P = fmt eq 'pdf' ? 0.5 : 1.0
 knobs = 'kernel_closed kernel_quadrature kernel_fft far_switch rtol n cheb dns_rk4 dns_adaptive statemap'
 array label[10] = ['kernel: closed form', 'kernel: quadrature', 'kernel: FFT grid (L, h)', \
                    'far-field switch (M_{12})', 'cycle + PRC tolerance', 'phase grid n', \
-                   'Chebyshev degree p', 'DNS: RK4 Δt (rad)', 'DNS: adaptive rtol (rad)', \
-                   'state-map grid (area)']
+                   'Chebyshev degree p', 'RK4 Δt', 'rk8pd rtol', \
+                   'θ grid step']
 array col[10] = ['#000000', '#7f7f7f', '#8c564b', '#9467bd', '#17becf', '#1f77b4', \
                  '#2ca02c', '#d62728', '#ff7f0e', '#e377c2']
 array pt[10] = [7, 5, 9, 11, 13, 7, 5, 9, 11, 13]
-floor = 3e-17
 f(k) = dir.'/tradeoff_'.word(knobs, k).'.txt'
-err(e) = e > 0 ? e : floor
+# the knobs of each panel: first and last index into knobs
+array k0[3] = [1, 8, 10]
+array k1[3] = [7, 9, 10]
+array ylab[3] = ['relative error against the reference', 'error of Δφ [rad]', \
+                 'misclassified area fraction']
+array ttl[3] = ['(a) kernel, far field, cycle, Γ', '(b) direct simulation', '(c) state map']
+array ymn[3] = [1e-16, 1e-11, 1e-3]
+array ymx[3] = [1, 1e-2, 0.3]
+# one panel a box: left, right, bottom, top (screen)
+array L[3] = [0.085, 0.685, 0.685]
+array R[3] = [0.585, 0.985, 0.985]
+array B[3] = [0.09, 0.585, 0.09]
+array T[3] = [0.95, 0.95, 0.455]
+# an error of exactly 0: at the lower edge of the panel
+zero(e, p) = e > 0 ? e : ymn[p] * 1.6
 
+set multiplot
 set logscale xy
+set minussign
 set format x '10^{%T}'
 set format y '10^{%T}'
-set xlabel 'wall time [s] (what each knob controls; see the table)'
-set ylabel 'error against the converged reference'
-set yrange [floor/3 : 3]
-set xrange [1e-8 : 30]
+set tics out scale 0.6 nomirror
 set grid xtics ytics lc rgb '#dddddd'
-set key outside right top samplen 2 spacing 1.1 font ',9'
-set tics out scale 0.6
-set label 1 'exactly 0' at 2e-8, floor*1.8 left font ',8' tc rgb '#555555'
-plot for [k = 1:10] f(k) using ($4 > 0 ? NaN : $1):(err($2)) with linespoints \
-       pt pt[k] ps 0.9*P lw 1.2 lc rgb col[k] title label[k], \
-     for [k = 1:10] f(k) using ($3 > 0 ? $1 : NaN):(err($2)) with points pt 6 ps 2.4*P lw 1.5 \
-       lc rgb col[k] notitle, \
-     floor with lines dt 3 lw 0.8 lc rgb '#555555' notitle, \
-     NaN with points pt 6 ps 2.4*P lw 1.5 lc rgb 'black' title 'default'
+do for [p = 1:3] {
+  set lmargin at screen L[p]; set rmargin at screen R[p]
+  set bmargin at screen B[p]; set tmargin at screen T[p]
+  set title ttl[p] offset 0,-0.6
+  set ylabel ylab[p] offset (p == 1 ? 1 : -0.5),0
+  set xlabel (p == 2 ? '' : 'wall time [s]') offset 0,0.4
+  set yrange [ymn[p] : ymx[p]]
+  set xrange [p == 1 ? 1e-7 : (p == 2 ? 1e-2 : 1e-4) : p == 1 ? 30 : (p == 2 ? 3 : 10)]
+  # (a): the key in the empty lower right, below the FFT curve and clear of the zeros
+  set key default
+  if (p == 1) { set key at graph 0.99, graph 0.66 right top samplen 1.5 spacing 1.0 width -3 font ',7.5' opaque box lc rgb '#bbbbbb' } \
+  else { set key bottom left samplen 2 spacing 1.05 font ',8.5' opaque box lc rgb '#bbbbbb' }
+  plot for [k = k0[p]:k1[p]] f(k) using ($4 > 0 || $2 == 0 ? NaN : $1):2 with linespoints \
+         pt pt[k] ps 0.9*P lw 1.2 lc rgb col[k] title label[k], \
+       for [k = k0[p]:k1[p]] f(k) using ($4 == 0 && $2 == 0 ? $1 : NaN):(zero($2, p)) \
+         with points pt 11 ps 1.3*P lc rgb col[k] notitle, \
+       for [k = k0[p]:k1[p]] f(k) using ($3 > 0 ? $1 : NaN):(zero($2, p)) with points \
+         pt 6 ps 2.4*P lw 1.5 lc rgb col[k] notitle, \
+       NaN with points pt 6 ps 2.4*P lw 1.5 lc rgb 'black' title 'default', \
+       (p == 1 ? NaN : 1/0) with points pt 11 ps 1.3*P lc rgb 'black' \
+         title (p == 1 ? 'error exactly 0 (= reference)' : '')
+}
+unset multiplot
