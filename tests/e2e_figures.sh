@@ -114,6 +114,10 @@ check '[ $rc -eq 0 ]' "reduced pipeline: make -j2 all succeeds (${secs} s)"
 [ $rc -eq 0 ] || sed 's/^/#   /' "$tmp/m1.out" | tail -20
 check '[ "$(ls "$tmp/run/figs" | sort | tr "\n" " ")" = "fig1.pdf fig1.png fig2.pdf fig2.png fig3.pdf fig3.png fig4.pdf fig4.png " ]' \
   "reduced pipeline: all eight figure files"
+# gnuplot's complaints (a tic option carried into the next panel, an empty
+# data file, an undefined value) go to stderr, which m1.out holds
+check '! grep -i "warning" "$tmp/m1.out"' "reduced pipeline: the figure scripts print no gnuplot warning"
+grep -i -B1 "warning" "$tmp/m1.out" | sed 's/^/#   /' | head
 check '[ "$(grep -c "^\[dns\]" "$tmp/m1.out")" = 4 ] && [ "$(grep -c "^\[statemap\]" "$tmp/m1.out")" = 2 ]' \
   "reduced pipeline: one announcement per stage run (4 dns, 2 statemap)"
 sums > "$tmp/s1"
