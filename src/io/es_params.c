@@ -76,6 +76,13 @@ static const key_def keys[] = {
     {"d-min", 0, K_DOUBLE, F(d_min), 0, "um", "smallest distance"},
     {"d-max", 0, K_DOUBLE, F(d_max), 0, "um", "largest distance"},
     {"n-d", 0, K_INT, F(n_d), 0, "1", "number of log-spaced distances"},
+    {"D", 0, K_DOUBLE, F(noise_D), 0, "1/omega", "noise intensity on each cell's velocity equation (or --beat-cv)"},
+    {"beat-cv", 0, K_DOUBLE, F(beat_cv), 0, "1", "free cell's beat-interval CV, converted to --D by the phase diffusion"},
+    {"realisations", 0, K_INT, F(realisations), 0, "1", "Langevin realisations (at least 2)"},
+    {"seed", 0, K_INT, F(seed), 0, "1", "random seed of the Langevin streams (>= 0)"},
+    {"mu-min", 0, K_DOUBLE, F(mu_min), 0, "1", "smallest Rayleigh nonlinearity of a sweep"},
+    {"mu-max", 0, K_DOUBLE, F(mu_max), 0, "1", "largest Rayleigh nonlinearity of a sweep"},
+    {"n-mu", 0, K_INT, F(n_mu), 0, "1", "number of log-spaced values of mu"},
     {"at", 0, K_XY, F(at_x), 0, "um", "evaluation point X,Y"},
     {"input", 'i', K_TEXT, TXT(input), "", "input HDF5 file"},
     {"output", 'o', K_TEXT, TXT(output), "", "output HDF5 file"},
@@ -118,6 +125,13 @@ void es_params_default(es_params *p) {
   p->d_min = 40.0;
   p->d_max = 120.0;
   p->n_d = 33;
+  p->noise_D = NAN;
+  p->beat_cv = NAN;
+  p->realisations = 16;
+  p->seed = 1;
+  p->mu_min = 0.05;
+  p->mu_max = 30.0;
+  p->n_mu = 25;
 }
 
 double es_params_stiffness(const es_params *p) {
@@ -405,7 +419,7 @@ static void print_help(const es_stage *st) {
     }
     printf("  %-22s %s", opt, help);
     if (*k->unit && strcmp(k->unit, "1")) printf(" [%s]", k->unit);
-    if (*def && !strcmp(k->name, "d-over-l")) printf(" (default: unset)");
+    if (*def && (!strcmp(k->name, "d-over-l") || !strcmp(def, "nan"))) printf(" (default: unset)");
     else if (*def) printf(" (default: %s)", def);
     printf("\n");
   }
@@ -673,6 +687,18 @@ es_status es_params_validate(const es_params *p, es_err *err) {
   CHECK(span / (p->n_d - 1) >= 1e-6,
         "--n-d: %d distances on [%g, %g] are closer than a factor 1 + 1e-6 apart: the local "
         "slopes would be noise", p->n_d, p->d_min, p->d_max);
+  CHECK(isnan(p->noise_D) || p->noise_D >= 0, "--D: noise intensity %g must not be negative",
+        p->noise_D);
+  CHECK(isnan(p->beat_cv) || (p->beat_cv >= 0 && p->beat_cv <= 0.5),
+        "--beat-cv: %g must lie in [0, 0.5]", p->beat_cv);
+  CHECK(!(!isnan(p->noise_D) && !isnan(p->beat_cv)), "give --D or --beat-cv, not both");
+  CHECK(p->realisations >= 2 && p->realisations <= 1000000,
+        "--realisations: %d must lie in [2, 1000000]", p->realisations);
+  CHECK(p->seed >= 0, "--seed: %d must not be negative", p->seed);
+  CHECK(p->mu_min > 0 && p->mu_min <= 1000, "--mu-min: %g must lie in (0, 1000]", p->mu_min);
+  CHECK(p->mu_max >= p->mu_min && p->mu_max <= 1000,
+        "--mu-max: %g must lie in [--mu-min, 1000] (--mu-min = %g)", p->mu_max, p->mu_min);
+  CHECK(p->n_mu >= 1 && p->n_mu <= 10000, "--n-mu: %d must lie in [1, 10000]", p->n_mu);
   return ES_OK;
 }
 
