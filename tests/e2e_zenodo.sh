@@ -170,9 +170,12 @@ check '[ $? -eq 0 ] && grep -q "^skipped: record not present ($tmp/none)" "$tmp/
 check 'make -s --no-print-directory compare-zenodo ZENODO= 2>&1 | grep -q "^compare-zenodo: skipped: record not present"' \
   "make compare-zenodo without ZENODO reports 'skipped: record not present'"
 mkdir -p "$tmp/emptyrec"
-make -s --no-print-directory compare-zenodo ZENODO="$tmp/emptyrec" > "$tmp/empty.out" 2>&1
+# (not the outer make's jobserver: its warning would be a second line)
+env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -s --no-print-directory compare-zenodo \
+  ZENODO="$tmp/emptyrec" > "$tmp/empty.out" 2>&1
 check '[ $? -eq 0 ] && grep -q "^compare-zenodo: skipped: record not present" "$tmp/empty.out" && [ "$(wc -l < "$tmp/empty.out")" = 1 ]' \
   "make compare-zenodo on an empty folder: one 'skipped: record not present' line (no simulations, no gnuplot warnings)"
+[ "$(wc -l < "$tmp/empty.out")" = 1 ] || sed 's/^/#   /' "$tmp/empty.out" | head
 # bad input: exit 2, message, no report written
 bad() { # words description manifest-text
   printf '%s\n' "$3" > "$tmp/bad.manifest"
