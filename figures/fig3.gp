@@ -1,6 +1,7 @@
 # Fig. 3: state maps over θ1 ∈ [0, π/2] (x) and θ2 ∈ [0, π] (y), one panel
 # per distance. Blue in-phase, red anti-phase, lighter = weaker coupling ΔΓ
-# on a logarithmic scale, black intermediate (neither).
+# on a logarithmic scale, black intermediate (neither), purple multistable
+# (stable roots that lock differently; drawn only where present).
 # The RGB of each cell is computed in C (bin/h5cols --statemap-rgb, i.e.
 # es_plot_state_rgb, unit-tested) and plotted here as an rgbimage; the same
 # file carries the legend ramp (index 1), so map and colour bar cannot
@@ -27,10 +28,17 @@ slot = 0.98 / n
 # marked by a dot a few cells wide: a single 1° cell is invisible at column
 # width. One key for them under the last colour bar. A further state gets a
 # name, a colour (as es_plot_state_rgb draws it) and a point type here.
-mark_names = 'intermediate'
-array mark_rgb[1] = [0]          # 0xRRGGBB of the state's cells
-array mark_pt[1] = [7]
+mark_names = 'intermediate multistable'
+# 0xRRGGBB of the state's cells: black; ES_PLOT_MULTISTABLE_R,G,B (es_plot.h)
+array mark_rgb[2] = [0, 150*65536 + 60*256 + 200]
+array mark_pt[2] = [7, 5]
 nmark = words(mark_names)
+# does any panel have multistable cells (its count line)?
+has_multi = 0
+do for [i = 1:words(maps)] {
+  nms = system(sprintf("sed -n 's/^# multistable cells: //p' '%s/statemap_%s_rgb.txt'", dir, word(maps, i)))
+  if (strlen(nms) > 0) { has_multi = 1 }
+}
 rgb(r, g, b) = int(r)*65536 + int(g)*256 + int(b)
 is_mark(r, g, b, m) = rgb(r, g, b) == mark_rgb[m] ? 1 : NaN
 MPS = fmt eq 'pdf' ? 0.8 : 1.6  # pdfcairo points are about twice pngcairo's
@@ -86,11 +94,17 @@ do for [i = 1:n] {
   }
   set y2range [lo:hi]
   unset xlabel; unset ylabel
-  # the key of the marked states, once, under the last bar
+  # the key of the marked states, once, under the last bar: intermediate
+  # always, multistable where some panel has such cells (h5cols writes its
+  # count line only then)
   if (i == n) {
+    row = 0
     do for [m = 1:nmark] {
-      set label 100 + m word(mark_names, m) at screen bx, screen 0.19 - 0.05*m left \
-        point pt mark_pt[m] ps MPS lc rgb sprintf('#%06x', mark_rgb[m]) offset 1.2,0
+      if (m == 1 || has_multi) {
+        row = row + 1
+        set label 100 + m word(mark_names, m) at screen bx, screen 0.19 - 0.05*row left \
+          point pt mark_pt[m] ps MPS lc rgb sprintf('#%06x', mark_rgb[m]) offset 1.2,0
+      }
     }
   }
   plot f index 1 every :::0::1 using 2:1:3:4:5 with rgbimage

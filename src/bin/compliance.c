@@ -8,11 +8,12 @@
 #include "es_params.h"
 
 static const char *const opts[] = {"x1", "x2", "far-switch", NULL};
+static const char *const ignores[] = {"mu", NULL};
 static const es_stage stage = {
     "compliance",
     "compliance matrix M (X = M F) of two Gaussian force dipoles at --theta1, --theta2, --d "
     "and the coefficients of the reaction force M^-1 X / k",
-    opts, NULL, NULL};
+    opts, NULL, NULL, ignores};
 
 static es_status write_out(es_h5 *h, const double M[4], const double Mi[4], double k,
                            double X1, double X2, int far, es_err *err) {
@@ -32,10 +33,9 @@ static es_status write_out(es_h5 *h, const double M[4], const double Mi[4], doub
 
 int main(int argc, char **argv) {
   es_params p;
-  int rc = es_cli_start(&p, &stage, argc, argv);
-  if (rc >= 0) return rc;
   es_err err;
-  es_err_clear(&err);
+  int rc = es_cli_begin(&p, &err, &stage, argc, argv);
+  if (rc >= 0) return rc;
   if (es_params_check_separation(&p, p.theta1, p.theta2, p.d, &err) != ES_OK) {
     return es_cli_fail(stage.prog, &err);
   }

@@ -13,12 +13,14 @@
 #include "es_params.h"
 
 static const char *const opts[] = {"input", "n", "cheb", "d-min", "d-max", "n-d",
-                                   "coupling-scale", "far-switch", "rtol", "cycle", NULL};
+                                   "coupling-scale", "far-switch", "rtol", "cycle", "accuracy",
+                                   "strict", NULL};
+static const char *const ignores[] = {"theta1", "theta2", "d", "d-over-l", "scene", NULL};
 static const es_stage stage = {
     "decay",
     "Coupling amplitude against distance for scenes A, B, C with the far-field d^-3 "
     "asymptote (input: bin/prc output; without -i the cycle is computed)",
-    opts, NULL, NULL};
+    opts, NULL, NULL, ignores};
 
 static es_status write_output(es_h5 *h, const es_decay *o, es_err *err) {
   size_t n[1] = {(size_t)o->nd};
@@ -41,18 +43,26 @@ static es_status write_output(es_h5 *h, const es_decay *o, es_err *err) {
   return s;
 }
 
-int main(int argc, char **argv) {
-  es_stage_run run;
-  int rc = es_stage_run_begin(&run, &stage, argc, argv);
-  if (rc >= 0) return rc;
-  const es_params *p = &run.p;
-  es_err *err = &run.err;
+/* The stage between parsing and the exit code: read, run, write. */
+static es_status run_stage(es_stage_run *run) {
+  const es_params *p = &run->p;
+  es_err *err = &run->err;
   es_decay o = {0};
   es_pair pair;
   es_params_pair(&pair, p);
+  /* the cycle first: its parameters are the ones the output records */
+  es_status s = es_stage_run_cycle(run);
+  es_pair at_min[ES_DECAY_SCENES];
+  for (int sc = 0; sc < ES_DECAY_SCENES; sc++) {
+    double t1, t2;
+    es_decay_scene_angles(sc, &t1, &t2);
+    at_min[sc] = pair;
+    es_compliance_pair_set(&at_min[sc], t1, t2, p->d_min);
+  }
+  if (s == ES_OK) s = es_stage_run_cheb(run, at_min, ES_DECAY_SCENES);
   es_gamma_config coupling = es_params_gamma_config(p);
-  es_status s = es_stage_run_output(&run);
-  if (s == ES_OK) s = es_stage_run_cycle(&run);
+  if (s == ES_OK) s = es_stage_run_output(run);
+  if (s == ES_OK) s = es_stage_run_resolution(run);
   for (int sc = 0; s == ES_OK && sc < ES_DECAY_SCENES; sc++) { /* strongest at d_min */
     es_pair g = pair;
     double t1, t2;
@@ -60,12 +70,12 @@ int main(int argc, char **argv) {
     es_compliance_pair_set(&g, t1, t2, p->d_min);
     s = es_compliance_check_separation(&g, t1, t2, p->d_min, err);
     if (s != ES_OK) es_err_context(err, "--d-min"); /* the distance checked is d_min */
-    if (s == ES_OK) s = es_stage_weak_check(p, &g, run.lc.x_max, stage.prog, 1, err);
+    if (s == ES_OK) s = es_stage_weak_check(p, &g, run->lc.x_max, stage.prog, 1, err);
   }
   if (s == ES_OK)
-    s = es_decay_compute(&pair, &coupling, &run.lc, &run.z, p->d_min, p->d_max, p->n_d, &o, err);
-  if (s == ES_OK && run.out) s = write_output(run.out, &o, err);
-  if (s == ES_OK) s = es_stage_run_commit(&run);
+    s = es_decay_compute(&pair, &coupling, &run->lc, &run->z, p->d_min, p->d_max, p->n_d, &o, err);
+  if (s == ES_OK && run->out) s = write_output(run->out, &o, err);
+  if (s == ES_OK) s = es_stage_run_commit(run);
   if (s == ES_OK) {
     /* two slopes, named apart: the least-squares fit of ln ΔΓ on ln d over
      * the upper third of the range, and the local slope d ln ΔΓ/d ln d at
@@ -77,8 +87,15 @@ int main(int argc, char **argv) {
     for (int i = 0; i < ES_DECAY_SCENES; i++)
       es_cli_print_double(ends[i], o.slope[i][o.nd - 1]);
     for (int i = 0; i < ES_DECAY_SCENES; i++) es_cli_print_double(consts[i], o.far_constant[i]);
-    es_stage_run_announce(&run, "coupling amplitude against distance");
+    es_stage_run_print_resolution(run);
+    es_stage_run_announce(run, "coupling amplitude against distance");
   }
   es_decay_free(&o);
-  return es_stage_run_end(&run, s);
+  return s;
+}
+
+int main(int argc, char **argv) {
+  es_stage_run run;
+  int rc = es_stage_run_begin(&run, &stage, argc, argv);
+  return rc >= 0 ? rc : es_stage_run_end(&run, run_stage(&run));
 }

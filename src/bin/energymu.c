@@ -28,7 +28,7 @@ static const es_stage stage = {
     "energymu",
     "Energetic (H_X, H_F) against dynamical selection across mu: agreement over the state map "
     "at one distance, multistable cells, projection of Zy on dX0/dpsi, gradient share",
-    opts, NULL, NULL};
+    opts, NULL, NULL, NULL};
 
 enum { C_MU, C_N, C_C, C_COS, C_AX, C_AF, C_AXS, C_AFS, C_MULTI, C_INTER, C_IN, C_ANTI,
        C_GSMED, C_GSA, C_GSB, C_GSC, C_HXIN, C_HFIN, C_WEAK, NCOL };
@@ -142,10 +142,9 @@ static es_status one_mu(const es_params *p, double mu, double *row, es_err *err)
 
 int main(int argc, char **argv) {
   es_params p;
-  int rc = es_cli_start(&p, &stage, argc, argv);
-  if (rc >= 0) return rc;
   es_err err;
-  es_err_clear(&err);
+  int rc = es_cli_begin(&p, &err, &stage, argc, argv);
+  if (rc >= 0) return rc;
   double t0 = es_cli_clock();
   es_h5 *h = NULL;
   int nmu = p.n_mu;

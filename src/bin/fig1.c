@@ -10,11 +10,12 @@
 #include "es_plot.h"
 
 static const char *const opts[] = {NULL};
+static const char *const ignores[] = {"mu", "E", "nu", "kprime", "geometry", NULL};
 static const es_stage stage = {
     "fig1",
     "Fig. 1: geometry schematic of two force dipoles (-o FILE.pdf or FILE.png; "
     "angles and distance from --theta1 --theta2 --d-over-l)",
-    opts, NULL, NULL};
+    opts, NULL, NULL, ignores};
 
 static int ends_with(const char *s, const char *tail) {
   size_t n = strlen(s), m = strlen(tail);
@@ -27,10 +28,9 @@ int main(int argc, char **argv) {
   setenv("TZ", "UTC", 1);
   tzset();
   es_params p;
-  int rc = es_cli_start(&p, &stage, argc, argv);
-  if (rc >= 0) return rc;
   es_err err;
-  es_err_clear(&err);
+  int rc = es_cli_begin(&p, &err, &stage, argc, argv);
+  if (rc >= 0) return rc;
   double t0 = es_cli_clock();
   int pdf = ends_with(p.output, ".pdf"), png = ends_with(p.output, ".png");
   es_status s = ES_OK;

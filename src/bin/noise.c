@@ -27,17 +27,16 @@ static const es_stage stage = {
     "Synchronisation through noise: R, <cos dphi>, slip rate and P(dphi) of a noisy pair "
     "(phase model, or a Langevin ensemble of the full model; input: bin/prc output; without "
     "-i the cycle is computed)",
-    opts, "phase", "phase|langevin|free"};
+    opts, "phase", "phase|langevin|free", NULL};
 
 #define NBINS 64
 #define R_HALF 0.5
 
 int main(int argc, char **argv) {
   es_params p;
-  int rc = es_cli_start(&p, &stage, argc, argv);
-  if (rc >= 0) return rc;
   es_err err;
-  es_err_clear(&err);
+  int rc = es_cli_begin(&p, &err, &stage, argc, argv);
+  if (rc >= 0) return rc;
   double t0 = es_cli_clock();
   int langevin = p.method[0] == 'l', free_cell = p.method[0] == 'f';
   es_limitcycle lc = {0};

@@ -16,7 +16,7 @@ static const es_stage stage = {
     "tradeoff",
     "Speed against accuracy: error (against a converged reference) and wall time of every "
     "numerical knob; -o FILE.h5 also writes the Markdown table FILE.md",
-    opts, NULL, NULL};
+    opts, NULL, NULL, NULL};
 
 /* The table goes through a temporary file and a rename, like the HDF5. */
 static es_status write_table(const char *h5path, const es_tradeoff *t, char *md, size_t n,
@@ -37,10 +37,9 @@ static es_status write_table(const char *h5path, const es_tradeoff *t, char *md,
 
 int main(int argc, char **argv) {
   es_params p;
-  int rc = es_cli_start(&p, &stage, argc, argv);
-  if (rc >= 0) return rc;
   es_err err;
-  es_err_clear(&err);
+  int rc = es_cli_begin(&p, &err, &stage, argc, argv);
+  if (rc >= 0) return rc;
   es_status s = ES_OK;
   size_t len = strlen(p.output);
   if (len < 4 || strcmp(p.output + len - 3, ".h5"))

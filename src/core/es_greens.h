@@ -28,6 +28,9 @@ void es_greens_kernel(const es_elastic *m, double x, double y, double K[3]);
  * compliance sums need (no square root, finite at the origin). */
 double es_greens_kernel_project(const es_elastic *m, double x, double y,
                                 const double a[2], const double b[2]);
+/* es_greens_kernel_project at n points (x[i], y[i]) into v[i], same values. */
+void es_greens_kernel_project_n(const es_elastic *m, int n, const double *x, const double *y,
+                                const double a[2], const double b[2], double *v);
 /* K(0) = (1+ν)(2-ν)/(2√(2π) E σ) [µm/nN]: the isotropic self value. */
 double es_greens_kernel_origin(const es_elastic *m);
 /* Independent check: K = G*S [µm/nN] at (x, y) [µm] by adaptive 2-D
@@ -67,8 +70,9 @@ double es_greens_mixed_difference(const es_elastic *m, double dx, double dy,
 
 /* Radial table for bin/greens: r_k = rmax (k/(n-1))² [µm], k = 0..n-1 (dense
  * near 0); K along and across r̂, the point tensor G at r_k (k >= 1; entry 0
- * is left for the caller: G is singular there) [µm/nN] and the relative
- * difference of the closed form to es_greens_quadrature(rtol) at (r_k, 0).
+ * is left for the caller: G is singular there) [µm/nN] and, unless quad_rel
+ * is NULL, the relative difference of the closed form to
+ * es_greens_quadrature(rtol) at (r_k, 0) (the costly part: ~4 ms a point).
  * Arrays of n, allocated by the caller. ES_EINVAL if n < 2 or rmax <= 0;
  * errors of es_greens_quadrature are passed on (arrays then partly
  * filled). */

@@ -1,7 +1,8 @@
 /* es_statemap: the paper's orientation-dependent state map at one distance,
  * θ1 on [0, π/2] and θ2 on [0, π] (endpoints included), in parallel with
- * OpenMP; each cell is computed independently into its own slot, so the
- * result is the same bit for bit at any thread count (doc/model.md §9). */
+ * OpenMP; each cell (one of each mirror orbit; the others are copied) is
+ * computed independently into its own slot, so the result is the same bit
+ * for bit at any thread count (doc/model.md §9). */
 #ifndef ES_STATEMAP_H
 #define ES_STATEMAP_H
 
@@ -16,11 +17,12 @@ typedef struct {
   int n1, n2;
   double d;
   double *theta1, *theta2;   /* n1, n2 */
-  signed char *state;        /* n1 x n2, row-major: 0 in-phase, 1 anti, 2 intermediate */
+  signed char *state;        /* n1 x n2, row-major: es_state (0 in-phase, 1 anti, 2 intermediate, 3 multistable) */
+  signed char *n_stable;     /* n1 x n2: number of stable roots (capped at 127) */
   double *dGamma, *dphi_star;/* n1 x n2 */
   signed char *model;        /* n1 x n2: tier used (es_model), only with p->model set */
   double *model_error;       /* n1 x n2: its error estimate (relative to ΔΓ) */
-  long counts[3];
+  long counts[ES_STATE_COUNT];
 } es_statemap;
 
 /* progress: called from one thread with the fraction done (may be NULL). */
@@ -33,6 +35,7 @@ typedef struct {
   int use_model;            /* 1: the model tier below chooses per cell (es_model) */
   es_model model;
   double tolerance;         /* declared relative error of the auto tier */
+  int no_symmetry;          /* 1: compute every cell (0: mirror cells are copied) */
 } es_statemap_config;
 
 /* The map at distance d [µm] on n1 x n2 >= 2 x 2 angles (θ1_i = (π/2) i/(n1-1),
