@@ -56,10 +56,10 @@ MAP_DS := $(call es_conf,fig3,d-over-l)
 $(DATA)/limitcycle.h5: $(ES_BIN)/limitcycle $(PARAMS)/paper.conf $(PARAMS)/cycle.conf
 	$(Q)mkdir -p $(DATA) && $(ES_RUN)$(ES_BIN)/limitcycle $(PAPER) --params $(PARAMS)/cycle.conf -o $@ >/dev/null
 
-$(DATA)/prc.h5: $(ES_RUN)$(ES_BIN)/prc $(DATA)/limitcycle.h5 $(PARAMS)/paper.conf $(PARAMS)/cycle.conf
+$(DATA)/prc.h5: $(ES_BIN)/prc $(DATA)/limitcycle.h5 $(PARAMS)/paper.conf $(PARAMS)/cycle.conf
 	$(Q)$(ES_RUN)$(ES_BIN)/prc $(PAPER) --params $(PARAMS)/cycle.conf -i $(DATA)/limitcycle.h5 -o $@ >/dev/null
 
-$(DATA)/gamma_%.h5: $(ES_RUN)$(ES_BIN)/gamma $(DATA)/prc.h5 $(PARAMS)/paper.conf
+$(DATA)/gamma_%.h5: $(ES_BIN)/gamma $(DATA)/prc.h5 $(PARAMS)/paper.conf
 	$(Q)$(ES_RUN)$(ES_BIN)/gamma $(PAPER_CYCLE) -i $(DATA)/prc.h5 --scene $* -o $@ >/dev/null
 
 # dns_<S>_<k>.h5: scene S, k-th initial phase difference of fig2-S.conf.

@@ -13,7 +13,7 @@ CLAIMS_PARAMS := paper/params
 $(CLAIMS_DATA)/gamma_%_frozen.h5: $(ES_BIN)/gamma $(DATA)/prc.h5 $(PARAMS)/paper.conf
 	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_RUN)$(ES_BIN)/gamma $(PAPER_CYCLE) -i $(DATA)/prc.h5 --scene $* \
 	  --geometry frozen -o $@ >/dev/null
-$(CLAIMS_DATA)/gamma_%_self.h5: $(ES_RUN)$(ES_BIN)/gamma $(DATA)/prc.h5 $(PARAMS)/paper.conf
+$(CLAIMS_DATA)/gamma_%_self.h5: $(ES_BIN)/gamma $(DATA)/prc.h5 $(PARAMS)/paper.conf
 	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_RUN)$(ES_BIN)/gamma $(PAPER_CYCLE) -i $(DATA)/prc.h5 --scene $* \
 	  --cycle self -o $@ >/dev/null
 # One direct simulation per scene (the first Δφ0 of fig2-<S>.conf, same dt
@@ -25,7 +25,7 @@ $(CLAIMS_DATA)/dns_%_frozen.h5: $(ES_BIN)/dns $(DATA)/prc.h5 $(PARAMS)/paper.con
                                 $(PARAMS)/fig2-$$*.conf
 	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_RUN)$(ES_BIN)/dns $(PAPER_CYCLE) -i $(DATA)/prc.h5 \
 	  $(call es_dns_args,$*) --geometry frozen -o $@ >/dev/null
-$(CLAIMS_DATA)/dns_%_self.h5: $(ES_RUN)$(ES_BIN)/dns $(DATA)/prc.h5 $(PARAMS)/paper.conf \
+$(CLAIMS_DATA)/dns_%_self.h5: $(ES_BIN)/dns $(DATA)/prc.h5 $(PARAMS)/paper.conf \
                               $(PARAMS)/fig2-$$*.conf
 	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_RUN)$(ES_BIN)/dns $(PAPER_CYCLE) -i $(DATA)/prc.h5 \
 	  $(call es_dns_args,$*) --cycle self -o $@ >/dev/null
@@ -40,7 +40,7 @@ $(CLAIMS_DATA)/decay_frozen.h5: $(ES_BIN)/decay $(DATA)/prc.h5 $(PARAMS)/paper.c
                                 $(PARAMS)/fig4.conf
 	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_RUN)$(ES_BIN)/decay $(PAPER_CYCLE) -i $(DATA)/prc.h5 \
 	  --params $(PARAMS)/fig4.conf --geometry frozen -o $@ >/dev/null
-$(CLAIMS_DATA)/decay_far.h5: $(ES_RUN)$(ES_BIN)/decay $(DATA)/prc.h5 $(PARAMS)/paper.conf \
+$(CLAIMS_DATA)/decay_far.h5: $(ES_BIN)/decay $(DATA)/prc.h5 $(PARAMS)/paper.conf \
                              $(CLAIMS_PARAMS)/decay-far.conf
 	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_RUN)$(ES_BIN)/decay $(PAPER_CYCLE) -i $(DATA)/prc.h5 \
 	  --params $(CLAIMS_PARAMS)/decay-far.conf -o $@ >/dev/null
@@ -48,19 +48,19 @@ $(CLAIMS_DATA)/decay_far.h5: $(ES_RUN)$(ES_BIN)/decay $(DATA)/prc.h5 $(PARAMS)/p
 # The noise thresholds at d/l = 2 and CV 1 % (bin/noise, phase model), for
 # the literal model (lit) and with k' inside the interaction (kp).
 $(CLAIMS_DATA)/noise_lit_%.h5: $(ES_BIN)/noise $(DATA)/prc.h5 $(PARAMS)/paper.conf
-	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/noise $(PAPER) -q -i $(DATA)/prc.h5 --scene $* \
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_RUN)$(ES_BIN)/noise $(PAPER) -q -i $(DATA)/prc.h5 --scene $* \
 	  --d-over-l 2 --beat-cv 0.01 --d-min 40 --d-max 400 --n-d 9 -o $@ >/dev/null
 $(CLAIMS_DATA)/noise_kp_%.h5: $(ES_BIN)/noise $(DATA)/prc.h5 $(PARAMS)/paper.conf
-	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/noise $(PAPER) -q -i $(DATA)/prc.h5 --scene $* \
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_RUN)$(ES_BIN)/noise $(PAPER) -q -i $(DATA)/prc.h5 --scene $* \
 	  --d-over-l 2 --beat-cv 0.01 --d-min 40 --d-max 400 --n-d 9 --coupling-scale 157.08 -o $@ >/dev/null
 
 # Elastic energies of the scenes in the frozen geometry, and at μ = 10 (beyond
 # the paper: the relaxation cycle, n = 512 phases, computed in memory).
 $(CLAIMS_DATA)/energy_%_frozen.h5: $(ES_BIN)/energy $(DATA)/prc.h5 $(PARAMS)/paper.conf
-	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/energy $(PAPER) -i $(DATA)/prc.h5 --scene $* \
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_RUN)$(ES_BIN)/energy $(PAPER) -i $(DATA)/prc.h5 --scene $* \
 	  --geometry frozen -o $@ >/dev/null
 $(CLAIMS_DATA)/energy_%_mu10.h5: $(ES_BIN)/energy $(PARAMS)/paper.conf
-	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_BIN)/energy $(PAPER) --mu 10 -n 512 --scene $* \
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_RUN)$(ES_BIN)/energy $(PAPER) --mu 10 -n 512 --scene $* \
 	  -o $@ >/dev/null
 
 CLAIMS_H5 := $(foreach s,$(SCENES),$(CLAIMS_DATA)/noise_lit_$(s).h5 $(CLAIMS_DATA)/noise_kp_$(s).h5) \
