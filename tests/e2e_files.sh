@@ -98,8 +98,9 @@ check "-o a dangling symlink: the link stays" [ -L "$tmp/dangling.h5" ]
 # ---- 7. signals during a stage remove the temporary file ------------------------------
 for sig in INT TERM HUP; do
   rm -f "$tmp/sig.h5"
-  # a background job of a script starts with SIGINT ignored: restore it
-  env --default-signal=INT bin/statemap -q -i "$tmp/prc.h5" --n-theta1 181 --n-theta2 361 -o "$tmp/sig.h5" > /dev/null 2>&1 &
+  # a background job of a script starts with SIGINT ignored (and a job under
+  # nohup with SIGHUP): restore the defaults
+  env --default-signal=INT,TERM,HUP bin/statemap -q -i "$tmp/prc.h5" --n-theta1 181 --n-theta2 361 -o "$tmp/sig.h5" > /dev/null 2>&1 &
   pid=$!
   # wait until the temporary file exists (created before the computation)
   for _ in $(seq 100); do ls "$tmp"/.sig.h5.tmp.* > /dev/null 2>&1 && break; sleep 0.02; done

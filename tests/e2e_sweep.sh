@@ -49,8 +49,10 @@ raw "$tmp/map8.h5" /dGamma "$tmp/a.bin"; raw "$tmp/p8.h5" /dGamma "$tmp/b.bin"
 check "phase sweep: dGamma equal to bin/statemap's on a grid without mirror cells (bitwise)" cmp -s "$tmp/a.bin" "$tmp/b.bin"
 
 # ---- kill and resume (direct simulations, one point a tile) --------------------------
+# (tmax long enough that a tile takes a good fraction of a second: the kill
+# below must come while tiles are still missing)
 dns=(-q --method dns --axis theta1=0:90deg:3 --axis theta2=0:90deg:2 --d-over-l 2.5
-     --coupling-scale 10 --tmax 1500 --tile 1)
+     --coupling-scale 10 --tmax 15000 --tile 1)
 OMP_NUM_THREADS=1 "$BIN"/sweep "${dns[@]}" -o "$tmp/dns_ref.h5" > /dev/null
 OMP_NUM_THREADS=1 mpi 2 "$BIN"/sweep "${dns[@]}" --checkpoint "$tmp/ck" -o "$tmp/dns.h5" > /dev/null 2>&1 &
 pid=$!

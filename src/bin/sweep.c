@@ -106,7 +106,8 @@ static es_status setup(es_sweep *w, const es_params *p, const sweep_opts *o, es_
   }
   if (o->checkpoint) {
     struct stat sb;
-    if (stat(o->checkpoint, &sb) != 0 && mkdir(o->checkpoint, 0777) != 0)
+    /* every rank tries: another may have made it first (EEXIST) */
+    if (stat(o->checkpoint, &sb) != 0 && mkdir(o->checkpoint, 0777) != 0 && errno != EEXIST)
       return es_err_set(err, ES_EINVAL, "sweep", "--checkpoint: cannot create '%s': %s",
                         o->checkpoint, strerror(errno));
     if (stat(o->checkpoint, &sb) != 0 || !S_ISDIR(sb.st_mode))
