@@ -21,6 +21,7 @@
 #include "es_prc.h"
 #include "es_statemap.h"
 #include "es_params.h"
+#include "es_resolution.h"
 #include "es_scene.h"
 #include "es_stage.h"
 
@@ -162,12 +163,14 @@ typedef struct {
   study *S;
   es_gamma_workspace *ws;
   snap out[NSCENES];
+  int frozen; /* the frozen geometry (the mu knob: large cycles cross the poles) */
 } gamma3_ctx;
 
 static es_status gamma3_task(void *vc, es_err *err) {
   gamma3_ctx *c = vc;
   for (int s = 0; s < NSCENES; s++) {
-    es_status st = es_gamma_compute(c->ws, &c->S->scene[s], c->S->k, ES_GEOMETRY_DYNAMIC, 1.0, err);
+    es_status st = es_gamma_compute(c->ws, &c->S->scene[s], c->S->k,
+                                    c->frozen ? ES_GEOMETRY_FROZEN : ES_GEOMETRY_DYNAMIC, 1.0, err);
     if (st == ES_OK) st = snap_take(&c->out[s], es_gamma_workspace_result(c->ws), err);
     if (st != ES_OK) return st;
   }
@@ -614,6 +617,58 @@ static es_status knob_n(study *S, es_tradeoff *t, es_err *err) {
   return s;
 }
 
+/* The default resolution across mu: the grid --accuracy chooses (es_resolution)
+ * against a grid 4 times finer (at most 32768), frozen geometry. */
+static es_status knob_mu(study *S, es_tradeoff *t, es_err *err) {
+  const es_params *p = S->p;
+  const double mus[] = {0.01, 0.1, 1, 10, 30, 100};
+  const double accuracy = 1e-8;
+  es_tradeoff_knob *K = new_knob(t, "mu", "mu", "resolution across mu (defaults)");
+  snprintf(K->setting_name, sizeof K->setting_name, "mu (n chosen by --accuracy %g)", accuracy);
+  snprintf(K->metric, sizeof K->metric,
+           "max over scenes A, B, C of max |Gamma - Gamma_ref| / dGamma_ref, frozen geometry");
+  snprintf(K->reference, sizeof K->reference, "the same mu on a grid 4n (at most 32768)");
+  snprintf(K->cost, sizeof K->cost, "one Gamma at the chosen n, degree %d", p->cheb);
+  snprintf(K->ops_unit, sizeof K->ops_unit, "phase grid points n chosen");
+  snprintf(K->aux_name, sizeof K->aux_name, "the a-posteriori error estimate that chose n");
+  es_status s = ES_OK;
+  for (size_t i = 0; i < sizeof mus / sizeof mus[0] && s == ES_OK; i++) {
+    es_limitcycle lc;
+    es_prc z;
+    double est = NAN, tg = 0;
+    memset(&lc, 0, sizeof lc);
+    memset(&z, 0, sizeof z);
+    s = es_resolution_choose_cycle(mus[i], p->n, p->rtol, accuracy, 1, &lc, &z, &est, err);
+    int n = lc.n, nref = 4 * n > 32768 ? 32768 : 4 * n;
+    cycle_ctx rc = {.mu = mus[i], .rtol = p->rtol, .n = nref};
+    gamma3_ctx g = {0}, ref = {0};
+    g.frozen = ref.frozen = 1;
+    if (s == ES_OK) s = cycle_task(&rc, err);
+    if (s == ES_OK) {
+      g.S = ref.S = S;
+      s = es_gamma_workspace_alloc(&g.ws, &lc, &z, p->cheb, err);
+      if (s == ES_OK) s = timed(gamma3_task, &g, &tg, err);
+      if (s == ES_OK) s = es_gamma_workspace_alloc(&ref.ws, &rc.lc, &rc.z, p->cheb, err);
+      if (s == ES_OK) s = gamma3_task(&ref, err);
+    }
+    char txt[48];
+    snprintf(txt, sizeof txt, "mu = %g (n = %d)", mus[i], n);
+    if (s == ES_OK) add_point(K, mus[i], txt, gamma_error(g.out, ref.out), tg / NSCENES, n, est,
+                              mus[i] == p->mu);
+    gamma3_free(&g);
+    gamma3_free(&ref);
+    es_prc_free(&rc.z);
+    es_limitcycle_free(&rc.lc);
+    es_prc_free(&z);
+    es_limitcycle_free(&lc);
+  }
+  snprintf(K->why, sizeof K->why,
+           "Relaxation oscillations sharpen with mu, and a fixed grid fails silently; the grid "
+           "grows until the spectral tail of x, y, Zx, Zy is below --accuracy, so the error stays "
+           "near or below it at every mu at a cost that follows n");
+  return s;
+}
+
 static es_status knob_cheb(study *S, es_tradeoff *t, es_err *err) {
   const es_params *p = S->p;
   gamma3_ctx ref;
@@ -915,7 +970,8 @@ es_status es_tradeoff_run(const es_params *p, int verbose, es_tradeoff *t, es_er
     const char *what;
   } knobs[] = {{knobs_kernel, "kernel evaluation"}, {knob_far_switch, "far-field switch"},
                {knob_rtol, "integrator tolerance"}, {knob_n, "phase grid"},
-               {knob_cheb, "Chebyshev degree"},     {knobs_dns, "DNS integrators"},
+               {knob_cheb, "Chebyshev degree"},     {knob_mu, "resolution across mu"},
+               {knobs_dns, "DNS integrators"},
                {knob_statemap, "state-map grid"}};
   for (size_t i = 0; i < sizeof knobs / sizeof knobs[0] && s == ES_OK; i++) {
     double tk = es_cli_clock();
