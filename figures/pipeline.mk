@@ -80,7 +80,7 @@ $(DATA)/statemap_%.h5: $(ES_BIN)/statemap $(DATA)/prc.h5 $(PARAMS)/paper.conf $(
 
 # Elastic energies against Δφ and the gradient split of Zy, one per scene.
 $(DATA)/energy_%.h5: $(ES_BIN)/energy $(DATA)/prc.h5 $(PARAMS)/paper.conf
-	$(Q)$(ES_BIN)/energy $(PAPER) -i $(DATA)/prc.h5 --scene $* -o $@ >/dev/null
+	$(Q)$(ES_RUN)$(ES_BIN)/energy $(PAPER) -i $(DATA)/prc.h5 --scene $* -o $@ >/dev/null
 
 $(DATA)/decay.h5: $(ES_BIN)/decay $(DATA)/prc.h5 $(PARAMS)/paper.conf $(PARAMS)/fig4.conf
 	$(Q)$(ES_RUN)$(ES_BIN)/decay $(PAPER_CYCLE) -i $(DATA)/prc.h5 --params $(PARAMS)/fig4.conf -o $@ >/dev/null
@@ -188,12 +188,12 @@ F6_POINTS := $(subst :,_,$(addprefix lit:,$(call es6,lgv-lit)) $(addprefix kp:,$
 F6_HIST := $(subst :,_,$(call es6,hist))
 # phase_<reading>_<scene>_<cv>.h5
 $(N6)/phase_%.h5: $(ES_BIN)/noise $(DATA)/prc.h5 $(PARAMS)/paper.conf $(PARAMS)/$(FIG6).conf
-	$(Q)mkdir -p $(N6) && $(ES_BIN)/noise $(PAPER) -q -i $(DATA)/prc.h5 --scene $(call es6_w,$*,2) \
+	$(Q)mkdir -p $(N6) && $(ES_RUN)$(ES_BIN)/noise $(PAPER) -q -i $(DATA)/prc.h5 --scene $(call es6_w,$*,2) \
 	  --beat-cv $(call es6_w,$*,3) --coupling-scale $(call es6_scale,$(call es6_w,$*,1)) \
 	  $(es6_sweep) -o $@ >/dev/null
 # lgv_<reading>_<scene>_<cv>_<d>.h5: the seed is fixed, so the points are reproducible
 $(N6)/lgv_%.h5: $(ES_BIN)/noise $(DATA)/prc.h5 $(PARAMS)/paper.conf $(PARAMS)/$(FIG6).conf
-	$(Q)mkdir -p $(N6) && $(ES_BIN)/noise $(PAPER) -q -i $(DATA)/prc.h5 --method langevin \
+	$(Q)mkdir -p $(N6) && $(ES_RUN)$(ES_BIN)/noise $(PAPER) -q -i $(DATA)/prc.h5 --method langevin \
 	  --scene $(call es6_w,$*,2) --beat-cv $(call es6_w,$*,3) --d $(call es6_w,$*,4) \
 	  --coupling-scale $(call es6_scale,$(call es6_w,$*,1)) $(es6_sweep) \
 	  --tmax $(call es6,lgv-tmax-$(call es6_w,$*,1)) --realisations $(call es6,lgv-realisations) \
