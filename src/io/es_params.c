@@ -643,8 +643,9 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
   /* an angle beyond a full turn in radians is most likely meant in degrees;
    * a note only (it is a valid angle), and only once the input is accepted */
   for (int i = 0; i < NKEYS && !p->quiet; i++) {
+    if (keys[i].kind != K_ANGLE || !plain[i]) continue; /* only angles are doubles here */
     double v = *(const double *)((const char *)p + keys[i].off);
-    if (keys[i].kind == K_ANGLE && plain[i] && fabs(v) > 2 * M_PI)
+    if (fabs(v) > 2 * M_PI)
       fprintf(stderr, "%s: warning: --%s %g is read in radians (beyond 2 pi); write %gdeg "
               "for degrees\n", st->prog, keys[i].name, v, v);
   }
