@@ -10,6 +10,12 @@ cd "$(dirname "$0")/.."
 root=$(pwd)
 BUILD=${BUILD:-build}
 BIN=${BINDIR:-bin}
+# The sanitizer build (make check-asan) has no MPI program: mpicc links the
+# plain runtime, and MPI's own allocations are not ours to audit.
+if nm "$BUILD/libelastosync-core.a" 2>/dev/null | grep -q ' U __asan_'; then
+  echo "ok - # SKIP sweep under the sanitizer build (make check-asan): not built with MPI there"
+  exit 0
+fi
 ok() { echo "ok - $*"; }
 nok() { echo "not ok - $*"; }
 skip() { echo "ok - # SKIP Slurm: $*"; exit 0; }
