@@ -38,7 +38,6 @@ typedef struct {
  * parser). Returns 0, or 2 after printing the problem (rank 0 only). */
 static int take_options(int *argc, char **argv, sweep_opts *o, int rank) {
   int j = 1;
-  const char *prev = NULL;
   for (int i = 1; i < *argc; i++) {
     const char *a = argv[i];
     const char **slot = NULL;
@@ -53,10 +52,8 @@ static int take_options(int *argc, char **argv, sweep_opts *o, int rank) {
     else if (!strcmp(a, "--tile")) name = "--tile", slot = &o->tile;
     if (!name) {
       argv[j++] = argv[i];
-      prev = a;
       continue;
     }
-    (void)prev;
     if (i + 1 >= *argc) {
       if (rank == 0) fprintf(stderr, "sweep: error: %s needs a value\n", name);
       return 2;
@@ -125,7 +122,8 @@ static es_status dry_run(const es_sweep *w, int nranks, es_err *err) {
   es_sweep_worker *k = NULL;
   es_status s = es_sweep_worker_alloc(&k, &tw, err);
   size_t vpp = es_sweep_values_per_point(w), sample = w->npoints < 4 ? w->npoints : 4;
-  double v[5 + 3 * ES_SWEEP_RUNS + 1];
+  double *v = malloc(sizeof(double) * vpp);
+  if (!v && s == ES_OK) s = es_err_set(err, ES_ENOMEM, "sweep", "out of memory");
   double t0 = es_cli_clock();
   if (s == ES_OK) s = es_sweep_compute_tile(k, 0, v, err); /* pays for the first cycle */
   double setup_s = es_cli_clock() - t0, spent = 0;
@@ -136,6 +134,7 @@ static es_status dry_run(const es_sweep *w, int nranks, es_err *err) {
     spent += es_cli_clock() - t0;
   }
   es_sweep_worker_free(k);
+  free(v);
   if (s != ES_OK) return s;
   double per = spent / (double)(sample ? sample : 1);
   double hours = per * (double)w->npoints / 3600.0;

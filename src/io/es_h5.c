@@ -128,7 +128,6 @@ es_status es_h5_create(es_h5 **out, const char *path, const char *program,
   strcpy(h->path, path);
   h->file = -1;
   const char *inputs[] = {p ? p->input : NULL, p ? p->params_file : NULL, NULL};
-  if (!p) inputs[0] = NULL;
   es_status as = es_atomic_begin(&h->out, path, "-o/--output", inputs, err);
   if (as != ES_OK) {
     free(h);

@@ -356,18 +356,25 @@ static void arrow(cairo_t *cr, double x0, double y0, double x1, double y1, doubl
   cairo_fill(cr);
 }
 
-/* Italic symbol with an optional subscript, centred at (x, y) (device). */
-static void label(cairo_t *cr, double x, double y, const char *main, const char *sub) {
-  cairo_text_extents_t em, es = {0};
+/* The extents of a label's symbol (em) and subscript (es, zero without one). */
+static void label_extents(cairo_t *cr, const char *main, const char *sub,
+                          cairo_text_extents_t *em, cairo_text_extents_t *es) {
+  memset(es, 0, sizeof *es);
   cairo_select_font_face(cr, "DejaVu Serif", CAIRO_FONT_SLANT_ITALIC, CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, FIG1_FONT_MAIN);
-  cairo_text_extents(cr, main, &em);
+  cairo_text_extents(cr, main, em);
   if (sub) {
     cairo_select_font_face(cr, "DejaVu Serif", CAIRO_FONT_SLANT_NORMAL,
                            CAIRO_FONT_WEIGHT_NORMAL);
     cairo_set_font_size(cr, FIG1_FONT_SUB);
-    cairo_text_extents(cr, sub, &es);
+    cairo_text_extents(cr, sub, es);
   }
+}
+
+/* Italic symbol with an optional subscript, centred at (x, y) (device). */
+static void label(cairo_t *cr, double x, double y, const char *main, const char *sub) {
+  cairo_text_extents_t em, es;
+  label_extents(cr, main, sub, &em, &es);
   double w = em.x_advance + (sub ? es.x_advance + 0.5 : 0);
   double bx = x - 0.5 * w, by = y + 0.35 * FIG1_FONT_MAIN;
   cairo_select_font_face(cr, "DejaVu Serif", CAIRO_FONT_SLANT_ITALIC, CAIRO_FONT_WEIGHT_NORMAL);
@@ -385,16 +392,8 @@ static void label(cairo_t *cr, double x, double y, const char *main, const char 
 
 /* Width and height (device) of what label() draws. */
 static void label_size(cairo_t *cr, const char *main, const char *sub, double *w, double *h) {
-  cairo_text_extents_t em, es = {0};
-  cairo_select_font_face(cr, "DejaVu Serif", CAIRO_FONT_SLANT_ITALIC, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, FIG1_FONT_MAIN);
-  cairo_text_extents(cr, main, &em);
-  if (sub) {
-    cairo_select_font_face(cr, "DejaVu Serif", CAIRO_FONT_SLANT_NORMAL,
-                           CAIRO_FONT_WEIGHT_NORMAL);
-    cairo_set_font_size(cr, FIG1_FONT_SUB);
-    cairo_text_extents(cr, sub, &es);
-  }
+  cairo_text_extents_t em, es;
+  label_extents(cr, main, sub, &em, &es);
   *w = em.x_advance + (sub ? es.x_advance + 0.5 : 0);
   *h = FIG1_FONT_MAIN + (sub ? 0.3 * FIG1_FONT_SUB : 0);
 }
