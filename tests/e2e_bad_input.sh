@@ -76,67 +76,75 @@ run_limited() {
   fi
 }
 
-tmpfiles() { find "$1" -maxdepth 1 -name '*.tmp.*' | grep -q .; }
+# The checks below use bash builtins only (read, [[ ]], globs): a case then
+# costs the two program runs, a cp and a cmp, not a dozen small processes.
+shopt -s nullglob
+tmpfiles() { local f=("$1"/*.tmp.* "$1"/.*.tmp.*); [ ${#f[@]} -gt 0 ]; }
+slurp() { local -n into=$1; into=; IFS= read -r -d '' into < "$2"; } # whole file
+# the message may name no internal function (the ES_DEBUG=1 trace does)
+fn_re='es_[a-z_]*:|(^|[^/.a-z_])es_[a-z_]+([^a-z_.]|$)'
+
+# judge RC WANT WORD...: appends to $why what is wrong with the run whose
+# stderr is $tmp/err and stdout $tmp/out: the exit status, one line on
+# stderr, each WORD in it, no function name, nothing on stdout.
+judge() {
+  local rc=$1 want=$2 err out nl; shift 2
+  slurp err "$tmp/err"; slurp out "$tmp/out"
+  [ "$rc" -eq "$want" ] || why+=" exit status $rc, expected $want;"
+  nl=${err//[!$'\n']/}
+  [ ${#nl} -eq 1 ] || why+=" ${#nl} lines on stderr, expected one;"
+  local w
+  for w in "$@"; do [[ $err == *"$w"* ]] || why+=" message lacks '$w';"; done
+  [[ $err =~ $fn_re ]] && why+=" message shows a function name;"
+  [ -n "$out" ] && why+=" stdout not empty;"
+  tmpfiles "$tmp" && why+=" temporary file left;"
+}
+# report PROG NAME RC: the case's one line
+report() {
+  local err; slurp err "$tmp/err"
+  ncase=$((ncase + 1))
+  if [ -z "$why" ]; then ok "$1: $2: exit $3, '${err:0:150}'"
+  else nok "$1: $2:$why stderr: ${err:0:300}"; fi
+}
+# words NAME... -- : the expected words before "--" into $words, $skip = count
+split_words() {
+  words=(); skip=0
+  while [ "$1" != "--" ]; do words+=("$1"); shift; skip=$((skip + 1)); done
+  skip=$((skip + 1))
+}
 
 # case NAME STATUS WORD... -- PROG ARGS...
 # Runs PROG -o NEW ARGS (-o first, so that a missing option value is not
 # filled by it) and then PROG -o KEEP ARGS on a copy of PROG's good output.
 case_() {
   local name=$1 want=$2; shift 2
-  local words=()
-  while [ "$1" != "--" ]; do words+=("$1"); shift; done
-  shift
+  local words skip; split_words "$@"; shift "$skip"
   local prog=$1; shift
   local why="" rc run=()
   [ "${LIMITED:-0}" = 1 ] && run=(run_limited)
   rm -f "$tmp/new.h5"
   "${run[@]}" "bin/$prog" -o "$tmp/new.h5" "$@" > "$tmp/out" 2> "$tmp/err"
   rc=$?
-  [ "$rc" -eq "$want" ] || why+=" exit status $rc, expected $want;"
-  local lines
-  lines=$(wc -l < "$tmp/err")
-  [ "$lines" -eq 1 ] || why+=" $lines lines on stderr, expected one;"
-  for w in "${words[@]}"; do grep -qF -- "$w" "$tmp/err" || why+=" message lacks '$w';"; done
-  # internal function names belong in the ES_DEBUG=1 trace, not the message
-  grep -qE 'es_[a-z_]*:|(^|[^/.a-z_])es_[a-z_]+([^a-z_.]|$)' "$tmp/err" && why+=" message shows a function name;"
-  [ -s "$tmp/out" ] && why+=" stdout not empty;"
+  judge "$rc" "$want" "${words[@]}"
   [ -e "$tmp/new.h5" ] && why+=" output file created;"
-  tmpfiles "$tmp" && why+=" temporary file left;"
   cp "$g/$prog.h5" "$tmp/keep.h5"
-  local sum
-  sum=$(md5sum < "$tmp/keep.h5")
   "${run[@]}" "bin/$prog" -o "$tmp/keep.h5" "$@" > /dev/null 2>&1
-  [ "$(md5sum < "$tmp/keep.h5")" = "$sum" ] || why+=" existing output changed;"
+  cmp -s "$g/$prog.h5" "$tmp/keep.h5" || why+=" existing output changed;"
   tmpfiles "$tmp" && why+=" temporary file left;"
-  ncase=$((ncase + 1))
-  if [ -z "$why" ]; then
-    ok "$prog: $name: exit $rc, '$(head -c 150 "$tmp/err")'"
-  else
-    nok "$prog: $name:$why stderr: $(head -c 300 "$tmp/err")"
-  fi
+  report "$prog" "$name" "$rc"
 }
 
 # out_case NAME STATUS OUTPUT WORD... -- PROG ARGS...: a bad -o path itself.
 out_case() {
   local name=$1 want=$2 out=$3; shift 3
-  local words=()
-  while [ "$1" != "--" ]; do words+=("$1"); shift; done
-  shift
+  local words skip; split_words "$@"; shift "$skip"
   local prog=$1; shift
   local why="" rc
   "bin/$prog" -o "$out" "$@" > "$tmp/out" 2> "$tmp/err"
   rc=$?
-  [ "$rc" -eq "$want" ] || why+=" exit status $rc, expected $want;"
-  [ "$(wc -l < "$tmp/err")" -eq 1 ] || why+=" $(wc -l < "$tmp/err") lines on stderr;"
-  for w in "${words[@]}"; do grep -qF -- "$w" "$tmp/err" || why+=" message lacks '$w';"; done
-  # internal function names belong in the ES_DEBUG=1 trace, not the message
-  grep -qE 'es_[a-z_]*:|(^|[^/.a-z_])es_[a-z_]+([^a-z_.]|$)' "$tmp/err" && why+=" message shows a function name;"
-  [ -s "$tmp/out" ] && why+=" stdout not empty;"
+  judge "$rc" "$want" "${words[@]}"
   [ -f "$out" ] && why+=" output file created;"
-  tmpfiles "$tmp" && why+=" temporary file left;"
-  ncase=$((ncase + 1))
-  if [ -z "$why" ]; then ok "$prog: $name: exit $rc, '$(head -c 150 "$tmp/err")'"
-  else nok "$prog: $name:$why stderr: $(head -c 300 "$tmp/err")"; fi
+  report "$prog" "$name" "$rc"
 }
 
 p=$g/prc.h5
@@ -256,17 +264,13 @@ fi
 stdout_case() {
   local name=$1 how=$2 prog=$3 rc why=""
   shift 3
+  : > "$tmp/out"
   if [ "$how" = full ]; then "bin/$prog" "$@" > /dev/full 2> "$tmp/err"; rc=$?
   else "bin/$prog" "$@" >&- 2> "$tmp/err"; rc=$?; fi
-  [ "$rc" -eq 1 ] || why+=" exit status $rc, expected 1;"
-  [ "$(wc -l < "$tmp/err")" -eq 1 ] || why+=" $(wc -l < "$tmp/err") lines on stderr;"
-  grep -qF stdout "$tmp/err" || why+=" message lacks 'stdout';"
-  grep -qE 'es_[a-z_]*:|(^|[^/.a-z_])es_[a-z_]+([^a-z_.]|$)' "$tmp/err" && why+=" message shows a function name;"
+  judge "$rc" 1 stdout
   # a closed fd 1 must not be reused for the output file, so none is made
   [ "$how" = closed ] && [ -e "$tmp/closed.h5" ] && why+=" output file created;"
-  ncase=$((ncase + 1))
-  if [ -z "$why" ]; then ok "$prog: $name: exit $rc, '$(head -c 150 "$tmp/err")'"
-  else nok "$prog: $name:$why stderr: $(head -c 300 "$tmp/err")"; fi
+  report "$prog" "$name" "$rc"
 }
 stdout_case "results to /dev/full" full greens -q --at 1,1
 stdout_case "results to a closed stdout" closed gamma -q
