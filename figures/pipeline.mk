@@ -25,13 +25,18 @@ ES_BIN := $(or $(BINDIR),bin)
 es_hash := \#
 # A key is matched with '-' and '_' alike, as the stages do.
 es_conf_key = $(subst -,[-_],$(2))
-es_conf_count = $(shell sed -e 's/[[:space:]]*$(es_hash).*//' $(PARAMS)/$(1).conf 2>/dev/null | \
-  grep -c '^[[:space:]]*$(es_conf_key)[[:space:]]*=')
-es_conf_raw = $(strip $(shell sed -n -e 's/[[:space:]]*$(es_hash).*//' \
-  -e 's/^[[:space:]]*$(es_conf_key)[[:space:]]*=[[:space:]]*//p' $(PARAMS)/$(1).conf 2>/dev/null))
-es_conf = $(if $(filter-out 0 1,$(call es_conf_count,$(1),$(2))),$(error \
-  $(PARAMS)/$(1).conf: key '$(2)' given more than once))$(or $(call \
-  es_conf_raw,$(1),$(2)),$(error $(PARAMS)/$(1).conf: no value for '$(2)'))
+# One sed per (file, key) and make run: each occurrence of the key comes out
+# as "@@value", so that make can count them; the result is kept in
+# es_memo_<file>__<key> (a recipe asks for the same key many times).
+es_conf_scan = $(shell sed -n -e 's/[[:space:]]*$(es_hash).*//' \
+  -e 's/^[[:space:]]*$(es_conf_key)[[:space:]]*=[[:space:]]*/@@/p' $(PARAMS)/$(1).conf 2>/dev/null)
+es_conf_load = $(eval es_conf_found := $(call es_conf_scan,$(1),$(2)))$(if \
+  $(filter-out 0 1,$(words $(filter @@%,$(es_conf_found)))),$(error \
+  $(PARAMS)/$(1).conf: key '$(2)' given more than once))$(eval \
+  es_memo_$(1)__$(2) := $$(strip $$(patsubst @@%,%,$$(es_conf_found))))
+es_conf = $(if $(filter undefined,$(origin es_memo_$(1)__$(2))),$(call \
+  es_conf_load,$(1),$(2)))$(or $(es_memo_$(1)__$(2)),$(error \
+  $(PARAMS)/$(1).conf: no value for '$(2)'))
 PAPER := --params $(PARAMS)/paper.conf
 # The stages that read data/prc.h5 get cycle.conf too: they check the
 # input's mu, n and rtol against it and refuse a file made otherwise.

@@ -145,25 +145,27 @@ run_make all > "$tmp/m3.out" 2>&1
 check 'grep -q "Nothing to be done for .all." "$tmp/m3.out" && [ "$(wc -l < "$tmp/m3.out")" = 1 ]' \
   "a second make all does no work and says so"
 
-# touching one parameter file reruns exactly its dependants (make -n)
-dry() { touch "$tmp/params/$1"; run_make -n all > "$tmp/n.out" 2>&1; cp "$tmp/n.out" "$tmp/n.$1"; }
+# touching one parameter file reruns exactly its dependants (make -n); the
+# file's old time stamp is put back afterwards (touch -r), which leaves the
+# tree up to date again without rebuilding
+dry() {
+  touch -r "$tmp/params/$1" "$tmp/stamp"
+  touch "$tmp/params/$1"; run_make -n all > "$tmp/n.out" 2>&1; cp "$tmp/n.out" "$tmp/n.$1"
+  touch -r "$tmp/stamp" "$tmp/params/$1"
+}
 has() { grep -q -- "$1" "$tmp/n.out"; }
 dry fig4.conf
 check 'has "bin/decay" && has "fig4.pdf" && has "fig4.png" && ! has "bin/dns" && ! has "bin/statemap" && ! has "bin/gamma" && ! has "fig2" && ! has "fig3"' \
   "touch fig4.conf: make -n reruns decay and Fig. 4 only"
-run_make all > /dev/null 2>&1
 dry fig3-colour.conf
 check 'has "statemap-rgb" && has "fig3.pdf" && ! has "bin/statemap " && ! has "bin/decay" && ! has "fig2"' \
   "touch fig3-colour.conf: new colour tables and Fig. 3, no state-map computation"
-run_make all > /dev/null 2>&1
 dry fig2-B.conf
 check 'has "scene B" && ! has "scene A" && ! has "scene C" && has "fig2.pdf" && ! has "bin/gamma" && ! has "fig3" && ! has "fig4"' \
   "touch fig2-B.conf: reruns the scene-B simulation and Fig. 2 only"
-run_make all > /dev/null 2>&1
 dry fig1.conf
 check '[ "$(grep -c "bin/fig1" "$tmp/n.out")" = 2 ] && [ "$(grep -c "bin/\|gnuplot" "$tmp/n.out")" = 2 ]' \
   "touch fig1.conf: reruns only the two Fig. 1 files"
-run_make all > /dev/null 2>&1
 dry paper.conf
 check 'has "bin/limitcycle" && has "bin/statemap" && has "bin/decay" && has "fig1.pdf" && has "fig4.png"' \
   "touch paper.conf: reruns everything"
