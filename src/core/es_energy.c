@@ -21,6 +21,7 @@ struct es_energy_workspace {
   double *Bre, *Bim;      /* spectra of T_a(ξ(X̂0)), (p+1) x nm */
   double *Tn;             /* T_a at the Chebyshev nodes, (p+1) x (p+1) */
   double *M11;            /* M11 at the nodes, cached per medium */
+  double *Xn, *M12;       /* the node extensions [µm] (p+1); M12 at the node pairs (p+1)² */
   double ms_key[4];
   int ms_valid;
   double sx, sf;          /* ⟨X̂0²/M11(X̂0)⟩, ⟨M11(X̂0) X̂0²⟩, cached with M11 */
@@ -35,7 +36,7 @@ struct es_energy_workspace {
 
 void es_energy_workspace_free(es_energy_workspace *ws) {
   if (!ws) return;
-  free(ws->x0); free(ws->Bre); free(ws->Bim); free(ws->Tn); free(ws->M11);
+  free(ws->x0); free(ws->Bre); free(ws->Bim); free(ws->Tn); free(ws->M11); free(ws->Xn); free(ws->M12);
   free(ws->FX); free(ws->FF); free(ws->D); free(ws->CX); free(ws->CF); free(ws->buf);
   if (ws->rwt) gsl_fft_real_wavetable_free(ws->rwt);
   if (ws->rws) gsl_fft_real_workspace_free(ws->rws);
@@ -77,6 +78,8 @@ es_status es_energy_workspace_alloc(es_energy_workspace **out, const es_limitcyc
   ws->Bim = malloc(sizeof(double) * qm);
   ws->Tn = malloc(sizeof(double) * qq);
   ws->M11 = malloc(sizeof(double) * (size_t)q);
+  ws->Xn = malloc(sizeof(double) * (size_t)q);
+  ws->M12 = malloc(sizeof(double) * qq);
   ws->FX = malloc(sizeof(double) * qq);
   ws->FF = malloc(sizeof(double) * qq);
   ws->D = malloc(sizeof(double) * qq);
@@ -88,7 +91,7 @@ es_status es_energy_workspace_alloc(es_energy_workspace **out, const es_limitcyc
   ws->hwt = gsl_fft_halfcomplex_wavetable_alloc((size_t)ws->ns);
   ws->hws = gsl_fft_real_workspace_alloc((size_t)ws->ns);
   ws->res.nmodes = nm;
-  int ok = ws->x0 && ws->Bre && ws->Bim && ws->Tn && ws->M11 && ws->FX && ws->FF && ws->D &&
+  int ok = ws->x0 && ws->Bre && ws->Bim && ws->Tn && ws->M11 && ws->Xn && ws->M12 && ws->FX && ws->FF && ws->D &&
            ws->CX && ws->CF && ws->buf && ws->rwt && ws->rws && ws->hwt && ws->hws;
   for (int e = 0; e < 2; e++)
     ok = ok && (ws->res.re[e] = calloc((size_t)nm, sizeof(double))) &&
@@ -306,11 +309,14 @@ es_status es_energy_compute(es_energy_workspace *ws, const es_pair *g, double k,
     }
     r->constant[ES_ENERGY_HX] = ws->sx; /* ½ + ½ for the two cells */
     r->constant[ES_ENERGY_HF] = k2 * ws->sf;
+    /* M12 at all node pairs in one batch (the same values as one at a time) */
+    for (int i = 0; i < q; i++) ws->Xn[i] = ws->c + ws->h * ws->Tn[q + i];
+    es_compliance_cross_grid(g, q, ws->Xn, q, ws->Xn, ws->M12);
     for (int i = 0; i < q; i++) {
-      double X1 = ws->c + ws->h * ws->Tn[q + i], A1 = ws->M11[i];
+      double X1 = ws->Xn[i], A1 = ws->M11[i];
       for (int j = 0; j < q; j++) {
-        double X2 = ws->c + ws->h * ws->Tn[q + j], A2 = ws->M11[j];
-        double M12 = es_compliance_cross(g, X1, X2), det = A1 * A2 - M12 * M12;
+        double X2 = ws->Xn[j], A2 = ws->M11[j];
+        double M12 = ws->M12[i * q + j], det = A1 * A2 - M12 * M12;
         if (!(det > 0) || !isfinite(det))
           return es_err_set(err, ES_EINVAL, fn,
                             "compliance matrix is singular or indefinite at X = (%g, %g): "
