@@ -589,9 +589,33 @@ static es_status write_md(const char *path, const es_params *p, const bench *b, 
   return ES_OK;
 }
 
+/* bench --only cells: the one-thread µs per map cell alone (both maps, best
+ * of 3), for profiling and instruction counts (perf stat) of that loop. */
+static int cells_only(const char *params, const char *prc) {
+  es_err err;
+  es_err_clear(&err);
+  es_params p;
+  static const char *const opts[] = {"input", NULL};
+  static const es_stage st = {"bench", "benchmarks", opts, NULL, NULL, NULL};
+  char *av[] = {"bench", "--params", (char *)params, "-i", (char *)prc, "-q", NULL};
+  int done = 0;
+  double wall = NAN, cpu = NAN;
+  es_limitcycle lc = {0};
+  es_prc z = {0};
+  es_status s = es_init(&err);
+  if (s == ES_OK) s = es_params_parse_cli(&p, &st, 6, av, &done, &err);
+  if (s == ES_OK) s = es_stage_prepare_cycle(&p, &lc, &z, &err);
+  if (s == ES_OK) s = maps_per_cell(&p, &lc, &z, 1, &wall, &cpu, &err);
+  if (s == ES_OK) printf("us_per_map_cell = %.3f\nus_per_map_cell_cpu = %.3f\n", 1e6 * wall, 1e6 * cpu);
+  es_prc_free(&z);
+  es_limitcycle_free(&lc);
+  if (s != ES_OK) fprintf(stderr, "bench: %s\n", err.msg);
+  return s == ES_OK ? 0 : es_err_exit_code(s);
+}
+
 int main(int argc, char **argv) {
   const char *params = NULL, *prc = NULL, *stages = NULL, *scratch = NULL, *out = NULL,
-             *peer = NULL, *peer_cheb = NULL;
+             *peer = NULL, *peer_cheb = NULL, *only = NULL;
   int ncells = 200;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!strcmp(argv[i], "--params")) params = argv[i + 1];
@@ -602,14 +626,17 @@ int main(int argc, char **argv) {
     else if (!strcmp(argv[i], "--peer")) peer = argv[i + 1];
     else if (!strcmp(argv[i], "--peer-cheb")) peer_cheb = argv[i + 1];
     else if (!strcmp(argv[i], "--cells")) ncells = atoi(argv[i + 1]);
+    else if (!strcmp(argv[i], "--only")) only = argv[i + 1];
     else {
       fprintf(stderr, "bench: unknown option '%s'\n", argv[i]);
       return 2;
     }
   }
+  if (only && !strcmp(only, "cells") && params && prc) return cells_only(params, prc);
   if (!params || !prc || !stages || !scratch || !out || ncells < 2 || ncells % 2) {
     fprintf(stderr, "usage: bench --params FILE --prc FILE --stages FILE --scratch DIR --out DIR "
-            "[--peer CMD] [--peer-cheb CMD] [--cells EVEN]\n");
+            "[--peer CMD] [--peer-cheb CMD] [--cells EVEN]\n"
+            "       bench --params FILE --prc FILE --only cells   (µs per map cell, 1 thread)\n");
     return 2;
   }
   es_err err;
