@@ -87,8 +87,15 @@ $(LIB):
 
 $(BUILD)/bin/%.o: src/bin/%.c | $(BUILD)/bin
 	$(CC) $(CPPFLAGS) $(CFLAGS) -MMD -MP -c $< -o $@
-$(BINDIR)/%: $(BUILD)/bin/%.o $(LIB) | $(BINDIR)
-	$(CC) $(LDFLAGS) $< $(LIB) $(LDLIBS) -o $@
+# The stage programs need the core and io layers only; the reporting
+# programs (ledger, figures, trade-off, Zenodo, columns for gnuplot) also
+# the report layer. (An -O0 or sanitizer build of the stages then compiles
+# no reporting code.)
+REPORT_PROGS := claims fig1 h5cols pdfdate tradeoff zcompare
+es_prog_libs = $(if $(filter $(REPORT_PROGS),$(1)),$(LIB),$(LIB_IO) $(LIB_CORE))
+.SECONDEXPANSION:
+$(BINDIR)/%: $(BUILD)/bin/%.o $$(call es_prog_libs,$$*) | $(BINDIR)
+	$(CC) $(LDFLAGS) $< $(call es_prog_libs,$*) $(LDLIBS) -o $@
 
 $(BUILD)/tests/%: tests/%.c $(LIB) tests/es_test.h | $(BUILD)/tests
 	$(CC) $(CPPFLAGS) $(CFLAGS) -Itests -MMD -MP $< $(LIB) $(LDLIBS) -lcmocka -o $@

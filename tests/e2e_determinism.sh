@@ -65,7 +65,7 @@ check "statemap 46 x 91: OMP_NUM_THREADS=1 and 2 are byte-identical" cmp -s "$tm
 # (jobserver, variables) must not leak into it.
 o0=build/O0
 unset MAKEFLAGS MFLAGS MAKELEVEL
-if make -s BUILD=$o0 BINDIR=$o0/programs OPT=-O0 $(printf "$o0/programs/%s " "${stages[@]}") \
+if make -s -j2 BUILD=$o0 BINDIR=$o0/programs OPT=-O0 $(printf "$o0/programs/%s " "${stages[@]}") \
     > "$tmp/o0-build.log" 2>&1; then
   ok "-O0 build in $o0"
 else
