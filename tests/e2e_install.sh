@@ -18,7 +18,7 @@ san=""
 nm "$BUILD/libelastosync-core.a" 2>/dev/null | grep -q ' U __asan_' && san="-fsanitize=address,undefined"
 stages=$(ls src/bin/*.c | sed 's|src/bin/\(.*\)\.c|\1|' | grep -v '^sweep$')  # bin/sweep: make sweep (MPI)
 
-if es_make install DESTDIR="$stage" PREFIX=$prefix > "$tmp/install.log" 2>&1; then ok "make install DESTDIR PREFIX=$prefix"
+if es_make -j2 install DESTDIR="$stage" PREFIX=$prefix > "$tmp/install.log" 2>&1; then ok "make install DESTDIR PREFIX=$prefix"
 else nok "make install: $(tail -5 "$tmp/install.log")"; fi
 root=$stage$prefix
 
