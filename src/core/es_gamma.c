@@ -123,7 +123,10 @@ es_status es_gamma_workspace_alloc(es_gamma_workspace **out, const es_limitcycle
   ws->n = n;
   ws->nm = nm;
   ws->p = p;
-  ws->ns = 4 * n;
+  /* 2n samples: four a period of the highest harmonic n/2 (the zero padding
+   * needs ns >= n + 1); 4n gave the same states and ΔΓ to 2e-16 on the 1°
+   * maps at 35 % more cost a cell */
+  ws->ns = 2 * n;
   ws->Omega0 = 2 * M_PI / lc->T0;
   ws->cycle_has_self = lc->force != NULL;
   size_t qq = (size_t)q * (size_t)q, qm = (size_t)q * (size_t)nm;
