@@ -94,8 +94,4 @@ static es_status run_stage(es_stage_run *run) {
   return ES_OK;
 }
 
-int main(int argc, char **argv) {
-  es_stage_run run;
-  int rc = es_stage_run_begin(&run, &stage, argc, argv);
-  return rc >= 0 ? rc : es_stage_run_end(&run, run_stage(&run));
-}
+int main(int argc, char **argv) { return es_stage_main(&stage, run_stage, argc, argv); }

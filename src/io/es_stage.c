@@ -296,6 +296,12 @@ int es_stage_run_end(es_stage_run *r, es_status s) {
   return s == ES_OK ? 0 : es_cli_fail(r->stage->prog, &r->err);
 }
 
+int es_stage_main(const es_stage *st, es_status (*body)(es_stage_run *), int argc, char **argv) {
+  es_stage_run run;
+  int rc = es_stage_run_begin(&run, st, argc, argv);
+  return rc >= 0 ? rc : es_stage_run_end(&run, body(&run));
+}
+
 void es_stage_run_print_resolution(const es_stage_run *r) {
   es_cli_print_int("n_used", r->p.n);
   es_cli_print_int("cheb_used", r->p.cheb);

@@ -88,6 +88,10 @@ void es_stage_run_announce(const es_stage_run *r, const char *what);
 /* Frees what r holds (an uncommitted output is discarded) and returns the
  * exit code for status s, after printing the error when s != ES_OK. */
 int es_stage_run_end(es_stage_run *r, es_status s);
+/* The whole main() of a stage program: es_stage_run_begin, body (the
+ * stage between parsing and the exit code), es_stage_run_end. Returns the
+ * exit code. */
+int es_stage_main(const es_stage *st, es_status (*body)(es_stage_run *), int argc, char **argv);
 
 /* es_weak_check on the stage's parameters; a warning (or, with refuse = 0,
  * a failure) is printed on stderr unless p->quiet; with refuse != 0 a
