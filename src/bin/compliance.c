@@ -36,13 +36,9 @@ static es_status write_out(es_h5 *h, const double M[4], const double Mi[4], doub
 static es_status run_stage(es_stage_run *run) {
   es_params *p = &run->p;
   es_err *err = &run->err;
-  if (es_params_check_separation(p, p->theta1, p->theta2, p->d, err) != ES_OK) {
-    return es_err_status(err);
-  }
-  es_h5 *h = NULL;
-  if (p->output[0] && es_h5_create(&h, p->output, stage.prog, p, err) != ES_OK)
-    return es_err_status(err);
-  double t0 = es_cli_clock();
+  es_status s = es_params_check_separation(p, p->theta1, p->theta2, p->d, err);
+  if (s == ES_OK) s = es_stage_run_output(run);
+  if (s != ES_OK) return s;
   es_pair g;
   es_params_pair(&g, p);
   /* frozen geometry: the poles do not move, X = 0 inside M */
@@ -51,20 +47,14 @@ static es_status run_stage(es_stage_run *run) {
   double M[4], Mi[4], k = es_params_stiffness(p);
   int far = es_compliance_uses_far(&g);
   es_compliance_matrix(&g, X1, X2, M);
-  es_status s = es_compliance_inverse(M, Mi, err);
-  if (s == ES_OK && h) s = write_out(h, M, Mi, k, X1, X2, far, err);
-  if (s == ES_OK && h) {
-    s = es_h5_commit(h, err);
-    h = NULL;
-  }
-  if (s != ES_OK) {
-    es_h5_discard(h);
-    return es_err_status(err);
-  }
+  s = es_compliance_inverse(M, Mi, err);
+  if (s == ES_OK && run->out) s = write_out(run->out, M, Mi, k, X1, X2, far, err);
+  if (s == ES_OK) s = es_stage_run_commit(run);
+  if (s != ES_OK) return s;
   char what[160];
   snprintf(what, sizeof what, "compliance at d = %g um (d/l = %g), %s geometry, %s path", p->d,
            p->d / p->l, frozen ? "frozen" : "dynamic", far ? "far-field" : "direct");
-  es_cli_announce(p, stage.prog, what, es_cli_clock() - t0);
+  es_stage_run_announce(run, what);
   es_cli_print_double("M11", M[0]);
   es_cli_print_double("M12", M[1]);
   es_cli_print_double("M21", M[2]);

@@ -96,16 +96,12 @@ static es_status write_output(es_h5 *h, const es_params *p, const es_limitcycle 
 static es_status run_stage(es_stage_run *run) {
   es_params *p = &run->p;
   es_err *err = &run->err;
-  double t0 = es_cli_clock();
-  es_selfcycle self;
-  double T0 = 0;
   es_energy_workspace *ew = NULL;
   es_energy_split_workspace *sw = NULL;
   es_energy_split sp;
-  es_h5 *h = NULL;
   es_status s = es_params_check_separation(p, p->theta1, p->theta2, p->d, err);
-  if (s == ES_OK && p->output[0]) s = es_h5_create(&h, p->output, stage.prog, p, err);
-  if (s == ES_OK) s = es_stage_prepare_gamma(p, &self, &run->lc, &run->z, &T0, err);
+  if (s == ES_OK) s = es_stage_run_output(run);
+  if (s == ES_OK) s = es_stage_prepare_gamma(p, &run->self, &run->lc, &run->z, NULL, err);
   es_pair g;
   es_params_pair(&g, p);
   double k = es_params_stiffness(p);
@@ -116,11 +112,8 @@ static es_status run_stage(es_stage_run *run) {
   const es_energy_result *en = ew ? es_energy_workspace_result(ew) : NULL;
   if (s == ES_OK)
     s = es_energy_split_compute(sw, &g, k, p->geometry, p->coupling_scale, en, &sp, err);
-  if (s == ES_OK && h) s = write_output(h, p, &run->lc, &run->z, en, sw, &sp, err);
-  if (s == ES_OK && h) {
-    s = es_h5_commit(h, err);
-    h = NULL;
-  }
+  if (s == ES_OK && run->out) s = write_output(run->out, p, &run->lc, &run->z, en, sw, &sp, err);
+  if (s == ES_OK) s = es_stage_run_commit(run);
   if (s == ES_OK) {
     const es_gamma_result *r = es_energy_split_gamma(sw, 0);
     es_cli_print_double("HX_in_minus_anti", en->in_minus_anti[0]);
@@ -140,9 +133,8 @@ static es_status run_stage(es_stage_run *run) {
     es_cli_print_double("descent_HX", sp.descent[0]);
     es_cli_print_double("descent_HF", sp.descent[1]);
     es_cli_print_text("gradient_flow", flow_name(sp.c));
-    es_cli_announce(p, stage.prog, "elastic energies", es_cli_clock() - t0);
+    es_stage_run_announce(run, "elastic energies");
   }
-  es_h5_discard(h);
   es_energy_workspace_free(ew);
   es_energy_split_free(sw);
   return s;

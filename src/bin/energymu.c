@@ -145,20 +145,19 @@ static es_status one_mu(const es_params *p, double mu, double *row, es_err *err)
 static es_status run_stage(es_stage_run *run) {
   es_params *p = &run->p;
   es_err *err = &run->err;
-  double t0 = es_cli_clock();
-  es_h5 *h = NULL;
   int nmu = p->n_mu;
   double *tab = calloc((size_t)nmu * NCOL, sizeof(double));
   double *col = malloc(sizeof(double) * (size_t)nmu);
   es_status s = tab && col ? ES_OK : es_err_set(err, ES_ENOMEM, stage.prog, "out of memory");
   if (s == ES_OK) s = es_params_check_separation(p, 0.0, 0.0, p->d, err);
-  if (s == ES_OK && p->output[0]) s = es_h5_create(&h, p->output, stage.prog, p, err);
+  if (s == ES_OK) s = es_stage_run_output(run);
   for (int i = 0; s == ES_OK && i < nmu; i++) {
     double mu = nmu == 1 ? p->mu_min
                          : p->mu_min * pow(p->mu_max / p->mu_min, (double)i / (nmu - 1));
     s = one_mu(p, mu, tab + (size_t)i * NCOL, err);
   }
   size_t dims[1] = {(size_t)nmu};
+  es_h5 *h = run->out;
   for (int c = 0; s == ES_OK && h && c < NCOL; c++) {
     for (int i = 0; i < nmu; i++) col[i] = tab[(size_t)i * NCOL + c];
     s = es_h5_write_double(h, col_name[c], col, 1, dims, col_unit[c], err);
@@ -168,10 +167,7 @@ static es_status run_stage(es_stage_run *run) {
   if (s == ES_OK && h)
     s = es_h5_attr_text(h, "/", "geometry",
                         p->geometry == ES_GEOMETRY_FROZEN ? "frozen" : "dynamic", err);
-  if (s == ES_OK && h) {
-    s = es_h5_commit(h, err);
-    h = NULL;
-  }
+  if (s == ES_OK) s = es_stage_run_commit(run);
   if (s == ES_OK) {
     for (int c = 0; c < NCOL; c++) {
       for (int i = 0; i < nmu; i++) col[i] = tab[(size_t)i * NCOL + c];
@@ -180,9 +176,8 @@ static es_status run_stage(es_stage_run *run) {
     char what[96];
     snprintf(what, sizeof what, "%d values of mu, %d x %d maps at d/l = %g", nmu, p->n_theta1,
              p->n_theta2, p->d / p->l);
-    es_cli_announce(p, stage.prog, what, es_cli_clock() - t0);
+    es_stage_run_announce(run, what);
   }
-  es_h5_discard(h);
   free(tab);
   free(col);
   return s;

@@ -61,27 +61,19 @@ static es_status run_stage(es_stage_run *run) {
   es_params *p = &run->p;
   es_err *err = &run->err;
   es_elastic m = {p->sigma, p->nu, p->E};
-  es_h5 *h = NULL;
-  double maxerr = 0, t0 = es_cli_clock();
+  double maxerr = 0;
   if (p->output[0]) {
-    if (es_h5_create(&h, p->output, stage.prog, p, err) != ES_OK)
-      return es_err_status(err);
-    es_status s = write_table(h, &m, p->rtol, p->quad_check, &maxerr, err);
-    if (s == ES_OK) {
-      s = es_h5_commit(h, err);
-      h = NULL;
-    }
-    if (s != ES_OK) {
-      es_h5_discard(h);
-      return es_err_status(err);
-    }
+    es_status s = es_stage_run_output(run);
+    if (s == ES_OK) s = write_table(run->out, &m, p->rtol, p->quad_check, &maxerr, err);
+    if (s == ES_OK) s = es_stage_run_commit(run);
+    if (s != ES_OK) return s;
     char what[160];
     if (p->quad_check)
       snprintf(what, sizeof what, "table of K on %d radii to 100 sigma, max |closed - quadrature| "
                "= %.2g", NTAB, maxerr);
     else
       snprintf(what, sizeof what, "table of K on %d radii to 100 sigma", NTAB);
-    es_cli_announce(p, stage.prog, what, es_cli_clock() - t0);
+    es_stage_run_announce(run, what);
   }
   if (p->have_at || !p->output[0]) { /* without -o: K at --at (default: the origin) */
     double K[3];

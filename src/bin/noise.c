@@ -36,12 +36,10 @@ static const es_stage stage = {
 static es_status run_stage(es_stage_run *run) {
   es_params *p = &run->p;
   es_err *err = &run->err;
-  double t0 = es_cli_clock();
   int langevin = p->method[0] == 'l', free_cell = p->method[0] == 'f';
   es_gamma_workspace *ws = NULL;
   es_noise_stationary st = {0};
   es_noise_langevin_result lr = {0};
-  es_h5 *h = NULL;
   double *Rd = NULL, *dd = NULL;
   es_status s = ES_OK;
   if (isnan(p->noise_D) && isnan(p->beat_cv))
@@ -61,7 +59,7 @@ static es_status run_stage(es_stage_run *run) {
     s = es_params_check_separation(p, p->theta1, p->theta2, p->d_min, err);
     if (s != ES_OK) es_err_context(err, "--d-min");
   }
-  if (s == ES_OK && p->output[0]) s = es_h5_create(&h, p->output, stage.prog, p, err);
+  if (s == ES_OK) s = es_stage_run_output(run);
   if (s == ES_OK) s = es_stage_prepare_cycle(p, &run->lc, &run->z, err);
   es_pair g;
   es_params_pair(&g, p);
@@ -132,6 +130,7 @@ static es_status run_stage(es_stage_run *run) {
   const char *premise = rep.verdict == ES_WEAK_OK ? "ok" : rep.verdict == ES_WEAK_WARN ? "marginal" : "fails";
   double R = langevin ? lr.R : st.R, cosm = langevin ? lr.cos_mean : st.cos_mean;
   double slip = langevin ? lr.slip_rate : st.slip_rate;
+  es_h5 *h = run->out;
   if (s == ES_OK && h) {
     if (st.n) {
       size_t n1[1] = {(size_t)st.n};
@@ -172,11 +171,8 @@ static es_status run_stage(es_stage_run *run) {
     if (s == ES_OK)
       s = es_h5_attr_text(h, "/", "method", langevin ? "langevin" : free_cell ? "free" : "phase", err);
     if (s == ES_OK) s = es_h5_attr_text(h, "/", "weak_coupling", premise, err);
-    if (s == ES_OK) {
-      s = es_h5_commit(h, err);
-      h = NULL;
-    }
   }
+  if (s == ES_OK) s = es_stage_run_commit(run);
   if (s == ES_OK) {
     es_cli_print_double("R", R);
     if (langevin) es_cli_print_double("R_stderr", lr.R_stderr);
@@ -214,9 +210,8 @@ static es_status run_stage(es_stage_run *run) {
       snprintf(what, sizeof what, "Langevin ensemble, %d realisations of %g", p->realisations, p->tmax);
     else
       snprintf(what, sizeof what, "phase model of the noisy pair, %d-point density", st.n);
-    es_cli_announce(p, stage.prog, what, es_cli_clock() - t0);
+    es_stage_run_announce(run, what);
   }
-  es_h5_discard(h);
   free(Rd);
   free(dd);
   es_noise_stationary_free(&st);

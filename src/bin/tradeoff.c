@@ -44,16 +44,12 @@ static es_status run_stage(es_stage_run *run) {
   size_t len = strlen(p->output);
   if (len < 4 || strcmp(p->output + len - 3, ".h5"))
     s = es_err_set(err, ES_EINVAL, stage.prog, "-o/--output: need FILE.h5 (got '%s')", p->output);
-  es_h5 *h = NULL;
-  if (s == ES_OK) s = es_h5_create(&h, p->output, stage.prog, p, err);
+  if (s == ES_OK) s = es_stage_run_output(run);
   es_tradeoff *t = calloc(1, sizeof *t);
   if (s == ES_OK && !t) s = es_err_set(err, ES_ENOMEM, stage.prog, "out of memory");
   if (s == ES_OK) s = es_tradeoff_run(p, !p->quiet, t, err);
-  if (s == ES_OK) s = es_tradeoff_write(h, t, err);
-  if (s == ES_OK) {
-    s = es_h5_commit(h, err);
-    h = NULL;
-  }
+  if (s == ES_OK) s = es_tradeoff_write(run->out, t, err);
+  if (s == ES_OK) s = es_stage_run_commit(run);
   char md[ES_PATH_LEN + 8];
   if (s == ES_OK) s = write_table(p->output, t, md, sizeof md, err);
   if (s == ES_OK) {
@@ -69,7 +65,6 @@ static es_status run_stage(es_stage_run *run) {
     es_cli_print_text("table", md);
     es_cli_announce(p, stage.prog, "trade-off study", t->seconds);
   }
-  es_h5_discard(h);
   free(t);
   return s;
 }
