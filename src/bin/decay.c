@@ -12,9 +12,8 @@
 #include "es_selfcycle.h"
 #include "es_params.h"
 
-static const char *const opts[] = {"input", "n", "cheb", "d-min", "d-max", "n-d",
-                                   "coupling-scale", "far-switch", "rtol", "cycle", "accuracy",
-                                   "strict", NULL};
+static const char *const opts[] = {ES_STAGE_CYCLE_OPTIONS, ES_STAGE_GAMMA_OPTIONS, "d-min",
+                                   "d-max", "n-d", NULL};
 static const char *const ignores[] = {"theta1", "theta2", "d", "d-over-l", "scene", NULL};
 static const es_stage stage = {
     "decay",

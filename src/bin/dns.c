@@ -14,9 +14,8 @@
 #include "es_selfcycle.h"
 #include "es_params.h"
 
-static const char *const opts[] = {"input", "scene", "dphi0", "tmax", "dt", "rtol", "method",
-                                   "coupling-scale", "n", "cheb", "far-switch", "cycle",
-                                   "accuracy", "strict", NULL};
+static const char *const opts[] = {ES_STAGE_CYCLE_OPTIONS, ES_STAGE_GAMMA_OPTIONS, "scene",
+                                   "dphi0", "tmax", "dt", "method", NULL};
 static const es_stage stage = {
     "dns",
     "Direct simulation of two coupled cells with phase read-out and the phase model "

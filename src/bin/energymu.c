@@ -23,8 +23,8 @@
 #include "es_weak.h"
 #include "es_stage.h"
 
-static const char *const opts[] = {"n", "cheb", "n-theta1", "n-theta2", "mu-min", "mu-max",
-                                   "n-mu", "rtol", "far-switch", "coupling-scale", NULL};
+static const char *const opts[] = {"n", "rtol", ES_STAGE_GAMMA_OPTIONS, "n-theta1", "n-theta2",
+                                   "mu-min", "mu-max", "n-mu", NULL};
 static const es_stage stage = {
     "energymu",
     "Energetic (H_X, H_F) against dynamical selection across mu: agreement over the state map "

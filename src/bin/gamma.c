@@ -15,9 +15,8 @@
 #include "es_selfcycle.h"
 #include "es_params.h"
 
-static const char *const opts[] = {"input", "n", "cheb", "scene", "coupling-scale", "method",
-                                   "rtol", "far-switch", "cycle", "model", "tolerance",
-                                   "accuracy", "strict", NULL};
+static const char *const opts[] = {ES_STAGE_CYCLE_OPTIONS, ES_STAGE_GAMMA_OPTIONS, "scene",
+                                   "method", "model", "tolerance", NULL};
 static const es_stage stage = {
     "gamma",
     "Phase-coupling function of two cells (input: bin/prc output; without -i the cycle "

@@ -8,9 +8,8 @@
 #include "es_stage.h"
 #include "es_store.h"
 
-static const char *const opts[] = {"n", "rtol", "accuracy", "strict", NULL};
-static const char *const ignores[] = {"l", "sigma", "E", "nu", "kprime", "d", "d-over-l",
-                                      "theta1", "theta2", "geometry", "scene", NULL};
+static const char *const opts[] = {ES_STAGE_GRID_OPTIONS, NULL};
+static const char *const ignores[] = {ES_STAGE_CYCLE_IGNORES, NULL};
 static const es_stage stage = {
     "limitcycle",
     "limit cycle of x'' - mu (1 - x'^2) x' + x = 0 by Newton shooting on the section x' = 0 "

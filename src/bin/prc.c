@@ -14,9 +14,8 @@
  * integration noise balance near rtol^(1/3) = 1e-4 at rtol 1e-12. */
 #define DIRECT_EPS 1e-4
 
-static const char *const opts[] = {"input", "method", "rtol", "n", "accuracy", "strict", NULL};
-static const char *const ignores[] = {"l", "sigma", "E", "nu", "kprime", "d", "d-over-l",
-                                      "theta1", "theta2", "geometry", "scene", NULL};
+static const char *const opts[] = {"input", "method", ES_STAGE_GRID_OPTIONS, NULL};
+static const char *const ignores[] = {ES_STAGE_CYCLE_IGNORES, NULL};
 static const es_stage stage = {
     "prc",
     "phase sensitivity Z of the cycle read with -i (an output of bin/limitcycle, whose mu and n "

@@ -15,9 +15,8 @@
 #include "es_selfcycle.h"
 #include "es_params.h"
 
-static const char *const opts[] = {"input", "n", "cheb", "n-theta1", "n-theta2",
-                                   "coupling-scale", "far-switch", "rtol", "cycle", "model",
-                                   "tolerance", "accuracy", "strict", NULL};
+static const char *const opts[] = {ES_STAGE_CYCLE_OPTIONS, ES_STAGE_GAMMA_OPTIONS, "n-theta1",
+                                   "n-theta2", "model", "tolerance", NULL};
 static const char *const ignores[] = {"theta1", "theta2", "scene", NULL};
 static const es_stage stage = {
     "statemap",

@@ -16,8 +16,8 @@
 #include "es_stage.h"
 #include "es_sweep.h"
 
-static const char *const opts[] = {"input", "n", "cheb", "rtol", "far-switch", "cycle",
-                                   "coupling-scale", "dt", "tmax", "method", NULL};
+static const char *const opts[] = {"input", "n", "rtol", "cycle", ES_STAGE_GAMMA_OPTIONS, "dt",
+                                   "tmax", "method", NULL};
 static const es_stage stage = {
     "sweep",
     "Gamma (--method phase) or direct simulations (--method dns) over a grid of parameters, on "

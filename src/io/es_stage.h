@@ -16,6 +16,22 @@
 #include "es_statemap.h"
 #include "es_weak.h"
 
+/* Elements of the option lists of an es_stage (es_stage.options, without
+ * the NULL end) for what the shared steps below read:
+ *  - the phase grid and its resolution estimate (es_stage_run_limitcycle,
+ *    es_stage_run_grid_check, es_stage_run_cheb); */
+#define ES_STAGE_GRID_OPTIONS "n", "rtol", "accuracy", "strict"
+/*  - the cycle and Z of es_stage_run_cycle: from -i or computed on that
+ *    grid, bare or self-response (--cycle); */
+#define ES_STAGE_CYCLE_OPTIONS "input", "cycle", ES_STAGE_GRID_OPTIONS
+/*  - the coupling function on them (es_params_gamma_config and the far
+ *    field of es_params_pair). */
+#define ES_STAGE_GAMMA_OPTIONS "cheb", "coupling-scale", "far-switch"
+/* The common keys that the stages of the bare cycle (bin/limitcycle,
+ * bin/prc) do not use (es_stage.ignores): the pair and its substrate. */
+#define ES_STAGE_CYCLE_IGNORES \
+  "l", "sigma", "E", "nu", "kprime", "d", "d-over-l", "theta1", "theta2", "geometry", "scene"
+
 /* The cycle and Z: read from p->input (an output of bin/prc, schema
  * checked) if given, otherwise computed from p->mu, p->n, p->rtol. */
 es_status es_stage_prepare_cycle(const es_params *p, es_limitcycle *lc, es_prc *z, es_err *err);
