@@ -14,6 +14,8 @@
 #include "es_claims.h"
 #include "es_atomic.h"
 
+static const char prog[] = "claims";
+
 static void usage(FILE *f) {
   fprintf(f,
           "usage: claims [--data DIR] [-o FILE.md] [--tex FILE.tex] [--tsv FILE] [--eval EXPR] LEDGER...\n"
@@ -25,12 +27,6 @@ static void usage(FILE *f) {
           "  -q, --quiet     no summary on stderr\n"
           "Without -o, --tex or --eval the table goes to stdout. A 'differs' verdict is a\n"
           "finding, not an error. Exit status: 0 success, 2 bad input, 1 runtime failure.\n");
-}
-
-static int fail(es_err *err) {
-  fprintf(stderr, "claims: error: %s\n", err->msg);
-  int rc = es_err_exit_code(err->status);
-  return rc ? rc : 1;
 }
 
 typedef es_status (*writer_fn)(const es_claims *, FILE *, es_err *);
@@ -60,7 +56,7 @@ int main(int argc, char **argv) {
   int quiet = 0, c;
   es_err err;
   es_err_clear(&err);
-  if (es_cli_guard_stdout("claims", &err) != ES_OK || es_init(&err) != ES_OK) return fail(&err);
+  if (es_cli_setup(prog, &err) != ES_OK) return es_cli_fail(prog, &err);
   opterr = 0;
   while ((c = getopt_long(argc, argv, ":o:qh", lo, NULL)) != -1) {
     switch (c) {
@@ -71,17 +67,12 @@ int main(int argc, char **argv) {
       case 'T': tsv = optarg; break;
       case 'q': quiet = 1; break;
       case 'h': usage(stdout); return 0;
-      case ':':
-        es_err_set(&err, ES_EINVAL, "claims", "option '%s' needs a value", argv[optind - 1]);
-        return fail(&err);
-      default:
-        es_err_set(&err, ES_EINVAL, "claims", "bad option '%s' (see --help)", argv[optind - 1]);
-        return fail(&err);
+      default: return es_cli_refuse_option(prog, c == ':', argv[optind - 1]);
     }
   }
   if (optind >= argc) {
-    es_err_set(&err, ES_EINVAL, "claims", "no ledger given (see --help)");
-    return fail(&err);
+    es_err_set(&err, ES_EINVAL, prog, "no ledger given (see --help)");
+    return es_cli_fail(prog, &err);
   }
   es_claims *cl = NULL;
   es_status s = es_claims_load(&cl, (const char *const *)argv + optind, argc - optind, &err);
@@ -92,7 +83,7 @@ int main(int argc, char **argv) {
     for (size_t i = 0; s == ES_OK && i < n; i++) printf("%.17g\n", v[i]);
     free(v);
     es_claims_free(cl);
-    return s == ES_OK ? 0 : fail(&err);
+    return s == ES_OK ? 0 : es_cli_fail(prog, &err);
   }
   if (s == ES_OK) s = es_claims_evaluate(cl, data, &err);
   if (s == ES_OK && md) s = write_atomic(md, es_claims_write_md, cl, &err);
@@ -108,5 +99,5 @@ int main(int argc, char **argv) {
     fputc('\n', stderr);
   }
   es_claims_free(cl);
-  return s == ES_OK ? 0 : fail(&err);
+  return s == ES_OK ? 0 : es_cli_fail(prog, &err);
 }

@@ -14,6 +14,8 @@
 #include "es_cli.h"
 #include "es_plot.h"
 
+static const char prog[] = "h5cols";
+
 static void usage(FILE *f) {
   fprintf(f,
           "usage: h5cols [--schema PROG] FILE /ds1 [/ds2 ...]\n"
@@ -34,11 +36,6 @@ static void usage(FILE *f) {
           "Exit status: 0 success, 2 bad input, 1 runtime failure.\n");
 }
 
-static int fail(es_err *err) {
-  fprintf(stderr, "h5cols: error: %s\n", err->msg);
-  return es_err_exit_code(err->status) ? es_err_exit_code(err->status) : 1;
-}
-
 int main(int argc, char **argv) {
   static const struct option lo[] = {
       {"schema", required_argument, 0, 's'}, {"grid", no_argument, 0, 'g'},
@@ -51,7 +48,7 @@ int main(int argc, char **argv) {
   double dg_max = 0, decades = 2;
   es_err err;
   es_err_clear(&err);
-  if (es_cli_guard_stdout("h5cols", &err) != ES_OK) return fail(&err);
+  if (es_cli_guard_stdout(prog, &err) != ES_OK) return es_cli_fail(prog, &err);
   opterr = 0;
   while ((c = getopt_long(argc, argv, ":ho:", lo, NULL)) != -1) {
     char *end = NULL;
@@ -64,26 +61,24 @@ int main(int argc, char **argv) {
       case 'm': dg_max = strtod(optarg, &end); break;
       case 'd': decades = strtod(optarg, &end); break;
       case 'h': usage(stdout); return 0;
-      default:
-        es_err_set(&err, ES_EINVAL, "h5cols", "bad option '%s' (see --help)", argv[optind - 1]);
-        return fail(&err);
+      default: return es_cli_refuse_option(prog, 0, argv[optind - 1]);
     }
     if (end && (*end || end == optarg)) {
-      es_err_set(&err, ES_EINVAL, "h5cols", "--%s: '%s' is not a number",
+      es_err_set(&err, ES_EINVAL, prog, "--%s: '%s' is not a number",
                  c == 'm' ? "dgamma-max" : "decades", optarg);
-      return fail(&err);
+      return es_cli_fail(prog, &err);
     }
   }
   int npos = argc - optind, want = grid ? 4 : attr || rgb ? 1 : -1;
   if (grid + (attr != NULL) + rgb > 1 || npos < 1 || (want > 0 && npos != want && !grid) ||
       (grid && npos < want) || (want < 0 && npos < 2)) {
-    es_err_set(&err, ES_EINVAL, "h5cols",
+    es_err_set(&err, ES_EINVAL, prog,
                "wrong arguments: need %s (see --help)",
                grid ? "FILE /x /y /z [/z2 ...]" : attr || rgb ? "exactly one FILE"
                                                     : "FILE and at least one dataset");
     if (grid + (attr != NULL) + rgb > 1)
-      es_err_set(&err, ES_EINVAL, "h5cols", "--grid, --attr and --statemap-rgb exclude each other");
-    return fail(&err);
+      es_err_set(&err, ES_EINVAL, prog, "--grid, --attr and --statemap-rgb exclude each other");
+    return es_cli_fail(prog, &err);
   }
   const char *file = argv[optind];
   es_h5 *h = NULL;
@@ -103,5 +98,5 @@ int main(int argc, char **argv) {
   if (outpath && s == ES_OK) s = es_atomic_commit(&out, &err);
   if (outpath) es_atomic_abort(&out);
   es_h5_close(h);
-  return s == ES_OK ? 0 : fail(&err);
+  return s == ES_OK ? 0 : es_cli_fail(prog, &err);
 }

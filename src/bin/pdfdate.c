@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "es_cli.h"
 #include "es_plot.h"
 
 int main(int argc, char **argv) {
@@ -19,16 +20,11 @@ int main(int argc, char **argv) {
   es_err err;
   es_err_clear(&err);
   char iso[32], pdf[32];
-  if (es_init(&err) != ES_OK || es_plot_source_date(iso, pdf, &err) != ES_OK) {
-    fprintf(stderr, "pdfdate: error: %s\n", err.msg);
-    return es_err_exit_code(err.status);
-  }
+  if (es_init(&err) != ES_OK || es_plot_source_date(iso, pdf, &err) != ES_OK)
+    return es_cli_fail("pdfdate", &err);
   for (int i = 1; i < argc; i++) {
     int n;
-    if (es_plot_pdf_set_date(argv[i], pdf, &n, &err) != ES_OK) {
-      fprintf(stderr, "pdfdate: error: %s\n", err.msg);
-      return es_err_exit_code(err.status);
-    }
+    if (es_plot_pdf_set_date(argv[i], pdf, &n, &err) != ES_OK) return es_cli_fail("pdfdate", &err);
   }
   return 0;
 }

@@ -20,6 +20,8 @@
 #include "es_import.h"
 #include "es_atomic.h"
 
+static const char prog[] = "zcompare";
+
 static void usage(FILE *f) {
   fprintf(f,
           "usage: zcompare --record DIR [--data DIR] [-o REPORT.md] [--overlay DIR] MANIFEST\n"
@@ -31,12 +33,6 @@ static void usage(FILE *f) {
           "  -o FILE        a Markdown report besides the lines on stdout\n"
           "  --overlay DIR  record values as text columns for the overlay figures\n"
           "Exit status: 0 success (differences are findings), 2 bad input, 1 unreadable record.\n");
-}
-
-static int fail(es_err *err) {
-  fprintf(stderr, "zcompare: error: %s\n", err->msg);
-  int rc = es_err_exit_code(err->status);
-  return rc ? rc : 1;
 }
 
 static int is_dir(const char *p) {
@@ -55,7 +51,7 @@ int main(int argc, char **argv) {
   const char *rec_dir = NULL, *data = "data", *md = NULL, *ov = NULL;
   es_err err;
   es_err_clear(&err);
-  if (es_cli_guard_stdout("zcompare", &err) != ES_OK || es_init(&err) != ES_OK) return fail(&err);
+  if (es_cli_setup(prog, &err) != ES_OK) return es_cli_fail(prog, &err);
   int c;
   opterr = 0;
   while ((c = getopt_long(argc, argv, ":o:h", lo, NULL)) != -1) {
@@ -65,32 +61,27 @@ int main(int argc, char **argv) {
       case 'o': md = optarg; break;
       case 'v': ov = optarg; break;
       case 'h': usage(stdout); return 0;
-      case ':':
-        es_err_set(&err, ES_EINVAL, "zcompare", "option '%s' needs a value", argv[optind - 1]);
-        return fail(&err);
-      default:
-        es_err_set(&err, ES_EINVAL, "zcompare", "bad option '%s' (see --help)", argv[optind - 1]);
-        return fail(&err);
+      default: return es_cli_refuse_option(prog, c == ':', argv[optind - 1]);
     }
   }
   if (optind != argc - 1) {
-    es_err_set(&err, ES_EINVAL, "zcompare", "need exactly one MANIFEST (see --help)");
-    return fail(&err);
+    es_err_set(&err, ES_EINVAL, prog, "need exactly one MANIFEST (see --help)");
+    return es_cli_fail(prog, &err);
   }
   es_zentry *e = NULL;
   int ne = 0;
-  if (es_import_manifest(argv[optind], &e, &ne, &err) != ES_OK) return fail(&err);
+  if (es_import_manifest(argv[optind], &e, &ne, &err) != ES_OK) return es_cli_fail(prog, &err);
   if (ov && !is_dir(ov)) {
     free(e);
-    es_err_set(&err, ES_EINVAL, "zcompare", "--overlay: '%s' is not a directory", ov);
-    return fail(&err);
+    es_err_set(&err, ES_EINVAL, prog, "--overlay: '%s' is not a directory", ov);
+    return es_cli_fail(prog, &err);
   }
   FILE *rep = NULL;
   es_atomic out;
   if (md) {
     if (es_atomic_begin_stream(&out, md, "-o", NULL, &rep, &err) != ES_OK) {
       free(e);
-      return fail(&err);
+      return es_cli_fail(prog, &err);
     }
     fprintf(rep, "# Comparison with the record\n\nManifest `%s`, record `%s`, ours `%s/`.\n\n",
             argv[optind], rec_dir ? rec_dir : "(none)", data);
@@ -104,5 +95,5 @@ int main(int argc, char **argv) {
     es_atomic_abort(&out);
   }
   free(e);
-  return s != ES_OK ? fail(&err) : rc;
+  return s != ES_OK ? es_cli_fail(prog, &err) : rc;
 }

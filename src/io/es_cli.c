@@ -44,11 +44,15 @@ es_status es_cli_guard_stdout(const char *prog, es_err *err) {
   return ES_OK;
 }
 
+es_status es_cli_setup(const char *prog, es_err *err) {
+  es_status s = es_cli_guard_stdout(prog, err);
+  return s == ES_OK ? es_init(err) : s;
+}
+
 int es_cli_start(es_params *p, const es_stage *st, int argc, char **argv) {
   es_err err;
   es_err_clear(&err);
-  if (es_cli_guard_stdout(st->prog, &err) != ES_OK || es_init(&err) != ES_OK)
-    return es_cli_fail(st->prog, &err);
+  if (es_cli_setup(st->prog, &err) != ES_OK) return es_cli_fail(st->prog, &err);
   int done = 0;
   if (es_params_parse_cli(p, st, argc, argv, &done, &err) != ES_OK)
     return es_cli_fail(st->prog, &err);
@@ -68,6 +72,14 @@ int es_cli_fail(const char *prog, const es_err *err) {
     fprintf(stderr, "%s: trace: %s\n", prog, err->trace);
   int code = es_err_exit_code(err->status);
   return code ? code : 1;
+}
+
+int es_cli_refuse_option(const char *prog, int missing_value, const char *arg) {
+  es_err err;
+  es_err_clear(&err);
+  if (missing_value) es_err_set(&err, ES_EINVAL, prog, "option '%s' needs a value", arg);
+  else es_err_set(&err, ES_EINVAL, prog, "bad option '%s' (see --help)", arg);
+  return es_cli_fail(prog, &err);
 }
 
 void es_cli_print_double(const char *key, double value) { printf("%s = %.17g\n", key, value); }

@@ -6,7 +6,9 @@
 #include "es_error.h"
 #include "es_params.h"
 
-/* es_init + es_params_parse_cli. Returns -1 to continue, otherwise the exit
+/* The start of every program: es_cli_guard_stdout, then es_init. */
+es_status es_cli_setup(const char *prog, es_err *err);
+/* es_cli_setup + es_params_parse_cli. Returns -1 to continue, otherwise the exit
  * code main should return (0 after --help/--version, 2 on bad input). */
 int es_cli_start(es_params *p, const es_stage *st, int argc, char **argv);
 /* es_cli_start with the stage's error record cleared for what follows. */
@@ -15,8 +17,13 @@ int es_cli_begin(es_params *p, es_err *err, const es_stage *st, int argc, char *
  * failed write or flush of stdout into "prog: error: ..." and exit status 1.
  * es_cli_start calls it; programs with their own main may too. */
 es_status es_cli_guard_stdout(const char *prog, es_err *err);
-/* Prints "prog: message" on stderr and returns the exit code for err. */
+/* Prints "prog: error: message" on stderr and returns the exit code for err. */
 int es_cli_fail(const char *prog, const es_err *err);
+/* For the programs with their own getopt_long loop (opterr = 0): the exit
+ * code (2) after "prog: error: option 'ARG' needs a value" (missing_value
+ * != 0) or "prog: error: bad option 'ARG' (see --help)" on stderr, where
+ * ARG is the option getopt_long refused (argv[optind - 1]). */
+int es_cli_refuse_option(const char *prog, int missing_value, const char *arg);
 void es_cli_print_double(const char *key, double value);
 void es_cli_print_int(const char *key, long value);
 void es_cli_print_text(const char *key, const char *text);
