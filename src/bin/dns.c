@@ -25,24 +25,25 @@ static const es_stage stage = {
 /* The methods of --method, in the order of stage.methods. */
 enum { METHOD_RK4, METHOD_ADAPTIVE };
 
+/* A value of the summary under its name: a root attribute of the output
+ * (TO_FILE), a result line on stdout (TO_STDOUT) or both. */
+enum { TO_FILE = 1, TO_STDOUT = 2, TO_BOTH = 3 };
+typedef struct {
+  const char *name;
+  double value;
+  int to;
+} summary_value;
+
 static es_status write_output(es_h5 *h, const es_dns_result *r, const double *pt,
-                              const double *pd, size_t np, const es_dns_summary *m,
+                              const double *pd, size_t np, const summary_value *sv, size_t nsv,
                               es_err *err) {
   size_t nb[1] = {r->nbeats}, npm[1] = {np};
   es_status s = es_h5_write_double(h, "/t", r->t, 1, nb, "1/omega", err);
   if (s == ES_OK) s = es_h5_write_double(h, "/dphi", r->dphi, 1, nb, "rad", err);
   if (s == ES_OK) s = es_h5_write_double(h, "/phase_model_t", pt, 1, npm, "1/omega", err);
   if (s == ES_OK) s = es_h5_write_double(h, "/phase_model_dphi", pd, 1, npm, "rad", err);
-  const struct { const char *name; double value; } attr[] = {
-      {"T_over_T0", m->T_over_T0},
-      {"final_dphi", m->final_dphi},
-      {"sync_time", m->sync_time},
-      {"phase_model_sync_time", m->phase_model_sync_time},
-      {"T_over_T0_phase_model", m->T_over_T0_phase_model},
-      {"steps", m->steps},
-      {"T_over_T0_self_exact", m->T_over_T0_self_exact}};
-  for (size_t i = 0; s == ES_OK && i < sizeof attr / sizeof attr[0]; i++)
-    s = es_h5_attr_double(h, "/", attr[i].name, attr[i].value, err);
+  for (size_t i = 0; s == ES_OK && i < nsv; i++)
+    if (sv[i].to & TO_FILE) s = es_h5_attr_double(h, "/", sv[i].name, sv[i].value, err);
   return s;
 }
 
@@ -89,18 +90,23 @@ static es_status run_stage(es_stage_run *run) {
   double om_exact = 0;
   if (s == ES_OK)
     s = es_selfcycle_exact_frequency(&g, k, p->geometry, lc->mu, lc->n, p->rtol, &om_exact, err);
-  es_dns_summary m;
+  es_dns_summary m = {0};
   if (s == ES_OK) es_dns_summarize(&r, gr, pt, pd, np, run->T0_bare, om_exact, &m);
-  if (s == ES_OK && run->out) s = write_output(run->out, &r, pt, pd, np, &m, err);
+  const summary_value sv[] = {
+      {"T_over_T0", m.T_over_T0, TO_BOTH},
+      {"final_dphi", m.final_dphi, TO_BOTH},
+      {"sync_time", m.sync_time, TO_BOTH},
+      {"phase_model_sync_time", m.phase_model_sync_time, TO_BOTH},
+      {"phase_model_final_dphi", m.phase_model_final_dphi, TO_STDOUT},
+      {"T_over_T0_phase_model", m.T_over_T0_phase_model, TO_BOTH},
+      {"steps", m.steps, TO_FILE},
+      {"T_over_T0_self_exact", m.T_over_T0_self_exact, TO_BOTH}};
+  size_t nsv = sizeof sv / sizeof sv[0];
+  if (s == ES_OK && run->out) s = write_output(run->out, &r, pt, pd, np, sv, nsv, err);
   if (s == ES_OK) s = es_stage_run_commit(run);
   if (s == ES_OK) {
-    es_cli_print_double("T_over_T0", m.T_over_T0);
-    es_cli_print_double("final_dphi", m.final_dphi);
-    es_cli_print_double("sync_time", m.sync_time);
-    es_cli_print_double("phase_model_sync_time", m.phase_model_sync_time);
-    es_cli_print_double("phase_model_final_dphi", m.phase_model_final_dphi);
-    es_cli_print_double("T_over_T0_phase_model", m.T_over_T0_phase_model);
-    es_cli_print_double("T_over_T0_self_exact", m.T_over_T0_self_exact);
+    for (size_t i = 0; i < nsv; i++)
+      if (sv[i].to & TO_STDOUT) es_cli_print_double(sv[i].name, sv[i].value);
     es_cli_print_int("beats", (long)r.nbeats);
     es_stage_run_print_resolution(run);
     char what[128];
