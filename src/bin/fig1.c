@@ -8,6 +8,7 @@
 
 #include "es_cli.h"
 #include "es_plot.h"
+#include "es_stage.h"
 
 static const char *const opts[] = {NULL};
 static const char *const ignores[] = {"mu", "E", "nu", "kprime", "geometry", NULL};
@@ -22,28 +23,30 @@ static int ends_with(const char *s, const char *tail) {
   return n > m && !strcmp(s + n - m, tail);
 }
 
+/* The stage between parsing and the exit code. */
+static es_status run_stage(es_stage_run *run) {
+  const es_params *p = &run->p;
+  es_err *err = &run->err;
+  int pdf = ends_with(p->output, ".pdf"), png = ends_with(p->output, ".png");
+  es_status s = ES_OK;
+  if (!pdf && !png)
+    s = es_err_set(err, ES_EINVAL, stage.prog, "-o/--output: '%s' must end in .pdf or .png",
+                   p->output);
+  if (s == ES_OK) s = es_params_check_separation(p, p->theta1, p->theta2, p->d, err);
+  es_plot_geometry g = {p->l, p->sigma, p->d, p->theta1, p->theta2};
+  if (s == ES_OK)
+    s = es_plot_fig1(&g, pdf ? p->output : NULL, png ? p->output : NULL, 200.0, err);
+  if (s != ES_OK) return s;
+  char what[ES_PATH_LEN + 32];
+  snprintf(what, sizeof what, "geometry schematic %s", p->output);
+  es_stage_run_announce(run, what);
+  return ES_OK;
+}
+
 int main(int argc, char **argv) {
   /* cairo stamps the PDF in local time, whose zone field ("Z" or
    * "+09'00") changes the file's length; in UTC it is always "Z". */
   setenv("TZ", "UTC", 1);
   tzset();
-  es_params p;
-  es_err err;
-  int rc = es_cli_begin(&p, &err, &stage, argc, argv);
-  if (rc >= 0) return rc;
-  double t0 = es_cli_clock();
-  int pdf = ends_with(p.output, ".pdf"), png = ends_with(p.output, ".png");
-  es_status s = ES_OK;
-  if (!pdf && !png)
-    s = es_err_set(&err, ES_EINVAL, stage.prog, "-o/--output: '%s' must end in .pdf or .png",
-                   p.output);
-  if (s == ES_OK) s = es_params_check_separation(&p, p.theta1, p.theta2, p.d, &err);
-  es_plot_geometry g = {p.l, p.sigma, p.d, p.theta1, p.theta2};
-  if (s == ES_OK)
-    s = es_plot_fig1(&g, pdf ? p.output : NULL, png ? p.output : NULL, 200.0, &err);
-  if (s != ES_OK) return es_cli_fail(stage.prog, &err);
-  char what[ES_PATH_LEN + 32];
-  snprintf(what, sizeof what, "geometry schematic %s", p.output);
-  es_cli_announce(&p, stage.prog, what, es_cli_clock() - t0);
-  return 0;
+  return es_stage_main(&stage, run_stage, argc, argv);
 }

@@ -59,11 +59,6 @@ int es_cli_start(es_params *p, const es_stage *st, int argc, char **argv) {
   return done ? 0 : -1;
 }
 
-int es_cli_begin(es_params *p, es_err *err, const es_stage *st, int argc, char **argv) {
-  es_err_clear(err);
-  return es_cli_start(p, st, argc, argv);
-}
-
 int es_cli_fail(const char *prog, const es_err *err) {
   fprintf(stderr, "%s: error: %s\n", prog, err->msg);
   /* the chain of functions, for bug reports (ES_DEBUG=1 in the environment) */

@@ -11,8 +11,6 @@ es_status es_cli_setup(const char *prog, es_err *err);
 /* es_cli_setup + es_params_parse_cli. Returns -1 to continue, otherwise the exit
  * code main should return (0 after --help/--version, 2 on bad input). */
 int es_cli_start(es_params *p, const es_stage *st, int argc, char **argv);
-/* es_cli_start with the stage's error record cleared for what follows. */
-int es_cli_begin(es_params *p, es_err *err, const es_stage *st, int argc, char **argv);
 /* Refuses a closed stdout and registers an exit-time check that turns a
  * failed write or flush of stdout into "prog: error: ..." and exit status 1.
  * es_cli_start calls it; programs with their own main may too. */
