@@ -15,9 +15,8 @@
 #include "es_selfcycle.h"
 #include "es_params.h"
 
-static const char *const opts[] = {"input", "n", "cheb", "n-theta1", "n-theta2",
-                                   "coupling-scale", "far-switch", "rtol", "cycle", "model",
-                                   "tolerance", "accuracy", "strict", NULL};
+static const char *const opts[] = {ES_STAGE_CYCLE_OPTIONS, ES_STAGE_GAMMA_OPTIONS, "n-theta1",
+                                   "n-theta2", "model", "tolerance", NULL};
 static const char *const ignores[] = {"theta1", "theta2", "scene", NULL};
 static const es_stage stage = {
     "statemap",
@@ -142,8 +141,4 @@ static es_status run_stage(es_stage_run *run) {
   return s;
 }
 
-int main(int argc, char **argv) {
-  es_stage_run run;
-  int rc = es_stage_run_begin(&run, &stage, argc, argv);
-  return rc >= 0 ? rc : es_stage_run_end(&run, run_stage(&run));
-}
+int main(int argc, char **argv) { return es_stage_main(&stage, run_stage, argc, argv); }

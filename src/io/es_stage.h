@@ -16,6 +16,22 @@
 #include "es_statemap.h"
 #include "es_weak.h"
 
+/* Elements of the option lists of an es_stage (es_stage.options, without
+ * the NULL end) for what the shared steps below read:
+ *  - the phase grid and its resolution estimate (es_stage_run_limitcycle,
+ *    es_stage_run_grid_check, es_stage_run_cheb); */
+#define ES_STAGE_GRID_OPTIONS "n", "rtol", "accuracy", "strict"
+/*  - the cycle and Z of es_stage_run_cycle: from -i or computed on that
+ *    grid, bare or self-response (--cycle); */
+#define ES_STAGE_CYCLE_OPTIONS "input", "cycle", ES_STAGE_GRID_OPTIONS
+/*  - the coupling function on them (es_params_gamma_config and the far
+ *    field of es_params_pair). */
+#define ES_STAGE_GAMMA_OPTIONS "cheb", "coupling-scale", "far-switch"
+/* The common keys that the stages of the bare cycle (bin/limitcycle,
+ * bin/prc) do not use (es_stage.ignores): the pair and its substrate. */
+#define ES_STAGE_CYCLE_IGNORES \
+  "l", "sigma", "E", "nu", "kprime", "d", "d-over-l", "theta1", "theta2", "geometry", "scene"
+
 /* The cycle and Z: read from p->input (an output of bin/prc, schema
  * checked) if given, otherwise computed from p->mu, p->n, p->rtol. */
 es_status es_stage_prepare_cycle(const es_params *p, es_limitcycle *lc, es_prc *z, es_err *err);
@@ -88,6 +104,10 @@ void es_stage_run_announce(const es_stage_run *r, const char *what);
 /* Frees what r holds (an uncommitted output is discarded) and returns the
  * exit code for status s, after printing the error when s != ES_OK. */
 int es_stage_run_end(es_stage_run *r, es_status s);
+/* The whole main() of a stage program: es_stage_run_begin, body (the
+ * stage between parsing and the exit code), es_stage_run_end. Returns the
+ * exit code. */
+int es_stage_main(const es_stage *st, es_status (*body)(es_stage_run *), int argc, char **argv);
 
 /* es_weak_check on the stage's parameters; a warning (or, with refuse = 0,
  * a failure) is printed on stderr unless p->quiet; with refuse != 0 a
