@@ -8,23 +8,13 @@
 set -u
 cd "$(dirname "$0")/.."
 root=$(pwd)
-BUILD=${BUILD:-build}
-BIN=${BINDIR:-bin}
-# The sanitizer build (make check-asan) has no MPI program: mpicc links the
-# plain runtime, and MPI's own allocations are not ours to audit.
-if nm "$BUILD/libelastosync-core.a" 2>/dev/null | grep -q ' U __asan_'; then
-  echo "ok - # SKIP sweep under the sanitizer build (make check-asan): not built with MPI there"
-  exit 0
-fi
-ok() { echo "ok - $*"; }
-nok() { echo "not ok - $*"; }
+. tests/lib_sweep.sh
 skip() { echo "ok - # SKIP Slurm: $*"; exit 0; }
 for c in munged slurmctld slurmd sbatch sinfo mpicc mpirun; do
   command -v "$c" > /dev/null || skip "$c is not installed (Debian: slurm-wlm munge openmpi-bin)"
 done
 [ "$(id -u)" -eq 0 ] || skip "starting the daemons needs root"
-MAKEFLAGS= make -s --no-print-directory BUILD="$BUILD" BINDIR="$BIN" sweep > /dev/null 2>&1 || {
-  nok "make sweep failed"; exit 1; }
+make_sweep
 tmp=$(mktemp -d /tmp/es-slurm.XXXXXX)
 chmod 755 "$tmp"
 cleanup() {

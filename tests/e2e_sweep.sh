@@ -6,24 +6,13 @@
 # Skipped (with a message) where MPI is not installed.
 set -u
 cd "$(dirname "$0")/.."
-BUILD=${BUILD:-build}
-BIN=${BINDIR:-bin}
-# The sanitizer build (make check-asan) has no MPI program: mpicc links the
-# plain runtime, and MPI's own allocations are not ours to audit.
-if nm "$BUILD/libelastosync-core.a" 2>/dev/null | grep -q ' U __asan_'; then
-  echo "ok - # SKIP sweep under the sanitizer build (make check-asan): not built with MPI there"
-  exit 0
-fi
-ok() { echo "ok - $*"; }
-nok() { echo "not ok - $*"; }
+. tests/lib_sweep.sh
 check() { local what=$1; shift; if "$@"; then ok "$what"; else nok "$what"; fi; }
 if ! command -v mpicc > /dev/null || ! command -v mpirun > /dev/null; then
   ok "# SKIP sweep: Open MPI is not installed (make sweep installs it as root)"
   exit 0
 fi
-if ! MAKEFLAGS= make -s --no-print-directory BUILD="$BUILD" BINDIR="$BIN" sweep > /dev/null 2>&1; then
-  nok "make sweep failed"; exit 1
-fi
+make_sweep
 tmp=$(mktemp -d)
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done; rm -rf "$tmp"; }
