@@ -20,10 +20,11 @@ conf_args() { sed -e 's/[[:space:]]*#.*//' -e '/^[[:space:]]*$/d' \
 # ---- the peers' Debian packages (Debian's own python3: pyenv shims lack them)
 PY=/usr/bin/python3
 [ -x "$PY" ] || PY=$(command -v python3 || echo python3)
-# both peers on one core: no BLAS/OpenMP threads behind numpy's back
+# both peers on one core: no BLAS/OpenMP threads behind numpy's back; -B: no
+# __pycache__ left in the tree for their shared module tests/bench/peer_common.py
 ONE="env OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1"
-PEER="$ONE $PY tests/bench/statemap_peer.py"
-PEER_CHEB="$ONE $PY tests/bench/statemap_peer_cheb.py"
+PEER="$ONE $PY -B tests/bench/statemap_peer.py"
+PEER_CHEB="$ONE $PY -B tests/bench/statemap_peer_cheb.py"
 if ! "$PY" -c 'import numpy, scipy, h5py' 2>/dev/null; then
   src/deps.sh --for "make bench" python3-numpy python3-scipy python3-h5py || PEER=""
   if [ -n "$PEER" ] && ! "$PY" -c 'import numpy, scipy, h5py' 2>/dev/null; then

@@ -25,24 +25,10 @@ CELLS.txt: one "theta1 theta2 d" per line. OUT.txt: a "# seconds S" line
 import sys
 import time
 
-import h5py
 import numpy as np
-from scipy import optimize, special
+from scipy import optimize
 
-
-def kernel_ab(x, y, a, b, sigma, nu, E):
-    """a.K(x, y).b of the Gaussian-smoothed surface Green tensor."""
-    s4 = 4.0 * sigma * sigma
-    X = (x * x + y * y) / s4
-    i0 = special.i0e(X)
-    i1 = special.i1e(X)
-    # i1e(X)/X -> 1/2 at X = 0
-    j = np.divide(i1, X, out=np.full_like(X, 0.5), where=X > 0)
-    C = (1.0 + nu) / (np.sqrt(2.0 * np.pi) * E * sigma)
-    ab = a[0] * b[0] + a[1] * b[1]
-    ar = a[0] * x + a[1] * y
-    br = b[0] * x + b[1] * y
-    return C * (((1.0 - 0.5 * nu) * i0 - 0.5 * nu * i1) * ab + nu * j / s4 * ar * br)
+from peer_common import kernel_ab, read_inputs, write_results
 
 
 def self_compliance(L, e, sigma, nu, E):
@@ -165,23 +151,14 @@ def gamma_cell(theta1, theta2, d, X0, Zy, p):
 
 
 def main(argv):
-    if len(argv) != 9:
-        sys.stderr.write(__doc__)
+    inputs = read_inputs(argv, __doc__)
+    if inputs is None:
         return 2
-    prc, cells, out = argv[1:4]
-    l, sigma, E, nu, kprime = (float(v) for v in argv[4:9])
-    k = 2.0 * np.pi * sigma * sigma * kprime
-    with h5py.File(prc, "r") as f:
-        X0 = np.array(f["/x"], dtype=float)
-        Zy = np.array(f["/Zy"], dtype=float)
-    conf = np.loadtxt(cells, ndmin=2)
+    out, p, X0, Zy, conf, _ = inputs
     t0 = time.perf_counter()
-    res = [gamma_cell(t1, t2, d, X0, Zy, (l, sigma, E, nu, k)) for t1, t2, d in conf]
+    res = [gamma_cell(t1, t2, d, X0, Zy, p) for t1, t2, d in conf]
     seconds = time.perf_counter() - t0
-    with open(out, "w") as f:
-        f.write("# seconds %.9g\n" % seconds)
-        for dG, star, state in res:
-            f.write("%.17g %.17g %d\n" % (dG, star, state))
+    write_results(out, "seconds %.9g" % seconds, res)
     return 0
 
 

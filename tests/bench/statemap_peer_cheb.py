@@ -23,25 +23,11 @@ Run it on one core: OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1.
 import sys
 import time
 
-import h5py
 import numpy as np
-from scipy import special
+
+from peer_common import kernel_ab, read_inputs, write_results
 
 CHUNK = 2048
-
-
-def kernel_ab(x, y, a, b, sigma, nu, E):
-    """a.K(x, y).b for arrays of points and of unit vectors a, b (last axis 2)."""
-    s4 = 4.0 * sigma * sigma
-    X = (x * x + y * y) / s4
-    i0 = special.i0e(X)
-    i1 = special.i1e(X)
-    j = np.divide(i1, X, out=np.full_like(X, 0.5), where=X > 0)
-    C = (1.0 + nu) / (np.sqrt(2.0 * np.pi) * E * sigma)
-    ab = a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]
-    ar = a[..., 0] * x + a[..., 1] * y
-    br = b[..., 0] * x + b[..., 1] * y
-    return C * (((1.0 - 0.5 * nu) * i0 - 0.5 * nu * i1) * ab + nu * j / s4 * ar * br)
 
 
 class Method:
@@ -209,27 +195,17 @@ class Method:
 
 
 def main(argv):
-    if len(argv) != 11:
-        sys.stderr.write(__doc__)
+    inputs = read_inputs(argv, __doc__, extra=2)
+    if inputs is None:
         return 2
-    prc, cells, out = argv[1:4]
-    l, sigma, E, nu, kprime = (float(v) for v in argv[4:9])
-    cheb, xmax = int(argv[9]), float(argv[10])
-    k = 2.0 * np.pi * sigma * sigma * kprime
-    with h5py.File(prc, "r") as f:
-        X0 = np.array(f["/x"], dtype=float)
-        Zy = np.array(f["/Zy"], dtype=float)
-    conf = np.loadtxt(cells, ndmin=2)
+    out, (l, sigma, E, nu, k), X0, Zy, conf, (cheb, xmax) = inputs
     t0, c0 = time.perf_counter(), time.process_time()
-    meth = Method(X0, Zy, xmax, cheb, l, sigma, E, nu, k)
+    meth = Method(X0, Zy, float(xmax), int(cheb), l, sigma, E, nu, k)
     res = [meth.analyse(*meth.coefficients(*conf[s:s + CHUNK].T))
            for s in range(0, len(conf), CHUNK)]
     seconds, cpu = time.perf_counter() - t0, time.process_time() - c0
     dG, star, state = (np.concatenate(v) for v in zip(*res))
-    with open(out, "w") as f:
-        f.write("# seconds %.9g cpu %.9g\n" % (seconds, cpu))
-        for row in zip(dG, star, state):
-            f.write("%.17g %.17g %d\n" % row)
+    write_results(out, "seconds %.9g cpu %.9g" % (seconds, cpu), zip(dG, star, state))
     return 0
 
 
