@@ -7,16 +7,9 @@
 # that data is not there: this test never runs the pipeline).
 set -u
 cd "$(dirname "$0")/.."
-tmp=$(mktemp -d)
-trap '[ -n "${KEEP:-}" ] || rm -rf "$tmp"' EXIT
-n=0
-ok() { n=$((n + 1)); echo "ok $n - $*"; }
-nok() { n=$((n + 1)); echo "not ok $n - $*"; }
-check() { if eval "$1"; then ok "$2"; else nok "$2"; fi; }
+. tests/lib_e2e.sh
 C=bin/claims
-for b in claims limitcycle prc gamma statemap h5cols; do
-  [ -x bin/$b ] || { echo "not ok - bin/$b missing"; exit 1; }
-done
+need bin/claims bin/limitcycle bin/prc bin/gamma bin/statemap bin/h5cols
 
 # ---- small data: a 16-point cycle, one scene, a 3 x 4 state map ------------------
 d=$tmp/data

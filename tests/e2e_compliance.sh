@@ -7,10 +7,9 @@ set -u
 cd "$(dirname "$0")/.."
 BIN=bin/compliance
 . tests/lib_e2e.sh
-check() { if eval "$1"; then ok "$2"; else nok "$2"; fi; }
 num='^-?[0-9.]+(e[-+]?[0-9]+)?$'
 
-[ -x "$BIN" ] || { echo "not ok - $BIN missing"; exit 1; }
+need "$BIN"
 
 "$BIN" -q > "$tmp/a.txt" 2> "$tmp/a.err"
 check '[ $? -eq 0 ]' "compliance with the paper's defaults exits 0"

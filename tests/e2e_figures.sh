@@ -8,16 +8,9 @@
 set -u
 cd "$(dirname "$0")/.."
 root=$PWD
-tmp=$(mktemp -d)
-trap '[ -n "${KEEP:-}" ] || rm -rf "$tmp"' EXIT
-n=0
-ok() { n=$((n + 1)); echo "ok $n - $*"; }
-nok() { n=$((n + 1)); echo "not ok $n - $*"; }
-check() { if eval "$1"; then ok "$2"; else nok "$2"; fi; }
+. tests/lib_e2e.sh
 H=bin/h5cols
-for b in h5cols pdfdate fig1 limitcycle prc gamma dns statemap decay; do
-  [ -x bin/$b ] || { echo "not ok - bin/$b missing"; exit 1; }
-done
+need bin/h5cols bin/pdfdate bin/fig1 bin/limitcycle bin/prc bin/gamma bin/dns bin/statemap bin/decay
 
 # ---- h5cols ---------------------------------------------------------------------
 bin/limitcycle -q -n 16 -o "$tmp/lc.h5" > "$tmp/lc.out"

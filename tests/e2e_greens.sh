@@ -6,9 +6,8 @@ set -u
 cd "$(dirname "$0")/.."
 BIN=bin/greens
 . tests/lib_e2e.sh
-check() { if eval "$1"; then ok "$2"; else nok "$2"; fi; }
 
-[ -x "$BIN" ] || { echo "not ok - $BIN missing"; exit 1; }
+need "$BIN"
 
 "$BIN" --at 3,4 > "$tmp/at.txt" 2> "$tmp/at.err"
 check '[ $? -eq 0 ]' "greens --at 3,4 exits 0"

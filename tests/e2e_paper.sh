@@ -12,12 +12,7 @@ if [ -z "${ES_TEST_PAPER:-}" ]; then
   echo "ok - make paper after make clean # SKIP slow (minutes): set ES_TEST_PAPER=1"
   exit 0
 fi
-tmp=$(mktemp -d)
-trap '[ -n "${KEEP:-}" ] || rm -rf "$tmp"' EXIT
-n=0
-ok() { n=$((n + 1)); echo "ok $n - $*"; }
-nok() { n=$((n + 1)); echo "not ok $n - $*"; }
-check() { if eval "$1"; then ok "$2"; else nok "$2"; fi; }
+. tests/lib_e2e.sh
 unset MAKEFLAGS MFLAGS MAKELEVEL
 
 git clone -q "$root" "$tmp/r" && cd "$tmp/r" || { nok "git clone of $root"; exit 1; }

@@ -7,47 +7,45 @@ set -u
 cd "$(dirname "$0")/.."
 prog=bin/prc
 . tests/lib_e2e.sh
-check() { local what=$1; shift; if "$@"; then ok "$what"; else nok "$what"; fi; }
-below() { awk -v a="$1" -v t="$2" 'BEGIN { exit !(a != "" && a + 0 <= t + 0) }'; }
 
-[ -x "$prog" ] && [ -x bin/limitcycle ] || { nok "bin/prc or bin/limitcycle is not built"; exit 1; }
+need "$prog" bin/limitcycle
 bin/limitcycle -q -o "$tmp/lc.h5" > "$tmp/lcout" 2>&1 || nok "bin/limitcycle failed"
 xmax=$(val x_max "$tmp/lcout")
 
 # --- adjoint (default) --------------------------------------------------------
 if "$prog" -q -i "$tmp/lc.h5" -o "$tmp/prc.h5" > "$tmp/out" 2> "$tmp/err"; then ok "runs on the limit cycle file"; else nok "runs: $(cat "$tmp/err")"; fi
 om=$(val Omega0 "$tmp/out")
-check "Omega0 = 2 pi/T0" near "$om" "$(awk 'BEGIN { printf "%.17g", 2 * 3.141592653589793 / 6.6632868593231301897 }')" 1e-11
-check "normalization_residual <= 1e-10" below "$(val normalization_residual "$tmp/out")" 1e-10
-check "Zy0 = -Omega0/x_max" near "$(val Zy0 "$tmp/out")" "$(awk -v o="$om" -v x="$xmax" 'BEGIN { printf "%.17g", -o / x }')" 1e-10
-check "stdout has exactly the five result lines (with n_used, resolution_error)" [ "$(grep -c ' = ' "$tmp/out")" -eq 5 ]
+check_run "Omega0 = 2 pi/T0" near "$om" "$(awk 'BEGIN { printf "%.17g", 2 * 3.141592653589793 / 6.6632868593231301897 }')" 1e-11
+check_run "normalization_residual <= 1e-10" le "$(val normalization_residual "$tmp/out")" 1e-10
+check_run "Zy0 = -Omega0/x_max" near "$(val Zy0 "$tmp/out")" "$(awk -v o="$om" -v x="$xmax" 'BEGIN { printf "%.17g", -o / x }')" 1e-10
+check_run "stdout has exactly the five result lines (with n_used, resolution_error)" [ "$(grep -c ' = ' "$tmp/out")" -eq 5 ]
 h5dump -H "$tmp/prc.h5" > "$tmp/head" 2>&1
-for d in phase x y Zx Zy; do check "dataset /$d" grep -q "DATASET \"$d\"" "$tmp/head"; done
-check "datasets are vectors of n = 128" [ "$(grep -c 'SIMPLE { ( 128 )' "$tmp/head")" -eq 5 ]
+for d in phase x y Zx Zy; do check_run "dataset /$d" grep -q "DATASET \"$d\"" "$tmp/head"; done
+check_run "datasets are vectors of n = 128" [ "$(grep -c 'SIMPLE { ( 128 )' "$tmp/head")" -eq 5 ]
 for a in T0 mu Omega0 x_max floquet_exponent n normalization_residual method; do
-  check "root attribute $a" grep -q "ATTRIBUTE \"$a\"" "$tmp/head"
+  check_run "root attribute $a" grep -q "ATTRIBUTE \"$a\"" "$tmp/head"
 done
-check "schema attribute is prc" sh -c "h5dump -a /schema '$tmp/prc.h5' | grep -q '\"prc\"'"
-check "method attribute is adjoint" sh -c "h5dump -a /method '$tmp/prc.h5' | grep -q '\"adjoint\"'"
-check "/x of the cycle copied unchanged" sh -c "h5dump -d /x '$tmp/lc.h5' | grep '(' > '$tmp/x1'; h5dump -d /x '$tmp/prc.h5' | grep '(' > '$tmp/x2'; cmp -s '$tmp/x1' '$tmp/x2'"
+check_run "schema attribute is prc" sh -c "h5dump -a /schema '$tmp/prc.h5' | grep -q '\"prc\"'"
+check_run "method attribute is adjoint" sh -c "h5dump -a /method '$tmp/prc.h5' | grep -q '\"adjoint\"'"
+check_run "/x of the cycle copied unchanged" sh -c "h5dump -d /x '$tmp/lc.h5' | grep '(' > '$tmp/x1'; h5dump -d /x '$tmp/prc.h5' | grep '(' > '$tmp/x2'; cmp -s '$tmp/x1' '$tmp/x2'"
 
 cp "$tmp/prc.h5" "$tmp/first.h5"
 "$prog" -q -i "$tmp/lc.h5" -o "$tmp/prc.h5" > /dev/null 2>&1
-check "two runs give byte-identical files" cmp -s "$tmp/prc.h5" "$tmp/first.h5"
+check_run "two runs give byte-identical files" cmp -s "$tmp/prc.h5" "$tmp/first.h5"
 
 # --- without -i: computes the cycle itself -----------------------------------
 "$prog" -q -o "$tmp/self.h5" > "$tmp/sout" 2>&1
-check "without -i: same Omega0" [ "$(val Omega0 "$tmp/sout")" = "$om" ]
-check "without -i: same Zy0" [ "$(val Zy0 "$tmp/sout")" = "$(val Zy0 "$tmp/out")" ]
+check_run "without -i: same Omega0" [ "$(val Omega0 "$tmp/sout")" = "$om" ]
+check_run "without -i: same Zy0" [ "$(val Zy0 "$tmp/sout")" = "$(val Zy0 "$tmp/out")" ]
 "$prog" -q --mu 3 -n 64 -o "$tmp/mu3.h5" > "$tmp/mu3" 2>&1
-check "without -i, --mu 3 -n 64: residual <= 1e-10" below "$(val normalization_residual "$tmp/mu3")" 1e-10
-check "without -i, -n 64 gives 64 points" sh -c "h5dump -a /n '$tmp/mu3.h5' | grep -q '(0): 64'"
+check_run "without -i, --mu 3 -n 64: residual <= 1e-10" le "$(val normalization_residual "$tmp/mu3")" 1e-10
+check_run "without -i, -n 64 gives 64 points" sh -c "h5dump -a /n '$tmp/mu3.h5' | grep -q '(0): 64'"
 
 # --- direct method --------------------------------------------------------------
 "$prog" -q -i "$tmp/lc.h5" --method direct -o "$tmp/direct.h5" > "$tmp/dout" 2>&1
-check "--method direct: Zy0 agrees with the adjoint to 1e-7" near "$(val Zy0 "$tmp/dout")" "$(val Zy0 "$tmp/out")" 1e-7
-check "--method direct: residual <= 1e-6 (kick error O(eps^2))" below "$(val normalization_residual "$tmp/dout")" 1e-6
-check "--method direct recorded" sh -c "h5dump -a /method '$tmp/direct.h5' | grep -q '\"direct\"'"
+check_run "--method direct: Zy0 agrees with the adjoint to 1e-7" near "$(val Zy0 "$tmp/dout")" "$(val Zy0 "$tmp/out")" 1e-7
+check_run "--method direct: residual <= 1e-6 (kick error O(eps^2))" le "$(val normalization_residual "$tmp/dout")" 1e-6
+check_run "--method direct recorded" sh -c "h5dump -a /method '$tmp/direct.h5' | grep -q '\"direct\"'"
 
 # --- bad input ----------------------------------------------------------------
 echo "T0 = 6.66" > "$tmp/text.h5"
@@ -63,5 +61,5 @@ bad "--mu 0" "--mu" --mu 0
 bad "--mu -2" "--mu" --mu -2
 bad "-n 4" "-n" -n 4
 bad "--method bogus" "--method" -i "$tmp/lc.h5" --method bogus
-check "missing input: message names -i" sh -c "'$prog' -i '$tmp/none.h5' -o '$tmp/new.h5' 2>&1 | grep -q -- '-i/--input'"
+check_run "missing input: message names -i" sh -c "'$prog' -i '$tmp/none.h5' -o '$tmp/new.h5' 2>&1 | grep -q -- '-i/--input'"
 ls "$tmp" | grep -q '\.tmp\.' && nok "temporary files left behind" || ok "no temporary files left behind"

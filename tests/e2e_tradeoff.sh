@@ -6,14 +6,9 @@
 set -u
 cd "$(dirname "$0")/.."
 BIN=bin/tradeoff
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-n=0
-ok() { n=$((n + 1)); echo "ok $n - $*"; }
-nok() { n=$((n + 1)); echo "not ok $n - $*"; }
-check() { if eval "$1"; then ok "$2"; else nok "$2"; fi; }
+. tests/lib_e2e.sh
 
-[ -x "$BIN" ] || { echo "not ok - $BIN missing"; exit 1; }
+need "$BIN"
 
 "$BIN" --help > "$tmp/help.txt" 2>&1
 check '[ $? -eq 0 ] && grep -q -- "--output" "$tmp/help.txt"' "tradeoff --help exits 0 and lists -o"

@@ -1,14 +1,26 @@
-# Sourced by the stage end-to-end scripts (not run by itself): a scratch
-# directory, the "ok N - ..." / "not ok N - ..." lines the runner counts,
-# small value helpers and the one bad-input check every stage shares.
+# Sourced by the end-to-end scripts (not run by itself): a scratch
+# directory (kept when KEEP is set), the "ok N - ..." / "not ok N - ..."
+# lines the runner counts, the two forms of a check, small value helpers and
+# the one bad-input check every stage shares.
 tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+trap '[ -n "${KEEP:-}" ] || rm -rf "$tmp"' EXIT
 n=0
 ok() { n=$((n + 1)); echo "ok $n - $*"; }
 nok() { n=$((n + 1)); echo "not ok $n - $*"; }
+# check EXPR WHAT: ok WHAT if the shell expression EXPR (eval'd) succeeds.
+check() { if eval "$1"; then ok "$2"; else nok "$2"; fi; }
+# check_run WHAT COMMAND ARGS...: ok WHAT if COMMAND ARGS succeeds.
+check_run() { local what=$1; shift; if "$@"; then ok "$what"; else nok "$what"; fi; }
+# need PROGRAM...: stops with one "not ok" unless every PROGRAM is built.
+need() {
+  local p
+  for p in "$@"; do [ -x "$p" ] || { nok "$p is not built"; exit 1; }; done
+}
 val() { sed -n "s/^$1 = //p" "$2"; }
 # |a - b| <= tol * |b|
 near() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; m = b < 0 ? -b : b; exit !(a != "" && d <= t * m) }'; }
+# a <= b, both given
+le() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a != "" && b != "" && a + 0 <= b + 0) }'; }
 
 # bad_input NAME WORD REFERENCE PROGRAM ARGS...: PROGRAM ARGS must exit 2
 # with a message containing WORD, print nothing on stdout, create no output
