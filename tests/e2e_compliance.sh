@@ -54,23 +54,9 @@ cp "$tmp/m.h5" "$tmp/first.h5"
 check 'cmp -s "$tmp/m.h5" "$tmp/first.h5"' "the output is byte-identical on a second run"
 
 # bad input
-echo "precious" > "$tmp/keep.ref"
-bad() { # option-name args...
-  local name=$1
-  shift
-  bad_input "bad input '$*'" "$name" "$tmp/keep.ref" "$BIN" "$@"
-}
-bad --d --d 10
-bad --d --theta1 0 --theta2 0 --d 25
-bad --sigma --sigma 0
-bad --sigma --sigma -1
-bad --E --E 0
-bad --nu --nu 0.6
-bad --nu --nu -1
-bad --nu --nu nan
-bad --d --d inf
-bad --theta1 --theta1 abc
-bad --foo --foo
-bad --x1 --x1 25
-bad --far-switch --far-switch 1
+bad_option --d --d 10
+bad_option --d --theta1 0 --theta2 0 --d 25
+bad_shared_options
+bad_option --x1 --x1 25
+bad_option --far-switch --far-switch 1
 exit 0

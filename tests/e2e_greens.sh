@@ -48,22 +48,8 @@ check 'cmp -s "$tmp/t.h5" "$tmp/first.h5"' "the table is byte-identical on a sec
 check 'grep -q "^Kxx = " "$tmp/t3.txt" && [ -f "$tmp/t3.h5" ]' "--at and -o together"
 
 # bad input: exit 2, message names the option, no file created, old file kept
-echo "precious" > "$tmp/keep.ref"
-bad() { # option-name args...
-  local name=$1
-  shift
-  bad_input "bad input '$*'" "$name" "$tmp/keep.ref" "$BIN" "$@"
-}
-bad --sigma --sigma 0
-bad --sigma --sigma -1
-bad --E --E 0
-bad --nu --nu 0.6
-bad --nu --nu -1
-bad --nu --nu nan
-bad --d --d inf
-bad --theta1 --theta1 abc
-bad --foo --foo
-bad --at --at abc
-bad --at --at 1
-bad --rtol --rtol 0
+bad_shared_options
+bad_option --at --at abc
+bad_option --at --at 1
+bad_option --rtol --rtol 0
 exit 0

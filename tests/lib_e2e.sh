@@ -44,3 +44,28 @@ bad_input() {
   if ! ls "$tmp"/.new.h5.tmp.* "$tmp"/.keep.h5.tmp.* > /dev/null 2>&1; then ok "$name: no temporary file left"
   else nok "$name: no temporary file left"; fi
 }
+
+# bad_option OPTION ARGS...: bad_input "bad input 'ARGS'" for $BIN ARGS, whose
+# message must name OPTION, against an existing output that is a small text
+# file (only its bytes must survive).
+bad_option() {
+  local name=$1
+  shift
+  [ -e "$tmp/keep.ref" ] || echo "precious" > "$tmp/keep.ref"
+  bad_input "bad input '$*'" "$name" "$tmp/keep.ref" "$BIN" "$@"
+}
+
+# bad_shared_options: bad_option for bad values of the options every stage
+# shares (sigma, E and nu out of range, an infinite d, an angle that is no
+# number) and for an unknown option.
+bad_shared_options() {
+  bad_option --sigma --sigma 0
+  bad_option --sigma --sigma -1
+  bad_option --E --E 0
+  bad_option --nu --nu 0.6
+  bad_option --nu --nu -1
+  bad_option --nu --nu nan
+  bad_option --d --d inf
+  bad_option --theta1 --theta1 abc
+  bad_option --foo --foo
+}
