@@ -9,12 +9,12 @@
 #include <unistd.h>
 
 #include "es_test.h"
+#include "es_test_h5.h"
 #include "es_test_tmp.h"
 
 #include "es_claims.h"
 #include "es_gamma.h"
 #include "es_h5.h"
-#include "es_params.h"
 
 static es_claims *L; /* the ledger of the temporary directory */
 
@@ -54,18 +54,9 @@ static int setup(void **state) {
   if (es_init(&err) != ES_OK) return -1;
   if (es_test_tmp_make("claims") != 0) return -1;
   /* t.h5: /x = 1 2 3 4 (attribute scale = 10 on it), /m a 2 x 3 map, k = 2.5 */
-  es_params p;
-  es_params_default(&p);
-  char path[256];
-  path_in(path, sizeof path, "t.h5");
   es_h5 *h;
-  double x[4] = {1, 2, 3, 4}, m[6] = {1, 2, 3, 4, 5, 6};
-  size_t n4[1] = {4}, d23[2] = {2, 3};
-  if (es_h5_create(&h, path, "gamma", &p, &err) != ES_OK) return -1;
-  if (es_h5_write_double(h, "/x", x, 1, n4, "1", &err) != ES_OK ||
-      es_h5_write_double(h, "/m", m, 2, d23, "1", &err) != ES_OK ||
-      es_h5_attr_double(h, "/", "k", 2.5, &err) != ES_OK ||
-      es_h5_attr_double(h, "/x", "scale", 10, &err) != ES_OK) {
+  if (es_test_h5_small(&h, "t.h5", "gamma", "/x", "/m", "k", 2.5, &err) != ES_OK) return -1;
+  if (es_h5_attr_double(h, "/x", "scale", 10, &err) != ES_OK) {
     es_h5_discard(h);
     return -1;
   }
@@ -139,39 +130,62 @@ static const char *ev_err(const char *expr) {
     }                                                                       \
   } while (0)
 
+/* Expressions with one value each, and that value: compared exactly. */
+typedef struct {
+  const char *expr;
+  double want;
+} scalar_case;
+
+static void expect_scalars(const scalar_case *c, size_t n) {
+  for (size_t k = 0; k < n; k++) {
+    double v = ev1(c[k].expr);
+    if (!(v == c[k].want)) {
+      print_error("'%s' = %.17g, expected %.17g\n", c[k].expr, v, c[k].want);
+      fail();
+    }
+  }
+}
+#define EXPECT_SCALARS(cases) expect_scalars((cases), sizeof(cases) / sizeof((cases)[0]))
+
 static void test_precedence(void **state) {
   (void)state;
-  assert_true(ev1("1 + 2 * 3") == 7);
-  assert_true(ev1("(1 + 2) * 3") == 9);
-  assert_true(ev1("1 - 2 * 3 ^ 2") == -17);
-  assert_true(ev1("2 ^ 3 * 2") == 16);
-  assert_true(ev1("12 / 2 * 3") == 18); /* * and / share a level, left to right */
-  assert_true(ev1("1 + 2 < 4") == 1);   /* comparisons bind loosest */
-  assert_true(ev1("2 * 3 == 3 + 3") == 1);
-  /* left associativity of - and / */
-  assert_true(ev1("10 - 4 - 3") == 3);
-  assert_true(ev1("64 / 4 / 2") == 8);
-  /* ^ is right associative */
-  assert_true(ev1("2 ^ 3 ^ 2") == 512);
-  assert_true(ev1("(2 ^ 3) ^ 2") == 64);
-  /* whitespace is free */
-  assert_true(ev1("  2*(3+4)  ") == 14);
-  assert_true(ev1(".5 + 1e1") == 10.5);
+  static const scalar_case cases[] = {
+      {"1 + 2 * 3", 7},
+      {"(1 + 2) * 3", 9},
+      {"1 - 2 * 3 ^ 2", -17},
+      {"2 ^ 3 * 2", 16},
+      {"12 / 2 * 3", 18}, /* * and / share a level, left to right */
+      {"1 + 2 < 4", 1},   /* comparisons bind loosest */
+      {"2 * 3 == 3 + 3", 1},
+      /* left associativity of - and / */
+      {"10 - 4 - 3", 3},
+      {"64 / 4 / 2", 8},
+      /* ^ is right associative */
+      {"2 ^ 3 ^ 2", 512},
+      {"(2 ^ 3) ^ 2", 64},
+      /* whitespace is free */
+      {"  2*(3+4)  ", 14},
+      {".5 + 1e1", 10.5},
+  };
+  EXPECT_SCALARS(cases);
 }
 
 static void test_unary(void **state) {
   (void)state;
-  assert_true(ev1("-3") == -3);
-  assert_true(ev1("- - 3") == 3);
-  assert_true(ev1("+3") == 3);
-  assert_true(ev1("2 * -3") == -6);
-  assert_true(ev1("2 - -1") == 3);
-  /* ^ binds tighter than unary minus, and takes a signed exponent */
-  assert_true(ev1("-2 ^ 2") == -4);
-  assert_true(ev1("(-2) ^ 2") == 4);
-  assert_true(ev1("2 ^ -1") == 0.5);
-  assert_true(ev1("2 ^ -1 ^ 2") == 0.5); /* 2^(-(1^2)) */
-  assert_true(ev1("-2 ^ 2 * 3") == -12);
+  static const scalar_case cases[] = {
+      {"-3", -3},
+      {"- - 3", 3},
+      {"+3", 3},
+      {"2 * -3", -6},
+      {"2 - -1", 3},
+      /* ^ binds tighter than unary minus, and takes a signed exponent */
+      {"-2 ^ 2", -4},
+      {"(-2) ^ 2", 4},
+      {"2 ^ -1", 0.5},
+      {"2 ^ -1 ^ 2", 0.5}, /* 2^(-(1^2)) */
+      {"-2 ^ 2 * 3", -12},
+  };
+  EXPECT_SCALARS(cases);
   double v[3];
   assert_int_equal(ev("-three", v, 3), 3);
   assert_true(v[0] == -1 && v[2] == -3);
@@ -198,37 +212,49 @@ static void test_comparisons(void **state) {
       }
   }
   /* a comparison with nan is false, != true (IEEE) */
-  assert_true(ev1("0/0 == 0/0") == 0);
-  assert_true(ev1("0/0 != 0/0") == 1);
-  assert_true(ev1("0/0 < 1") == 0);
+  static const scalar_case with_nan[] = {{"0/0 == 0/0", 0}, {"0/0 != 0/0", 1}, {"0/0 < 1", 0}};
+  EXPECT_SCALARS(with_nan);
 }
 
 static void test_functions(void **state) {
   (void)state;
   double v[8];
-  assert_true(ev1("min(cat(3, 1, 2))") == 1);
-  assert_true(ev1("max(cat(3, 1, 2))") == 3);
-  assert_true(ev1("sum(three)") == 6);
-  assert_true(ev1("mean(three)") == 2);
-  assert_true(ev1("median(cat(5, 1, 4, 2))") == 3);
-  assert_true(ev1("median(cat(5, 1, 4))") == 4);
-  assert_true(ev1("count(three >= 2)") == 2);
-  assert_true(ev1("len(three)") == 3);
-  assert_true(ev1("first(three)") == 1 && ev1("last(three)") == 3);
-  assert_true(ev1("at(three, 1)") == 2);
-  assert_true(ev1("all(three > 0)") == 1 && ev1("all(three > 1)") == 0);
-  assert_true(ev1("any(three > 2)") == 1 && ev1("any(three > 3)") == 0);
-  assert_true(ev1("abs(-2.5)") == 2.5);
-  assert_true(ev1("sqrt(16)") == 4);
-  assert_true(ev1("exp(0)") == 1 && ev1("log(1)") == 0 && ev1("log10(1000)") == 3);
-  assert_true(ev1("sin(0)") == 0 && ev1("cos(0)") == 1 && ev1("tan(0)") == 0);
-  assert_true(ev1("not(0)") == 1 && ev1("not(2)") == 0);
-  assert_true(ev1("and(1, 0)") == 0 && ev1("and(2, 3)") == 1);
-  assert_true(ev1("or(0, 0)") == 0 && ev1("or(0, -1)") == 1);
-  assert_true(ev1("pi") == M_PI);
+  const scalar_case cases[] = {
+      {"min(cat(3, 1, 2))", 1},
+      {"max(cat(3, 1, 2))", 3},
+      {"sum(three)", 6},
+      {"mean(three)", 2},
+      {"median(cat(5, 1, 4, 2))", 3},
+      {"median(cat(5, 1, 4))", 4},
+      {"count(three >= 2)", 2},
+      {"len(three)", 3},
+      {"first(three)", 1},
+      {"last(three)", 3},
+      {"at(three, 1)", 2},
+      {"all(three > 0)", 1},
+      {"all(three > 1)", 0},
+      {"any(three > 2)", 1},
+      {"any(three > 3)", 0},
+      {"abs(-2.5)", 2.5},
+      {"sqrt(16)", 4},
+      {"exp(0)", 1},
+      {"log(1)", 0},
+      {"log10(1000)", 3},
+      {"sin(0)", 0},
+      {"cos(0)", 1},
+      {"tan(0)", 0},
+      {"not(0)", 1},
+      {"not(2)", 0},
+      {"and(1, 0)", 0},
+      {"and(2, 3)", 1},
+      {"or(0, 0)", 0},
+      {"or(0, -1)", 1},
+      {"pi", M_PI},
+      /* wrap() is es_phase_wrap, to (-pi, pi] */
+      {"wrap(3 * pi / 2)", es_phase_wrap(3 * M_PI / 2)},
+  };
+  EXPECT_SCALARS(cases);
   assert_true(isinf(ev1("inf")) && ev1("inf") > 0);
-  /* wrap() is es_phase_wrap, to (-pi, pi] */
-  assert_true(ev1("wrap(3 * pi / 2)") == es_phase_wrap(3 * M_PI / 2));
   /* the two-argument forms broadcast a scalar */
   assert_int_equal(ev("fmin(three, 2)", v, 8), 3);
   assert_true(v[0] == 1 && v[1] == 2 && v[2] == 2);
@@ -420,6 +446,20 @@ static void test_format(void **state) {
   assert_string_equal(b, "\\ensuremath{1} ΔΓ\\_ and Γ\\_\\{x\\}");
 }
 
+/* What write (es_claims_write_md or es_claims_write_tex) writes of L, in a
+ * string to free. */
+static char *written(es_status (*write)(const es_claims *, FILE *, es_err *)) {
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  assert_non_null(f);
+  es_err err;
+  es_err_clear(&err);
+  assert_int_equal(write(L, f, &err), ES_OK);
+  fclose(f);
+  return buf;
+}
+
 /* The whole ledger: verdicts, the Markdown table and the TeX macros. */
 static void test_ledger(void **state) {
   (void)state;
@@ -439,21 +479,12 @@ static void test_ledger(void **state) {
     assert_string_equal(es_claims_id(L, i), want[i].id);
     assert_int_equal(es_claims_verdict(L, i), want[i].v);
   }
-  char *buf = NULL;
-  size_t len = 0;
-  FILE *f = open_memstream(&buf, &len);
-  assert_non_null(f);
-  assert_int_equal(es_claims_write_md(L, f, &err), ES_OK);
-  fclose(f);
+  char *buf = written(es_claims_write_md);
   assert_non_null(strstr(buf, "4 claims: 1 reproduced, 1 differ, 2 not checkable."));
   assert_non_null(strstr(buf, "| bad | every x is below 3 | — | < 3 | 1, 2, 3, 4 | **differs** | fails for (2 of 4 values) |"));
   assert_non_null(strstr(buf, "value `mean(t:/x)`; from t.h5 (gamma)"));
   free(buf);
-  buf = NULL;
-  f = open_memstream(&buf, &len);
-  assert_non_null(f);
-  assert_int_equal(es_claims_write_tex(L, f, &err), ES_OK);
-  fclose(f);
+  buf = written(es_claims_write_tex);
   assert_non_null(strstr(buf, "\\esdefval{kk}{\\ensuremath{2.50}}"));
   assert_non_null(strstr(buf, "\\esdefval{tiny}{\\ensuremath{1.5\\times10^{-7}} s}"));
   assert_non_null(strstr(buf, "\\esdefval{claims-reproduced}{1}"));

@@ -9,12 +9,12 @@
 #include <unistd.h>
 
 #include "es_test.h"
+#include "es_test_h5.h"
 #include "es_test_tmp.h"
 
 #include "es_h5.h"
 #include "es_import.h"
 #include "es_npy.h"
-#include "es_params.h"
 
 /* A .npy file with a hand-made header (version major, dict text) and raw
  * data bytes, the header padded to a multiple of 64 as NumPy does. */
@@ -260,17 +260,9 @@ static void test_table(void **state) {
 /* HDF5 in a record (any producer) and ours (with the schema check). */
 static void test_h5_and_specs(void **state) {
   (void)state;
-  es_params p;
-  es_params_default(&p);
-  char path[256];
-  path_in(path, sizeof path, "g.h5");
+  /* g.h5: /Gamma = 1 2 3 4, /map a 2 x 3 map, dGamma = 0.25 */
   es_h5 *h;
-  double g[4] = {1, 2, 3, 4}, m[6] = {1, 2, 3, 4, 5, 6};
-  size_t n4[1] = {4}, d23[2] = {2, 3};
-  ES_ASSERT_OK(es_h5_create(&h, path, "gamma", &p, &es_t_err_));
-  ES_ASSERT_OK(es_h5_write_double(h, "/Gamma", g, 1, n4, "1", &es_t_err_));
-  ES_ASSERT_OK(es_h5_write_double(h, "/map", m, 2, d23, "1", &es_t_err_));
-  ES_ASSERT_OK(es_h5_attr_double(h, "/", "dGamma", 0.25, &es_t_err_));
+  ES_ASSERT_OK(es_test_h5_small(&h, "g.h5", "gamma", "/Gamma", "/map", "dGamma", 0.25, &es_t_err_));
   ES_ASSERT_OK(es_h5_commit(h, &es_t_err_));
   es_array a;
   es_err err;
@@ -295,6 +287,9 @@ static void test_h5_and_specs(void **state) {
   assert_int_equal(es_import_record(dir, "g.xlsx", &a, &err), ES_EINVAL);
   assert_non_null(strstr(err.msg, "unknown format"));
   /* a column of a 2-D .npy */
+  double m[6] = {1, 2, 3, 4, 5, 6};
+  size_t d23[2] = {2, 3};
+  char path[256];
   path_in(path, sizeof path, "m.npy");
   ES_ASSERT_OK(es_npy_write(path, m, 2, d23, &es_t_err_));
   assert_int_equal(es_import_record(dir, "m.npy#2", &a, &err), ES_OK);
