@@ -106,6 +106,10 @@ static inline int es_test_setup_init(void **state) {
 #define ES_T_XCAT_(a, b) ES_T_CAT_(a, b)
 #define ES_TEST_GROUP(...) \
   const struct CMUnitTest tests[] = {ES_T_XCAT_(ES_T_U, ES_T_COUNT_(__VA_ARGS__))(__VA_ARGS__)}
+/* ES_TEST_CASE(name, func, row) is one entry of such an array written by
+ * hand: a test called name that runs func with *state = row, a row of a
+ * table of cases (a table keeps one test, and one name, per case). */
+#define ES_TEST_CASE(name, func, row) {#name, func, NULL, NULL, (void *)(row)}
 #define ES_TEST_MAIN(setup, teardown, ...)                 \
   int main(void) {                                         \
     ES_TEST_GROUP(__VA_ARGS__);                            \

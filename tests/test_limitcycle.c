@@ -8,28 +8,13 @@
 #include <gsl/gsl_roots.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "es_h5.h"
 #include "es_limitcycle.h"
 #include "es_store.h"
 
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static es_limitcycle cycle(double mu, int n, double rtol) {
-  es_limitcycle lc;
-  es_err err;
-  es_err_clear(&err);
-  es_status s = es_limitcycle_compute(&lc, mu, n, rtol, NULL, NULL, &err);
-  if (s != ES_OK) print_error("%s\n", err.msg);
-  assert_int_equal(s, ES_OK);
-  return lc;
-}
+#include "es_test_lc.h"
 
 /* y'(φ) on the cycle, for locating the extremum of y. */
 static double dy_at(double phi, void *vlc) {
@@ -43,9 +28,9 @@ static double dy_at(double phi, void *vlc) {
 
 static void test_mu1_oracles(void **state) {
   (void)state;
-  double t0 = now();
-  es_limitcycle lc = cycle(1.0, 128, 1e-12);
-  double t1 = now();
+  double t0 = es_test_now();
+  es_limitcycle lc = es_test_cycle(1.0, 128, 1e-12);
+  double t1 = es_test_now();
   ES_LOG("mu = 1, n = 128: compute %.2f ms", 1e3 * (t1 - t0));
   ES_LOG("T0 = %.17g (rel. err %.2g)", lc.T0, lc.T0 / 6.6632868593231301897 - 1);
   ES_LOG("x_max = %.17g (err %.2g)", lc.x_max, lc.x_max - 1.2544168353076);
@@ -119,7 +104,7 @@ static void test_small_mu_series(void **state) {
   double mus[3] = {0.01, 0.05, 0.1}, res[3];
   for (int i = 0; i < 3; i++) {
     double m = mus[i];
-    es_limitcycle lc = cycle(m, 16, 1e-14);
+    es_limitcycle lc = es_test_cycle(m, 16, 1e-14);
     double series = 2 * M_PI * (1 + m * m / 16 - 5 * pow(m, 4) / 3072);
     res[i] = lc.T0 - series;
     ES_LOG("mu = %g: T0 = %.17g, residual after mu^4 = %.4g, /mu^6 = %.6g (2 pi c6 = %.6g)", m,
@@ -143,9 +128,9 @@ static void test_large_mu_asymptote(void **state) {
   const double alpha = 2.338107410459767, lead = 3 - 2 * M_LN2;
   double mus[2] = {50, 100}, relmu[2], c[2];
   for (int i = 0; i < 2; i++) {
-    double m = mus[i], t0 = now();
-    es_limitcycle lc = cycle(m, 128, 1e-12);
-    double dt = now() - t0;
+    double m = mus[i], t0 = es_test_now();
+    es_limitcycle lc = es_test_cycle(m, 128, 1e-12);
+    double dt = es_test_now() - t0;
     double rel = lc.T0 / (lead * m) - 1;
     relmu[i] = rel * pow(m, 4.0 / 3);
     double r = lc.T0 - lead * m - 3 * alpha * pow(m, -1.0 / 3);
@@ -171,10 +156,10 @@ static void test_mu_range(void **state) {
   (void)state;
   double mus[3] = {1e-3, 300, 1000};
   for (int i = 0; i < 3; i++) {
-    double t0 = now();
-    es_limitcycle lc = cycle(mus[i], 128, 1e-12);
+    double t0 = es_test_now();
+    es_limitcycle lc = es_test_cycle(mus[i], 128, 1e-12);
     ES_LOG("mu = %g: T0 = %.15g, x_max = %.15g, floquet = %.15g, closure %.2g (%.1f ms)", mus[i],
-           lc.T0, lc.x_max, lc.floquet, lc.closure, 1e3 * (now() - t0));
+           lc.T0, lc.x_max, lc.floquet, lc.closure, 1e3 * (es_test_now() - t0));
     assert_true(lc.floquet < 0);
     /* Closure as a time error, |Δq| / |F(q0)| (|F(q0)| = x_max), relative to
      * T0: ~3e-15 observed at μ = 1000 (bsimp), bound 1e-12 = rtol. */
@@ -200,22 +185,22 @@ static void test_timing(void **state) {
   (void)state;
   int ns[2] = {128, 256};
   for (int i = 0; i < 2; i++) {
-    double t0 = now();
+    double t0 = es_test_now();
     for (int r = 0; r < 10; r++) {
-      es_limitcycle lc = cycle(1.0, ns[i], 1e-12);
+      es_limitcycle lc = es_test_cycle(1.0, ns[i], 1e-12);
       es_limitcycle_free(&lc);
     }
-    ES_LOG("timing: mu = 1, n = %d: %.2f ms per cycle", ns[i], 1e2 * (now() - t0));
+    ES_LOG("timing: mu = 1, n = %d: %.2f ms per cycle", ns[i], 1e2 * (es_test_now() - t0));
   }
-  double t0 = now();
-  es_limitcycle lc = cycle(100.0, 128, 1e-12);
-  ES_LOG("timing: mu = 100, n = 128: %.2f ms", 1e3 * (now() - t0));
+  double t0 = es_test_now();
+  es_limitcycle lc = es_test_cycle(100.0, 128, 1e-12);
+  ES_LOG("timing: mu = 100, n = 128: %.2f ms", 1e3 * (es_test_now() - t0));
   es_limitcycle_free(&lc);
 }
 
 static void test_state_between_nodes(void **state) {
   (void)state;
-  es_limitcycle lc = cycle(1.0, 128, 1e-12);
+  es_limitcycle lc = es_test_cycle(1.0, 128, 1e-12);
   es_err err;
   double q[2];
   for (int k = 0; k < lc.n; k += 17) {
@@ -225,7 +210,7 @@ static void test_state_between_nodes(void **state) {
   }
   /* Off-grid: a 64-point cycle interpolated with es_limitcycle_state must
    * hit the odd nodes of the 128-point cycle (independent integrations). */
-  es_limitcycle lc64 = cycle(1.0, 64, 1e-12);
+  es_limitcycle lc64 = es_test_cycle(1.0, 64, 1e-12);
   double e = 0;
   for (int k = 1; k < lc.n; k += 2) {
     assert_int_equal(es_limitcycle_state(&lc64, lc.phase[k], q, &err), ES_OK);
@@ -263,7 +248,7 @@ static void spectrum(const double *f, int n, double c[]) {
 static void test_spectrum_documents_n(void **state) {
   (void)state;
   const int n = 256;
-  es_limitcycle lc = cycle(1.0, n, 1e-12);
+  es_limitcycle lc = es_test_cycle(1.0, n, 1e-12);
   double c[n / 2 + 1];
   const double *f[2] = {lc.x, lc.y};
   const char *name[2] = {"x", "y"};
@@ -291,25 +276,16 @@ static void test_spectrum_documents_n(void **state) {
   es_limitcycle_free(&lc);
 }
 
-/* f(x) = κx: with s = √(1+κ) t and X = √(1+κ) x the equation becomes
+/* f(x) = κx (es_test_linear_force): with s = √(1+κ) t and X = √(1+κ) x the equation becomes
  * Rayleigh in s with μ' = μ/√(1+κ), and y = dX/ds. So T = T0(μ')/√(1+κ),
  * x_max = x_max(μ')/√(1+κ), λ = √(1+κ) λ(μ'), y(φ) unchanged. */
-static double linear_force(double x, void *ctx) { return *(double *)ctx * x; }
-static double linear_dforce(double x, void *ctx) {
-  (void)x;
-  return *(double *)ctx;
-}
-
 static void test_force_hook_scaling(void **state) {
   (void)state;
   double kappas[2] = {0.5, 3.0}, mu = 1.3;
   for (int i = 0; i < 2; i++) {
     double kappa = kappas[i], s = sqrt(1 + kappa);
-    es_limitcycle lf, lb = cycle(mu / s, 128, 1e-12);
-    es_err err;
-    assert_int_equal(es_limitcycle_compute_ext(&lf, mu, 128, 1e-12, linear_force, linear_dforce,
-                                               &kappa, &err),
-                     ES_OK);
+    es_limitcycle lb = es_test_cycle(mu / s, 128, 1e-12);
+    es_limitcycle lf = es_test_linear_cycle(mu, 128, 1e-12, &kappa);
     ES_LOG("kappa = %g: T = %.17g, T0(mu/s)/s = %.17g", kappa, lf.T0, lb.T0 / s);
     ES_ASSERT_REL(lf.T0, lb.T0 / s, 1e-11);
     ES_ASSERT_REL(lf.x_max, lb.x_max / s, 1e-11);
@@ -320,7 +296,9 @@ static void test_force_hook_scaling(void **state) {
     assert_true(e <= 1e-11);
     es_limitcycle_free(&lf);
     /* The plain entry point (no derivative) gives the same cycle. */
-    assert_int_equal(es_limitcycle_compute(&lf, mu, 128, 1e-12, linear_force, &kappa, &err), ES_OK);
+    es_err err;
+    assert_int_equal(es_limitcycle_compute(&lf, mu, 128, 1e-12, es_test_linear_force, &kappa, &err),
+                     ES_OK);
     ES_ASSERT_REL(lf.T0, lb.T0 / s, 1e-11);
     es_limitcycle_free(&lf);
     es_limitcycle_free(&lb);
@@ -329,7 +307,7 @@ static void test_force_hook_scaling(void **state) {
 
 static void test_h5_round_trip(void **state) {
   (void)state;
-  es_limitcycle lc = cycle(2.0, 32, 1e-12), back;
+  es_limitcycle lc = es_test_cycle(2.0, 32, 1e-12), back;
   char path[] = "/tmp/es_lc_test_XXXXXX";
   int fd = mkstemp(path);
   assert_true(fd >= 0);

@@ -6,7 +6,6 @@
 
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "es_h5.h"
@@ -16,29 +15,11 @@
 #include "es_stage.h"
 #include "es_store.h"
 
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#include "es_test_lc.h"
 
-static es_limitcycle cycle(double mu, int n) {
-  es_limitcycle lc;
-  es_err err;
-  es_status s = es_limitcycle_compute(&lc, mu, n, 1e-12, NULL, NULL, &err);
-  if (s != ES_OK) print_error("%s\n", err.msg);
-  assert_int_equal(s, ES_OK);
-  return lc;
-}
-
-static es_prc adjoint(const es_limitcycle *lc) {
-  es_prc z;
-  es_err err;
-  es_status s = es_prc_adjoint(lc, 1e-12, &z, &err);
-  if (s != ES_OK) print_error("%s\n", err.msg);
-  assert_int_equal(s, ES_OK);
-  return z;
-}
+/* The cycles and Z of these tests: rtol = 1e-12. */
+static es_limitcycle cycle(double mu, int n) { return es_test_cycle(mu, n, 1e-12); }
+static es_prc adjoint(const es_limitcycle *lc) { return es_test_adjoint(lc, 1e-12); }
 
 static double half_wave(const es_prc *z) {
   double e = 0;
@@ -50,9 +31,9 @@ static double half_wave(const es_prc *z) {
 static void test_adjoint_mu1(void **state) {
   (void)state;
   es_limitcycle lc = cycle(1.0, 128);
-  double t0 = now();
+  double t0 = es_test_now();
   es_prc z = adjoint(&lc);
-  double dt = now() - t0;
+  double dt = es_test_now() - t0;
   ES_LOG("timing: adjoint, mu = 1, n = 128: %.2f ms", 1e3 * dt);
   ES_LOG("Omega0 = %.17g, residual %.3g, half-wave %.3g, Zy(0) = %.17g, Zx(0) = %.3g", z.Omega0,
          z.residual, half_wave(&z), z.Zy[0], z.Zx[0]);
@@ -83,9 +64,9 @@ static void direct_against_adjoint(double mu, int n, double eps) {
   es_limitcycle lc = cycle(mu, n);
   es_prc za = adjoint(&lc), z1, z2;
   es_err err;
-  double t0 = now();
+  double t0 = es_test_now();
   assert_int_equal(es_prc_direct(&lc, eps, 1e-12, &z1, &err), ES_OK);
-  double dt = now() - t0;
+  double dt = es_test_now() - t0;
   assert_int_equal(es_prc_direct(&lc, eps / 2, 1e-12, &z2, &err), ES_OK);
   double est = 0, dev = 0, rich = 0, zmax = 0;
   for (int k = 0; k < n; k++) {
@@ -133,9 +114,9 @@ static void test_large_mu(void **state) {
   double mus[2] = {100, 1000};
   for (int i = 0; i < 2; i++) {
     es_limitcycle lc = cycle(mus[i], 128);
-    double t0 = now();
+    double t0 = es_test_now();
     es_prc z = adjoint(&lc);
-    double dt = now() - t0;
+    double dt = es_test_now() - t0;
     ES_LOG("mu = %g: adjoint %.1f ms, residual %.3g (Omega0 %.3g), half-wave %.3g", mus[i],
            1e3 * dt, z.residual, z.Omega0, half_wave(&z));
     /* Relative to Ω0: the period's relative accuracy (~1e-14) amplified by
@@ -166,22 +147,12 @@ static void test_weakly_nonlinear(void **state) {
   es_limitcycle_free(&lc);
 }
 
-/* f = κx maps to Rayleigh with μ' = μ/s, s = √(1+κ), in s t with X = s x:
+/* f = κx (es_test_linear_force) maps to Rayleigh with μ' = μ/s, s = √(1+κ), in s t with X = s x:
  * the phase function is the same, so Zx = s Z'_X, Zy = Z'_Y. */
-static double linear_force(double x, void *ctx) { return *(double *)ctx * x; }
-static double linear_dforce(double x, void *ctx) {
-  (void)x;
-  return *(double *)ctx;
-}
-
 static void test_force_scaling(void **state) {
   (void)state;
   double kappa = 0.7, mu = 1.0, s = sqrt(1 + kappa);
-  es_limitcycle lf, lb = cycle(mu / s, 64);
-  es_err err;
-  assert_int_equal(es_limitcycle_compute_ext(&lf, mu, 64, 1e-12, linear_force, linear_dforce,
-                                             &kappa, &err),
-                   ES_OK);
+  es_limitcycle lb = cycle(mu / s, 64), lf = es_test_linear_cycle(mu, 64, 1e-12, &kappa);
   es_prc zf = adjoint(&lf), zb = adjoint(&lb);
   double e = 0;
   for (int k = 0; k < 64; k++)
@@ -194,7 +165,8 @@ static void test_force_scaling(void **state) {
   es_prc_free(&zf);
   es_limitcycle_free(&lf);
   /* Without f' the adjoint refuses (a difference quotient is too coarse). */
-  assert_int_equal(es_limitcycle_compute(&lf, mu, 64, 1e-12, linear_force, &kappa, &err), ES_OK);
+  es_err err;
+  assert_int_equal(es_limitcycle_compute(&lf, mu, 64, 1e-12, es_test_linear_force, &kappa, &err), ES_OK);
   assert_int_equal(es_prc_adjoint(&lf, 1e-12, &zf, &err), ES_EINVAL);
   /* The direct method needs no derivative. */
   assert_int_equal(es_prc_direct(&lf, 1e-3, 1e-12, &zf, &err), ES_OK);

@@ -18,6 +18,8 @@
 #include "es_prc.h"
 #include "es_store.h"
 
+#include "es_test_lc.h"
+
 /* Writes lc and z as bin/prc would (no checks on writing). */
 static es_status write_prc(const char *path, const es_limitcycle *lc, const es_prc *z,
                            es_err *err) {
@@ -45,11 +47,9 @@ static void edit(es_limitcycle *lc, es_prc *z, char what) {
 static char dir[64];
 
 static es_status read_edited(char what, es_err *err) {
-  es_limitcycle lc, back;
-  es_prc z, zb;
+  es_limitcycle lc = es_test_cycle(1.0, 64, 1e-12), back;
+  es_prc z = es_test_adjoint(&lc, 1e-12), zb;
   es_err_clear(err);
-  assert_int_equal(es_limitcycle_compute(&lc, 1.0, 64, 1e-12, NULL, NULL, err), ES_OK);
-  assert_int_equal(es_prc_adjoint(&lc, 1e-12, &z, err), ES_OK);
   edit(&lc, &z, what);
   char path[128];
   snprintf(path, sizeof path, "%s/edited_%c.h5", dir, what);
@@ -68,31 +68,26 @@ static es_status read_edited(char what, es_err *err) {
   return s;
 }
 
-static void test_clean_file_is_read(void **state) {
-  (void)state;
-  es_err err;
-  assert_int_equal(read_edited('-', &err), ES_OK);
-}
+/* The edits and what reading the edited file gives: ES_OK for none, else
+ * ES_EFAIL with a message naming the check that failed. */
+typedef struct {
+  char what;
+  es_status want;
+  const char *check;
+} edit_case;
 
-static void test_x_above_x_max_is_refused(void **state) {
-  (void)state;
-  es_err err;
-  assert_int_equal(read_edited('x', &err), ES_EFAIL);
-  assert_non_null(strstr(err.msg, "x_max"));
-}
+static const edit_case edits[] = {
+    {'-', ES_OK, NULL},
+    {'x', ES_EFAIL, "x_max"},
+    {'i', ES_EFAIL, "ODE"},
+    {'z', ES_EFAIL, "normalisation"},
+};
 
-static void test_interior_edit_fails_the_ode_check(void **state) {
-  (void)state;
+static void test_edit(void **state) {
+  const edit_case *c = *state;
   es_err err;
-  assert_int_equal(read_edited('i', &err), ES_EFAIL);
-  assert_non_null(strstr(err.msg, "ODE"));
-}
-
-static void test_scaled_z_fails_the_normalisation(void **state) {
-  (void)state;
-  es_err err;
-  assert_int_equal(read_edited('z', &err), ES_EFAIL);
-  assert_non_null(strstr(err.msg, "normalisation"));
+  assert_int_equal(read_edited(c->what, &err), c->want);
+  if (c->check) assert_non_null(strstr(err.msg, c->check));
 }
 
 static int setup(void **state) {
@@ -123,10 +118,10 @@ int main(int argc, char **argv) {
     return s == ES_OK ? 0 : 1;
   }
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_clean_file_is_read),
-      cmocka_unit_test(test_x_above_x_max_is_refused),
-      cmocka_unit_test(test_interior_edit_fails_the_ode_check),
-      cmocka_unit_test(test_scaled_z_fails_the_normalisation),
+      ES_TEST_CASE(test_clean_file_is_read, test_edit, &edits[0]),
+      ES_TEST_CASE(test_x_above_x_max_is_refused, test_edit, &edits[1]),
+      ES_TEST_CASE(test_interior_edit_fails_the_ode_check, test_edit, &edits[2]),
+      ES_TEST_CASE(test_scaled_z_fails_the_normalisation, test_edit, &edits[3]),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }
