@@ -18,6 +18,7 @@
 #include "es_prc.h"
 
 #include "es_test_cycle.h"
+#include "es_test_gamma.h"
 
 static es_pair pair_at(double t1, double t2, double d) {
   es_pair g;
@@ -254,20 +255,14 @@ static void test_isochronous(void **state) {
   assert_true(fabs(cosine) > 0.1);
 }
 
+/* Γ = -2 im sin(m x), set by hand. */
 static const es_gamma_result *synthetic(es_gamma_workspace *ws, int m, double im) {
-  es_gamma_result *r = es_gamma_workspace_result(ws);
-  for (int i = 0; i < r->nmodes; i++) r->g1re[i] = r->g1im[i] = r->g2re[i] = r->g2im[i] = 0;
-  r->g2im[m] = im;
-  es_err err;
-  assert_int_equal(es_gamma_analyse(ws, &err), ES_OK);
-  return r;
+  return es_test_gamma_synthetic(ws, 0, m, 0, im);
 }
 
 static void test_multistable(void **state) {
   (void)state;
-  es_gamma_workspace *ws = NULL;
-  es_err err;
-  ES_ASSERT_OK(es_gamma_workspace_alloc(&ws, &LC, &Z, 4, &err));
+  es_gamma_workspace *ws = es_test_gamma_workspace(&LC, &Z, 4);
   assert_int_equal(es_energy_multistable(synthetic(ws, 1, 0.5)), 0);  /* -sin x: 0 only */
   assert_int_equal(es_energy_multistable(synthetic(ws, 1, -0.5)), 0); /* sin x: π only */
   assert_int_equal(es_energy_multistable(synthetic(ws, 2, 0.5)), 1);  /* -sin 2x: 0 and π */

@@ -14,15 +14,23 @@
 #include "es_prc.h"
 
 #include "es_test_cycle.h"
+#include "es_test_gamma.h"
+#include "es_test_lc.h"
 
-static es_gamma_workspace *workspace(const es_limitcycle *lc, const es_prc *z, int cheb) {
-  es_gamma_workspace *ws = NULL;
+/* WS, a workspace for the shared cycle and Z at the default Chebyshev
+ * degree, is part of the group fixture (the tests of other degrees and
+ * cycles make their own). */
+static es_gamma_workspace *WS;
+
+static int setup(void **state) {
+  if (es_test_cycle_setup(state) != 0) return -1;
   es_err err;
-  if (es_gamma_workspace_alloc(&ws, lc, z, cheb, &err) != ES_OK) {
-    print_error("%s\n", err.msg);
-    fail();
-  }
-  return ws;
+  return es_gamma_workspace_alloc(&WS, &LC, &Z, P.cheb, &err) == ES_OK ? 0 : -1;
+}
+
+static int teardown(void **state) {
+  es_gamma_workspace_free(WS);
+  return es_test_cycle_teardown(state);
 }
 
 static const es_gamma_result *scene(es_gamma_workspace *ws, double t1, double t2, double d,
@@ -38,25 +46,12 @@ static const es_gamma_result *scene(es_gamma_workspace *ws, double t1, double t2
   return es_gamma_workspace_result(ws);
 }
 
-/* Γ = Γ2 set by hand: c_m with Γ(x) = c_0 + Σ 2 Re(c_m e^{imx}). */
-static const es_gamma_result *synthetic(es_gamma_workspace *ws, double c0, int m, double re,
-                                        double im) {
-  es_gamma_result *r = es_gamma_workspace_result(ws);
-  for (int i = 0; i < r->nmodes; i++) r->g1re[i] = r->g1im[i] = r->g2re[i] = r->g2im[i] = 0;
-  r->g2re[0] = c0;
-  r->g2re[m] = re;
-  r->g2im[m] = im;
-  es_err err;
-  assert_int_equal(es_gamma_analyse(ws, &err), ES_OK);
-  return r;
-}
-
 static void test_synthetic_roots(void **state) {
   (void)state;
-  es_gamma_workspace *ws = workspace(&LC, &Z, 4);
+  es_gamma_workspace *ws = es_test_gamma_workspace(&LC, &Z, 4);
   /* Γ = -sin x: stable 0, unstable π; both fall on sampling nodes and must
    * be found exactly once each (π also sits on the ±π seam). */
-  const es_gamma_result *r = synthetic(ws, 0, 1, 0, 0.5);
+  const es_gamma_result *r = es_test_gamma_synthetic(ws, 0, 1, 0, 0.5);
   assert_int_equal(r->nstable, 1);
   assert_int_equal(r->nunstable, 1);
   ES_ASSERT_ABS(r->stable[0], 0.0, 4 * ES_EPS);
@@ -64,23 +59,23 @@ static void test_synthetic_roots(void **state) {
   assert_int_equal(r->state, ES_STATE_IN_PHASE);
   ES_ASSERT_REL(r->dGamma, 2.0, 16 * ES_EPS);
   /* Γ = +sin x: anti-phase, the root reported as +π (range (-π, π]) */
-  r = synthetic(ws, 0, 1, 0, -0.5);
+  r = es_test_gamma_synthetic(ws, 0, 1, 0, -0.5);
   assert_int_equal(r->nstable, 1);
   ES_ASSERT_ABS(r->stable[0], M_PI, 8 * ES_EPS);
   assert_int_equal(r->state, ES_STATE_ANTI_PHASE);
   /* Γ = -sin 2x: four roots, none counted twice */
-  r = synthetic(ws, 0, 2, 0, 0.5);
+  r = es_test_gamma_synthetic(ws, 0, 2, 0, 0.5);
   assert_int_equal(r->nstable + r->nunstable, 4);
   assert_int_equal(r->nstable, 2);
   /* Γ = 0.3 - sin x: stable asin 0.3, unstable π - asin 0.3, polished */
-  r = synthetic(ws, 0.3, 1, 0, 0.5);
+  r = es_test_gamma_synthetic(ws, 0.3, 1, 0, 0.5);
   assert_int_equal(r->nstable, 1);
   assert_int_equal(r->nunstable, 1);
   ES_ASSERT_ABS(r->stable[0], asin(0.3), 8 * ES_EPS);
   ES_ASSERT_ABS(r->unstable[0], M_PI - asin(0.3), 16 * ES_EPS);
   assert_int_equal(r->state, ES_STATE_INTERMEDIATE);
   /* Γ = 1.5 - sin x: no root at all (drift): intermediate, no Δφ* */
-  r = synthetic(ws, 1.5, 1, 0, 0.5);
+  r = es_test_gamma_synthetic(ws, 1.5, 1, 0, 0.5);
   assert_int_equal(r->nstable + r->nunstable, 0);
   assert_true(isnan(r->dphi_star));
   assert_int_equal(r->state, ES_STATE_INTERMEDIATE);
@@ -103,7 +98,7 @@ static void test_classify(void **state) {
  * odd: Γ(0) = Γ(π) = 0 up to the rounding of an n/2-term series. */
 static void test_frozen_is_odd(void **state) {
   (void)state;
-  es_gamma_workspace *ws = workspace(&LC, &Z, P.cheb);
+  es_gamma_workspace *ws = WS;
   double cells[][3] = {{M_PI / 2, M_PI / 2, 40}, {0, 0, 50}, {M_PI / 2, 0, 40}, {0.3, 1.2, 55}};
   for (int c = 0; c < 4; c++) {
     const es_gamma_result *r = scene(ws, cells[c][0], cells[c][1], cells[c][2], ES_GEOMETRY_FROZEN);
@@ -117,12 +112,11 @@ static void test_frozen_is_odd(void **state) {
     double a = fabs(r->dphi_star);
     assert_true(a < 1e-12 || fabs(a - M_PI) < 1e-12);
   }
-  es_gamma_workspace_free(ws);
 }
 
 static void test_paper_scenes(void **state) {
   (void)state;
-  es_gamma_workspace *ws = workspace(&LC, &Z, P.cheb);
+  es_gamma_workspace *ws = WS;
   for (int geom = 0; geom < 2; geom++) {
     double dG[3];
     double cells[3][3] = {{M_PI / 2, M_PI / 2, 40}, {0, 0, 50}, {M_PI / 2, 0, 40}};
@@ -138,14 +132,13 @@ static void test_paper_scenes(void **state) {
     assert_true(dG[0] < dG[1]);
     assert_true(dG[0] < dG[2]);
   }
-  es_gamma_workspace_free(ws);
 }
 
 /* Chebyshev/FFT method against direct sums over all n² node pairs: the same
  * trapezoid rule, so they differ only by the Chebyshev truncation. */
 static void test_nodal_agreement(void **state) {
   (void)state;
-  es_gamma_workspace *ws = workspace(&LC, &Z, P.cheb);
+  es_gamma_workspace *ws = WS;
   es_pair g;
   es_params_pair(&g, &P);
   double k = es_params_stiffness(&P);
@@ -163,16 +156,12 @@ static void test_nodal_agreement(void **state) {
     ES_ASSERT_REL(dG, r->dGamma, 1e-11);
     for (int i = 0; i < 5; i++) ES_ASSERT_ABS(G[i], es_gamma_eval(r, 0, -2 + i, NULL), 1e-11 * dG);
   }
-  es_gamma_workspace_free(ws);
 }
 
 static double dgamma_at(int n, int cheb, double t1, double t2, double d) {
-  es_limitcycle lc;
-  es_prc z;
-  es_err err;
-  assert_int_equal(es_limitcycle_compute(&lc, P.mu, n, P.rtol, NULL, NULL, &err), ES_OK);
-  assert_int_equal(es_prc_adjoint(&lc, P.rtol, &z, &err), ES_OK);
-  es_gamma_workspace *ws = workspace(&lc, &z, cheb);
+  es_limitcycle lc = es_test_cycle(P.mu, n, P.rtol);
+  es_prc z = es_test_adjoint(&lc, P.rtol);
+  es_gamma_workspace *ws = es_test_gamma_workspace(&lc, &z, cheb);
   double v = scene(ws, t1, t2, d, ES_GEOMETRY_DYNAMIC)->dGamma;
   es_gamma_workspace_free(ws);
   es_prc_free(&z);
@@ -210,7 +199,7 @@ static void test_convergence(void **state) {
 /* Exchanging the cells maps (θ1, θ2) to (θ2, θ1) and Δφ to -Δφ: Γ'(Δ) = -Γ(-Δ). */
 static void test_exchange_symmetry(void **state) {
   (void)state;
-  es_gamma_workspace *ws = workspace(&LC, &Z, P.cheb);
+  es_gamma_workspace *ws = WS;
   double G[7], dG;
   const es_gamma_result *r = scene(ws, 0.3, 1.1, 45, ES_GEOMETRY_DYNAMIC);
   dG = r->dGamma;
@@ -221,12 +210,11 @@ static void test_exchange_symmetry(void **state) {
   /* reflection y -> -y: (θ1, θ2) -> (π - θ1, π - θ2), Γ unchanged */
   r = scene(ws, M_PI - 0.3, M_PI - 1.1, 45, ES_GEOMETRY_DYNAMIC);
   for (int i = 0; i < 7; i++) ES_ASSERT_ABS(es_gamma_eval(r, 0, -3 + i, NULL), G[i], 1e-12 * dG);
-  es_gamma_workspace_free(ws);
 }
 
 static void test_coupling_scale_is_linear(void **state) {
   (void)state;
-  es_gamma_workspace *ws = workspace(&LC, &Z, P.cheb);
+  es_gamma_workspace *ws = WS;
   es_pair g;
   es_params_pair(&g, &P);
   es_err err;
@@ -235,7 +223,6 @@ static void test_coupling_scale_is_linear(void **state) {
   double a = es_gamma_workspace_result(ws)->dGamma;
   assert_int_equal(es_gamma_compute(ws, &g, k, ES_GEOMETRY_DYNAMIC, 8, &err), ES_OK);
   ES_ASSERT_REL(es_gamma_workspace_result(ws)->dGamma, 8 * a, 16 * ES_EPS);
-  es_gamma_workspace_free(ws);
 }
 
 typedef struct {
@@ -261,7 +248,7 @@ static void test_self_frequency(void **state) {
     self_ctx c;
     es_params_pair(&c.g, &p);
     c.k = es_params_stiffness(&p);
-    es_gamma_workspace *ws = workspace(&LC, &Z, p.cheb);
+    es_gamma_workspace *ws = es_test_gamma_workspace(&LC, &Z, p.cheb);
     es_err err;
     assert_int_equal(es_gamma_compute(ws, &c.g, c.k, ES_GEOMETRY_DYNAMIC, 1, &err), ES_OK);
     double Omega = es_gamma_workspace_result(ws)->Omega;
@@ -279,6 +266,6 @@ static void test_self_frequency(void **state) {
   assert_true(errs[0] / errs[1] > 0.5 * (kap[0] / kap[1]) * (kap[0] / kap[1]));
 }
 
-ES_TEST_MAIN(es_test_cycle_setup, es_test_cycle_teardown, test_classify, test_synthetic_roots,
+ES_TEST_MAIN(setup, teardown, test_classify, test_synthetic_roots,
              test_frozen_is_odd, test_paper_scenes, test_nodal_agreement, test_exchange_symmetry,
              test_coupling_scale_is_linear, test_self_frequency, test_convergence)
