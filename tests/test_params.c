@@ -11,7 +11,7 @@
 static const char *const opts[] = {"scene", "n", "dphi0", "method", "n-theta1", "n-theta2", "dt", "tmax", "d-min", "d-max", NULL};
 static const es_stage stage = {"test", "parser test", opts, "rk4", "rk4|adaptive", NULL};
 
-static es_status parse(es_params *p, es_err *err, int argc, const char **argv) {
+static es_status parse(es_params *p, es_err *err, int argc, const char *const *argv) {
   int done = 0;
   es_err_clear(err);
   return es_params_parse_cli(p, &stage, argc, (char **)argv, &done, err);
@@ -85,7 +85,7 @@ static void test_scene_and_precedence(void **state) {
   unlink(f);
 }
 
-static void expect_error(int argc, const char **argv, const char *needle) {
+static void expect_error(int argc, const char *const *argv, const char *needle) {
   es_params p;
   es_err err;
   es_status s = parse(&p, &err, argc, argv);
@@ -98,52 +98,49 @@ static void expect_error(int argc, const char **argv, const char *needle) {
   }
 }
 
+/* Command lines that must be refused (argv ends at the first NULL), each with
+ * one or two words its message must contain (expect_error, one call each). */
+typedef struct {
+  const char *argv[6];
+  const char *needle[2];
+} bad_case;
+
+static void expect_errors(const bad_case *c, size_t n) {
+  for (size_t k = 0; k < n; k++) {
+    int argc = 0;
+    while (argc < 6 && c[k].argv[argc]) argc++;
+    for (int i = 0; i < 2 && c[k].needle[i]; i++) expect_error(argc, c[k].argv, c[k].needle[i]);
+  }
+}
+#define EXPECT_ERRORS(cases) expect_errors((cases), sizeof(cases) / sizeof((cases)[0]))
+
 static void test_bad_options(void **state) {
   (void)state;
-  const char *a[] = {"test", "--foo", "1"};
-  expect_error(3, a, "--foo");
-  const char *b[] = {"test", "--nu", "nan"};
-  expect_error(3, b, "--nu");
-  const char *c[] = {"test", "--nu", "0.6"};
-  expect_error(3, c, "--nu");
-  const char *d[] = {"test", "--nu", "-1"};
-  expect_error(3, d, "--nu");
-  const char *e[] = {"test", "--sigma", "0"};
-  expect_error(3, e, "--sigma");
-  const char *f[] = {"test", "--l", "-20"};
-  expect_error(3, f, "--l");
-  const char *g[] = {"test", "--E", "inf"};
-  expect_error(3, g, "--E");
-  const char *h[] = {"test", "--mu", "0"};
-  expect_error(3, h, "--mu");
-  const char *i[] = {"test", "-n", "4"};
-  expect_error(3, i, "-n");
-  const char *j[] = {"test", "-n", "12x"};
-  expect_error(3, j, "--n");
-  const char *k[] = {"test", "--theta1", "1rad"};
-  expect_error(3, k, "--theta1");
-  const char *l[] = {"test", "--method", "euler"};
-  expect_error(3, l, "--method");
-  const char *m[] = {"test", "--d", "40", "--d-over-l", "2"};
-  expect_error(5, m, "--d-over-l");
-  const char *n[] = {"test", "--scene", "D"};
-  expect_error(3, n, "--scene");
-  const char *o[] = {"test", "--n-theta1", "100000", "--n-theta2", "100000"};
-  expect_error(5, o, "--n-theta1");
-  const char *q[] = {"test", "stray"};
-  expect_error(2, q, "stray");
-  const char *r[] = {"test", "--d"};
-  expect_error(2, r, "--d");
-  const char *s[] = {"test", "--geometry", "bent"};
-  expect_error(3, s, "--geometry");
-  const char *t[] = {"test", "--dt", "0"};
-  expect_error(3, t, "--dt");
-  const char *u[] = {"test", "--tmax", "-5"};
-  expect_error(3, u, "--tmax");
-  const char *v[] = {"test", "--d-min", "50", "--d-max", "40"};
-  expect_error(5, v, "--d-max");
-  const char *w[] = {"test", "--d-min", "50", "--d-max", "50.000001"};
-  expect_error(5, w, "--d-max");
+  static const bad_case cases[] = {
+      {{"test", "--foo", "1"}, {"--foo"}},
+      {{"test", "--nu", "nan"}, {"--nu"}},
+      {{"test", "--nu", "0.6"}, {"--nu"}},
+      {{"test", "--nu", "-1"}, {"--nu"}},
+      {{"test", "--sigma", "0"}, {"--sigma"}},
+      {{"test", "--l", "-20"}, {"--l"}},
+      {{"test", "--E", "inf"}, {"--E"}},
+      {{"test", "--mu", "0"}, {"--mu"}},
+      {{"test", "-n", "4"}, {"-n"}},
+      {{"test", "-n", "12x"}, {"--n"}},
+      {{"test", "--theta1", "1rad"}, {"--theta1"}},
+      {{"test", "--method", "euler"}, {"--method"}},
+      {{"test", "--d", "40", "--d-over-l", "2"}, {"--d-over-l"}},
+      {{"test", "--scene", "D"}, {"--scene"}},
+      {{"test", "--n-theta1", "100000", "--n-theta2", "100000"}, {"--n-theta1"}},
+      {{"test", "stray"}, {"stray"}},
+      {{"test", "--d"}, {"--d"}},
+      {{"test", "--geometry", "bent"}, {"--geometry"}},
+      {{"test", "--dt", "0"}, {"--dt"}},
+      {{"test", "--tmax", "-5"}, {"--tmax"}},
+      {{"test", "--d-min", "50", "--d-max", "40"}, {"--d-max"}},
+      {{"test", "--d-min", "50", "--d-max", "50.000001"}, {"--d-max"}},
+  };
+  EXPECT_ERRORS(cases);
   const char *x[] = {"test", "--d-min", "50", "--d-max", "50.06"};
   es_params p;
   es_err err;
@@ -154,27 +151,18 @@ static void test_bad_options(void **state) {
  * an abbreviated option name, --params twice or empty are refused. */
 static void test_repeated_and_abbreviated(void **state) {
   (void)state;
-  const char *a[] = {"test", "--d", "50", "--d", "60"};
-  expect_error(5, a, "--d");
-  expect_error(5, a, "given twice");
-  const char *b[] = {"test", "-o", "a.h5", "-o", "b.h5"};
-  expect_error(5, b, "-o/--output");
-  const char *c[] = {"test", "--scene", "A", "--scene", "B"};
-  expect_error(5, c, "--scene");
-  const char *d[] = {"test", "-n", "64", "--n=32"};
-  expect_error(4, d, "given twice");
-  const char *e[] = {"test", "--d-ov", "2"};
-  expect_error(3, e, "'--d-ov'");
-  expect_error(3, e, "not abbreviated");
-  const char *f[] = {"test", "--sig=4"};
-  expect_error(2, f, "'--sig'");
-  const char *g[] = {"test", "--params", "/nonexistent/first.conf", "--params", "/nonexistent/second.conf"};
-  expect_error(5, g, "--params");
-  expect_error(5, g, "first.conf");
-  const char *h[] = {"test", "--params", ""};
-  expect_error(3, h, "--params: empty");
-  const char *i[] = {"test", "-o", ""};
-  expect_error(3, i, "empty");
+  static const bad_case cases[] = {
+      {{"test", "--d", "50", "--d", "60"}, {"--d", "given twice"}},
+      {{"test", "-o", "a.h5", "-o", "b.h5"}, {"-o/--output"}},
+      {{"test", "--scene", "A", "--scene", "B"}, {"--scene"}},
+      {{"test", "-n", "64", "--n=32"}, {"given twice"}},
+      {{"test", "--d-ov", "2"}, {"'--d-ov'", "not abbreviated"}},
+      {{"test", "--sig=4"}, {"'--sig'"}},
+      {{"test", "--params", "/nonexistent/first.conf", "--params", "/nonexistent/second.conf"}, {"--params", "first.conf"}},
+      {{"test", "--params", ""}, {"--params: empty"}},
+      {{"test", "-o", ""}, {"empty"}},
+  };
+  EXPECT_ERRORS(cases);
   /* a flag may be repeated (it sets nothing new); the exact name still works */
   es_params p;
   es_err err;
