@@ -98,49 +98,54 @@ static void expect_error(int argc, const char *const *argv, const char *needle) 
   }
 }
 
-/* Command lines that must be refused (argv ends at the first NULL), each with
- * one or two words its message must contain (expect_error, one call each). */
+/* Command lines that must be refused: the arguments after the program name
+ * "test", separated by single spaces (so none is empty), and a word the
+ * message must contain (one expect_error each). */
 typedef struct {
-  const char *argv[6];
-  const char *needle[2];
+  const char *args, *needle;
 } bad_case;
 
 static void expect_errors(const bad_case *c, size_t n) {
   for (size_t k = 0; k < n; k++) {
-    int argc = 0;
-    while (argc < 6 && c[k].argv[argc]) argc++;
-    for (int i = 0; i < 2 && c[k].needle[i]; i++) expect_error(argc, c[k].argv, c[k].needle[i]);
+    char buf[256];
+    const char *argv[8] = {"test"};
+    int argc = 1;
+    snprintf(buf, sizeof buf, "%s", c[k].args);
+    for (char *t = strtok(buf, " "); t && argc < 8; t = strtok(NULL, " ")) argv[argc++] = t;
+    expect_error(argc, argv, c[k].needle);
   }
 }
 #define EXPECT_ERRORS(cases) expect_errors((cases), sizeof(cases) / sizeof((cases)[0]))
 
+/* Bad values, unknown options and stray words. */
+static const bad_case bad_options[] = {
+    {"--foo 1", "--foo"},
+    {"--nu nan", "--nu"},
+    {"--nu 0.6", "--nu"},
+    {"--nu -1", "--nu"},
+    {"--sigma 0", "--sigma"},
+    {"--l -20", "--l"},
+    {"--E inf", "--E"},
+    {"--mu 0", "--mu"},
+    {"-n 4", "-n"},
+    {"-n 12x", "--n"},
+    {"--theta1 1rad", "--theta1"},
+    {"--method euler", "--method"},
+    {"--d 40 --d-over-l 2", "--d-over-l"},
+    {"--scene D", "--scene"},
+    {"--n-theta1 100000 --n-theta2 100000", "--n-theta1"},
+    {"stray", "stray"},
+    {"--d", "--d"},
+    {"--geometry bent", "--geometry"},
+    {"--dt 0", "--dt"},
+    {"--tmax -5", "--tmax"},
+    {"--d-min 50 --d-max 40", "--d-max"},
+    {"--d-min 50 --d-max 50.000001", "--d-max"},
+};
+
 static void test_bad_options(void **state) {
   (void)state;
-  static const bad_case cases[] = {
-      {{"test", "--foo", "1"}, {"--foo"}},
-      {{"test", "--nu", "nan"}, {"--nu"}},
-      {{"test", "--nu", "0.6"}, {"--nu"}},
-      {{"test", "--nu", "-1"}, {"--nu"}},
-      {{"test", "--sigma", "0"}, {"--sigma"}},
-      {{"test", "--l", "-20"}, {"--l"}},
-      {{"test", "--E", "inf"}, {"--E"}},
-      {{"test", "--mu", "0"}, {"--mu"}},
-      {{"test", "-n", "4"}, {"-n"}},
-      {{"test", "-n", "12x"}, {"--n"}},
-      {{"test", "--theta1", "1rad"}, {"--theta1"}},
-      {{"test", "--method", "euler"}, {"--method"}},
-      {{"test", "--d", "40", "--d-over-l", "2"}, {"--d-over-l"}},
-      {{"test", "--scene", "D"}, {"--scene"}},
-      {{"test", "--n-theta1", "100000", "--n-theta2", "100000"}, {"--n-theta1"}},
-      {{"test", "stray"}, {"stray"}},
-      {{"test", "--d"}, {"--d"}},
-      {{"test", "--geometry", "bent"}, {"--geometry"}},
-      {{"test", "--dt", "0"}, {"--dt"}},
-      {{"test", "--tmax", "-5"}, {"--tmax"}},
-      {{"test", "--d-min", "50", "--d-max", "40"}, {"--d-max"}},
-      {{"test", "--d-min", "50", "--d-max", "50.000001"}, {"--d-max"}},
-  };
-  EXPECT_ERRORS(cases);
+  EXPECT_ERRORS(bad_options);
   const char *x[] = {"test", "--d-min", "50", "--d-max", "50.06"};
   es_params p;
   es_err err;
@@ -149,20 +154,27 @@ static void test_bad_options(void **state) {
 
 /* Item 11/12 of the robustness issue: a value-setting option given twice,
  * an abbreviated option name, --params twice or empty are refused. */
+static const bad_case repeated_and_abbreviated[] = {
+    {"--d 50 --d 60", "--d"},
+    {"--d 50 --d 60", "given twice"},
+    {"-o a.h5 -o b.h5", "-o/--output"},
+    {"--scene A --scene B", "--scene"},
+    {"-n 64 --n=32", "given twice"},
+    {"--d-ov 2", "'--d-ov'"},
+    {"--d-ov 2", "not abbreviated"},
+    {"--sig=4", "'--sig'"},
+    {"--params /nonexistent/first.conf --params /nonexistent/second.conf", "--params"},
+    {"--params /nonexistent/first.conf --params /nonexistent/second.conf", "first.conf"},
+};
+
 static void test_repeated_and_abbreviated(void **state) {
   (void)state;
-  static const bad_case cases[] = {
-      {{"test", "--d", "50", "--d", "60"}, {"--d", "given twice"}},
-      {{"test", "-o", "a.h5", "-o", "b.h5"}, {"-o/--output"}},
-      {{"test", "--scene", "A", "--scene", "B"}, {"--scene"}},
-      {{"test", "-n", "64", "--n=32"}, {"given twice"}},
-      {{"test", "--d-ov", "2"}, {"'--d-ov'", "not abbreviated"}},
-      {{"test", "--sig=4"}, {"'--sig'"}},
-      {{"test", "--params", "/nonexistent/first.conf", "--params", "/nonexistent/second.conf"}, {"--params", "first.conf"}},
-      {{"test", "--params", ""}, {"--params: empty"}},
-      {{"test", "-o", ""}, {"empty"}},
-  };
-  EXPECT_ERRORS(cases);
+  EXPECT_ERRORS(repeated_and_abbreviated);
+  /* empty values */
+  const char *h[] = {"test", "--params", ""};
+  expect_error(3, h, "--params: empty");
+  const char *i[] = {"test", "-o", ""};
+  expect_error(3, i, "empty");
   /* a flag may be repeated (it sets nothing new); the exact name still works */
   es_params p;
   es_err err;
