@@ -49,50 +49,42 @@ static es_status try_open(const char *path, const char *schema, es_err *err) {
   return s;
 }
 
-static void test_current_version_opens(void **state) {
-  (void)state;
-  es_err err;
-  es_err_clear(&err);
-  const char *path = path_in_dir("current.h5");
-  assert_int_equal(write_file(path, "prc", ES_H5_SCHEMA_VERSION, &err), ES_OK);
-  assert_int_equal(try_open(path, "prc", &err), ES_OK);
-}
+/* A file written as prog with schema_version = ES_H5_SCHEMA_VERSION + dv,
+ * opened as schema: the status, and what a refusal's message names: every
+ * one of words, and with names_version and names_path also "schema version
+ * V" (the version written) and the path. */
+typedef struct {
+  const char *file, *prog;
+  int dv;
+  const char *schema;
+  es_status want;
+  const char *words[3];
+  int names_version, names_path;
+} schema_case;
 
-static void test_newer_version_is_refused_naming_the_program(void **state) {
-  (void)state;
-  es_err err;
-  es_err_clear(&err);
-  const char *path = path_in_dir("newer.h5");
-  assert_int_equal(write_file(path, "prc", ES_H5_SCHEMA_VERSION + 1, &err), ES_OK);
-  assert_int_equal(try_open(path, "prc", &err), ES_EINVAL);
-  char want[64];
-  snprintf(want, sizeof want, "schema version %d", ES_H5_SCHEMA_VERSION + 1);
-  assert_non_null(strstr(err.msg, want));
-  assert_non_null(strstr(err.msg, "bin/prc"));
-  assert_non_null(strstr(err.msg, path));
-}
+static const schema_case cases[] = {
+    {"current.h5", "prc", 0, "prc", ES_OK, {NULL}, 0, 0},
+    {"newer.h5", "prc", 1, "prc", ES_EINVAL, {"bin/prc"}, 1, 1},
+    {"older.h5", "limitcycle", -1, "limitcycle", ES_EINVAL, {"schema version", "bin/limitcycle"}, 0, 0},
+    /* who wrote it and who would write the right one */
+    {"greens.h5", "greens", 0, "prc", ES_EINVAL, {"bin/greens", "bin/prc"}, 0, 0},
+};
 
-static void test_older_version_is_refused(void **state) {
-  (void)state;
+static void test_schema_case(void **state) {
+  const schema_case *c = *state;
   es_err err;
   es_err_clear(&err);
-  const char *path = path_in_dir("older.h5");
-  assert_int_equal(write_file(path, "limitcycle", ES_H5_SCHEMA_VERSION - 1, &err), ES_OK);
-  assert_int_equal(try_open(path, "limitcycle", &err), ES_EINVAL);
-  assert_non_null(strstr(err.msg, "schema version"));
-  assert_non_null(strstr(err.msg, "bin/limitcycle"));
-}
-
-static void test_other_stage_is_refused_naming_both(void **state) {
-  (void)state;
-  es_err err;
-  es_err_clear(&err);
-  const char *path = path_in_dir("greens.h5");
-  assert_int_equal(write_file(path, "greens", ES_H5_SCHEMA_VERSION, &err), ES_OK);
-  assert_int_equal(try_open(path, "prc", &err), ES_EINVAL);
-  /* who wrote it and who would write the right one */
-  assert_non_null(strstr(err.msg, "bin/greens"));
-  assert_non_null(strstr(err.msg, "bin/prc"));
+  const char *path = path_in_dir(c->file);
+  long version = ES_H5_SCHEMA_VERSION + c->dv;
+  assert_int_equal(write_file(path, c->prog, version, &err), ES_OK);
+  assert_int_equal(try_open(path, c->schema, &err), c->want);
+  for (int i = 0; i < 3 && c->words[i]; i++) assert_non_null(strstr(err.msg, c->words[i]));
+  if (c->names_version) {
+    char want[64];
+    snprintf(want, sizeof want, "schema version %ld", version);
+    assert_non_null(strstr(err.msg, want));
+  }
+  if (c->names_path) assert_non_null(strstr(err.msg, path));
 }
 
 static void test_not_hdf5_and_missing_are_refused(void **state) {
@@ -132,8 +124,12 @@ int main(int argc, char **argv) {
     }
     return 0;
   }
-  ES_TEST_GROUP(test_current_version_opens, test_newer_version_is_refused_naming_the_program,
-                test_older_version_is_refused, test_other_stage_is_refused_naming_both,
-                test_not_hdf5_and_missing_are_refused);
+  const struct CMUnitTest tests[] = {
+      ES_TEST_CASE(test_current_version_opens, test_schema_case, &cases[0]),
+      ES_TEST_CASE(test_newer_version_is_refused_naming_the_program, test_schema_case, &cases[1]),
+      ES_TEST_CASE(test_older_version_is_refused, test_schema_case, &cases[2]),
+      ES_TEST_CASE(test_other_stage_is_refused_naming_both, test_schema_case, &cases[3]),
+      cmocka_unit_test(test_not_hdf5_and_missing_are_refused),
+  };
   return cmocka_run_group_tests(tests, setup, teardown);
 }
