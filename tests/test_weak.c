@@ -14,13 +14,17 @@
 
 #include "es_test_cycle.h"
 
-/* The paper's pair (defaults of es_params) and its stiffness k. */
-static es_pair paper_pair(double *k) {
+/* The paper's pair G (defaults of es_params) and its stiffness K, set up
+ * once with the shared cycle. */
+static es_pair G;
+static double K;
+
+static int setup(void **state) {
+  if (es_test_cycle_setup(state) != 0) return -1;
   es_elastic m = {P.sigma, P.nu, P.E};
-  es_pair g;
-  es_compliance_pair_init(&g, &m, P.l, P.far_switch, P.theta1, P.theta2, P.d);
-  *k = es_compliance_stiffness(P.sigma, P.kprime);
-  return g;
+  es_compliance_pair_init(&G, &m, P.l, P.far_switch, P.theta1, P.theta2, P.d);
+  K = es_compliance_stiffness(P.sigma, P.kprime);
+  return 0;
 }
 
 /* M⁻¹ at (X1, X2), asserted to exist. */
@@ -36,18 +40,16 @@ static void minv(const es_pair *g, double X1, double X2, double Mi[4]) {
  * X = 0, bit for bit (the same operations); stretch = x_max/l. */
 static void test_paper_frozen(void **state) {
   (void)state;
-  double k;
-  es_pair g = paper_pair(&k);
   es_weak_report w;
   es_err err;
   es_err_clear(&err);
-  assert_int_equal(es_weak_check(&g, k, LC.x_max, ES_GEOMETRY_FROZEN, 1.0, &w, &err), ES_OK);
+  assert_int_equal(es_weak_check(&G, K, LC.x_max, ES_GEOMETRY_FROZEN, 1.0, &w, &err), ES_OK);
   assert_int_equal(w.verdict, ES_WEAK_OK);
   assert_string_equal(w.message, "");
   double Mi[4];
-  minv(&g, 0, 0, Mi);
-  assert_true(w.kappa_self == fmax(Mi[0], Mi[3]) / k);
-  assert_true(w.kappa_inter == fmax(fabs(Mi[1]), fabs(Mi[2])) / k);
+  minv(&G, 0, 0, Mi);
+  assert_true(w.kappa_self == fmax(Mi[0], Mi[3]) / K);
+  assert_true(w.kappa_inter == fmax(fabs(Mi[1]), fabs(Mi[2])) / K);
   assert_true(w.stretch == LC.x_max / P.l);
   assert_true(w.excess ==
               fmax(w.kappa_self / ES_WEAK_SELF_FAIL, w.kappa_inter / ES_WEAK_INTER_FAIL));
@@ -58,8 +60,8 @@ static void test_paper_frozen(void **state) {
   assert_true(w.kappa_inter > 0 && w.kappa_inter <= 1.5e-3);
   /* the interaction scales with the coupling scale, exactly (one product) */
   es_weak_report w2;
-  assert_int_equal(es_weak_check(&g, k, LC.x_max, ES_GEOMETRY_FROZEN, 2.0, &w2, &err), ES_OK);
-  assert_true(w2.kappa_inter == 2.0 * fmax(fabs(Mi[1]), fabs(Mi[2])) / k);
+  assert_int_equal(es_weak_check(&G, K, LC.x_max, ES_GEOMETRY_FROZEN, 2.0, &w2, &err), ES_OK);
+  assert_true(w2.kappa_inter == 2.0 * fmax(fabs(Mi[1]), fabs(Mi[2])) / K);
   assert_true(w2.kappa_self == w.kappa_self);
 }
 
@@ -68,20 +70,18 @@ static void test_paper_frozen(void **state) {
  * frozen ones; the independent grid maximum here is bit-identical. */
 static void test_paper_dynamic(void **state) {
   (void)state;
-  double k;
-  es_pair g = paper_pair(&k);
   es_weak_report wd, wf;
   es_err err;
-  assert_int_equal(es_weak_check(&g, k, LC.x_max, ES_GEOMETRY_DYNAMIC, 1.0, &wd, &err), ES_OK);
-  assert_int_equal(es_weak_check(&g, k, LC.x_max, ES_GEOMETRY_FROZEN, 1.0, &wf, &err), ES_OK);
+  assert_int_equal(es_weak_check(&G, K, LC.x_max, ES_GEOMETRY_DYNAMIC, 1.0, &wd, &err), ES_OK);
+  assert_int_equal(es_weak_check(&G, K, LC.x_max, ES_GEOMETRY_FROZEN, 1.0, &wf, &err), ES_OK);
   assert_int_equal(wd.verdict, ES_WEAK_OK);
   double ks = 0, ki = 0, x = LC.x_max;
   for (int a = 0; a < 9; a++)
     for (int b = 0; b < 9; b++) {
       double Mi[4];
-      minv(&g, -x + 2 * x * a / 8, -x + 2 * x * b / 8, Mi);
-      ks = fmax(ks, fmax(Mi[0], Mi[3]) / k);
-      ki = fmax(ki, fmax(fabs(Mi[1]), fabs(Mi[2])) / k);
+      minv(&G, -x + 2 * x * a / 8, -x + 2 * x * b / 8, Mi);
+      ks = fmax(ks, fmax(Mi[0], Mi[3]) / K);
+      ki = fmax(ki, fmax(fabs(Mi[1]), fabs(Mi[2])) / K);
     }
   assert_true(wd.kappa_self == ks);
   assert_true(wd.kappa_inter == ki);
@@ -95,14 +95,12 @@ static void test_paper_dynamic(void **state) {
 /* Runs the frozen check with κ_self set to ks_target (through k) and κ_inter
  * to ki_target (through the coupling scale). */
 static es_status check_at(double ks_target, double ki_target, es_weak_report *w, es_err *err) {
-  double k0;
-  es_pair g = paper_pair(&k0);
   double Mi[4];
-  minv(&g, 0, 0, Mi);
+  minv(&G, 0, 0, Mi);
   double k = fmax(Mi[0], Mi[3]) / ks_target;
   double s = ki_target * k / fmax(fabs(Mi[1]), fabs(Mi[2]));
   es_err_clear(err);
-  es_status st = es_weak_check(&g, k, LC.x_max, ES_GEOMETRY_FROZEN, s, w, err);
+  es_status st = es_weak_check(&G, k, LC.x_max, ES_GEOMETRY_FROZEN, s, w, err);
   /* the targets are met to rounding (a few divisions: 8 eps) */
   ES_ASSERT_REL(w->kappa_self, ks_target, 8 * ES_EPS);
   ES_ASSERT_REL(w->kappa_inter, ki_target, 8 * ES_EPS);
@@ -160,25 +158,23 @@ static void test_thresholds(void **state) {
  * frozen geometry never moves the poles and accepts the same x_max. */
 static void test_stretch(void **state) {
   (void)state;
-  double k;
-  es_pair g = paper_pair(&k);
   es_weak_report w;
   es_err err;
   const double xs[] = {P.l, 1.94 * P.l};
   for (int i = 0; i < 2; i++) {
     es_err_clear(&err);
-    assert_int_equal(es_weak_check(&g, k, xs[i], ES_GEOMETRY_DYNAMIC, 1.0, &w, &err), ES_EINVAL);
+    assert_int_equal(es_weak_check(&G, K, xs[i], ES_GEOMETRY_DYNAMIC, 1.0, &w, &err), ES_EINVAL);
     assert_int_equal(w.verdict, ES_WEAK_FAIL);
     assert_true(w.stretch == xs[i] / P.l && w.excess == w.stretch);
     assert_non_null(strstr(err.msg, "reaches the cell length"));
     assert_non_null(strstr(err.msg, "--geometry frozen"));
-    assert_int_equal(es_weak_check(&g, k, xs[i], ES_GEOMETRY_FROZEN, 1.0, &w, &err), ES_OK);
+    assert_int_equal(es_weak_check(&G, K, xs[i], ES_GEOMETRY_FROZEN, 1.0, &w, &err), ES_OK);
     assert_int_equal(w.verdict, ES_WEAK_OK);
     assert_true(w.stretch == xs[i] / P.l);
   }
   /* below l the dynamic check samples the grid (whatever its verdict) */
   es_err_clear(&err);
-  es_weak_check(&g, k, 0.5 * P.l, ES_GEOMETRY_DYNAMIC, 1.0, &w, &err);
+  es_weak_check(&G, K, 0.5 * P.l, ES_GEOMETRY_DYNAMIC, 1.0, &w, &err);
   assert_true(w.stretch == 0.5);
   assert_true(w.kappa_self > 0);
   assert_null(strstr(w.message, "reaches the cell length"));
@@ -188,8 +184,6 @@ static void test_stretch(void **state) {
  * a negative scale are refused before anything is computed. */
 static void test_bad_arguments(void **state) {
   (void)state;
-  double k;
-  es_pair g = paper_pair(&k);
   es_weak_report w;
   es_err err;
   const struct {
@@ -198,11 +192,11 @@ static void test_bad_arguments(void **state) {
              {1, -1, 1}, {1, NAN, 1}, {1, INFINITY, 1}, {1, 1, -1}, {1, 1, NAN}};
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
     es_err_clear(&err);
-    assert_int_equal(es_weak_check(&g, bad[i].k, bad[i].x, ES_GEOMETRY_FROZEN, bad[i].s, &w, &err),
+    assert_int_equal(es_weak_check(&G, bad[i].k, bad[i].x, ES_GEOMETRY_FROZEN, bad[i].s, &w, &err),
                      ES_EINVAL);
     assert_non_null(strstr(err.msg, "bad arguments"));
   }
 }
 
-ES_TEST_MAIN(es_test_cycle_setup, es_test_cycle_teardown, test_paper_frozen, test_paper_dynamic,
+ES_TEST_MAIN(setup, es_test_cycle_teardown, test_paper_frozen, test_paper_dynamic,
              test_thresholds, test_stretch, test_bad_arguments)
