@@ -19,23 +19,43 @@
 
 #include "es_test_cycle.h"
 
-static es_pair paper_pair(void) {
-  es_elastic m = {P.sigma, P.nu, P.E};
-  es_pair g;
-  es_compliance_pair_init(&g, &m, P.l, P.far_switch, P.theta1, P.theta2, P.d);
-  return g;
-}
-
-static es_gamma_config coupling(es_geometry geom) {
-  es_gamma_config c = {es_compliance_stiffness(P.sigma, P.kprime), geom, 1.0, P.cheb};
-  return c;
-}
-
 static void ok_or_fail(es_status s, const es_err *err) {
   if (s != ES_OK) {
     print_error("%s\n", err->msg);
     fail();
   }
+}
+
+/* The group fixture: the shared cycle and Z, the paper's pair G and WS, a
+ * Γ workspace for the cycle at the default Chebyshev degree. */
+static es_pair G;
+static es_gamma_workspace *WS;
+
+static int setup(void **state) {
+  if (es_test_cycle_setup(state) != 0) return -1;
+  es_elastic m = {P.sigma, P.nu, P.E};
+  es_compliance_pair_init(&G, &m, P.l, P.far_switch, P.theta1, P.theta2, P.d);
+  es_err err;
+  return es_gamma_workspace_alloc(&WS, &LC, &Z, P.cheb, &err) == ES_OK ? 0 : -1;
+}
+
+static int teardown(void **state) {
+  es_gamma_workspace_free(WS);
+  return es_test_cycle_teardown(state);
+}
+
+/* The coupling of the paper's parameters in geometry geom. */
+static es_gamma_config coupling(es_geometry geom) {
+  es_gamma_config c = {es_compliance_stiffness(P.sigma, P.kprime), geom, 1.0, P.cheb};
+  return c;
+}
+
+/* *o = es_decay_compute of G with coupling(geom) over nd distances from dmin
+ * to dmax; fails the test on an error. */
+static void decay(es_geometry geom, double dmin, double dmax, int nd, es_decay *o) {
+  es_gamma_config cp = coupling(geom);
+  es_err err;
+  ok_or_fail(es_decay_compute(&G, &cp, &LC, &Z, dmin, dmax, nd, o, &err), &err);
 }
 
 /* Frozen geometry, unit coefficient: ΔΓ per unit m. */
@@ -52,29 +72,26 @@ static es_status unit_coefficient(void *ctx, double X1, double X2, double *m, es
  * same workspace code path: 4 eps). */
 static void test_distances(void **state) {
   (void)state;
-  es_pair g = paper_pair();
   es_gamma_config cp = coupling(ES_GEOMETRY_DYNAMIC);
   es_decay o;
-  es_err err;
   const double dmin = 40, dmax = 400;
   const int nd = 7;
-  ok_or_fail(es_decay_compute(&g, &cp, &LC, &Z, dmin, dmax, nd, &o, &err), &err);
+  decay(ES_GEOMETRY_DYNAMIC, dmin, dmax, nd, &o);
   assert_int_equal(o.nd, nd);
   assert_true(o.d[0] == dmin && o.d[nd - 1] == dmax);
   double q = pow(dmax / dmin, 1.0 / (nd - 1));
   for (int i = 0; i + 1 < nd; i++) ES_ASSERT_REL(o.d[i + 1] / o.d[i], q, 64 * ES_EPS);
-  es_gamma_workspace *ws = NULL;
-  ok_or_fail(es_gamma_workspace_alloc(&ws, &LC, &Z, cp.cheb, &err), &err);
   for (int s = 0; s < ES_DECAY_SCENES; s++) {
     double t1, t2;
     es_decay_scene_angles(s, &t1, &t2);
     for (int i = 0; i < nd; i++) {
       assert_true(o.far_field[s][i] == o.far_constant[s] / (o.d[i] * o.d[i] * o.d[i]));
       assert_true(o.dGamma[s][i] > 0);
-      es_pair h = g;
+      es_pair h = G;
       es_compliance_pair_set(&h, t1, t2, o.d[i]);
-      ok_or_fail(es_gamma_compute(ws, &h, cp.k, cp.geometry, cp.coupling_scale, &err), &err);
-      ES_ASSERT_REL(o.dGamma[s][i], es_gamma_workspace_result(ws)->dGamma, 4 * ES_EPS);
+      es_err err;
+      ok_or_fail(es_gamma_compute(WS, &h, cp.k, cp.geometry, cp.coupling_scale, &err), &err);
+      ES_ASSERT_REL(o.dGamma[s][i], es_gamma_workspace_result(WS)->dGamma, 4 * ES_EPS);
     }
   }
   /* the scenes' orientations: A parallel side by side, B collinear, C a T */
@@ -85,7 +102,6 @@ static void test_distances(void **state) {
   assert_true(t1 == 0 && t2 == 0);
   es_decay_scene_angles(2, &t1, &t2);
   assert_true(t1 == M_PI / 2 && t2 == 0);
-  es_gamma_workspace_free(ws);
   es_decay_free(&o);
 }
 
@@ -96,32 +112,28 @@ static void test_distances(void **state) {
  * es_decay_far_constant gives the same C as es_decay_compute, bit for bit. */
 static void test_far_constant_frozen(void **state) {
   (void)state;
-  es_pair g = paper_pair();
   es_gamma_config cp = coupling(ES_GEOMETRY_FROZEN);
   es_decay o;
   es_err err;
-  ok_or_fail(es_decay_compute(&g, &cp, &LC, &Z, 40, 200, 3, &o, &err), &err);
-  es_gamma_workspace *ws = NULL;
-  ok_or_fail(es_gamma_workspace_alloc(&ws, &LC, &Z, cp.cheb, &err), &err);
+  decay(ES_GEOMETRY_FROZEN, 40, 200, 3, &o);
   for (int s = 0; s < ES_DECAY_SCENES; s++) {
     double t1, t2;
     es_decay_scene_angles(s, &t1, &t2);
-    es_pair h = g;
+    es_pair h = G;
     const double d = 100.0; /* any d: M12_asym d³ does not depend on it */
     es_compliance_pair_set(&h, t1, t2, d);
     double M11 = es_compliance_self(&h, 0);
     double m = es_compliance_cross_asymptotic(&h, 0, 0) * d * d * d / (M11 * M11);
-    ok_or_fail(es_gamma_compute_custom(ws, &h, unit_coefficient, NULL, cp.k, cp.geometry,
+    ok_or_fail(es_gamma_compute_custom(WS, &h, unit_coefficient, NULL, cp.k, cp.geometry,
                                        cp.coupling_scale, &err),
                &err);
-    double C = fabs(m) * es_gamma_workspace_result(ws)->dGamma;
+    double C = fabs(m) * es_gamma_workspace_result(WS)->dGamma;
     ES_LOG("scene %c frozen: C = %.12g um^3 (es_decay %.12g)", 'A' + s, C, o.far_constant[s]);
     ES_ASSERT_REL(o.far_constant[s], C, 1e-12);
     double C2;
-    ok_or_fail(es_decay_far_constant(&g, &cp, &LC, &Z, t1, t2, &C2, &err), &err);
+    ok_or_fail(es_decay_far_constant(&G, &cp, &LC, &Z, t1, t2, &C2, &err), &err);
     assert_true(C2 == o.far_constant[s]);
   }
-  es_gamma_workspace_free(ws);
   es_decay_free(&o);
 }
 
@@ -134,13 +146,9 @@ static void test_far_constant_frozen(void **state) {
  * the same (ln d, ln ΔΓ) points. */
 static void test_far_field_dynamic(void **state) {
   (void)state;
-  es_pair g = paper_pair();
-  es_gamma_config cp = coupling(ES_GEOMETRY_DYNAMIC);
   es_decay o;
-  es_err err;
   const int nd = 9;
-  const double dmax = 1000 * P.l;
-  ok_or_fail(es_decay_compute(&g, &cp, &LC, &Z, 40, dmax, nd, &o, &err), &err);
+  decay(ES_GEOMETRY_DYNAMIC, 40, 1000 * P.l, nd, &o);
   for (int s = 0; s < ES_DECAY_SCENES; s++) {
     double d = o.d[nd - 1], far = o.dGamma[s][nd - 1] * d * d * d;
     ES_LOG("scene %c: C = %.10g, dGamma d^3 at d = %g: %.10g; slope there %.8f, fit %.8f; "
@@ -177,7 +185,6 @@ static void test_far_field_dynamic(void **state) {
  * exceed 2σ) refused; nothing allocated on a refusal. */
 static void test_refusals(void **state) {
   (void)state;
-  es_pair g = paper_pair();
   es_gamma_config cp = coupling(ES_GEOMETRY_DYNAMIC);
   es_decay o;
   const struct {
@@ -188,7 +195,7 @@ static void test_refusals(void **state) {
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
     es_err err;
     es_err_clear(&err);
-    assert_int_equal(es_decay_compute(&g, &cp, &LC, &Z, bad[i].dmin, bad[i].dmax, bad[i].nd, &o, &err),
+    assert_int_equal(es_decay_compute(&G, &cp, &LC, &Z, bad[i].dmin, bad[i].dmax, bad[i].nd, &o, &err),
                      ES_EINVAL);
     assert_non_null(strstr(err.msg, "need 0 < d_min < d_max and at least 2 points"));
     assert_null(o.d);
@@ -196,11 +203,11 @@ static void test_refusals(void **state) {
   /* collinear cells of l = 20 at d = 25: the poles are 5 um apart < 2 sigma */
   es_err err;
   es_err_clear(&err);
-  assert_int_equal(es_decay_compute(&g, &cp, &LC, &Z, 25, 100, 3, &o, &err), ES_EINVAL);
+  assert_int_equal(es_decay_compute(&G, &cp, &LC, &Z, 25, 100, 3, &o, &err), ES_EINVAL);
   assert_null(o.d);
   ES_LOG("overlap: %s", err.msg);
   assert_non_null(strstr(err.msg, "25"));
 }
 
-ES_TEST_MAIN(es_test_cycle_setup, es_test_cycle_teardown, test_distances, test_far_constant_frozen,
+ES_TEST_MAIN(setup, teardown, test_distances, test_far_constant_frozen,
              test_far_field_dynamic, test_refusals)
