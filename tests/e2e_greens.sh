@@ -6,9 +6,8 @@ set -u
 cd "$(dirname "$0")/.."
 BIN=bin/greens
 . tests/lib_e2e.sh
-check() { if eval "$1"; then ok "$2"; else nok "$2"; fi; }
 
-[ -x "$BIN" ] || { echo "not ok - $BIN missing"; exit 1; }
+need "$BIN"
 
 "$BIN" --at 3,4 > "$tmp/at.txt" 2> "$tmp/at.err"
 check '[ $? -eq 0 ]' "greens --at 3,4 exits 0"
@@ -49,22 +48,8 @@ check 'cmp -s "$tmp/t.h5" "$tmp/first.h5"' "the table is byte-identical on a sec
 check 'grep -q "^Kxx = " "$tmp/t3.txt" && [ -f "$tmp/t3.h5" ]' "--at and -o together"
 
 # bad input: exit 2, message names the option, no file created, old file kept
-echo "precious" > "$tmp/keep.ref"
-bad() { # option-name args...
-  local name=$1
-  shift
-  bad_input "bad input '$*'" "$name" "$tmp/keep.ref" "$BIN" "$@"
-}
-bad --sigma --sigma 0
-bad --sigma --sigma -1
-bad --E --E 0
-bad --nu --nu 0.6
-bad --nu --nu -1
-bad --nu --nu nan
-bad --d --d inf
-bad --theta1 --theta1 abc
-bad --foo --foo
-bad --at --at abc
-bad --at --at 1
-bad --rtol --rtol 0
+bad_shared_options
+bad_option --at --at abc
+bad_option --at --at 1
+bad_option --rtol --rtol 0
 exit 0

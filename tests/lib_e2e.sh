@@ -1,14 +1,26 @@
-# Sourced by the stage end-to-end scripts (not run by itself): a scratch
-# directory, the "ok N - ..." / "not ok N - ..." lines the runner counts,
-# small value helpers and the one bad-input check every stage shares.
+# Sourced by the end-to-end scripts (not run by itself): a scratch
+# directory (kept when KEEP is set), the "ok N - ..." / "not ok N - ..."
+# lines the runner counts, the two forms of a check, small value helpers and
+# the one bad-input check every stage shares.
 tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+trap '[ -n "${KEEP:-}" ] || rm -rf "$tmp"' EXIT
 n=0
 ok() { n=$((n + 1)); echo "ok $n - $*"; }
 nok() { n=$((n + 1)); echo "not ok $n - $*"; }
+# check EXPR WHAT: ok WHAT if the shell expression EXPR (eval'd) succeeds.
+check() { if eval "$1"; then ok "$2"; else nok "$2"; fi; }
+# check_run WHAT COMMAND ARGS...: ok WHAT if COMMAND ARGS succeeds.
+check_run() { local what=$1; shift; if "$@"; then ok "$what"; else nok "$what"; fi; }
+# need PROGRAM...: stops with one "not ok" unless every PROGRAM is built.
+need() {
+  local p
+  for p in "$@"; do [ -x "$p" ] || { nok "$p is not built"; exit 1; }; done
+}
 val() { sed -n "s/^$1 = //p" "$2"; }
 # |a - b| <= tol * |b|
 near() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; m = b < 0 ? -b : b; exit !(a != "" && d <= t * m) }'; }
+# a <= b, both given
+le() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a != "" && b != "" && a + 0 <= b + 0) }'; }
 
 # bad_input NAME WORD REFERENCE PROGRAM ARGS...: PROGRAM ARGS must exit 2
 # with a message containing WORD, print nothing on stdout, create no output
@@ -31,4 +43,29 @@ bad_input() {
   else nok "$name: existing output left byte-identical"; fi
   if ! ls "$tmp"/.new.h5.tmp.* "$tmp"/.keep.h5.tmp.* > /dev/null 2>&1; then ok "$name: no temporary file left"
   else nok "$name: no temporary file left"; fi
+}
+
+# bad_option OPTION ARGS...: bad_input "bad input 'ARGS'" for $BIN ARGS, whose
+# message must name OPTION, against an existing output that is a small text
+# file (only its bytes must survive).
+bad_option() {
+  local name=$1
+  shift
+  [ -e "$tmp/keep.ref" ] || echo "precious" > "$tmp/keep.ref"
+  bad_input "bad input '$*'" "$name" "$tmp/keep.ref" "$BIN" "$@"
+}
+
+# bad_shared_options: bad_option for bad values of the options every stage
+# shares (sigma, E and nu out of range, an infinite d, an angle that is no
+# number) and for an unknown option.
+bad_shared_options() {
+  bad_option --sigma --sigma 0
+  bad_option --sigma --sigma -1
+  bad_option --E --E 0
+  bad_option --nu --nu 0.6
+  bad_option --nu --nu -1
+  bad_option --nu --nu nan
+  bad_option --d --d inf
+  bad_option --theta1 --theta1 abc
+  bad_option --foo --foo
 }

@@ -11,7 +11,7 @@
 static const char *const opts[] = {"scene", "n", "dphi0", "method", "n-theta1", "n-theta2", "dt", "tmax", "d-min", "d-max", NULL};
 static const es_stage stage = {"test", "parser test", opts, "rk4", "rk4|adaptive", NULL};
 
-static es_status parse(es_params *p, es_err *err, int argc, const char **argv) {
+static es_status parse(es_params *p, es_err *err, int argc, const char *const *argv) {
   int done = 0;
   es_err_clear(err);
   return es_params_parse_cli(p, &stage, argc, (char **)argv, &done, err);
@@ -85,7 +85,7 @@ static void test_scene_and_precedence(void **state) {
   unlink(f);
 }
 
-static void expect_error(int argc, const char **argv, const char *needle) {
+static void expect_error(int argc, const char *const *argv, const char *needle) {
   es_params p;
   es_err err;
   es_status s = parse(&p, &err, argc, argv);
@@ -98,52 +98,54 @@ static void expect_error(int argc, const char **argv, const char *needle) {
   }
 }
 
+/* Command lines that must be refused: the arguments after the program name
+ * "test", separated by single spaces (so none is empty), and a word the
+ * message must contain (one expect_error each). */
+typedef struct {
+  const char *args, *needle;
+} bad_case;
+
+static void expect_errors(const bad_case *c, size_t n) {
+  for (size_t k = 0; k < n; k++) {
+    char buf[256];
+    const char *argv[8] = {"test"};
+    int argc = 1;
+    snprintf(buf, sizeof buf, "%s", c[k].args);
+    for (char *t = strtok(buf, " "); t && argc < 8; t = strtok(NULL, " ")) argv[argc++] = t;
+    expect_error(argc, argv, c[k].needle);
+  }
+}
+#define EXPECT_ERRORS(cases) expect_errors((cases), sizeof(cases) / sizeof((cases)[0]))
+
+/* Bad values, unknown options and stray words. */
+static const bad_case bad_options[] = {
+    {"--foo 1", "--foo"},
+    {"--nu nan", "--nu"},
+    {"--nu 0.6", "--nu"},
+    {"--nu -1", "--nu"},
+    {"--sigma 0", "--sigma"},
+    {"--l -20", "--l"},
+    {"--E inf", "--E"},
+    {"--mu 0", "--mu"},
+    {"-n 4", "-n"},
+    {"-n 12x", "--n"},
+    {"--theta1 1rad", "--theta1"},
+    {"--method euler", "--method"},
+    {"--d 40 --d-over-l 2", "--d-over-l"},
+    {"--scene D", "--scene"},
+    {"--n-theta1 100000 --n-theta2 100000", "--n-theta1"},
+    {"stray", "stray"},
+    {"--d", "--d"},
+    {"--geometry bent", "--geometry"},
+    {"--dt 0", "--dt"},
+    {"--tmax -5", "--tmax"},
+    {"--d-min 50 --d-max 40", "--d-max"},
+    {"--d-min 50 --d-max 50.000001", "--d-max"},
+};
+
 static void test_bad_options(void **state) {
   (void)state;
-  const char *a[] = {"test", "--foo", "1"};
-  expect_error(3, a, "--foo");
-  const char *b[] = {"test", "--nu", "nan"};
-  expect_error(3, b, "--nu");
-  const char *c[] = {"test", "--nu", "0.6"};
-  expect_error(3, c, "--nu");
-  const char *d[] = {"test", "--nu", "-1"};
-  expect_error(3, d, "--nu");
-  const char *e[] = {"test", "--sigma", "0"};
-  expect_error(3, e, "--sigma");
-  const char *f[] = {"test", "--l", "-20"};
-  expect_error(3, f, "--l");
-  const char *g[] = {"test", "--E", "inf"};
-  expect_error(3, g, "--E");
-  const char *h[] = {"test", "--mu", "0"};
-  expect_error(3, h, "--mu");
-  const char *i[] = {"test", "-n", "4"};
-  expect_error(3, i, "-n");
-  const char *j[] = {"test", "-n", "12x"};
-  expect_error(3, j, "--n");
-  const char *k[] = {"test", "--theta1", "1rad"};
-  expect_error(3, k, "--theta1");
-  const char *l[] = {"test", "--method", "euler"};
-  expect_error(3, l, "--method");
-  const char *m[] = {"test", "--d", "40", "--d-over-l", "2"};
-  expect_error(5, m, "--d-over-l");
-  const char *n[] = {"test", "--scene", "D"};
-  expect_error(3, n, "--scene");
-  const char *o[] = {"test", "--n-theta1", "100000", "--n-theta2", "100000"};
-  expect_error(5, o, "--n-theta1");
-  const char *q[] = {"test", "stray"};
-  expect_error(2, q, "stray");
-  const char *r[] = {"test", "--d"};
-  expect_error(2, r, "--d");
-  const char *s[] = {"test", "--geometry", "bent"};
-  expect_error(3, s, "--geometry");
-  const char *t[] = {"test", "--dt", "0"};
-  expect_error(3, t, "--dt");
-  const char *u[] = {"test", "--tmax", "-5"};
-  expect_error(3, u, "--tmax");
-  const char *v[] = {"test", "--d-min", "50", "--d-max", "40"};
-  expect_error(5, v, "--d-max");
-  const char *w[] = {"test", "--d-min", "50", "--d-max", "50.000001"};
-  expect_error(5, w, "--d-max");
+  EXPECT_ERRORS(bad_options);
   const char *x[] = {"test", "--d-min", "50", "--d-max", "50.06"};
   es_params p;
   es_err err;
@@ -152,25 +154,23 @@ static void test_bad_options(void **state) {
 
 /* Item 11/12 of the robustness issue: a value-setting option given twice,
  * an abbreviated option name, --params twice or empty are refused. */
+static const bad_case repeated_and_abbreviated[] = {
+    {"--d 50 --d 60", "--d"},
+    {"--d 50 --d 60", "given twice"},
+    {"-o a.h5 -o b.h5", "-o/--output"},
+    {"--scene A --scene B", "--scene"},
+    {"-n 64 --n=32", "given twice"},
+    {"--d-ov 2", "'--d-ov'"},
+    {"--d-ov 2", "not abbreviated"},
+    {"--sig=4", "'--sig'"},
+    {"--params /nonexistent/first.conf --params /nonexistent/second.conf", "--params"},
+    {"--params /nonexistent/first.conf --params /nonexistent/second.conf", "first.conf"},
+};
+
 static void test_repeated_and_abbreviated(void **state) {
   (void)state;
-  const char *a[] = {"test", "--d", "50", "--d", "60"};
-  expect_error(5, a, "--d");
-  expect_error(5, a, "given twice");
-  const char *b[] = {"test", "-o", "a.h5", "-o", "b.h5"};
-  expect_error(5, b, "-o/--output");
-  const char *c[] = {"test", "--scene", "A", "--scene", "B"};
-  expect_error(5, c, "--scene");
-  const char *d[] = {"test", "-n", "64", "--n=32"};
-  expect_error(4, d, "given twice");
-  const char *e[] = {"test", "--d-ov", "2"};
-  expect_error(3, e, "'--d-ov'");
-  expect_error(3, e, "not abbreviated");
-  const char *f[] = {"test", "--sig=4"};
-  expect_error(2, f, "'--sig'");
-  const char *g[] = {"test", "--params", "/nonexistent/first.conf", "--params", "/nonexistent/second.conf"};
-  expect_error(5, g, "--params");
-  expect_error(5, g, "first.conf");
+  EXPECT_ERRORS(repeated_and_abbreviated);
+  /* empty values */
   const char *h[] = {"test", "--params", ""};
   expect_error(3, h, "--params: empty");
   const char *i[] = {"test", "-o", ""};
