@@ -84,6 +84,8 @@ refuse "-n/--n = 64" "n = 128" -- bin/gamma -i "$tmp/prc.h5" -n 64
 refuse "--rtol = 1e-10" "rtol = 9.9999999999999998e-13" -- bin/statemap -i "$tmp/prc.h5" --rtol 1e-10
 refuse "--mu = 1" "mu = 2" "paper.conf" -- bin/prc -i "$tmp/lc2.h5" --params data/params/paper.conf
 refuse "n = 64" "n = 128" -- bin/prc -i "$tmp/lc64.h5" --params data/params/cycle.conf
+refuse "--mu = 3" "mu = 1" "$tmp/prc.h5" -- bin/noise -i "$tmp/prc.h5" --D 1e-4 --mu 3
+refuse "-n/--n = 64" "n = 128" -- bin/noise -i "$tmp/prc.h5" --D 1e-4 -n 64
 refuse "--theta1 has no effect on statemap" -- bin/statemap --theta1 1
 refuse "--mu has no effect on greens" -- bin/greens --mu 2
 refuse "--theta1 has no effect on decay" -- bin/decay --theta1 1

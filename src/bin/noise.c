@@ -59,10 +59,15 @@ static es_status run_stage(es_stage_run *run) {
     s = es_params_check_separation(p, p->theta1, p->theta2, p->d_min, err);
     if (s != ES_OK) es_err_context(err, "--d-min");
   }
-  if (s == ES_OK) s = es_stage_run_output(run);
-  if (s == ES_OK) s = es_stage_prepare_cycle(p, &run->lc, &run->z, err);
+  /* the cycle as the other stages read or compute it: an input's μ, n and
+   * rtol must agree with the command line, the grid follows --accuracy,
+   * and the output records what was used */
+  if (s == ES_OK) s = es_stage_run_cycle(run);
   es_pair g;
   es_params_pair(&g, p);
+  if (s == ES_OK) s = es_stage_run_cheb(run, &g, 1);
+  if (s == ES_OK) s = es_stage_run_output(run);
+  if (s == ES_OK) s = es_stage_run_resolution(run);
   double k = es_params_stiffness(p);
   /* the phase model is first order in the coupling: warn, do not refuse, so
    * that its limits can be compared with the Langevin runs of the full model */
