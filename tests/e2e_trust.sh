@@ -86,6 +86,12 @@ refuse "--mu = 1" "mu = 2" "paper.conf" -- bin/prc -i "$tmp/lc2.h5" --params dat
 refuse "n = 64" "n = 128" -- bin/prc -i "$tmp/lc64.h5" --params data/params/cycle.conf
 refuse "--mu = 3" "mu = 1" "$tmp/prc.h5" -- bin/noise -i "$tmp/prc.h5" --D 1e-4 --mu 3
 refuse "-n/--n = 64" "n = 128" -- bin/noise -i "$tmp/prc.h5" --D 1e-4 -n 64
+# the premise looks at mu through the cycle's relaxation (Floquet exponent)
+refuse "relaxation" "Floquet exponent -0.03" -- bin/gamma --mu 0.03 --scene B
+bin/gamma -q --mu 0.3 --scene B > /dev/null 2> "$tmp/w.err" && [ ! -s "$tmp/w.err" ] &&
+  bin/gamma --mu 0.1 --scene B 2>&1 > /dev/null | grep -q "marginal: coupling against the cycle's relaxation" &&
+  ok "gamma scene B: mu = 0.3 accepted silently, mu = 0.1 warned (relaxation), mu = 0.03 refused" ||
+  nok "gamma scene B: the relaxation premise at mu = 0.3 / 0.1"
 refuse "--theta1 has no effect on statemap" -- bin/statemap --theta1 1
 refuse "--mu has no effect on greens" -- bin/greens --mu 2
 refuse "--theta1 has no effect on decay" -- bin/decay --theta1 1

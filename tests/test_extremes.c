@@ -83,7 +83,7 @@ static void test_sigma_range(void **state) {
     double k = es_params_stiffness(&p);
     es_err err;
     es_weak_report w;
-    es_status s = es_weak_check(&g, k, LC.x_max, ES_GEOMETRY_DYNAMIC, 1.0, &w, &err);
+    es_status s = es_weak_check(&g, k, LC.x_max, LC.floquet, ES_GEOMETRY_DYNAMIC, 1.0, &w, &err);
     kap[i] = w.kappa_self;
     double K0 = es_greens_kernel_origin(&g.medium) * sig[i];
     if (i == 0) K0s = K0;
@@ -260,11 +260,11 @@ static void test_mu_large(void **state) {
   assert_true(r->dGamma > 0);
   es_pair g = pair_of(&P, 0, 0, 2.5 * P.l);
   es_weak_report w;
-  assert_int_equal(es_weak_check(&g, es_params_stiffness(&P), lc.x_max, ES_GEOMETRY_DYNAMIC, 1,
+  assert_int_equal(es_weak_check(&g, es_params_stiffness(&P), lc.x_max, lc.floquet, ES_GEOMETRY_DYNAMIC, 1,
                                  &w, &err), ES_EINVAL);
   assert_non_null(strstr(err.msg, "poles of a cell would cross"));
   ES_ASSERT_REL(w.stretch, lc.x_max / P.l, 0);
-  assert_int_equal(es_weak_check(&g, es_params_stiffness(&P), lc.x_max, ES_GEOMETRY_FROZEN, 1,
+  assert_int_equal(es_weak_check(&g, es_params_stiffness(&P), lc.x_max, lc.floquet, ES_GEOMETRY_FROZEN, 1,
                                  &w, &err), ES_OK);
   ES_LOG("mu = 100: T0 = %.10g ((3-2ln2)mu = %.10g), floquet %.5g, residual %.3g, half-wave "
          "asymmetry %.3g of max|Z|; frozen B dGamma %.4g state %s; x_max/l = %.3g (dynamic refused)",
@@ -441,10 +441,10 @@ static void test_dns_unstable_root(void **state) {
   es_pair g = pair_of(&P, 0, 0, 2.5 * P.l);
   es_err err;
   es_weak_report w;
-  ok_or_fail(es_weak_check(&g, k, LC.x_max, ES_GEOMETRY_DYNAMIC, scale, &w, &err), &err);
+  ok_or_fail(es_weak_check(&g, k, LC.x_max, LC.floquet, ES_GEOMETRY_DYNAMIC, scale, &w, &err), &err);
   /* ten times more (κ_inter = 0.15) is refused: there the direct
    * simulation's rates near the roots differ from Γ' by a factor ~3 */
-  assert_int_equal(es_weak_check(&g, k, LC.x_max, ES_GEOMETRY_DYNAMIC, 10 * scale, &w, &err),
+  assert_int_equal(es_weak_check(&g, k, LC.x_max, LC.floquet, ES_GEOMETRY_DYNAMIC, 10 * scale, &w, &err),
                    ES_EINVAL);
   assert_non_null(strstr(err.msg, "interaction"));
   ES_LOG("coupling scale 100: %s", err.msg);

@@ -2,9 +2,13 @@
  * coefficients against an independent evaluation of M⁻¹ (frozen: X = 0;
  * dynamic: the 9 x 9 grid over [-x_max, x_max]²), the verdicts OK / WARN /
  * FAIL on either side of every threshold, the stretch refusal x_max >= l of
- * the dynamic geometry (not of the frozen one), and bad arguments. The pair
+ * the dynamic geometry (not of the frozen one), the relaxation criterion
+ * κ_inter κ_self/λ² against cycles of small μ (the header's measured
+ * cases: scene B refused at μ = 0.03, warned at μ = 0.1, accepted at
+ * μ = 0.3), and bad arguments. The pair
  * is built from physical quantities (es_compliance_pair_init,
  * es_compliance_stiffness), the cycle amplitude from the shared fixture. */
+#include <math.h>
 #include <string.h>
 
 #include "es_test.h"
@@ -43,7 +47,7 @@ static void test_paper_frozen(void **state) {
   es_weak_report w;
   es_err err;
   es_err_clear(&err);
-  assert_int_equal(es_weak_check(&G, K, LC.x_max, ES_GEOMETRY_FROZEN, 1.0, &w, &err), ES_OK);
+  assert_int_equal(es_weak_check(&G, K, LC.x_max, LC.floquet, ES_GEOMETRY_FROZEN, 1.0, &w, &err), ES_OK);
   assert_int_equal(w.verdict, ES_WEAK_OK);
   assert_string_equal(w.message, "");
   double Mi[4];
@@ -60,7 +64,7 @@ static void test_paper_frozen(void **state) {
   assert_true(w.kappa_inter > 0 && w.kappa_inter <= 1.5e-3);
   /* the interaction scales with the coupling scale, exactly (one product) */
   es_weak_report w2;
-  assert_int_equal(es_weak_check(&G, K, LC.x_max, ES_GEOMETRY_FROZEN, 2.0, &w2, &err), ES_OK);
+  assert_int_equal(es_weak_check(&G, K, LC.x_max, LC.floquet, ES_GEOMETRY_FROZEN, 2.0, &w2, &err), ES_OK);
   assert_true(w2.kappa_inter == 2.0 * fmax(fabs(Mi[1]), fabs(Mi[2])) / K);
   assert_true(w2.kappa_self == w.kappa_self);
 }
@@ -72,8 +76,8 @@ static void test_paper_dynamic(void **state) {
   (void)state;
   es_weak_report wd, wf;
   es_err err;
-  assert_int_equal(es_weak_check(&G, K, LC.x_max, ES_GEOMETRY_DYNAMIC, 1.0, &wd, &err), ES_OK);
-  assert_int_equal(es_weak_check(&G, K, LC.x_max, ES_GEOMETRY_FROZEN, 1.0, &wf, &err), ES_OK);
+  assert_int_equal(es_weak_check(&G, K, LC.x_max, LC.floquet, ES_GEOMETRY_DYNAMIC, 1.0, &wd, &err), ES_OK);
+  assert_int_equal(es_weak_check(&G, K, LC.x_max, LC.floquet, ES_GEOMETRY_FROZEN, 1.0, &wf, &err), ES_OK);
   assert_int_equal(wd.verdict, ES_WEAK_OK);
   double ks = 0, ki = 0, x = LC.x_max;
   for (int a = 0; a < 9; a++)
@@ -93,18 +97,26 @@ static void test_paper_dynamic(void **state) {
 }
 
 /* Runs the frozen check with κ_self set to ks_target (through k) and κ_inter
- * to ki_target (through the coupling scale). */
-static es_status check_at(double ks_target, double ki_target, es_weak_report *w, es_err *err) {
+ * to ki_target (through the coupling scale), for a cycle of Floquet exponent
+ * floquet. */
+static es_status check_at_floquet(double ks_target, double ki_target, double floquet,
+                                  es_weak_report *w, es_err *err) {
   double Mi[4];
   minv(&G, 0, 0, Mi);
   double k = fmax(Mi[0], Mi[3]) / ks_target;
   double s = ki_target * k / fmax(fabs(Mi[1]), fabs(Mi[2]));
   es_err_clear(err);
-  es_status st = es_weak_check(&G, k, LC.x_max, ES_GEOMETRY_FROZEN, s, w, err);
+  es_status st = es_weak_check(&G, k, LC.x_max, floquet, ES_GEOMETRY_FROZEN, s, w, err);
   /* the targets are met to rounding (a few divisions: 8 eps) */
   ES_ASSERT_REL(w->kappa_self, ks_target, 8 * ES_EPS);
   ES_ASSERT_REL(w->kappa_inter, ki_target, 8 * ES_EPS);
   return st;
+}
+
+/* The κ thresholds alone: a cycle that relaxes fast (λ = -1000, so that
+ * κ_inter κ_self/λ² stays far below its limits). */
+static es_status check_at(double ks_target, double ki_target, es_weak_report *w, es_err *err) {
+  return check_at_floquet(ks_target, ki_target, -1000, w, err);
 }
 
 /* Expected: a threshold is crossed at 10% either side of it (far above the
@@ -163,18 +175,18 @@ static void test_stretch(void **state) {
   const double xs[] = {P.l, 1.94 * P.l};
   for (int i = 0; i < 2; i++) {
     es_err_clear(&err);
-    assert_int_equal(es_weak_check(&G, K, xs[i], ES_GEOMETRY_DYNAMIC, 1.0, &w, &err), ES_EINVAL);
+    assert_int_equal(es_weak_check(&G, K, xs[i], LC.floquet, ES_GEOMETRY_DYNAMIC, 1.0, &w, &err), ES_EINVAL);
     assert_int_equal(w.verdict, ES_WEAK_FAIL);
     assert_true(w.stretch == xs[i] / P.l && w.excess == w.stretch);
     assert_non_null(strstr(err.msg, "reaches the cell length"));
     assert_non_null(strstr(err.msg, "--geometry frozen"));
-    assert_int_equal(es_weak_check(&G, K, xs[i], ES_GEOMETRY_FROZEN, 1.0, &w, &err), ES_OK);
+    assert_int_equal(es_weak_check(&G, K, xs[i], LC.floquet, ES_GEOMETRY_FROZEN, 1.0, &w, &err), ES_OK);
     assert_int_equal(w.verdict, ES_WEAK_OK);
     assert_true(w.stretch == xs[i] / P.l);
   }
   /* below l the dynamic check samples the grid (whatever its verdict) */
   es_err_clear(&err);
-  es_weak_check(&G, K, 0.5 * P.l, ES_GEOMETRY_DYNAMIC, 1.0, &w, &err);
+  es_weak_check(&G, K, 0.5 * P.l, LC.floquet, ES_GEOMETRY_DYNAMIC, 1.0, &w, &err);
   assert_true(w.stretch == 0.5);
   assert_true(w.kappa_self > 0);
   assert_null(strstr(w.message, "reaches the cell length"));
@@ -192,11 +204,65 @@ static void test_bad_arguments(void **state) {
              {1, -1, 1}, {1, NAN, 1}, {1, INFINITY, 1}, {1, 1, -1}, {1, 1, NAN}};
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
     es_err_clear(&err);
-    assert_int_equal(es_weak_check(&G, bad[i].k, bad[i].x, ES_GEOMETRY_FROZEN, bad[i].s, &w, &err),
+    assert_int_equal(es_weak_check(&G, bad[i].k, bad[i].x, LC.floquet, ES_GEOMETRY_FROZEN, bad[i].s, &w, &err),
                      ES_EINVAL);
     assert_non_null(strstr(err.msg, "bad arguments"));
+  }
+  /* the Floquet exponent of an attracting cycle is negative and finite */
+  const double badf[] = {0, 1, NAN, -INFINITY};
+  for (size_t i = 0; i < sizeof badf / sizeof badf[0]; i++) {
+    es_err_clear(&err);
+    assert_int_equal(es_weak_check(&G, K, LC.x_max, badf[i], ES_GEOMETRY_FROZEN, 1, &w, &err),
+                     ES_EINVAL);
+    assert_non_null(strstr(err.msg, "Floquet"));
+  }
+}
+
+/* The relaxation criterion: ρ = κ_inter κ_self/λ² exactly as defined, from
+ * the cycles' own Floquet exponents; scene B (θ = 0, d = 2.5 l) of the
+ * paper's medium: ρ = 0.08 at μ = 0.03 (refused, the direct simulation is
+ * 125% off the phase model there), 7e-3 at μ = 0.1 (warned; 1.5%), 8e-4 at
+ * μ = 0.3 (accepted); at μ = 1 ρ is below 1e-4. */
+static void test_relaxation(void **state) {
+  (void)state;
+  es_pair b = G;
+  es_compliance_pair_set(&b, 0, 0, 2.5 * P.l);
+  const struct { double mu; es_status st; es_weak_verdict v; } c[] = {
+      {0.03, ES_EINVAL, ES_WEAK_FAIL}, {0.1, ES_OK, ES_WEAK_WARN}, {0.3, ES_OK, ES_WEAK_OK},
+      {1, ES_OK, ES_WEAK_OK}};
+  for (size_t i = 0; i < sizeof c / sizeof c[0]; i++) {
+    es_limitcycle lc = {0};
+    es_err err;
+    es_err_clear(&err);
+    assert_int_equal(es_limitcycle_compute(&lc, c[i].mu, 128, 1e-10, NULL, NULL, &err), ES_OK);
+    assert_true(lc.floquet < 0);
+    es_weak_report w;
+    es_status st = es_weak_check(&b, K, lc.x_max, lc.floquet, ES_GEOMETRY_DYNAMIC, 1, &w, &err);
+    ES_LOG("mu = %g: Floquet %.4g, kappa_self %.4g, kappa_inter %.4g, rho %.3g, verdict %d",
+           c[i].mu, lc.floquet, w.kappa_self, w.kappa_inter, w.relax, (int)w.verdict);
+    assert_int_equal(st, c[i].st);
+    assert_int_equal(w.verdict, c[i].v);
+    assert_true(w.relax == w.kappa_inter * w.kappa_self / (lc.floquet * lc.floquet));
+    if (c[i].v != ES_WEAK_OK) assert_non_null(strstr(w.message, "relaxation"));
+    if (c[i].st != ES_OK) assert_non_null(strstr(err.msg, "Floquet exponent"));
+    if (c[i].mu == 1) assert_true(w.relax < 1e-4);
+    es_limitcycle_free(&lc);
+  }
+  /* its thresholds at 10% either side, κ themselves below their warnings:
+   * λ chosen so that ρ = κ_self κ_inter / λ² hits the target */
+  const double ks = 0.1, ki = 0.01, t[4] = {0.9 * ES_WEAK_RELAX_WARN, 1.1 * ES_WEAK_RELAX_WARN,
+                                            0.9 * ES_WEAK_RELAX_FAIL, 1.1 * ES_WEAK_RELAX_FAIL};
+  const es_weak_verdict v[4] = {ES_WEAK_OK, ES_WEAK_WARN, ES_WEAK_WARN, ES_WEAK_FAIL};
+  for (int i = 0; i < 4; i++) {
+    es_weak_report w;
+    es_err err;
+    es_status st = check_at_floquet(ks, ki, -sqrt(ks * ki / t[i]), &w, &err);
+    assert_int_equal(w.verdict, v[i]);
+    assert_int_equal(st, v[i] == ES_WEAK_FAIL ? ES_EINVAL : ES_OK);
+    ES_ASSERT_REL(w.relax, t[i], 8 * ES_EPS);
+    if (v[i] == ES_WEAK_FAIL) ES_ASSERT_REL(w.excess, 1.1, 8 * ES_EPS);
   }
 }
 
 ES_TEST_MAIN(setup, es_test_cycle_teardown, test_paper_frozen, test_paper_dynamic,
-             test_thresholds, test_stretch, test_bad_arguments)
+             test_thresholds, test_stretch, test_bad_arguments, test_relaxation)

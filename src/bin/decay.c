@@ -69,7 +69,7 @@ static es_status run_stage(es_stage_run *run) {
     es_compliance_pair_set(&g, t1, t2, p->d_min);
     s = es_compliance_check_separation(&g, t1, t2, p->d_min, err);
     if (s != ES_OK) es_err_context(err, "--d-min"); /* the distance checked is d_min */
-    if (s == ES_OK) s = es_stage_weak_check(p, &g, run->lc.x_max, stage.prog, 1, err);
+    if (s == ES_OK) s = es_stage_weak_check(p, &g, &run->lc, stage.prog, 1, err);
   }
   if (s == ES_OK)
     s = es_decay_compute(&pair, &coupling, &run->lc, &run->z, p->d_min, p->d_max, p->n_d, &o, err);

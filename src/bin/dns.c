@@ -74,7 +74,7 @@ static es_status run_stage(es_stage_run *run) {
                    "--tmax: %g (%.3g periods) would need %.3g MB for the per-beat records "
                    "(limit 1024 MB)", p->tmax, p->tmax / lc->T0, mb);
   /* the simulation is exact at any coupling; only its phase model is not */
-  if (s == ES_OK) s = es_stage_weak_check(p, &g, lc->x_max, stage.prog, 0, err);
+  if (s == ES_OK) s = es_stage_weak_check(p, &g, lc, stage.prog, 0, err);
   if (s == ES_OK) s = es_gamma_workspace_alloc(&ws, lc, &run->z, p->cheb, err);
   if (s == ES_OK) s = es_gamma_compute(ws, &g, k, p->geometry, p->coupling_scale, err);
   if (s == ES_OK) {

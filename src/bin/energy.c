@@ -105,7 +105,7 @@ static es_status run_stage(es_stage_run *run) {
   es_pair g;
   es_params_pair(&g, p);
   double k = es_params_stiffness(p);
-  if (s == ES_OK) s = es_stage_weak_check(p, &g, run->lc.x_max, stage.prog, 1, err);
+  if (s == ES_OK) s = es_stage_weak_check(p, &g, &run->lc, stage.prog, 1, err);
   if (s == ES_OK) s = es_energy_workspace_alloc(&ew, &run->lc, p->cheb, err);
   if (s == ES_OK) s = es_energy_compute(ew, &g, k, p->geometry, err);
   if (s == ES_OK) s = es_energy_split_alloc(&sw, &run->lc, &run->z, p->cheb, err);

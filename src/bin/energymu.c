@@ -96,7 +96,7 @@ static es_status one_mu(const es_params *p, double mu, double *row, es_err *err)
     es_weak_report rep;
     es_err e;
     es_err_clear(&e);
-    es_weak_check(&g, cfg.k, lc.x_max, p->geometry, p->coupling_scale, &rep, &e);
+    es_weak_check(&g, cfg.k, lc.x_max, lc.floquet, p->geometry, p->coupling_scale, &rep, &e);
     row[C_WEAK] = rep.verdict;
   }
   if (s == ES_OK) s = es_energy_map_compute(&cfg, &lc, &z, p->d, p->n_theta1, p->n_theta2, &m, err);

@@ -83,7 +83,7 @@ static es_status run_stage(es_stage_run *run) {
   if (s == ES_OK) s = es_stage_run_output(run);
   if (s == ES_OK) s = es_stage_run_resolution(run);
   double k = es_params_stiffness(p);
-  if (s == ES_OK) s = es_stage_weak_check(p, &g, lc->x_max, stage.prog, 1, err);
+  if (s == ES_OK) s = es_stage_weak_check(p, &g, lc, stage.prog, 1, err);
   if (s == ES_OK) s = es_gamma_workspace_alloc(&ws, lc, &run->z, p->cheb, err);
   if (s == ES_OK && p->model[0]) { /* a model tier: its own workspace and result */
     es_model tier;

@@ -75,7 +75,7 @@ static es_status run_stage(es_stage_run *run) {
   if (s == ES_OK) {
     es_err e;
     es_err_clear(&e);
-    es_weak_check(&g, k, run->lc.x_max, p->geometry, p->coupling_scale, &rep, &e);
+    es_weak_check(&g, k, run->lc.x_max, run->lc.floquet, p->geometry, p->coupling_scale, &rep, &e);
     if (rep.verdict != ES_WEAK_OK && !p->quiet)
       fprintf(stderr, "%s: %s%s\n", stage.prog, rep.verdict == ES_WEAK_FAIL ? "warning: " : "",
               rep.message);

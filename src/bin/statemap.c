@@ -105,7 +105,7 @@ static es_status run_stage(es_stage_run *run) {
       q.quiet = p->quiet || a + b > 0; /* one warning is enough */
       es_params_pair(&g, p);
       es_compliance_pair_set(&g, a * M_PI / 4, b * M_PI / 4, p->d);
-      s = es_stage_weak_check(&q, &g, run->lc.x_max, stage.prog, 1, err);
+      s = es_stage_weak_check(&q, &g, &run->lc, stage.prog, 1, err);
     }
   es_statemap_config cfg;
   if (s == ES_OK) s = es_stage_statemap_config(p, &cfg, err);

@@ -7,13 +7,15 @@
 
 #define NGRID 9
 
-es_status es_weak_check(const es_pair *g, double k, double x_max, es_geometry geometry,
-                        double scale, es_weak_report *rep, es_err *err) {
+es_status es_weak_check(const es_pair *g, double k, double x_max, double floquet,
+                        es_geometry geometry, double scale, es_weak_report *rep, es_err *err) {
   const char *fn = "es_weak_check";
   memset(rep, 0, sizeof *rep);
-  if (!(k > 0) || !isfinite(k) || !(x_max >= 0) || !isfinite(x_max) || !(scale >= 0))
-    return es_err_set(err, ES_EINVAL, fn, "bad arguments (k = %g, x_max = %g, scale = %g)", k,
-                      x_max, scale);
+  if (!(k > 0) || !isfinite(k) || !(x_max >= 0) || !isfinite(x_max) || !(scale >= 0) ||
+      !(floquet < 0) || !isfinite(floquet))
+    return es_err_set(err, ES_EINVAL, fn,
+                      "bad arguments (k = %g, x_max = %g, Floquet exponent %g, scale = %g)", k,
+                      x_max, floquet, scale);
   rep->stretch = x_max / g->l;
   int dynamic = geometry != ES_GEOMETRY_FROZEN;
   if (dynamic && !(x_max < g->l)) {
@@ -49,29 +51,47 @@ es_status es_weak_check(const es_pair *g, double k, double x_max, es_geometry ge
     }
   rep->kappa_self = ks;
   rep->kappa_inter = ki;
-  double xs = ks / ES_WEAK_SELF_FAIL, xi = ki / ES_WEAK_INTER_FAIL;
-  int self_worse = xs >= xi;
-  const char *which = self_worse ? "self-response (M^-1)_11/k" : "interaction s|(M^-1)_12|/k";
-  double val = self_worse ? ks : ki, lim = self_worse ? ES_WEAK_SELF_FAIL : ES_WEAK_INTER_FAIL;
-  rep->excess = fmax(xs, xi);
+  double rho = ki * ks / (floquet * floquet);
+  rep->relax = rho;
+  /* the three coefficients, their limits and names: the worst one speaks */
+  const double val[3] = {ks, ki, rho};
+  const double fail[3] = {ES_WEAK_SELF_FAIL, ES_WEAK_INTER_FAIL, ES_WEAK_RELAX_FAIL};
+  const double warn[3] = {ES_WEAK_SELF_WARN, ES_WEAK_INTER_WARN, ES_WEAK_RELAX_WARN};
+  static const char *const name[3] = {"self-response (M^-1)_11/k", "interaction s|(M^-1)_12|/k",
+                                      "coupling against the cycle's relaxation "
+                                      "kappa_inter kappa_self/lambda^2"};
+  int wf = 0, ww = 0;
+  for (int i = 1; i < 3; i++) {
+    if (val[i] / fail[i] > val[wf] / fail[wf]) wf = i;
+    if (val[i] / warn[i] > val[ww] / warn[ww]) ww = i;
+  }
+  /* λ in the message where the relaxation is what fails (small μ) */
+  char lam[96] = "";
+  if (wf == 2 || ww == 2)
+    snprintf(lam, sizeof lam, ", Floquet exponent %.3g: a weakly attracting cycle (small mu)",
+             floquet);
+  rep->excess = val[wf] / fail[wf];
   if (rep->excess >= 1) {
     rep->verdict = ES_WEAK_FAIL;
     snprintf(rep->message, sizeof rep->message,
              "weak-coupling premise fails: %s = %.3g is %.3gx the limit %g (sigma = %.3g um, "
-             "coupling scale %g); the first-order phase model is invalid here",
-             which, val, rep->excess, lim, g->medium.sigma, scale);
+             "coupling scale %g%s); the first-order phase model is invalid here",
+             name[wf], val[wf], rep->excess, fail[wf], g->medium.sigma, scale,
+             wf == 2 ? lam : "");
     return es_err_set(err, ES_EINVAL, fn, "%s", rep->message);
   }
-  if (ks > ES_WEAK_SELF_WARN || ki > ES_WEAK_INTER_WARN) {
-    int sw = ks / ES_WEAK_SELF_WARN >= ki / ES_WEAK_INTER_WARN;
+  if (val[ww] > warn[ww]) {
     rep->verdict = ES_WEAK_WARN;
-    snprintf(rep->message, sizeof rep->message,
-             "warning: weak coupling is marginal: %s = %.3g exceeds %g (%.3gx): phase-model "
-             "locking rates may err by ~%.0f%%",
-             sw ? "self-response (M^-1)_11/k" : "interaction s|(M^-1)_12|/k", sw ? ks : ki,
-             sw ? ES_WEAK_SELF_WARN : ES_WEAK_INTER_WARN,
-             sw ? ks / ES_WEAK_SELF_WARN : ki / ES_WEAK_INTER_WARN,
-             100 * (0.55 * ks + 4 * ki));
+    if (ww == 2)
+      snprintf(rep->message, sizeof rep->message,
+               "warning: weak coupling is marginal: %s = %.3g exceeds %g (%.3gx%s): "
+               "phase-model locking rates may err by several per cent or more",
+               name[2], rho, warn[2], rho / warn[2], lam);
+    else
+      snprintf(rep->message, sizeof rep->message,
+               "warning: weak coupling is marginal: %s = %.3g exceeds %g (%.3gx): phase-model "
+               "locking rates may err by ~%.0f%%",
+               name[ww], val[ww], warn[ww], val[ww] / warn[ww], 100 * (0.55 * ks + 4 * ki));
   }
   return ES_OK;
 }

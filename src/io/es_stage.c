@@ -53,12 +53,12 @@ es_status es_stage_statemap_config(const es_params *p, es_statemap_config *c, es
   return ES_OK;
 }
 
-es_status es_stage_weak_check(const es_params *p, const es_pair *g, double x_max,
+es_status es_stage_weak_check(const es_params *p, const es_pair *g, const es_limitcycle *lc,
                               const char *prog, int refuse, es_err *err) {
   es_weak_report rep;
   es_err e;
   es_err_clear(&e);
-  es_status s = es_weak_check(g, es_params_stiffness(p), x_max, p->geometry,
+  es_status s = es_weak_check(g, es_params_stiffness(p), lc->x_max, lc->floquet, p->geometry,
                               p->coupling_scale, &rep, &e);
   if (s != ES_OK && refuse) {
     *err = e;

@@ -112,7 +112,7 @@ int es_stage_main(const es_stage *st, es_status (*body)(es_stage_run *), int arg
 /* es_weak_check on the stage's parameters; a warning (or, with refuse = 0,
  * a failure) is printed on stderr unless p->quiet; with refuse != 0 a
  * failure is returned as ES_EINVAL. */
-es_status es_stage_weak_check(const es_params *p, const es_pair *g, double x_max,
+es_status es_stage_weak_check(const es_params *p, const es_pair *g, const es_limitcycle *lc,
                               const char *prog, int refuse, es_err *err);
 
 #endif

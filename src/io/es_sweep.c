@@ -255,7 +255,7 @@ static es_status point(es_sweep_worker *k, size_t i, double *v, es_err *err) {
   /* a point outside the model's premises is marked, not fatal */
   if (es_compliance_check_separation(&g, p.theta1, p.theta2, p.d, &e) != ES_OK) return ES_OK;
   es_weak_report rep;
-  if (es_weak_check(&g, kk, k->lc.x_max, p.geometry, p.coupling_scale, &rep, &e) != ES_OK &&
+  if (es_weak_check(&g, kk, k->lc.x_max, k->lc.floquet, p.geometry, p.coupling_scale, &rep, &e) != ES_OK &&
       w->method == ES_SWEEP_PHASE)
     return ES_OK;
   s = es_gamma_compute(k->ws, &g, kk, p.geometry, p.coupling_scale, err);
