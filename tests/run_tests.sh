@@ -36,7 +36,7 @@ index_of() { local i; for i in "${!names[@]}"; do [ "${names[$i]}" = "$1" ] && e
 chain=" e2e_sweep e2e_slurm "
 # Start order: the slowest first (measured), then the rest in summary order.
 # A unit is one test, or the chain (started where its first member is).
-slow=" e2e_figures e2e_bad_input e2e_determinism e2e_sweep e2e_zenodo test_dns e2e_install e2e_core "
+slow=" e2e_sweep e2e_determinism e2e_figures e2e_zenodo e2e_bad_input e2e_greens e2e_claims e2e_install e2e_core e2e_files test_dns "
 chain_idx=""
 for c in $chain; do chain_idx+=" $(index_of "$c")"; done
 units=()
