@@ -49,8 +49,6 @@ static es_status run_stage(es_stage_run *run) {
   es_decay o = {0};
   es_pair pair;
   es_params_pair(&pair, p);
-  /* the cycle first: its parameters are the ones the output records */
-  es_status s = es_stage_run_cycle(run);
   es_pair at_min[ES_DECAY_SCENES];
   for (int sc = 0; sc < ES_DECAY_SCENES; sc++) {
     double t1, t2;
@@ -58,10 +56,8 @@ static es_status run_stage(es_stage_run *run) {
     at_min[sc] = pair;
     es_compliance_pair_set(&at_min[sc], t1, t2, p->d_min);
   }
-  if (s == ES_OK) s = es_stage_run_cheb(run, at_min, ES_DECAY_SCENES);
+  es_status s = es_stage_run_prepare(run, at_min, ES_DECAY_SCENES);
   es_gamma_config coupling = es_params_gamma_config(p);
-  if (s == ES_OK) s = es_stage_run_output(run);
-  if (s == ES_OK) s = es_stage_run_resolution(run);
   for (int sc = 0; s == ES_OK && sc < ES_DECAY_SCENES; sc++) { /* strongest at d_min */
     es_pair g = pair;
     double t1, t2;

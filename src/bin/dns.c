@@ -59,11 +59,7 @@ static es_status run_stage(es_stage_run *run) {
   es_params_pair(&g, p);
   double k = es_params_stiffness(p);
   es_status s = es_params_check_separation(p, p->theta1, p->theta2, p->d, err);
-  /* the cycle first: its parameters are the ones the output records */
-  if (s == ES_OK) s = es_stage_run_cycle(run);
-  if (s == ES_OK) s = es_stage_run_cheb(run, &g, 1);
-  if (s == ES_OK) s = es_stage_run_output(run);
-  if (s == ES_OK) s = es_stage_run_resolution(run);
+  if (s == ES_OK) s = es_stage_run_prepare(run, &g, 1);
   const es_limitcycle *lc = &run->lc;
   if (s == ES_OK && !(p->dt <= lc->T0 / 4))
     s = es_err_set(err, ES_EINVAL, stage.prog, "--dt: %g exceeds T0/4 = %g", p->dt, lc->T0 / 4);

@@ -74,14 +74,10 @@ static es_status run_stage(es_stage_run *run) {
   es_model_choice ch = {ES_MODEL_DYNAMIC, 0, 0};
   double om_exact = 0;
   es_status s = es_params_check_separation(p, p->theta1, p->theta2, p->d, err);
-  /* the cycle first: its parameters are the ones the output records */
-  if (s == ES_OK) s = es_stage_run_cycle(run);
-  const es_limitcycle *lc = &run->lc;
   es_pair g;
   es_params_pair(&g, p);
-  if (s == ES_OK) s = es_stage_run_cheb(run, &g, 1);
-  if (s == ES_OK) s = es_stage_run_output(run);
-  if (s == ES_OK) s = es_stage_run_resolution(run);
+  if (s == ES_OK) s = es_stage_run_prepare(run, &g, 1);
+  const es_limitcycle *lc = &run->lc;
   double k = es_params_stiffness(p);
   if (s == ES_OK) s = es_stage_weak_check(p, &g, lc, stage.prog, 1, err);
   if (s == ES_OK) s = es_gamma_workspace_alloc(&ws, lc, &run->z, p->cheb, err);

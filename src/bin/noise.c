@@ -62,12 +62,9 @@ static es_status run_stage(es_stage_run *run) {
   /* the cycle as the other stages read or compute it: an input's μ, n and
    * rtol must agree with the command line, the grid follows --accuracy,
    * and the output records what was used */
-  if (s == ES_OK) s = es_stage_run_cycle(run);
   es_pair g;
   es_params_pair(&g, p);
-  if (s == ES_OK) s = es_stage_run_cheb(run, &g, 1);
-  if (s == ES_OK) s = es_stage_run_output(run);
-  if (s == ES_OK) s = es_stage_run_resolution(run);
+  if (s == ES_OK) s = es_stage_run_prepare(run, &g, 1);
   double k = es_params_stiffness(p);
   /* the phase model is first order in the coupling: warn, do not refuse, so
    * that its limits can be compared with the Langevin runs of the full model */

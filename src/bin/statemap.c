@@ -87,16 +87,12 @@ static es_status run_stage(es_stage_run *run) {
   progress_state ps = {run->t0, run->t0};
   int show = !p->quiet && isatty(STDERR_FILENO);
   es_status s = es_params_check_separation(p, 0.0, 0.0, p->d, err);
-  /* the cycle first: its parameters are the ones the output records */
-  if (s == ES_OK) s = es_stage_run_cycle(run);
   es_pair probe[3]; /* the scenes' orientations at the map's distance */
   for (int i = 0; i < 3; i++) {
     es_params_pair(&probe[i], p);
     es_compliance_pair_set(&probe[i], i == 1 ? 0.0 : M_PI / 2, i == 0 ? M_PI / 2 : 0.0, p->d);
   }
-  if (s == ES_OK) s = es_stage_run_cheb(run, probe, 3);
-  if (s == ES_OK) s = es_stage_run_output(run);
-  if (s == ES_OK) s = es_stage_run_resolution(run);
+  if (s == ES_OK) s = es_stage_run_prepare(run, probe, 3);
   /* premises over a coarse set of orientations of the map */
   for (int a = 0; s == ES_OK && a < 3; a++)
     for (int b = 0; s == ES_OK && b < 5; b++) {

@@ -277,6 +277,14 @@ es_status es_stage_run_resolution(es_stage_run *r) {
   return s;
 }
 
+es_status es_stage_run_prepare(es_stage_run *r, const es_pair *probe, int nprobe) {
+  es_status s = es_stage_run_cycle(r);
+  if (s == ES_OK) s = es_stage_run_cheb(r, probe, nprobe);
+  if (s == ES_OK) s = es_stage_run_output(r);
+  if (s == ES_OK) s = es_stage_run_resolution(r);
+  return s;
+}
+
 es_status es_stage_run_commit(es_stage_run *r) {
   if (!r->out) return ES_OK;
   es_status s = es_h5_commit(r->out, &r->err);

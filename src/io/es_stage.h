@@ -94,6 +94,12 @@ es_status es_stage_run_cheb(es_stage_run *r, const es_pair *g, int npairs);
 /* Prints (unless -q) the resolution used on stderr and records it in the
  * output as root attributes n_used, cheb_used, resolution_error. */
 es_status es_stage_run_resolution(es_stage_run *r);
+/* The opening of every stage built on Γ, in its order: the cycle
+ * (es_stage_run_cycle: its parameters are the ones the output records), the
+ * Chebyshev degree for the nprobe pairs probe[] (es_stage_run_cheb), the
+ * output (es_stage_run_output) and the resolution record
+ * (es_stage_run_resolution). The first failure is returned. */
+es_status es_stage_run_prepare(es_stage_run *r, const es_pair *probe, int nprobe);
 /* The resolution as result lines on stdout: n_used, cheb_used,
  * resolution_error. */
 void es_stage_run_print_resolution(const es_stage_run *r);

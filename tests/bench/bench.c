@@ -589,21 +589,27 @@ static es_status write_md(const char *path, const es_params *p, const bench *b, 
   return ES_OK;
 }
 
-/* bench --only cells: the one-thread µs per map cell alone (both maps, best
- * of 3), for profiling and instruction counts (perf stat) of that loop. */
-static int cells_only(const char *params, const char *prc) {
-  es_err err;
-  es_err_clear(&err);
-  es_params p;
+/* The parameters of the runs: the paper's file and the input as a stage
+ * would read them (-q). */
+static es_status bench_params(const char *params, const char *prc, es_params *p, es_err *err) {
   static const char *const opts[] = {"input", NULL};
   static const es_stage st = {"bench", "benchmarks", opts, NULL, NULL, NULL};
   char *av[] = {"bench", "--params", (char *)params, "-i", (char *)prc, "-q", NULL};
   int done = 0;
+  es_err_clear(err);
+  es_status s = es_init(err);
+  return s == ES_OK ? es_params_parse_cli(p, &st, 6, av, &done, err) : s;
+}
+
+/* bench --only cells: the one-thread µs per map cell alone (both maps, best
+ * of 3), for profiling and instruction counts (perf stat) of that loop. */
+static int cells_only(const char *params, const char *prc) {
+  es_err err;
+  es_params p;
   double wall = NAN, cpu = NAN;
   es_limitcycle lc = {0};
   es_prc z = {0};
-  es_status s = es_init(&err);
-  if (s == ES_OK) s = es_params_parse_cli(&p, &st, 6, av, &done, &err);
+  es_status s = bench_params(params, prc, &p, &err);
   if (s == ES_OK) s = es_stage_prepare_cycle(&p, &lc, &z, &err);
   if (s == ES_OK) s = maps_per_cell(&p, &lc, &z, 1, &wall, &cpu, &err);
   if (s == ES_OK) printf("us_per_map_cell = %.3f\nus_per_map_cell_cpu = %.3f\n", 1e6 * wall, 1e6 * cpu);
@@ -640,14 +646,8 @@ int main(int argc, char **argv) {
     return 2;
   }
   es_err err;
-  es_err_clear(&err);
   es_params p;
-  static const char *const opts[] = {"input", NULL};
-  static const es_stage st = {"bench", "benchmarks", opts, NULL, NULL, NULL};
-  char *av[] = {"bench", "--params", (char *)params, "-i", (char *)prc, "-q", NULL};
-  int done = 0;
-  es_status s = es_init(&err);
-  if (s == ES_OK) s = es_params_parse_cli(&p, &st, 6, av, &done, &err);
+  es_status s = bench_params(params, prc, &p, &err);
   bench *b = calloc(1, sizeof *b);
   es_limitcycle lc = {0};
   es_prc z = {0};
