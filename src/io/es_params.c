@@ -39,61 +39,62 @@ typedef struct {
   size_t size;       /* buffer size for K_TEXT */
   const char *unit;
   const char *help;
+  const char *def;   /* default, as a user would write it; "": none (a number: unset, NaN) */
 } key_def;
 
 #define F(field) offsetof(es_params, field)
 #define TXT(field) offsetof(es_params, field), sizeof(((es_params *)0)->field)
 
 static const key_def keys[] = {
-    {"l", 0, K_DOUBLE, F(l), 0, "um", "resting cell length l_cell"},
-    {"sigma", 0, K_DOUBLE, F(sigma), 0, "um", "Gaussian width of each pole"},
-    {"E", 0, K_DOUBLE, F(E), 0, "kPa", "Young's modulus of the substrate"},
-    {"nu", 0, K_DOUBLE, F(nu), 0, "1", "Poisson ratio, in (-1, 0.5]"},
-    {"mu", 0, K_DOUBLE, F(mu), 0, "1", "Rayleigh nonlinearity, > 0"},
-    {"kprime", 0, K_DOUBLE, F(kprime), 0, "nN/um^3", "k' = k/(2 pi sigma^2)"},
-    {"d", 0, K_DOUBLE, F(d), 0, "um", "centre-to-centre distance"},
-    {"d-over-l", 0, K_DOUBLE, F(d_over_l), 0, "1", "distance in units of l (instead of --d)"},
-    {"theta1", 0, K_ANGLE, F(theta1), 0, "rad", "orientation of cell 1 (suffix deg for degrees)"},
-    {"theta2", 0, K_ANGLE, F(theta2), 0, "rad", "orientation of cell 2 (suffix deg for degrees)"},
-    {"geometry", 0, K_GEOMETRY, F(geometry), 0, "", "dynamic (poles move with X) or frozen (X = 0 in M)"},
-    {"x1", 0, K_DOUBLE, F(x1), 0, "um", "extension X1 of cell 1 (dynamic geometry)"},
-    {"x2", 0, K_DOUBLE, F(x2), 0, "um", "extension X2 of cell 2 (dynamic geometry)"},
-    {"coupling-scale", 0, K_DOUBLE, F(coupling_scale), 0, "1", "factor on the interaction force (studies, tests)"},
-    {"pole-span", 0, K_DOUBLE, F(pole_span), 0, "1", "poles at +-p(l+X)/2 along the cell axis (1: the paper's; 2: poles at +-(l+X))"},
-    {"scene", 0, K_SCENE, F(scene), 0, "", "paper's scene A, B or C: sets theta1, theta2 and d"},
-    {"n", 'n', K_INT, F(n), 0, "1", "points of the uniform phase grid"},
-    {"cheb", 0, K_INT, F(cheb), 0, "1", "Chebyshev degree in X1, X2 for the dynamic geometry"},
-    {"far-switch", 0, K_DOUBLE, F(far_switch), 0, "1", "d/l beyond which M12 uses the far-field path"},
-    {"rtol", 0, K_DOUBLE, F(rtol), 0, "1", "relative tolerance of adaptive integrators"},
-    {"dt", 0, K_DOUBLE, F(dt), 0, "1/omega", "RK4 time step"},
-    {"tmax", 0, K_DOUBLE, F(tmax), 0, "1/omega", "duration of the direct simulation"},
-    {"dphi0", 0, K_ANGLE, F(dphi0), 0, "rad", "initial phase difference phi2 - phi1"},
-    {"method", 0, K_TEXT, TXT(method), "", "numerical method"},
-    {"model", 0, K_TEXT, TXT(model), "", "model tier: auto, far-field, frozen or dynamic (default: as --geometry)"},
-    {"tolerance", 0, K_DOUBLE, F(tolerance), 0, "1", "error the auto model tier may make, relative to dGamma"},
-    {"cycle", 0, K_TEXT, TXT(cycle), "", "cycle of the phase reduction: bare (the paper's) or self (with the self-response)"},
-    {"n-theta1", 0, K_INT, F(n_theta1), 0, "1", "grid points in theta1 on [0, pi/2]"},
-    {"n-theta2", 0, K_INT, F(n_theta2), 0, "1", "grid points in theta2 on [0, pi]"},
-    {"d-min", 0, K_DOUBLE, F(d_min), 0, "um", "smallest distance"},
-    {"d-max", 0, K_DOUBLE, F(d_max), 0, "um", "largest distance"},
-    {"n-d", 0, K_INT, F(n_d), 0, "1", "number of log-spaced distances"},
-    {"D", 0, K_DOUBLE, F(noise_D), 0, "1/omega", "noise intensity on each cell's velocity equation (or --beat-cv)"},
-    {"beat-cv", 0, K_DOUBLE, F(beat_cv), 0, "1", "free cell's beat-interval CV, converted to --D by the phase diffusion"},
-    {"realisations", 0, K_INT, F(realisations), 0, "1", "Langevin realisations (at least 2)"},
-    {"seed", 0, K_INT, F(seed), 0, "1", "random seed of the Langevin streams (>= 0)"},
-    {"mu-min", 0, K_DOUBLE, F(mu_min), 0, "1", "smallest Rayleigh nonlinearity of a sweep"},
-    {"mu-max", 0, K_DOUBLE, F(mu_max), 0, "1", "largest Rayleigh nonlinearity of a sweep"},
-    {"n-mu", 0, K_INT, F(n_mu), 0, "1", "number of log-spaced values of mu"},
-    {"at", 0, K_XY, F(at_x), 0, "um", "evaluation point X,Y"},
-    {"quad-check", 0, K_FLAG, F(quad_check), 0, "", "check the -o table against adaptive quadrature (~1 s)"},
-    {"accuracy", 0, K_DOUBLE, F(accuracy), 0, "1", "relative error asked of dGamma and the roots: chooses -n and --cheb unless given"},
-    {"strict", 0, K_FLAG, F(strict), 0, "", "an explicit -n or --cheb estimated too coarse for --accuracy is an error"},
-    {"input", 'i', K_TEXT, TXT(input), "", "input HDF5 file"},
-    {"output", 'o', K_TEXT, TXT(output), "", "output HDF5 file"},
-    {"params", 0, K_TEXT, TXT(params_file), "", "parameter file of key = value lines (up to 4 files, read in order)"},
-    {"quiet", 'q', K_FLAG, F(quiet), 0, "", "no progress or notes on stderr"},
-    {"help", 'h', K_ACTION, 0, 0, "", "print this help"},
-    {"version", 0, K_ACTION, 0, 0, "", "print version and git revision"},
+    {"l", 0, K_DOUBLE, F(l), 0, "um", "resting cell length l_cell", "20"},
+    {"sigma", 0, K_DOUBLE, F(sigma), 0, "um", "Gaussian width of each pole", "5"},
+    {"E", 0, K_DOUBLE, F(E), 0, "kPa", "Young's modulus of the substrate", "1"},
+    {"nu", 0, K_DOUBLE, F(nu), 0, "1", "Poisson ratio, in (-1, 0.5]", "0.49"},
+    {"mu", 0, K_DOUBLE, F(mu), 0, "1", "Rayleigh nonlinearity, > 0", "1"},
+    {"kprime", 0, K_DOUBLE, F(kprime), 0, "nN/um^3", "k' = k/(2 pi sigma^2)", "1"},
+    {"d", 0, K_DOUBLE, F(d), 0, "um", "centre-to-centre distance", "40"},
+    {"d-over-l", 0, K_DOUBLE, F(d_over_l), 0, "1", "distance in units of l (instead of --d)", ""},
+    {"theta1", 0, K_ANGLE, F(theta1), 0, "rad", "orientation of cell 1 (suffix deg for degrees)", "90deg"},
+    {"theta2", 0, K_ANGLE, F(theta2), 0, "rad", "orientation of cell 2 (suffix deg for degrees)", "90deg"},
+    {"geometry", 0, K_GEOMETRY, F(geometry), 0, "", "dynamic (poles move with X) or frozen (X = 0 in M)", "dynamic"},
+    {"x1", 0, K_DOUBLE, F(x1), 0, "um", "extension X1 of cell 1 (dynamic geometry)", "0"},
+    {"x2", 0, K_DOUBLE, F(x2), 0, "um", "extension X2 of cell 2 (dynamic geometry)", "0"},
+    {"coupling-scale", 0, K_DOUBLE, F(coupling_scale), 0, "1", "factor on the interaction force (studies, tests)", "1"},
+    {"pole-span", 0, K_DOUBLE, F(pole_span), 0, "1", "poles at +-p(l+X)/2 along the cell axis (1: the paper's; 2: poles at +-(l+X))", "1"},
+    {"scene", 0, K_SCENE, F(scene), 0, "", "paper's scene A, B or C: sets theta1, theta2 and d", ""},
+    {"n", 'n', K_INT, F(n), 0, "1", "points of the uniform phase grid", "128"},
+    {"cheb", 0, K_INT, F(cheb), 0, "1", "Chebyshev degree in X1, X2 for the dynamic geometry", "8"},
+    {"far-switch", 0, K_DOUBLE, F(far_switch), 0, "1", "d/l beyond which M12 uses the far-field path", "8"},
+    {"rtol", 0, K_DOUBLE, F(rtol), 0, "1", "relative tolerance of adaptive integrators", "1e-12"},
+    {"dt", 0, K_DOUBLE, F(dt), 0, "1/omega", "RK4 time step", "0.1"},
+    {"tmax", 0, K_DOUBLE, F(tmax), 0, "1/omega", "duration of the direct simulation", "40000"},
+    {"dphi0", 0, K_ANGLE, F(dphi0), 0, "rad", "initial phase difference phi2 - phi1", "90deg"},
+    {"method", 0, K_TEXT, TXT(method), "", "numerical method", ""},
+    {"model", 0, K_TEXT, TXT(model), "", "model tier: auto, far-field, frozen or dynamic (default: as --geometry)", ""},
+    {"tolerance", 0, K_DOUBLE, F(tolerance), 0, "1", "error the auto model tier may make, relative to dGamma", "1e-6"},
+    {"cycle", 0, K_TEXT, TXT(cycle), "", "cycle of the phase reduction: bare (the paper's) or self (with the self-response)", "bare"},
+    {"n-theta1", 0, K_INT, F(n_theta1), 0, "1", "grid points in theta1 on [0, pi/2]", "91"},
+    {"n-theta2", 0, K_INT, F(n_theta2), 0, "1", "grid points in theta2 on [0, pi]", "181"},
+    {"d-min", 0, K_DOUBLE, F(d_min), 0, "um", "smallest distance", "40"},
+    {"d-max", 0, K_DOUBLE, F(d_max), 0, "um", "largest distance", "120"},
+    {"n-d", 0, K_INT, F(n_d), 0, "1", "number of log-spaced distances", "33"},
+    {"D", 0, K_DOUBLE, F(noise_D), 0, "1/omega", "noise intensity on each cell's velocity equation (or --beat-cv)", ""},
+    {"beat-cv", 0, K_DOUBLE, F(beat_cv), 0, "1", "free cell's beat-interval CV, converted to --D by the phase diffusion", ""},
+    {"realisations", 0, K_INT, F(realisations), 0, "1", "Langevin realisations (at least 2)", "16"},
+    {"seed", 0, K_INT, F(seed), 0, "1", "random seed of the Langevin streams (>= 0)", "1"},
+    {"mu-min", 0, K_DOUBLE, F(mu_min), 0, "1", "smallest Rayleigh nonlinearity of a sweep", "0.05"},
+    {"mu-max", 0, K_DOUBLE, F(mu_max), 0, "1", "largest Rayleigh nonlinearity of a sweep", "30"},
+    {"n-mu", 0, K_INT, F(n_mu), 0, "1", "number of log-spaced values of mu", "25"},
+    {"at", 0, K_XY, F(at_x), 0, "um", "evaluation point X,Y", ""},
+    {"quad-check", 0, K_FLAG, F(quad_check), 0, "", "check the -o table against adaptive quadrature (~1 s)", ""},
+    {"accuracy", 0, K_DOUBLE, F(accuracy), 0, "1", "relative error asked of dGamma and the roots: chooses -n and --cheb unless given", "1e-8"},
+    {"strict", 0, K_FLAG, F(strict), 0, "", "an explicit -n or --cheb estimated too coarse for --accuracy is an error", ""},
+    {"input", 'i', K_TEXT, TXT(input), "", "input HDF5 file", ""},
+    {"output", 'o', K_TEXT, TXT(output), "", "output HDF5 file", ""},
+    {"params", 0, K_TEXT, TXT(params_file), "", "parameter file of key = value lines (up to 4 files, read in order)", ""},
+    {"quiet", 'q', K_FLAG, F(quiet), 0, "", "no progress or notes on stderr", ""},
+    {"help", 'h', K_ACTION, 0, 0, "", "print this help", ""},
+    {"version", 0, K_ACTION, 0, 0, "", "print version and git revision", ""},
 };
 #define NKEYS ((int)(sizeof keys / sizeof keys[0]))
 _Static_assert(sizeof keys / sizeof keys[0] <= ES_PARAMS_MAX_KEYS, "raise ES_PARAMS_MAX_KEYS");
@@ -102,44 +103,6 @@ static const char *const common_keys[] = {
     "l", "sigma", "E", "nu", "mu", "kprime", "d", "d-over-l", "theta1",
     "theta2", "geometry", "pole-span", "scene", "params", "output", "help", "version", "quiet", NULL};
 
-void es_params_default(es_params *p) {
-  memset(p, 0, sizeof *p);
-  p->l = 20.0;
-  p->sigma = 5.0;
-  p->E = 1.0;
-  p->nu = 0.49;
-  p->mu = 1.0;
-  p->kprime = 1.0;
-  p->d = 40.0;
-  p->d_over_l = NAN;
-  p->theta1 = M_PI / 2;
-  p->theta2 = M_PI / 2;
-  p->geometry = ES_GEOMETRY_DYNAMIC;
-  p->coupling_scale = 1.0;
-  p->pole_span = 1.0;
-  p->n = 128;
-  p->cheb = 8;
-  p->far_switch = 8.0;
-  p->rtol = 1e-12;
-  p->dt = 0.1;
-  p->tmax = 40000.0;
-  p->dphi0 = M_PI / 2;
-  strcpy(p->cycle, "bare");
-  p->tolerance = 1e-6;
-  p->n_theta1 = 91;
-  p->n_theta2 = 181;
-  p->d_min = 40.0;
-  p->d_max = 120.0;
-  p->n_d = 33;
-  p->accuracy = 1e-8;
-  p->noise_D = NAN;
-  p->beat_cv = NAN;
-  p->realisations = 16;
-  p->seed = 1;
-  p->mu_min = 0.05;
-  p->mu_max = 30.0;
-  p->n_mu = 25;
-}
 
 double es_params_stiffness(const es_params *p) {
   return es_compliance_stiffness(p->sigma, p->kprime);
@@ -321,6 +284,15 @@ static es_status set_index(es_params *p, int i, const char *value, es_err *err) 
                         "'%s' is a command-line action, not a parameter", k->name);
   }
   return s;
+}
+
+void es_params_default(es_params *p) {
+  memset(p, 0, sizeof *p);
+  /* through the parser of the file and the command line, so that a default
+   * means what the same text given by the user would */
+  for (int i = 0; i < NKEYS; i++)
+    if (*keys[i].def) set_index(p, i, keys[i].def, NULL);
+    else if (keys[i].kind == K_DOUBLE) *(double *)((char *)p + keys[i].off) = NAN;
 }
 
 es_status es_params_set(es_params *p, const char *key, const char *value, es_err *err) {

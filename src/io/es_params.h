@@ -89,6 +89,8 @@ typedef struct {
   const char *const *ignores;
 } es_stage;
 
+/* Fills p with the defaults (the paper's values; a number without one is
+ * NaN, unset; every key at the default level). Cannot fail. */
 void es_params_default(es_params *p);
 
 /* Full command-line handling: defaults, --params FILE, options, --scene,
