@@ -68,31 +68,30 @@ static hid_t open_object(es_h5 *h, const char *object) {
 
 static void close_object(hid_t o) { H5Oclose(o); }
 
-es_status es_h5_attr_double(es_h5 *h, const char *object, const char *name, double value,
-                            es_err *err) {
+/* One attribute on object (a path; NULL or "/": the root): text when text
+ * is not NULL, else *value of the given type. fn names the public caller. */
+static es_status attr_on(es_h5 *h, const char *object, const char *name, hid_t type,
+                         const void *value, const char *text, const char *fn, es_err *err) {
   hid_t o = open_object(h, object);
-  if (o < 0) return es_err_set(err, ES_EFAIL, "es_h5_attr_double", "no object '%s'", object);
-  es_status s = write_attr(o, name, H5T_NATIVE_DOUBLE, &value, err);
+  if (o < 0) return es_err_set(err, ES_EFAIL, fn, "no object '%s'", object);
+  es_status s = text ? text_attr(o, name, text, err) : write_attr(o, name, type, value, err);
   close_object(o);
   return s;
+}
+
+es_status es_h5_attr_double(es_h5 *h, const char *object, const char *name, double value,
+                            es_err *err) {
+  return attr_on(h, object, name, H5T_NATIVE_DOUBLE, &value, NULL, "es_h5_attr_double", err);
 }
 
 es_status es_h5_attr_int(es_h5 *h, const char *object, const char *name, long value,
                          es_err *err) {
-  hid_t o = open_object(h, object);
-  if (o < 0) return es_err_set(err, ES_EFAIL, "es_h5_attr_int", "no object '%s'", object);
-  es_status s = write_attr(o, name, H5T_NATIVE_LONG, &value, err);
-  close_object(o);
-  return s;
+  return attr_on(h, object, name, H5T_NATIVE_LONG, &value, NULL, "es_h5_attr_int", err);
 }
 
 es_status es_h5_attr_text(es_h5 *h, const char *object, const char *name, const char *text,
                           es_err *err) {
-  hid_t o = open_object(h, object);
-  if (o < 0) return es_err_set(err, ES_EFAIL, "es_h5_attr_text", "no object '%s'", object);
-  es_status s = text_attr(o, name, text, err);
-  close_object(o);
-  return s;
+  return attr_on(h, object, name, 0, NULL, text, "es_h5_attr_text", err);
 }
 
 typedef struct {
