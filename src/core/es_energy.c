@@ -594,13 +594,7 @@ es_status es_energy_map_compute(const es_energy_map_config *cfg, const es_limitc
         m->gradient_share[c] = sp.gradient_share;
       }
     }
-    if (ls != ES_OK) {
-#pragma omp critical
-      if (shared == ES_OK) {
-        shared = ls;
-        first = e;
-      }
-    }
+    es_err_keep_first(ls, &e, &shared, &first);
     es_energy_workspace_free(ew);
     es_energy_split_free(sw);
   }

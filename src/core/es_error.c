@@ -36,6 +36,15 @@ es_status es_err_context(es_err *err, const char *context) {
   return err->status;
 }
 
+void es_err_keep_first(es_status status, const es_err *e, es_status *shared, es_err *first) {
+  if (status == ES_OK) return;
+#pragma omp critical
+  if (*shared == ES_OK) {
+    *shared = status;
+    *first = *e;
+  }
+}
+
 void es_err_clear(es_err *err) {
   if (!err) return;
   err->status = ES_OK;

@@ -40,6 +40,11 @@ es_status es_err_chain(es_err *err, const char *func);
 /* Prepends "context: " to the user message (an option name, a file name).
  * Returns err->status, or ES_EFAIL if err is NULL. */
 es_status es_err_context(es_err *err, const char *context);
+/* The first failure among the threads of an OpenMP parallel region: if
+ * status is not ES_OK and *shared still is, sets *shared = status and
+ * *first = *e, one thread at a time. Call it inside the region (each thread
+ * with its own status and e), after its work. */
+void es_err_keep_first(es_status status, const es_err *e, es_status *shared, es_err *first);
 /* Resets err to ES_OK with empty texts (NULL: no-op). */
 void es_err_clear(es_err *err);
 /* The status recorded in err, ES_EFAIL when none was (a failure must not

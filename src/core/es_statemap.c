@@ -166,13 +166,7 @@ es_status es_statemap_compute(const es_statemap_config *cfg, const es_limitcycle
       if (progress) progress(ctx, (double)nd / (double)ntodo);
 #endif
     }
-    if (ls != ES_OK) {
-#pragma omp critical
-      if (shared == ES_OK) {
-        shared = ls;
-        first = e;
-      }
-    }
+    es_err_keep_first(ls, &e, &shared, &first);
     es_gamma_workspace_free(ws);
     es_model_workspace_free(mw);
   }
