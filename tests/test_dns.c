@@ -51,8 +51,8 @@ static void simulate_on(run *x, const es_limitcycle *lc, const es_prc *z, double
   double k = es_params_stiffness(&P);
   assert_int_equal(es_gamma_workspace_alloc(&x->ws, lc, z, P.cheb, &err), ES_OK);
   assert_int_equal(es_gamma_compute(x->ws, &x->g, k, ES_GEOMETRY_DYNAMIC, scale, &err), ES_OK);
-  es_dns_config c = {.pair = &x->g, .mu = P.mu, .k = k, .scale = scale,
-                     .geometry = ES_GEOMETRY_DYNAMIC, .method = method, .dt = P.dt,
+  es_dns_config c = {.sys = {.pair = &x->g, .mu = P.mu, .k = k, .scale = scale,
+                     .geometry = ES_GEOMETRY_DYNAMIC}, .method = method, .dt = P.dt,
                      .rtol = 1e-11, .tmax = tmax, .dphi0 = dphi0};
   if (es_dns_run(&c, lc, &x->r, &err) != ES_OK) {
     print_error("%s\n", err.msg);

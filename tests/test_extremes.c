@@ -467,13 +467,13 @@ static void test_dns_unstable_root(void **state) {
   sym.x[h] = -sym.x[0];
   sym.y[h] = -sym.y[0];
   double delta0 = hypot(LC.x[h] + LC.x[0], LC.y[h] + LC.y[0]);
-  es_dns_config c = {.pair = &g, .mu = LC.mu, .k = k, .scale = scale,
-                     .geometry = ES_GEOMETRY_FROZEN, .method = ES_DNS_RK4, .dt = 0.1,
+  es_dns_config c = {.sys = {.pair = &g, .mu = LC.mu, .k = k, .scale = scale,
+                     .geometry = ES_GEOMETRY_FROZEN}, .method = ES_DNS_RK4, .dt = 0.1,
                      .rtol = 1e-10, .tmax = 2e4, .dphi0 = M_PI};
   es_dns_result exact = {0}, real = {0}, dyn = {0};
   ok_or_fail(es_dns_run(&c, &sym, &exact, &err), &err);
   ok_or_fail(es_dns_run(&c, &LC, &real, &err), &err);
-  c.geometry = ES_GEOMETRY_DYNAMIC;
+  c.sys.geometry = ES_GEOMETRY_DYNAMIC;
   ok_or_fail(es_dns_run(&c, &LC, &dyn, &err), &err);
   double dev = 0;
   for (size_t i = 0; i < exact.nbeats; i++) dev = fmax(dev, fabs(M_PI - fabs(exact.dphi[i])));

@@ -78,8 +78,8 @@ static void test_ou_variance(void **state) {
 
 /* ---- D → 0 ------------------------------------------------------------------ */
 static es_noise_langevin_config pair_config(double D, double dt) {
-  es_noise_langevin_config c = {.pair = &PC, .mu = LC.mu, .k = es_params_stiffness(&P),
-                                .scale = 1, .geometry = ES_GEOMETRY_DYNAMIC, .D = D, .dt = dt,
+  es_noise_langevin_config c = {.sys = {.pair = &PC, .mu = LC.mu, .k = es_params_stiffness(&P),
+                                .scale = 1, .geometry = ES_GEOMETRY_DYNAMIC}, .D = D, .dt = dt,
                                 .tmax = 0, .dphi0 = 1.0, .seed = 7, .realisations = 2,
                                 .nbins = 16};
   return c;
@@ -269,8 +269,8 @@ static void test_phase_model_vs_langevin(void **state) {
   for (int i = 0; i < 2; i++) {
     es_noise_stationary s;
     assert_int_equal(es_noise_stationary_compute(g, 2 * zy2 * Ds[i], &s, &err), ES_OK);
-    es_noise_langevin_config c = {.pair = &PC, .mu = LC.mu, .k = k, .scale = scale,
-                                  .geometry = ES_GEOMETRY_DYNAMIC, .D = Ds[i], .dt = 0.1,
+    es_noise_langevin_config c = {.sys = {.pair = &PC, .mu = LC.mu, .k = k, .scale = scale,
+                                  .geometry = ES_GEOMETRY_DYNAMIC}, .D = Ds[i], .dt = 0.1,
                                   .tmax = 6000, .dphi0 = M_PI, .seed = 3, .realisations = 8,
                                   .nbins = 32};
     es_noise_langevin_result lr;
@@ -288,8 +288,8 @@ static void test_phase_model_vs_langevin(void **state) {
 /* ---- determinism ---------------------------------------------------------------- */
 static void run_small(unsigned long seed, int threads, es_noise_langevin_result *lr) {
   es_err err;
-  es_noise_langevin_config c = {.pair = &PC, .mu = LC.mu, .k = es_params_stiffness(&P),
-                                .scale = 16, .geometry = ES_GEOMETRY_DYNAMIC, .D = 3e-3,
+  es_noise_langevin_config c = {.sys = {.pair = &PC, .mu = LC.mu, .k = es_params_stiffness(&P),
+                                .scale = 16, .geometry = ES_GEOMETRY_DYNAMIC}, .D = 3e-3,
                                 .dt = 0.1, .tmax = 200, .dphi0 = 1, .seed = seed,
                                 .realisations = 5, .nbins = 16};
   omp_set_num_threads(threads);

@@ -78,8 +78,8 @@ static es_status run_stage(es_stage_run *run) {
   if (s == ES_OK) s = es_gamma_workspace_alloc(&ws, lc, &run->z, p->cheb, err);
   if (s == ES_OK) s = es_gamma_compute(ws, &g, k, p->geometry, p->coupling_scale, err);
   if (s == ES_OK) {
-    es_dns_config c = {.pair = &g, .mu = lc->mu, .k = k, .scale = p->coupling_scale,
-                       .geometry = p->geometry,
+    es_dns_config c = {.sys = {.pair = &g, .mu = lc->mu, .k = k, .scale = p->coupling_scale,
+                       .geometry = p->geometry},
                        .method = p->method_index == METHOD_ADAPTIVE ? ES_DNS_ADAPTIVE : ES_DNS_RK4,
                        .dt = p->dt, .rtol = p->rtol > 1e-13 ? p->rtol : 1e-13, .tmax = p->tmax,
                        .dphi0 = p->dphi0};

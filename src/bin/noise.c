@@ -96,8 +96,8 @@ static es_status run_stage(es_stage_run *run) {
   }
   if (s == ES_OK) s = es_noise_cv_at_R(gr, zy2, run->lc.T0, R_HALF, &cv_half, err);
   if (s == ES_OK && langevin) {
-    es_noise_langevin_config c = {.pair = &g, .mu = run->lc.mu, .k = k, .scale = p->coupling_scale,
-                                  .geometry = p->geometry, .D = D, .dt = p->dt, .tmax = p->tmax,
+    es_noise_langevin_config c = {.sys = {.pair = &g, .mu = run->lc.mu, .k = k, .scale = p->coupling_scale,
+                                  .geometry = p->geometry}, .D = D, .dt = p->dt, .tmax = p->tmax,
                                   /* at the lock: the stationary density is centred there,
                                    * so the discarded first tenth covers the transient */
                                   .dphi0 = isnan(gr->dphi_star) ? 0 : gr->dphi_star, .seed = (unsigned long)p->seed,

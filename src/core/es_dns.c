@@ -13,9 +13,7 @@ typedef struct {
   es_err *err;
 } rhs_ctx;
 
-/* dq from the state q and M⁻¹ at its extensions (the one place the model's
- * right-hand side is written). */
-static void force(const es_dns_config *c, const double q[4], const double Mi[4], double dq[4]) {
+void es_dns_force(const es_dns_system *c, const double q[4], const double Mi[4], double dq[4]) {
   double X1 = q[0], X2 = q[2];
   double F1 = (Mi[0] * X1 + c->scale * Mi[1] * X2) / c->k;
   double F2 = (Mi[3] * X2 + c->scale * Mi[2] * X1) / c->k;
@@ -28,7 +26,7 @@ static void force(const es_dns_config *c, const double q[4], const double Mi[4],
 /* M⁻¹ at the extensions of n states qs[p] (n <= 2): the frozen matrix, or
  * the dynamic M(X1, X2) of all of them in one batch of kernel evaluations. */
 static int minv(rhs_ctx *x, int n, const double *const qs[], double Mi[][4]) {
-  const es_dns_config *c = x->c;
+  const es_dns_system *c = &x->c->sys;
   if (c->geometry == ES_GEOMETRY_FROZEN) {
     for (int p = 0; p < n; p++) memcpy(Mi[p], x->Minv_frozen, sizeof Mi[p]);
     return 0;
@@ -53,7 +51,7 @@ static int rhs(double t, const double q[], double dq[], void *vctx) {
   double Mi[1][4];
   const double *qs[1] = {q};
   if (minv(x, 1, qs, Mi)) return GSL_EBADFUNC;
-  force(x->c, q, Mi[0], dq);
+  es_dns_force(&x->c->sys, q, Mi[0], dq);
   return GSL_SUCCESS;
 }
 
@@ -66,26 +64,26 @@ static int rhs(double t, const double q[], double dq[], void *vctx) {
  * them are those of the plain stage-by-stage loop. */
 static int rk4_step(rhs_ctx *x, const double q[4], const double k1[4], double h, double qn[4],
                     double dqn[4]) {
-  const es_dns_config *c = x->c;
+  const es_dns_system *c = &x->c->sys;
   double t2[4], t3[4], t4[4], k2[4], k3[4], k4[4], Mi[2][4];
   for (int i = 0; i < 4; i++) t2[i] = q[i] + 0.5 * h * k1[i];
   t3[0] = q[0] + 0.5 * h * t2[1]; /* k2[0] = t2[1] */
   t3[2] = q[2] + 0.5 * h * t2[3];
   const double *r1[2] = {t2, t3};
   if (minv(x, 2, r1, Mi)) return 1;
-  force(c, t2, Mi[0], k2);
+  es_dns_force(c, t2, Mi[0], k2);
   t3[1] = q[1] + 0.5 * h * k2[1];
   t3[3] = q[3] + 0.5 * h * k2[3];
-  force(c, t3, Mi[1], k3);
+  es_dns_force(c, t3, Mi[1], k3);
   for (int i = 0; i < 4; i++) t4[i] = q[i] + h * k3[i];
   qn[0] = q[0] + h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + t4[1]); /* k4[0] = t4[1] */
   qn[2] = q[2] + h / 6 * (k1[2] + 2 * k2[2] + 2 * k3[2] + t4[3]);
   const double *r2[2] = {t4, qn};
   if (minv(x, 2, r2, Mi)) return 1;
-  force(c, t4, Mi[0], k4);
+  es_dns_force(c, t4, Mi[0], k4);
   qn[1] = q[1] + h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1]);
   qn[3] = q[3] + h / 6 * (k1[3] + 2 * k2[3] + 2 * k3[3] + k4[3]);
-  force(c, qn, Mi[1], dqn);
+  es_dns_force(c, qn, Mi[1], dqn);
   return 0;
 }
 
@@ -171,9 +169,9 @@ es_status es_dns_run(const es_dns_config *c, const es_limitcycle *lc, es_dns_res
     return es_err_set(err, ES_EINVAL, fn, "--dt: %g must lie in (0, T0/4 = %g]", c->dt,
                       lc->T0 / 4);
   rhs_ctx x = {.c = c, .status = ES_OK, .err = err};
-  if (c->geometry == ES_GEOMETRY_FROZEN) {
+  if (c->sys.geometry == ES_GEOMETRY_FROZEN) {
     double M[4];
-    es_compliance_matrix(c->pair, 0, 0, M);
+    es_compliance_matrix(c->sys.pair, 0, 0, M);
     if (es_compliance_inverse(M, x.Minv_frozen, err) != ES_OK) return es_err_chain(err, fn);
   }
   double q[4], q1[2], q2[2];

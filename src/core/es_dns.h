@@ -15,12 +15,18 @@
 
 typedef enum { ES_DNS_RK4 = 0, ES_DNS_ADAPTIVE = 1 } es_dns_method;
 
+/* The coupled pair itself: what the direct simulation and the Langevin runs
+ * (es_noise) integrate. */
 typedef struct {
   const es_pair *pair;
   double mu;
   double k;          /* stiffness [nN/µm] */
   double scale;      /* factor on the interaction force */
   es_geometry geometry;
+} es_dns_system;
+
+typedef struct {
+  es_dns_system sys;
   es_dns_method method;
   double dt;         /* RK4 step */
   double rtol;       /* adaptive tolerance */
@@ -37,6 +43,11 @@ typedef struct {
   double sync_time;  /* see es_dns_sync_time */
   size_t steps;      /* integrator steps taken */
 } es_dns_result;
+
+/* The right-hand side of s at the state q = (X1, Y1, X2, Y2) [µm, µm ω]
+ * with Mi = M⁻¹ at its extensions (the frozen or the dynamic one, row-major)
+ * into dq (the one place the model's equations are written). */
+void es_dns_force(const es_dns_system *s, const double q[4], const double Mi[4], double dq[4]);
 
 /* Runs c from cell 1 at phase 0 and cell 2 at phase c->dphi0 of the bare
  * cycle lc (used for the initial state and T0 only) up to c->tmax, and reads

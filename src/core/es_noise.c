@@ -358,20 +358,15 @@ typedef struct {
 static int pair_field(void *vctx, const double *q, double *f) {
   pair_ctx *x = vctx;
   const es_noise_langevin_config *c = x->c;
-  double X1 = q[0], X2 = q[2], Mi[4];
+  double Mi[4];
   if (x->frozen) {
     memcpy(Mi, x->Minv_frozen, sizeof Mi);
   } else {
     double M[4];
-    es_compliance_matrix(c->pair, X1, X2, M);
+    es_compliance_matrix(c->sys.pair, q[0], q[2], M);
     if (es_compliance_inverse(M, Mi, x->err) != ES_OK) return 1;
   }
-  double F1 = (Mi[0] * X1 + c->scale * Mi[1] * X2) / c->k;
-  double F2 = (Mi[3] * X2 + c->scale * Mi[2] * X1) / c->k;
-  f[0] = q[1];
-  f[1] = c->mu * (1 - q[1] * q[1]) * q[1] - q[0] - F1;
-  f[2] = q[3];
-  f[3] = c->mu * (1 - q[3] * q[3]) * q[3] - q[2] - F2;
+  es_dns_force(&c->sys, q, Mi, f);
   return 0;
 }
 
@@ -379,10 +374,10 @@ static es_status pair_ctx_init(pair_ctx *x, const es_noise_langevin_config *c, e
   memset(x, 0, sizeof *x);
   x->c = c;
   x->err = err;
-  x->frozen = c->geometry == ES_GEOMETRY_FROZEN;
+  x->frozen = c->sys.geometry == ES_GEOMETRY_FROZEN;
   if (x->frozen) {
     double M[4];
-    es_compliance_matrix(c->pair, 0, 0, M);
+    es_compliance_matrix(c->sys.pair, 0, 0, M);
     if (es_compliance_inverse(M, x->Minv_frozen, err) != ES_OK)
       return es_err_chain(err, "es_noise_pair");
   }

@@ -27,6 +27,7 @@
 #include <gsl/gsl_rng.h>
 
 #include "es_compliance.h"
+#include "es_dns.h"
 #include "es_error.h"
 #include "es_gamma.h"
 #include "es_limitcycle.h"
@@ -82,11 +83,7 @@ unsigned long es_noise_stream_seed(unsigned long seed, unsigned long index);
 
 /* ---- Langevin simulation of the coupled pair ------------------------------------ */
 typedef struct {
-  const es_pair *pair;
-  double mu;
-  double k;          /* stiffness [nN/µm] */
-  double scale;      /* factor on the interaction force */
-  es_geometry geometry;
+  es_dns_system sys; /* the deterministic pair (es_dns_force) */
   double D;          /* noise intensity on each Ŷ equation [1/ω], >= 0 */
   double dt;         /* Heun step [1/ω] */
   double tmax;       /* duration of each realisation [1/ω]; the first tenth is discarded */

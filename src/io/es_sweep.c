@@ -269,8 +269,8 @@ static es_status point(es_sweep_worker *k, size_t i, double *v, es_err *err) {
   if (w->method != ES_SWEEP_DNS) return ES_OK;
   int agree = 0;
   for (int run = 0; run < w->nruns; run++) {
-    es_dns_config c = {.pair = &g, .mu = k->lc.mu, .k = kk, .scale = p.coupling_scale,
-                       .geometry = p.geometry, .method = ES_DNS_RK4, .dt = p.dt,
+    es_dns_config c = {.sys = {.pair = &g, .mu = k->lc.mu, .k = kk, .scale = p.coupling_scale,
+                       .geometry = p.geometry}, .method = ES_DNS_RK4, .dt = p.dt,
                        .rtol = p.rtol > 1e-13 ? p.rtol : 1e-13, .tmax = p.tmax,
                        .dphi0 = w->dphi0[run]};
     es_dns_result d = {0};

@@ -743,8 +743,8 @@ static double dns_error(const es_dns_result *a, const es_dns_result *ref) {
 
 static es_status knobs_dns(study *S, es_tradeoff *t, es_err *err) {
   const es_params *p = S->p;
-  es_dns_config base = {.pair = &S->scene[1], .mu = S->lc.mu, .k = S->k, .scale = 1.0,
-                        .geometry = ES_GEOMETRY_DYNAMIC, .method = ES_DNS_ADAPTIVE, .dt = p->dt,
+  es_dns_config base = {.sys = {.pair = &S->scene[1], .mu = S->lc.mu, .k = S->k, .scale = 1.0,
+                        .geometry = ES_GEOMETRY_DYNAMIC}, .method = ES_DNS_ADAPTIVE, .dt = p->dt,
                         .rtol = 1e-13, .tmax = DNS_TMAX, .dphi0 = DNS_DPHI0};
   dns_ctx ref = {.c = base, .lc = &S->lc};
   double tref = 0;

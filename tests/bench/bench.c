@@ -270,8 +270,8 @@ static es_status dns_rates(const es_params *p, const es_limitcycle *lc, bench *b
   es_compliance_pair_set(&g, 0, 0, 2.5 * p->l); /* scene B */
   double tmax = 25000;
   for (int v = 0; v < 3; v++) {
-    es_dns_config c = {.pair = &g, .mu = lc->mu, .k = es_params_stiffness(p), .scale = 1,
-                       .geometry = v == 1 ? ES_GEOMETRY_FROZEN : ES_GEOMETRY_DYNAMIC,
+    es_dns_config c = {.sys = {.pair = &g, .mu = lc->mu, .k = es_params_stiffness(p), .scale = 1,
+                       .geometry = v == 1 ? ES_GEOMETRY_FROZEN : ES_GEOMETRY_DYNAMIC},
                        .method = v == 2 ? ES_DNS_ADAPTIVE : ES_DNS_RK4, .dt = 0.1,
                        .rtol = 1e-12, .tmax = tmax, .dphi0 = 1.0};
     double best = INFINITY, best_cpu = INFINITY;
