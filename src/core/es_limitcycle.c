@@ -2,6 +2,7 @@
  * y = 0 (maximum of x), with exact landing on the section by Hénon's trick,
  * and the flow workspace shared with es_prc. */
 #include "es_limitcycle.h"
+#include "es_phase.h"
 
 #include <float.h>
 #include <gsl/gsl_errno.h>
@@ -322,22 +323,14 @@ es_status es_limitcycle_alloc(es_limitcycle *lc, double mu, int n, double rtol, 
   lc->mu = mu;
   lc->n = n;
   lc->rtol = rtol;
-  lc->phase = malloc(sizeof(double) * (size_t)n);
-  lc->x = malloc(sizeof(double) * (size_t)n);
-  lc->y = malloc(sizeof(double) * (size_t)n);
-  if (!lc->phase || !lc->x || !lc->y) {
-    es_limitcycle_free(lc);
-    return es_err_set(err, ES_ENOMEM, fn, "out of memory for %d points", n);
-  }
-  for (int k = 0; k < n; k++) lc->phase[k] = 2.0 * M_PI * k / n;
-  return ES_OK;
+  es_status s = es_phase_grid_alloc(n, &lc->phase, &lc->x, &lc->y, fn, err);
+  if (s != ES_OK) es_limitcycle_free(lc);
+  return s;
 }
 
 void es_limitcycle_free(es_limitcycle *lc) {
   if (!lc) return;
-  free(lc->phase);
-  free(lc->x);
-  free(lc->y);
+  es_phase_grid_free(&lc->phase, &lc->x, &lc->y);
   memset(lc, 0, sizeof *lc);
 }
 

@@ -209,12 +209,16 @@ es_status es_noise_stationary_compute(const es_gamma_result *g, double D_dphi,
   return ES_OK;
 }
 
-void es_noise_stationary_free(es_noise_stationary *s) {
-  free(s->x);
-  free(s->P);
-  s->x = s->P = NULL;
-  s->n = 0;
+/* Frees a density's abscissae and values and marks it empty (the
+ * stationary density, the Langevin histogram). */
+static void density_free(double **x, double **p, int *n) {
+  free(*x);
+  free(*p);
+  *x = *p = NULL;
+  *n = 0;
 }
+
+void es_noise_stationary_free(es_noise_stationary *s) { density_free(&s->x, &s->P, &s->n); }
 
 /* ---- Heun ------------------------------------------------------------------------ */
 
@@ -575,10 +579,7 @@ es_status es_noise_langevin_run(const es_noise_langevin_config *c, const es_limi
 }
 
 void es_noise_langevin_free(es_noise_langevin_result *res) {
-  free(res->bin_x);
-  free(res->hist);
-  res->bin_x = res->hist = NULL;
-  res->nbins = 0;
+  density_free(&res->bin_x, &res->hist, &res->nbins);
 }
 
 /* ---- free cell ----------------------------------------------------------------------- */

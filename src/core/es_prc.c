@@ -17,24 +17,16 @@
 
 void es_prc_free(es_prc *z) {
   if (!z) return;
-  free(z->phase);
-  free(z->Zx);
-  free(z->Zy);
+  es_phase_grid_free(&z->phase, &z->Zx, &z->Zy);
   memset(z, 0, sizeof *z);
 }
 
 static es_status prc_alloc(es_prc *z, int n, const char *fn, es_err *err) {
   memset(z, 0, sizeof *z);
   z->n = n;
-  z->phase = malloc(sizeof(double) * (size_t)n);
-  z->Zx = malloc(sizeof(double) * (size_t)n);
-  z->Zy = malloc(sizeof(double) * (size_t)n);
-  if (!z->phase || !z->Zx || !z->Zy) {
-    es_prc_free(z);
-    return es_err_set(err, ES_ENOMEM, fn, "out of memory for %d points", n);
-  }
-  for (int k = 0; k < n; k++) z->phase[k] = 2.0 * M_PI * k / n;
-  return ES_OK;
+  es_status s = es_phase_grid_alloc(n, &z->phase, &z->Zx, &z->Zy, fn, err);
+  if (s != ES_OK) es_prc_free(z);
+  return s;
 }
 
 es_status es_prc_alloc(es_prc *z, int n, es_err *err) {
