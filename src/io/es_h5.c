@@ -477,3 +477,17 @@ es_status es_h5_read_attr_double(es_h5 *h, const char *object, const char *name,
   H5Oclose(o);
   return s;
 }
+
+es_status es_h5_read_attr_path(es_h5 *h, const char *path, double *value, es_err *err) {
+  char obj[512] = "/";
+  const char *name = path, *slash = strrchr(path, '/');
+  if (slash) {
+    size_t ol = (size_t)(slash - path);
+    if (ol == 0) ol = 1;
+    if (ol >= sizeof obj) ol = sizeof obj - 1;
+    memcpy(obj, path, ol);
+    obj[ol] = 0;
+    name = slash + 1;
+  }
+  return es_h5_read_attr_double(h, obj, name, value, err);
+}

@@ -54,6 +54,10 @@ es_status es_h5_read_attr_double(es_h5 *h, const char *object,
                                  const char *name, double *value, es_err *err);
 /* A recorded parameter is an attribute of "/parameters", e.g.
  * es_h5_read_attr_double(h, "/parameters", "mu", &mu, err). */
+/* es_h5_read_attr_double with object and name in one path "object/name":
+ * the object is what precedes the last '/' ("name" and "/name" are on the
+ * root; an object beyond 511 bytes is cut there). */
+es_status es_h5_read_attr_path(es_h5 *h, const char *path, double *value, es_err *err);
 const char *es_h5_path(const es_h5 *h);
 
 #endif

@@ -522,17 +522,8 @@ static int parse_primary(px *x, val *out) {
     if (!f) return fail(x, "unknown file alias '%s' (declare it with `file %s = ...`)", name, name);
     if (!open_file(x, f)) return 0;
     if (attr) {
-      char obj[256] = "/";
-      const char *an = path, *slash = strrchr(path, '/');
-      if (slash) {
-        size_t ol = (size_t)(slash - path);
-        if (ol == 0) ol = 1;
-        memcpy(obj, path, ol);
-        obj[ol] = 0;
-        an = slash + 1;
-      }
       double d;
-      if (es_h5_read_attr_double(f->h, obj, an, &d, x->err) != ES_OK) {
+      if (es_h5_read_attr_path(f->h, path, &d, x->err) != ES_OK) {
         es_err_chain(x->err, "es_claims");
         return 0;
       }

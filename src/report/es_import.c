@@ -279,18 +279,8 @@ static int has_ext(const char *p, const char *const *exts) {
 static es_status from_h5(es_h5 *h, const char *ds, const char *attr, es_array *a, es_err *err) {
   memset(a, 0, sizeof *a);
   if (attr) {
-    char obj[512] = "/";
-    const char *name = attr, *sl = strrchr(attr, '/');
-    if (sl) {
-      size_t ol = (size_t)(sl - attr);
-      if (ol == 0) ol = 1;
-      if (ol >= sizeof obj) ol = sizeof obj - 1;
-      memcpy(obj, attr, ol);
-      obj[ol] = 0;
-      name = sl + 1;
-    }
     double v;
-    es_status s = es_h5_read_attr_double(h, obj, name, &v, err);
+    es_status s = es_h5_read_attr_path(h, attr, &v, err);
     if (s != ES_OK) return s;
     a->data = malloc(sizeof(double));
     if (!a->data) return es_err_set(err, ES_ENOMEM, "es_import", "out of memory");
