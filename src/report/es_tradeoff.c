@@ -27,6 +27,8 @@
 
 #define NSCENES ES_SCENE_COUNT
 #define EVAL_POINTS 1024
+/* the error measure of every Γ-based knob (gamma_error) */
+#define GAMMA_METRIC "max over scenes A, B, C of max |Gamma - Gamma_ref| / dGamma_ref"
 
 /* ---- timing -----------------------------------------------------------------
  * The first call produces the result (and warms caches); then batches of
@@ -156,7 +158,16 @@ static int point_at(const es_tradeoff_knob *K, double setting) {
   return -1;
 }
 
+/* v[i] of a point found by point_at, NAN when there is none (i < 0). */
+static double measured(const double *v, int i) { return i >= 0 ? v[i] : NAN; }
+
 static void fmt_time(char *buf, size_t n, double t);
+
+/* The time of point i of K as text, "?" when there is none (i < 0). */
+static void time_at(char *buf, size_t n, const es_tradeoff_knob *K, int i) {
+  if (i >= 0) fmt_time(buf, n, K->time[i]);
+  else snprintf(buf, n, "?");
+}
 
 /* ---- Γ of the three scenes by a chosen coefficient ------------------------------- */
 typedef struct {
@@ -303,11 +314,10 @@ static es_status knobs_kernel(study *S, es_tradeoff *t, es_err *err) {
   es_tradeoff_knob *Kc = new_knob(t, "kernel_closed", "kernel", "kernel: closed form");
   es_tradeoff_knob *Kq = new_knob(t, "kernel_quadrature", "kernel", "kernel: quadrature");
   es_tradeoff_knob *Kf = new_knob(t, "kernel_fft", "kernel", "kernel: FFT grid");
-  const char *metric = "max over scenes A, B, C of max |Gamma - Gamma_ref| / dGamma_ref";
   const char *refs = "Gamma with the kernel by adaptive 2-D quadrature (GSL QAG, rtol 1e-13)";
   es_tradeoff_knob *all[3] = {Kc, Kq, Kf};
   for (int i = 0; i < 3; i++) {
-    snprintf(all[i]->metric, sizeof all[i]->metric, "%s", metric);
+    snprintf(all[i]->metric, sizeof all[i]->metric, "%s", GAMMA_METRIC);
     snprintf(all[i]->reference, sizeof all[i]->reference, "%s", refs);
     snprintf(all[i]->cost, sizeof all[i]->cost,
              "Gamma of the three scenes (dynamic geometry, degree %d, n = %d)%s", p->cheb, p->n,
@@ -364,14 +374,9 @@ static es_status knobs_kernel(study *S, es_tradeoff *t, es_err *err) {
     /* measured: the closed form against the reference and the L = 2048 um,
      * h = 2 um grid */
     int ic = Kc->n > 0 ? 0 : -1, iq = point_at(Kq, 1e-13), iff = point_at(Kf, 2048);
-    char tf[32] = "?";
-    double ratio_q = NAN, ratio_f = NAN, ef = NAN;
-    if (ic >= 0 && iq >= 0) ratio_q = Kq->time[iq] / Kc->time[ic];
-    if (ic >= 0 && iff >= 0) {
-      ratio_f = Kf->time[iff] / Kc->time[ic];
-      ef = Kf->error[iff];
-      fmt_time(tf, sizeof tf, Kf->time[iff]);
-    }
+    double tc = measured(Kc->time, ic);
+    char tf[32];
+    time_at(tf, sizeof tf, Kf, iff);
     snprintf(Kc->why, sizeof Kc->why,
              "The closed form (scaled Bessel functions from tables) is exact up to rounding: it "
              "matches the quadrature reference to rounding at ~1/%.0f of its cost. Quadrature's "
@@ -379,7 +384,8 @@ static es_status knobs_kernel(study *S, es_tradeoff *t, es_err *err) {
              "subdivision), and the periodic FFT grid of traction-force microscopy converges only "
              "like L^-3 in the compliance (its c/L offset cancels in the four-term sums, the images "
              "do not): %.2g at L = 2048 um already costs %s, %.0fx the closed form.",
-             ratio_q, ef, tf, ratio_f);
+             measured(Kq->time, iq) / tc, measured(Kf->error, iff), tf,
+             measured(Kf->time, iff) / tc);
   }
   snprintf(Kq->why, sizeof Kq->why, "Independent check only (tests, bin/greens).");
   snprintf(Kf->why, sizeof Kf->why,
@@ -455,21 +461,17 @@ static es_status knob_far_switch(study *S, es_tradeoff *t, es_err *err) {
   {
     /* measured: far path everywhere (switch 2) against the direct sum only */
     int ifar = point_at(K, 2), idir = point_at(K, 1e5);
-    char tfar[32] = "?", tdir[32] = "?";
-    double efar = NAN, ratio = NAN;
-    if (ifar >= 0 && idir >= 0) {
-      efar = K->error[ifar];
-      ratio = K->time[ifar] / K->time[idir];
-      fmt_time(tfar, sizeof tfar, K->time[ifar]);
-      fmt_time(tdir, sizeof tdir, K->time[idir]);
-    }
+    char tfar[32], tdir[32];
+    time_at(tfar, sizeof tfar, K, ifar);
+    time_at(tdir, sizeof tdir, K, idir);
     snprintf(K->why, sizeof K->why,
              "Below the switch the four-term sum loses ~2 log10(d/l) digits to cancellation; the "
              "far path (12x12 Gauss-Legendre over the mixed second derivative) is exact to %.2g "
              "from d/l = 2 on but costs %.3gx a direct M12 (%s against %s). d/l = %g keeps the "
              "direct sum's loss (~(d/l)^2 eps) at the far path's floor; every map and scene of the "
              "paper (d/l <= 6) stays on the cheap direct path.",
-             efar, ratio, tfar, tdir, p->far_switch);
+             measured(K->error, ifar), measured(K->time, ifar) / measured(K->time, idir), tfar,
+             tdir, p->far_switch);
   }
   free(c);
   return s;
@@ -483,10 +485,14 @@ typedef struct {
   es_prc z;
 } cycle_ctx;
 
-static es_status cycle_task(void *vc, es_err *err) {
-  cycle_ctx *c = vc;
+static void cycle_free(cycle_ctx *c) {
   es_prc_free(&c->z);
   es_limitcycle_free(&c->lc);
+}
+
+static es_status cycle_task(void *vc, es_err *err) {
+  cycle_ctx *c = vc;
+  cycle_free(c);
   es_status s = es_limitcycle_compute(&c->lc, c->mu, c->n, c->rtol, NULL, NULL, err);
   if (s == ES_OK) s = es_prc_adjoint(&c->lc, c->rtol, &c->z, err);
   return s;
@@ -502,18 +508,33 @@ static es_status gamma3_for(study *S, const es_limitcycle *lc, const es_prc *z, 
   return nodal ? gamma3_nodal_task(c, err) : gamma3_task(c, err);
 }
 
+/* The cycle and Z of c, then Γ of the three scenes on them at degree cheb
+ * (timed into *time unless NULL). */
+static es_status cycle_gamma(study *S, cycle_ctx *c, int cheb, gamma3_ctx *g, double *time,
+                             es_err *err) {
+  es_status s = cycle_task(c, err);
+  if (s == ES_OK) s = gamma3_for(S, &c->lc, &c->z, cheb, 0, g, time, err);
+  return s;
+}
+
+/* Frees n cycles and, when they were all computed (ok), their Γ. */
+static void cycles_free(cycle_ctx *c, gamma3_ctx *g, int n, int ok) {
+  for (int m = 0; m < n; m++) {
+    if (ok) gamma3_free(&g[m]);
+    cycle_free(&c[m]);
+  }
+}
+
 #define T0_MU1 6.6632868593231301897
 
 static es_status knob_rtol(study *S, es_tradeoff *t, es_err *err) {
   const es_params *p = S->p;
   cycle_ctx rc = {.mu = p->mu, .rtol = 1e-15, .n = p->n};
   gamma3_ctx ref;
-  es_status s = cycle_task(&rc, err);
-  if (s == ES_OK) s = gamma3_for(S, &rc.lc, &rc.z, p->cheb, 0, &ref, NULL, err);
+  es_status s = cycle_gamma(S, &rc, p->cheb, &ref, NULL, err);
   es_tradeoff_knob *K = new_knob(t, "rtol", "rtol", "limit cycle + PRC tolerance");
   snprintf(K->setting_name, sizeof K->setting_name, "integrator rtol (--rtol)");
-  snprintf(K->metric, sizeof K->metric,
-           "max over scenes A, B, C of max |Gamma - Gamma_ref| / dGamma_ref");
+  snprintf(K->metric, sizeof K->metric, "%s", GAMMA_METRIC);
   snprintf(K->reference, sizeof K->reference, "cycle and Z at rtol 1e-15 (the smallest allowed)");
   snprintf(K->cost, sizeof K->cost, "limit cycle (Newton shooting) + adjoint PRC, n = %d", p->n);
   snprintf(K->aux_name, sizeof K->aux_name, "relative error of T0 (exact van der Pol value%s)",
@@ -530,13 +551,9 @@ static es_status knob_rtol(study *S, es_tradeoff *t, es_err *err) {
     double t0e = p->mu == 1 ? fabs(c.lc.T0 - T0_MU1) / T0_MU1 : NAN;
     if (s == ES_OK)
       add_point(K, rt[i], txt, gamma_error(g.out, ref.out), tc, NAN, t0e, rt[i] == p->rtol);
-    if (s == ES_OK) gamma3_free(&g);
-    es_prc_free(&c.z);
-    es_limitcycle_free(&c.lc);
+    cycles_free(&c, &g, 1, s == ES_OK);
   }
-  if (s == ES_OK) gamma3_free(&ref);
-  es_prc_free(&rc.z);
-  es_limitcycle_free(&rc.lc);
+  cycles_free(&rc, &ref, 1, s == ES_OK);
   {
     double tmax = 0;
     for (int i = 0; i < K->n; i++) tmax = fmax(tmax, K->time[i]);
@@ -546,25 +563,25 @@ static es_status knob_rtol(study *S, es_tradeoff *t, es_err *err) {
              "The whole cycle + PRC costs at most %s at any tolerance of the sweep, so the "
              "default takes the error down to %.2g of dGamma for a cost no stage notices; "
              "tighter settings only chase rounding.",
-             ts, K->def >= 0 ? K->error[K->def] : NAN);
+             ts, measured(K->error, K->def));
   }
   return s;
 }
 
 static es_status knob_n(study *S, es_tradeoff *t, es_err *err) {
   const es_params *p = S->p;
-  /* the same at μ = 3 (aux): how much margin the default leaves */
-  const double mu3 = 3.0;
-  cycle_ctx rc = {.mu = p->mu, .rtol = p->rtol, .n = 2048}, rc3 = {.mu = mu3, .rtol = p->rtol, .n = 2048};
-  gamma3_ctx ref, ref3;
-  es_status s = cycle_task(&rc, err);
-  if (s == ES_OK) s = gamma3_for(S, &rc.lc, &rc.z, p->cheb, 0, &ref, NULL, err);
-  if (s == ES_OK) s = cycle_task(&rc3, err);
-  if (s == ES_OK) s = gamma3_for(S, &rc3.lc, &rc3.z, p->cheb, 0, &ref3, NULL, err);
+  /* at the default μ, and the same at μ = 3 (aux): how much margin the default leaves */
+  const double mus[2] = {p->mu, 3.0};
+  cycle_ctx rc[2];
+  gamma3_ctx ref[2];
+  es_status s = ES_OK;
+  for (int m = 0; m < 2; m++) {
+    rc[m] = (cycle_ctx){.mu = mus[m], .rtol = p->rtol, .n = 2048};
+    if (s == ES_OK) s = cycle_gamma(S, &rc[m], p->cheb, &ref[m], NULL, err);
+  }
   es_tradeoff_knob *K = new_knob(t, "n", "n", "phase grid n");
   snprintf(K->setting_name, sizeof K->setting_name, "phase grid points n (-n)");
-  snprintf(K->metric, sizeof K->metric,
-           "max over scenes A, B, C of max |Gamma - Gamma_ref| / dGamma_ref");
+  snprintf(K->metric, sizeof K->metric, "%s", GAMMA_METRIC);
   snprintf(K->reference, sizeof K->reference, "n = 2048");
   snprintf(K->cost, sizeof K->cost, "one Gamma (one state-map cell), degree %d", p->cheb);
   snprintf(K->ops_unit, sizeof K->ops_unit, "complex products per Gamma, 2 (p+1)^2 (n/2+1)");
@@ -572,47 +589,31 @@ static es_status knob_n(study *S, es_tradeoff *t, es_err *err) {
   const int ns[] = {16, 24, 32, 48, 64, 96, 128, 192, 256, 512};
   double q = p->cheb + 1;
   for (size_t i = 0; i < sizeof ns / sizeof ns[0] && s == ES_OK; i++) {
-    cycle_ctx c = {.mu = p->mu, .rtol = p->rtol, .n = ns[i]}, c3 = {.mu = mu3, .rtol = p->rtol, .n = ns[i]};
-    double tg = 0;
-    gamma3_ctx g, g3;
-    s = cycle_task(&c, err);
-    if (s == ES_OK) s = gamma3_for(S, &c.lc, &c.z, p->cheb, 0, &g, &tg, err);
-    if (s == ES_OK) s = cycle_task(&c3, err);
-    if (s == ES_OK) s = gamma3_for(S, &c3.lc, &c3.z, p->cheb, 0, &g3, NULL, err);
+    cycle_ctx c[2];
+    gamma3_ctx g[2];
+    double tg = 0; /* at the default μ */
+    for (int m = 0; m < 2; m++) {
+      c[m] = (cycle_ctx){.mu = mus[m], .rtol = p->rtol, .n = ns[i]};
+      if (s == ES_OK) s = cycle_gamma(S, &c[m], p->cheb, &g[m], m ? NULL : &tg, err);
+    }
     char txt[40];
     snprintf(txt, sizeof txt, "%d", ns[i]);
     if (s == ES_OK)
-      add_point(K, ns[i], txt, gamma_error(g.out, ref.out), tg / NSCENES,
-                2 * q * q * (ns[i] / 2 + 1), gamma_error(g3.out, ref3.out), ns[i] == p->n);
-    if (s == ES_OK) {
-      gamma3_free(&g);
-      gamma3_free(&g3);
-    }
-    es_prc_free(&c.z);
-    es_limitcycle_free(&c.lc);
-    es_prc_free(&c3.z);
-    es_limitcycle_free(&c3.lc);
+      add_point(K, ns[i], txt, gamma_error(g[0].out, ref[0].out), tg / NSCENES,
+                2 * q * q * (ns[i] / 2 + 1), gamma_error(g[1].out, ref[1].out), ns[i] == p->n);
+    cycles_free(c, g, 2, s == ES_OK);
   }
-  if (s == ES_OK) {
-    gamma3_free(&ref);
-    gamma3_free(&ref3);
-  }
-  es_prc_free(&rc.z);
-  es_limitcycle_free(&rc.lc);
-  es_prc_free(&rc3.z);
-  es_limitcycle_free(&rc3.lc);
+  cycles_free(rc, ref, 2, s == ES_OK);
   {
     int i96 = point_at(K, 96), i128 = point_at(K, 128);
-    double e96 = i96 >= 0 ? K->error[i96] : NAN, a96 = i96 >= 0 ? K->aux[i96] : NAN;
-    double a128 = i128 >= 0 ? K->aux[i128] : NAN;
-    double ops = i96 >= 0 && i128 >= 0 ? K->ops[i96] / K->ops[i128] : NAN;
     snprintf(K->why, sizeof K->why,
              "Gamma converges spectrally in n (the cycle is analytic). At mu = %g, n = 96 errs "
              "%.2g, at the rounding floor, for %.2g of the operations of n = 128 (a cell costs "
              "~(p+1)^2 (n/2+1) complex products), so by this measure alone 128 is not on the "
              "front. It is kept as the margin for sharper cycles: at mu = 3 (aux) n = 96 errs "
              "%.2g and 128 %.2g (outside this study, at mu = 5: 128 errs ~7e-9, 192 ~3e-12)",
-             p->mu, e96, ops, a96, a128);
+             p->mu, measured(K->error, i96), measured(K->ops, i96) / measured(K->ops, i128),
+             measured(K->aux, i96), measured(K->aux, i128));
   }
   return s;
 }
@@ -625,28 +626,24 @@ static es_status knob_mu(study *S, es_tradeoff *t, es_err *err) {
   const double accuracy = 1e-8;
   es_tradeoff_knob *K = new_knob(t, "mu", "mu", "resolution across mu (defaults)");
   snprintf(K->setting_name, sizeof K->setting_name, "mu (n chosen by --accuracy %g)", accuracy);
-  snprintf(K->metric, sizeof K->metric,
-           "max over scenes A, B, C of max |Gamma - Gamma_ref| / dGamma_ref, frozen geometry");
+  snprintf(K->metric, sizeof K->metric, "%s, frozen geometry", GAMMA_METRIC);
   snprintf(K->reference, sizeof K->reference, "the same mu on a grid 4n (at most 32768)");
   snprintf(K->cost, sizeof K->cost, "one Gamma at the chosen n, degree %d", p->cheb);
   snprintf(K->ops_unit, sizeof K->ops_unit, "phase grid points n chosen");
   snprintf(K->aux_name, sizeof K->aux_name, "the a-posteriori error estimate that chose n");
   es_status s = ES_OK;
   for (size_t i = 0; i < sizeof mus / sizeof mus[0] && s == ES_OK; i++) {
-    es_limitcycle lc;
-    es_prc z;
+    cycle_ctx ch = {.mu = mus[i], .rtol = p->rtol}; /* n chosen here */
     double est = NAN, tg = 0;
-    memset(&lc, 0, sizeof lc);
-    memset(&z, 0, sizeof z);
-    s = es_resolution_choose_cycle(mus[i], p->n, p->rtol, accuracy, 1, &lc, &z, &est, err);
-    int n = lc.n, nref = 4 * n > 32768 ? 32768 : 4 * n;
+    s = es_resolution_choose_cycle(mus[i], p->n, p->rtol, accuracy, 1, &ch.lc, &ch.z, &est, err);
+    int n = ch.lc.n, nref = 4 * n > 32768 ? 32768 : 4 * n;
     cycle_ctx rc = {.mu = mus[i], .rtol = p->rtol, .n = nref};
     gamma3_ctx g = {0}, ref = {0};
     g.frozen = ref.frozen = 1;
     if (s == ES_OK) s = cycle_task(&rc, err);
     if (s == ES_OK) {
       g.S = ref.S = S;
-      s = es_gamma_workspace_alloc(&g.ws, &lc, &z, p->cheb, err);
+      s = es_gamma_workspace_alloc(&g.ws, &ch.lc, &ch.z, p->cheb, err);
       if (s == ES_OK) s = timed(gamma3_task, &g, &tg, err);
       if (s == ES_OK) s = es_gamma_workspace_alloc(&ref.ws, &rc.lc, &rc.z, p->cheb, err);
       if (s == ES_OK) s = gamma3_task(&ref, err);
@@ -657,10 +654,8 @@ static es_status knob_mu(study *S, es_tradeoff *t, es_err *err) {
                               mus[i] == p->mu);
     gamma3_free(&g);
     gamma3_free(&ref);
-    es_prc_free(&rc.z);
-    es_limitcycle_free(&rc.lc);
-    es_prc_free(&z);
-    es_limitcycle_free(&lc);
+    cycle_free(&rc);
+    cycle_free(&ch);
   }
   snprintf(K->why, sizeof K->why,
            "Relaxation oscillations sharpen with mu, and a fixed grid fails silently; the grid "
@@ -676,8 +671,7 @@ static es_status knob_cheb(study *S, es_tradeoff *t, es_err *err) {
   es_status s = gamma3_for(S, &S->lc, &S->z, p->cheb, 1, &ref, &tnodal, err);
   es_tradeoff_knob *K = new_knob(t, "cheb", "cheb", "Chebyshev degree (dynamic geometry)");
   snprintf(K->setting_name, sizeof K->setting_name, "degree p (--cheb)");
-  snprintf(K->metric, sizeof K->metric,
-           "max over scenes A, B, C of max |Gamma - Gamma_ref| / dGamma_ref");
+  snprintf(K->metric, sizeof K->metric, "%s", GAMMA_METRIC);
   snprintf(K->reference, sizeof K->reference,
            "direct nodal sums over all n^2 node pairs (es_gamma_compute_nodal), n = %d", p->n);
   snprintf(K->cost, sizeof K->cost, "one Gamma (one state-map cell), n = %d", p->n);
@@ -700,10 +694,9 @@ static es_status knob_cheb(study *S, es_tradeoff *t, es_err *err) {
   }
   {
     int i5 = point_at(K, 5), i6 = point_at(K, 6);
-    double ratio = K->def >= 0 ? tnodal / NSCENES / K->time[K->def] : NAN;
-    double e5 = i5 >= 0 ? K->error[i5] : NAN, e6 = i6 >= 0 ? K->error[i6] : NAN;
-    double t5 = i5 >= 0 && K->def >= 0 ? K->time[i5] / K->time[K->def] : NAN;
-    double t6 = i6 >= 0 && K->def >= 0 ? K->time[i6] / K->time[K->def] : NAN;
+    double tdef = measured(K->time, K->def), ratio = tnodal / NSCENES / tdef;
+    double e5 = measured(K->error, i5), e6 = measured(K->error, i6);
+    double t5 = measured(K->time, i5) / tdef, t6 = measured(K->time, i6) / tdef;
     snprintf(K->why, sizeof K->why,
              "m(X1, X2) is smooth over the cycle's small range of X (|X| <= %.3g um << l), so "
              "its Chebyshev expansion converges geometrically (about a digit per degree): the "
@@ -727,6 +720,23 @@ static es_status dns_task(void *vc, es_err *err) {
   dns_ctx *d = vc;
   es_dns_result_free(&d->r);
   return es_dns_run(&d->c, d->lc, &d->r, err);
+}
+
+static double dns_error(const es_dns_result *a, const es_dns_result *ref);
+
+/* One point of a DNS knob: d run (timed) against ref, the period error as
+ * aux; text from fmt with the setting. */
+static es_status dns_point(es_tradeoff_knob *K, dns_ctx *d, const dns_ctx *ref, const char *fmt,
+                           double setting, int is_default, es_err *err) {
+  double tt = 0;
+  es_status s = timed(dns_task, d, &tt, err);
+  char txt[40];
+  snprintf(txt, sizeof txt, fmt, setting);
+  if (s == ES_OK)
+    add_point(K, setting, txt, dns_error(&d->r, &ref->r), tt, (double)d->r.steps,
+              fabs(d->r.period - ref->r.period) / ref->r.period, is_default);
+  es_dns_result_free(&d->r);
+  return s;
 }
 
 static double dns_error(const es_dns_result *a, const es_dns_result *ref) {
@@ -770,36 +780,22 @@ static es_status knobs_dns(study *S, es_tradeoff *t, es_err *err) {
     dns_ctx d = {.c = base, .lc = &S->lc};
     d.c.method = ES_DNS_RK4;
     d.c.dt = dts[i];
-    double tt = 0;
-    s = timed(dns_task, &d, &tt, err);
-    char txt[40];
-    snprintf(txt, sizeof txt, "dt %g", dts[i]);
-    if (s == ES_OK)
-      add_point(Kr, dts[i], txt, dns_error(&d.r, &ref.r), tt, (double)d.r.steps,
-                fabs(d.r.period - ref.r.period) / ref.r.period, dts[i] == p->dt);
-    es_dns_result_free(&d.r);
+    s = dns_point(Kr, &d, &ref, "dt %g", dts[i], dts[i] == p->dt, err);
   }
   const double rts[] = {1e-4, 1e-6, 1e-8, 1e-10, 1e-12};
   for (size_t i = 0; i < sizeof rts / sizeof rts[0] && s == ES_OK; i++) {
     dns_ctx d = {.c = base, .lc = &S->lc};
     d.c.rtol = rts[i];
-    double tt = 0;
-    s = timed(dns_task, &d, &tt, err);
-    char txt[40];
-    snprintf(txt, sizeof txt, "rtol %g", rts[i]);
-    if (s == ES_OK)
-      add_point(Ka, rts[i], txt, dns_error(&d.r, &ref.r), tt, (double)d.r.steps,
-                fabs(d.r.period - ref.r.period) / ref.r.period, 0);
-    es_dns_result_free(&d.r);
+    s = dns_point(Ka, &d, &ref, "rtol %g", rts[i], 0, err);
   }
   if (s == ES_OK) add_point(Ka, 1e-13, "rtol 1e-13 (reference)", 0.0, tref, (double)ref.r.steps, 0, 0);
   es_dns_result_free(&ref.r);
   {
     /* measured: the default step against the adaptive run at rtol 1e-6 */
     int ia = point_at(Ka, 1e-6), ir = Kr->def;
-    double er = ir >= 0 ? Kr->error[ir] : NAN, aux = ir >= 0 ? Kr->aux[ir] : NAN;
-    double ea = ia >= 0 ? Ka->error[ia] : NAN;
-    double ratio = ia >= 0 && ir >= 0 ? Ka->time[ia] / Kr->time[ir] : NAN;
+    double er = measured(Kr->error, ir), aux = measured(Kr->aux, ir);
+    double ea = measured(Ka->error, ia);
+    double ratio = measured(Ka->time, ia) / measured(Kr->time, ir);
     snprintf(Kr->why, sizeof Kr->why,
              "The paper's RK4 step dt = %g (~%.0f steps a period). Its O(dt^4) error is mostly a "
              "period error common to both cells (%.2g of T, ~%.1g rad of each cell's phase "
