@@ -44,10 +44,10 @@ typedef struct {
   size_t steps;      /* integrator steps taken */
 } es_dns_result;
 
-/* The right-hand side of s at the state q = (X1, Y1, X2, Y2) [µm, µm ω]
+/* The right-hand side of c at the state q = (X1, Y1, X2, Y2) [µm, µm ω]
  * with Mi = M⁻¹ at its extensions (the frozen or the dynamic one, row-major)
  * into dq (the one place the model's equations are written). */
-void es_dns_force(const es_dns_system *s, const double q[4], const double Mi[4], double dq[4]);
+void es_dns_force(const es_dns_system *c, const double q[4], const double Mi[4], double dq[4]);
 
 /* Runs c from cell 1 at phase 0 and cell 2 at phase c->dphi0 of the bare
  * cycle lc (used for the initial state and T0 only) up to c->tmax, and reads
