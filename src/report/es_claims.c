@@ -522,17 +522,8 @@ static int parse_primary(px *x, val *out) {
     if (!f) return fail(x, "unknown file alias '%s' (declare it with `file %s = ...`)", name, name);
     if (!open_file(x, f)) return 0;
     if (attr) {
-      char obj[256] = "/";
-      const char *an = path, *slash = strrchr(path, '/');
-      if (slash) {
-        size_t ol = (size_t)(slash - path);
-        if (ol == 0) ol = 1;
-        memcpy(obj, path, ol);
-        obj[ol] = 0;
-        an = slash + 1;
-      }
       double d;
-      if (es_h5_read_attr_double(f->h, obj, an, &d, x->err) != ES_OK) {
+      if (es_h5_read_attr_path(f->h, path, &d, x->err) != ES_OK) {
         es_err_chain(x->err, "es_claims");
         return 0;
       }
@@ -821,6 +812,14 @@ static int split_fmt(const char *fmt, char *pre, char *conv, char *suf, size_t l
   return 1;
 }
 
+/* The characters TeX gives a meaning in text, and what typesets each. */
+static const char tex_specials[] = "\\{}$&%#_^~|<>";
+static const char *const tex_of_special[] = {
+    "\\textbackslash{}", "\\{", "\\}", "\\$", "\\&", "\\%", "\\#", "\\_", "\\^{}",
+    "\\ensuremath{\\sim}", "\\textbar{}", "\\textless{}", "\\textgreater{}"};
+_Static_assert(sizeof tex_of_special / sizeof tex_of_special[0] == sizeof tex_specials - 1,
+               "one TeX text per special character");
+
 /* TeX escapes of text (Unicode passes through: the report declares it).
  * The ledger's plain-text notation is typeset: "~" (within a factor, as in
  * "τ_sync ~ 1/ΔΓ") as \sim, not an accent, and "_" after a non-ASCII letter
@@ -830,7 +829,6 @@ static void tex_escape(const char *s, char *out, size_t len) {
   size_t k = 0;
   const char *s0 = s;
   for (; *s && k + 20 < len; s++) {
-    const char *r = NULL;
     if (*s == '_' && s > s0 && (unsigned char)s[-1] >= 0x80 && isalnum((unsigned char)s[1])) {
       size_t run = 1;
       while (isalnum((unsigned char)s[run + 1])) run++;
@@ -839,22 +837,8 @@ static void tex_escape(const char *s, char *out, size_t len) {
       s += run;
       continue;
     }
-    switch (*s) {
-      case '\\': r = "\\textbackslash{}"; break;
-      case '{': r = "\\{"; break;
-      case '}': r = "\\}"; break;
-      case '$': r = "\\$"; break;
-      case '&': r = "\\&"; break;
-      case '%': r = "\\%"; break;
-      case '#': r = "\\#"; break;
-      case '_': r = "\\_"; break;
-      case '^': r = "\\^{}"; break;
-      case '~': r = "\\ensuremath{\\sim}"; break;
-      case '|': r = "\\textbar{}"; break;
-      case '<': r = "\\textless{}"; break;
-      case '>': r = "\\textgreater{}"; break;
-      default: break;
-    }
+    const char *hit = strchr(tex_specials, *s);
+    const char *r = hit ? tex_of_special[hit - tex_specials] : NULL;
     if (r) {
       size_t rl = strlen(r);
       memcpy(out + k, r, rl);
@@ -1254,14 +1238,58 @@ static void md_cell(FILE *f, const char *s) {
   }
 }
 
-static void reason_text(const cl_claim *cl, char *buf, size_t len) {
+/* The computed cells of a claim's row: ours, the value in the claim's
+ * format (tex: for LaTeX) or a dash where there is none to show (refused:
+ * whether a refused claim's value is shown), and the reason with the note. */
+static void row_cells(const cl_claim *cl, int tex, int refused, char *ours, size_t on,
+                      char *reason, size_t rn) {
+  if (cl->value && (refused || cl->verdict != ES_VERDICT_REFUSED))
+    es_claims_format(cl->format, cl->v, cl->n, tex, ours, on);
+  else snprintf(ours, on, "%s", tex ? "---" : "—");
   const char *r = cl->verdict == ES_VERDICT_REPRODUCED ? "" : cl->reason;
-  snprintf(buf, len, "%s%s%s", r, *r && cl->note ? "; " : "", cl->note ? cl->note : "");
+  snprintf(reason, rn, "%s%s%s", r, *r && cl->note ? "; " : "", cl->note ? cl->note : "");
+}
+
+/* Writes one claim's row of a table format, given its computed cells. */
+typedef void (*row_fn)(FILE *f, const cl_claim *cl, const char *ours, const char *reason);
+
+/* Every claim's row, in ledger order, by row (cells as row_cells makes them). */
+static void write_rows(const es_claims *c, FILE *f, int tex, int refused, row_fn row) {
+  for (int i = 0; i < c->nclaims; i++) {
+    char ours[2048], reason[2048];
+    row_cells(&c->claims[i], tex, refused, ours, sizeof ours, reason, sizeof reason);
+    row(f, &c->claims[i], ours, reason);
+  }
+}
+
+static void count_verdicts(const es_claims *c, int cnt[ES_VERDICT_COUNT]) {
+  for (int v = 0; v < ES_VERDICT_COUNT; v++) cnt[v] = 0;
+  for (int i = 0; i < c->nclaims; i++) cnt[c->claims[i].verdict]++;
+}
+
+/* ES_OK, or ES_EFAIL in fn if a write to f failed. */
+static es_status written(FILE *f, const char *fn, es_err *err) {
+  return ferror(f) ? es_err_set(err, ES_EFAIL, fn, "write error") : ES_OK;
+}
+
+static void md_row(FILE *f, const cl_claim *cl, const char *ours, const char *reason) {
+  fprintf(f, "| %s | ", cl->id);
+  md_cell(f, cl->claim);
+  fputs(" | ", f);
+  md_cell(f, cl->geometry ? cl->geometry : "—");
+  fputs(" | ", f);
+  md_cell(f, cl->paper);
+  fputs(" | ", f);
+  md_cell(f, ours);
+  fprintf(f, " | %s%s%s | ", cl->verdict == ES_VERDICT_DIFFERS ? "**" : "",
+          es_claims_verdict_name(cl->verdict), cl->verdict == ES_VERDICT_DIFFERS ? "**" : "");
+  md_cell(f, reason);
+  fputs(" |\n", f);
 }
 
 es_status es_claims_write_md(const es_claims *c, FILE *f, es_err *err) {
-  int cnt[ES_VERDICT_COUNT] = {0, 0, 0, 0};
-  for (int i = 0; i < c->nclaims; i++) cnt[c->claims[i].verdict]++;
+  int cnt[ES_VERDICT_COUNT];
+  count_verdicts(c, cnt);
   fprintf(f, "# Claims ledger: the paper against this reproduction\n\n");
   fprintf(f, "Generated by `make claims` (bin/claims) from ");
   for (int i = 0; i < c->nsrcs; i++) fprintf(f, "%s`%s`", i ? ", " : "", c->srcs[i]);
@@ -1275,25 +1303,7 @@ es_status es_claims_write_md(const es_claims *c, FILE *f, es_err *err) {
              "build.\n\n");
   fprintf(f, "| id | claim | geometry | paper | ours | verdict | reason |\n");
   fprintf(f, "|---|---|---|---|---|---|---|\n");
-  for (int i = 0; i < c->nclaims; i++) {
-    const cl_claim *cl = &c->claims[i];
-    char ours[1024], reason[2048];
-    if (cl->value) es_claims_format(cl->format, cl->v, cl->n, 0, ours, sizeof ours);
-    else snprintf(ours, sizeof ours, "—");
-    reason_text(cl, reason, sizeof reason);
-    fprintf(f, "| %s | ", cl->id);
-    md_cell(f, cl->claim);
-    fputs(" | ", f);
-    md_cell(f, cl->geometry ? cl->geometry : "—");
-    fputs(" | ", f);
-    md_cell(f, cl->paper);
-    fputs(" | ", f);
-    md_cell(f, ours);
-    fprintf(f, " | %s%s%s | ", cl->verdict == ES_VERDICT_DIFFERS ? "**" : "",
-            es_claims_verdict_name(cl->verdict), cl->verdict == ES_VERDICT_DIFFERS ? "**" : "");
-    md_cell(f, reason);
-    fputs(" |\n", f);
-  }
+  write_rows(c, f, 0, 1, md_row);
   fprintf(f, "\n## Sources\n\nEach verdict is the criterion applied to every element of the "
              "value; paths are relative to `%s/`.\n\n", c->data_dir ? c->data_dir : "data");
   for (int i = 0; i < c->nclaims; i++) {
@@ -1302,8 +1312,7 @@ es_status es_claims_write_md(const es_claims *c, FILE *f, es_err *err) {
     if (cl->value) fprintf(f, "; value `%s`; from %s", cl->value, cl->files_used);
     fputs("\n", f);
   }
-  if (ferror(f)) return es_err_set(err, ES_EFAIL, "es_claims_write_md", "write error");
-  return ES_OK;
+  return written(f, "es_claims_write_md", err);
 }
 
 static void tex_field(FILE *f, const char *s) {
@@ -1316,62 +1325,57 @@ static void tsv_cell(FILE *f, const char *s) {
   for (; s && *s; s++) fputc(*s == '\t' || *s == '\n' ? ' ' : *s, f);
 }
 
+static void tsv_row(FILE *f, const cl_claim *cl, const char *ours, const char *reason) {
+  fprintf(f, "%s\t%s\t", cl->id, es_claims_verdict_name(cl->verdict));
+  tsv_cell(f, ours);
+  fputc('\t', f);
+  tsv_cell(f, reason);
+  fputc('\n', f);
+}
+
 es_status es_claims_write_tsv(const es_claims *c, FILE *f, es_err *err) {
-  for (int i = 0; i < c->nclaims; i++) {
-    const cl_claim *cl = &c->claims[i];
-    char ours[1024], reason[2048];
-    if (cl->value && cl->verdict != ES_VERDICT_REFUSED)
-      es_claims_format(cl->format, cl->v, cl->n, 0, ours, sizeof ours);
-    else snprintf(ours, sizeof ours, "—");
-    reason_text(cl, reason, sizeof reason);
-    fprintf(f, "%s\t%s\t", cl->id, es_claims_verdict_name(cl->verdict));
-    tsv_cell(f, ours);
-    fputc('\t', f);
-    tsv_cell(f, reason);
-    fputc('\n', f);
-  }
-  if (ferror(f)) return es_err_set(err, ES_EFAIL, "es_claims_write_tsv", "write error");
-  return ES_OK;
+  write_rows(c, f, 0, 0, tsv_row);
+  return written(f, "es_claims_write_tsv", err);
+}
+
+static void tex_row(FILE *f, const cl_claim *cl, const char *ours, const char *reason) {
+  fprintf(f, "\\esdefclaim{%s}", cl->id);
+  tex_field(f, cl->claim);
+  tex_field(f, cl->geometry ? cl->geometry : "---");
+  tex_field(f, cl->paper);
+  fprintf(f, "{%s}{%s}", ours, es_claims_verdict_name(cl->verdict));
+  tex_field(f, reason);
+  fputs("\n", f);
 }
 
 es_status es_claims_write_tex(const es_claims *c, FILE *f, es_err *err) {
-  int cnt[ES_VERDICT_COUNT] = {0, 0, 0, 0};
-  for (int i = 0; i < c->nclaims; i++) cnt[c->claims[i].verdict]++;
+  int cnt[ES_VERDICT_COUNT];
+  count_verdicts(c, cnt);
   fprintf(f, "%% Generated by bin/claims from the HDF5 outputs; do not edit.\n");
   for (int i = 0; i < c->nnumbers; i++)
     fprintf(f, "\\esdefval{%s}{%s}\n", c->numbers[i].name, c->numbers[i].tex);
   fprintf(f, "\\esdefval{claims-n}{%d}\n\\esdefval{claims-reproduced}{%d}\n"
              "\\esdefval{claims-differs}{%d}\n\\esdefval{claims-notcheckable}{%d}\n",
           c->nclaims, cnt[0], cnt[1], cnt[2]);
-  for (int i = 0; i < c->nclaims; i++) {
-    const cl_claim *cl = &c->claims[i];
-    char ours[2048], reason[2048];
-    if (cl->value) es_claims_format(cl->format, cl->v, cl->n, 1, ours, sizeof ours);
-    else snprintf(ours, sizeof ours, "---");
-    reason_text(cl, reason, sizeof reason);
-    fprintf(f, "\\esdefclaim{%s}", cl->id);
-    tex_field(f, cl->claim);
-    tex_field(f, cl->geometry ? cl->geometry : "---");
-    tex_field(f, cl->paper);
-    fprintf(f, "{%s}{%s}", ours, es_claims_verdict_name(cl->verdict));
-    tex_field(f, reason);
-    fputs("\n", f);
-  }
+  write_rows(c, f, 1, 1, tex_row);
   fprintf(f, "\\def\\esclaimrows{");
   for (int i = 0; i < c->nclaims; i++) fprintf(f, "\\esclaimrow{%s}", c->claims[i].id);
   fprintf(f, "}\n");
-  if (ferror(f)) return es_err_set(err, ES_EFAIL, "es_claims_write_tex", "write error");
-  return ES_OK;
+  return written(f, "es_claims_write_tex", err);
+}
+
+/* Frees the n blocks (texts, values) an element of the ledger owns. */
+static void free_each(void *const owned[], size_t n) {
+  for (size_t k = 0; k < n; k++) free(owned[k]);
 }
 
 void es_claims_free(es_claims *c) {
   if (!c) return;
   for (int i = 0; i < c->nfiles; i++) {
-    es_h5_close(c->files[i].h);
-    free(c->files[i].refusal);
-    free(c->files[i].alias);
-    free(c->files[i].schema);
-    free(c->files[i].path);
+    cl_file *f = &c->files[i];
+    es_h5_close(f->h);
+    void *owned[] = {f->refusal, f->alias, f->schema, f->path};
+    free_each(owned, sizeof owned / sizeof owned[0]);
   }
   free(c->files);
   for (int i = 0; i < c->ndefs; i++) {
@@ -1381,26 +1385,15 @@ void es_claims_free(es_claims *c) {
   free(c->defs);
   for (int i = 0; i < c->nnumbers; i++) {
     cl_number *n = &c->numbers[i];
-    free(n->name);
-    free(n->expr);
-    free(n->fmt);
-    free(n->text);
-    free(n->tex);
+    void *owned[] = {n->name, n->expr, n->fmt, n->text, n->tex};
+    free_each(owned, sizeof owned / sizeof owned[0]);
   }
   free(c->numbers);
   for (int i = 0; i < c->nclaims; i++) {
     cl_claim *cl = &c->claims[i];
-    free(cl->id);
-    free(cl->claim);
-    free(cl->paper);
-    free(cl->criterion);
-    free(cl->value);
-    free(cl->format);
-    free(cl->geometry);
-    free(cl->note);
-    free(cl->finding);
-    free(cl->v);
-    free(cl->files_used);
+    void *owned[] = {cl->id, cl->claim, cl->paper, cl->criterion, cl->value, cl->format,
+                     cl->geometry, cl->note, cl->finding, cl->v, cl->files_used};
+    free_each(owned, sizeof owned / sizeof owned[0]);
   }
   free(c->claims);
   for (int i = 0; i < c->nsrcs; i++) free(c->srcs[i]);
