@@ -213,13 +213,7 @@ int main(int argc, char **argv) {
       if (ls == ES_OK && o.checkpoint) ls = es_sweep_checkpoint_store(&w, o.checkpoint, t, v, &e);
       done++;
     }
-    if (ls != ES_OK) {
-#pragma omp critical
-      if (shared == ES_OK) {
-        shared = ls;
-        first = e;
-      }
-    }
+    es_err_keep_first(ls, &e, &shared, &first);
     es_sweep_worker_free(k);
   }
   if (shared != ES_OK) {
