@@ -18,7 +18,9 @@
  * usage: bench --params FILE --prc FILE --stages FILE --scratch DIR --out DIR
  *              [--peer "COMMAND"] [--peer-cheb "COMMAND"] [--cells N]
  * The stages file has lines "name seconds [steps]". */
+#define _GNU_SOURCE /* sched_setaffinity: one measurement per core */
 #include <math.h>
+#include <sched.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -39,6 +41,7 @@
 
 #define MAXSTAGES 32
 #define NMAPS 2
+#define MAXCPU 8
 
 typedef struct {
   char name[64];
@@ -70,6 +73,10 @@ typedef struct {
   double mhz;
   double dns_cpu_rate[3];              /* steps per second of this thread's CPU time */
   double load;
+  /* one thread pinned to each core in turn: the cores of a virtual machine
+   * need not be alike (here one runs everything ~1.4x slower) */
+  int ncpu, cpu_id[MAXCPU], best_cpu;
+  double cell_on_cpu[MAXCPU], dns_on_cpu[MAXCPU]; /* s per map cell; RK4 dynamic steps/s */
 } bench;
 
 static es_status fail(es_err *err, const char *what) {
@@ -165,11 +172,11 @@ static double computed_fraction(int n1, int n2) {
  *  correlations: per Γ_i and degree a, the ~(p+1)/2 matching b times 4 real
  *    flops per packed harmonic (n/4 + 1 of them), and 8 for the product
  *    with the left spectrum;
- *  analysis: the 4n-point real inverse FFT (~2.5 N log2 N), the scan of the
+ *  analysis: the 2n-point real inverse FFT (~2.5 N log2 N), the scan of the
  *    N samples (~3 a sample), and ~16 series evaluations of n/2 modes at
  *    ~20 flops a mode (two extrema, two roots by Newton). */
 static double flops_per_cell(int n, int p) {
-  double q = p + 1, nh = n / 4 + 1, N = 4.0 * n;
+  double q = p + 1, nh = n / 4 + 1, N = 2.0 * n; /* es_gamma_analyse samples 2n points */
   double kern = 4 * q * q * 83, m12 = 4 * q * q;
   double cheb = q * q * q * 5 + 2 * q * q * q * 2 + 2 * q * q;
   double corr = 2 * q * (0.5 * q * 4 * nh + 8 * nh);
@@ -264,12 +271,13 @@ static double thread_cpu(void) {
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-static es_status dns_rates(const es_params *p, const es_limitcycle *lc, bench *b, es_err *err) {
+static es_status dns_rates(const es_params *p, const es_limitcycle *lc, bench *b, int variants,
+                           es_err *err) {
   es_pair g;
   es_params_pair(&g, p);
   es_compliance_pair_set(&g, 0, 0, 2.5 * p->l); /* scene B */
   double tmax = 25000;
-  for (int v = 0; v < 3; v++) {
+  for (int v = 0; v < variants; v++) {
     es_dns_config c = {.sys = {.pair = &g, .mu = lc->mu, .k = es_params_stiffness(p), .scale = 1,
                        .geometry = v == 1 ? ES_GEOMETRY_FROZEN : ES_GEOMETRY_DYNAMIC},
                        .method = v == 2 ? ES_DNS_ADAPTIVE : ES_DNS_RK4, .dt = 0.1,
@@ -468,6 +476,19 @@ static es_status write_h5(const char *path, const es_params *p, const bench *b, 
   if (s == ES_OK) s = es_h5_attr_int(h, "/cell", "peer_cheb_states_agree", b->cheb_states_agree, err);
   if (s == ES_OK) s = es_h5_attr_int(h, "/cell", "peer_cheb_cells", b->cheb_cells, err);
   if (s == ES_OK) s = es_h5_attr_int(h, "/peer", "ran", b->peer_ran, err);
+  double ids[MAXCPU];
+  size_t ncpu[1] = {(size_t)b->ncpu};
+  for (int i = 0; i < b->ncpu; i++) ids[i] = b->cpu_id[i];
+  if (s == ES_OK && b->ncpu) {
+    s = es_h5_write_double(h, "/cpu/id", ids, 1, ncpu, "core number", err);
+    if (s == ES_OK)
+      s = es_h5_write_double(h, "/cpu/seconds_per_map_cell", b->cell_on_cpu, 1, ncpu,
+                             "s (1 thread pinned to the core; both 1° maps)", err);
+    if (s == ES_OK)
+      s = es_h5_write_double(h, "/cpu/dns_rk4_dynamic_rate", b->dns_on_cpu, 1, ncpu,
+                             "steps/s (1 thread pinned to the core; scene B)", err);
+    if (s == ES_OK) s = es_h5_attr_int(h, "/cpu", "best", b->best_cpu, err);
+  }
   if (s == ES_OK) s = es_h5_attr_double(h, "/", "both_maps_seconds", maps_total, err);
   if (s == ES_OK) s = es_h5_attr_int(h, "/", "goal_maps_5s", maps_total <= 5.0, err);
   if (s == ES_OK) s = es_h5_attr_int(h, "/", "goal_peer_300x", b->peer_ran && ratio >= 300, err);
@@ -562,6 +583,14 @@ static es_status write_md(const char *path, const es_params *p, const bench *b, 
   if (b->peer_ran)
     fprintf(f, "| NumPy peer, nodal | %.0f | statemap_peer.py: M at all n² node pairs per cell "
             "(another algorithm), one core |\n", 1e6 * b->peer_cell);
+  if (b->ncpu > 1) { /* the cores one by one: they need not be alike */
+    fprintf(f, "\nOne thread pinned to each core in turn:");
+    for (int c = 0; c < b->ncpu; c++)
+      fprintf(f, "%s core %d %.2f µs a map cell, %.3g DNS steps/s (RK4, dynamic)",
+              c ? ";" : "", b->cpu_id[c], 1e6 * b->cell_on_cpu[c], b->dns_on_cpu[c]);
+    fprintf(f, ". The one-core figures above and both peers ran on the fastest, core %d.\n",
+            b->best_cpu);
+  }
   fprintf(f, "\nRatios (peer / elastosync on 1 thread, per map cell): ");
   if (b->cheb_ran)
     fprintf(f, "algorithm-matched peer **%.0fx** (%.0fx in CPU time; %.0fx per computed cell, "
@@ -587,6 +616,47 @@ static es_status write_md(const char *path, const es_params *p, const bench *b, 
     return es_err_set(err, ES_EFAIL, "bench", "cannot write '%s'", path);
   }
   return ES_OK;
+}
+
+/* Pins the calling thread to one core (cpu >= 0) or back to the set it had
+ * (cpu < 0; *keep holds it, saved by the first call). */
+static es_status pin(int cpu, cpu_set_t *keep, int *saved, es_err *err) {
+  if (!*saved) {
+    if (sched_getaffinity(0, sizeof *keep, keep) != 0) return fail(err, "sched_getaffinity failed");
+    *saved = 1;
+  }
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  if (cpu >= 0) CPU_SET(cpu, &one);
+  if (sched_setaffinity(0, sizeof one, cpu >= 0 ? &one : keep) != 0)
+    return fail(err, "sched_setaffinity failed");
+  return ES_OK;
+}
+
+static es_status dns_rates(const es_params *p, const es_limitcycle *lc, bench *b, int variants,
+                           es_err *err);
+
+/* The one-thread map cell and the dynamic DNS rate on every core this
+ * process may use; leaves the thread pinned to the fastest one (b->best_cpu). */
+static es_status per_cpu(const es_params *p, const es_limitcycle *lc, const es_prc *z, bench *b,
+                         cpu_set_t *keep, int *saved, es_err *err) {
+  es_status s = pin(-1, keep, saved, err);
+  b->ncpu = 0;
+  for (int c = 0; s == ES_OK && c < CPU_SETSIZE && b->ncpu < MAXCPU; c++) {
+    if (!CPU_ISSET(c, keep)) continue;
+    int i = b->ncpu++;
+    b->cpu_id[i] = c;
+    s = pin(c, keep, saved, err);
+    if (s == ES_OK) s = maps_per_cell(p, lc, z, 1, &b->cell_on_cpu[i], NULL, err);
+    if (s == ES_OK) s = dns_rates(p, lc, b, 1, err);
+    b->dns_on_cpu[i] = b->dns_rate[0];
+  }
+  int best = 0;
+  for (int i = 1; i < b->ncpu; i++)
+    if (b->cell_on_cpu[i] < b->cell_on_cpu[best]) best = i;
+  b->best_cpu = b->ncpu ? b->cpu_id[best] : -1;
+  if (s == ES_OK && b->ncpu) s = pin(b->best_cpu, keep, saved, err);
+  return s;
 }
 
 /* The parameters of the runs: the paper's file and the input as a stage
@@ -672,21 +742,36 @@ int main(int argc, char **argv) {
   if (s == ES_OK) s = read_stages(stages, b, &err);
   if (s == ES_OK) s = es_stage_prepare_cycle(&p, &lc, &z, &err);
   if (s == ES_OK) fprintf(stderr, "[bench] state maps ...\n");
+  /* the 2-thread maps first: OpenMP's threads are made here, on all cores */
   if (s == ES_OK) s = maps(&p, &lc, &z, b, mp, &err);
+  cpu_set_t keep;
+  int saved = 0;
+  if (s == ES_OK) fprintf(stderr, "[bench] one thread on each core ...\n");
+  if (s == ES_OK) s = per_cpu(&p, &lc, &z, b, &keep, &saved, &err);
+  /* pinned to the fastest core from here to the 2-thread run */
   if (s == ES_OK) s = subset(&p, &lc, &z, mp, b, &err);
   if (s == ES_OK) fprintf(stderr, "[bench] µs per map cell on 1 and 2 threads ...\n");
   if (s == ES_OK) s = maps_per_cell(&p, &lc, &z, 1, &b->cell_map[0], &b->cell_map_cpu, &err);
+  if (s == ES_OK) fprintf(stderr, "[bench] DNS steps per second ...\n");
+  if (s == ES_OK) s = dns_rates(&p, &lc, b, 3, &err);
+  if (s == ES_OK) s = pin(-1, &keep, &saved, &err);
   if (s == ES_OK) s = maps_per_cell(&p, &lc, &z, 2, &b->cell_map[1], NULL, &err);
   if (s == ES_OK) {
     b->computed_fraction = computed_fraction(p.n_theta1, p.n_theta2);
     b->flops_cell = flops_per_cell(p.n, p.cheb);
     b->mhz = cpu_mhz();
   }
-  if (s == ES_OK) fprintf(stderr, "[bench] DNS steps per second ...\n");
-  if (s == ES_OK) s = dns_rates(&p, &lc, b, &err);
-  if (s == ES_OK && peer && *peer) s = run_peer(peer, scratch, prc, &p, b, &err);
+  /* the peers on the same core as our one-core figures */
+  char pinned[2][4200];
+  const char *cmds[2] = {peer, peer_cheb};
+  for (int i = 0; i < 2; i++)
+    if (cmds[i] && *cmds[i]) {
+      snprintf(pinned[i], sizeof pinned[i], "taskset -c %d %s", b->best_cpu, cmds[i]);
+      cmds[i] = pinned[i];
+    }
+  if (s == ES_OK && peer && *peer) s = run_peer(cmds[0], scratch, prc, &p, b, &err);
   if (s == ES_OK && peer_cheb && *peer_cheb)
-    s = run_peer_cheb(peer_cheb, scratch, prc, &p, &lc, mp, b, &err);
+    s = run_peer_cheb(cmds[1], scratch, prc, &p, &lc, mp, b, &err);
   if (s == ES_OK && getloadavg(&b->load, 1) != 1) b->load = NAN;
   char h5[1200], md[1200];
   snprintf(h5, sizeof h5, "%s/bench.h5", out);
