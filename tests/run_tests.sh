@@ -15,6 +15,10 @@ res=$logs/.results
 mkdir -p "$logs"
 rm -rf "$res" && mkdir -p "$res"
 jobs=${TEST_JOBS:-$(nproc 2>/dev/null || echo 2)}
+# Tests run side by side on the cores: an idle OpenMP thread that spins
+# while it waits for work (libgomp's default) takes a core from the other
+# test. Waiting passively changes no result (measured: 32 -> 28 s).
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 [ "$jobs" -ge 1 ] 2>/dev/null || jobs=1
 
 # The fixed order of the summary: unit tests, end-to-end scripts, checks.
