@@ -97,18 +97,27 @@ es_prog_libs = $(if $(filter $(REPORT_PROGS),$(1)),$(LIB),$(LIB_IO) $(LIB_CORE))
 $(BINDIR)/%: $(BUILD)/bin/%.o $$(call es_prog_libs,$$*) | $(BINDIR)
 	$(CC) $(LDFLAGS) $< $(call es_prog_libs,$*) $(LDLIBS) -o $@
 
+# (the dependency file through a temporary name: the makes that tests run in
+# this tree read it while another make may be compiling a test)
 $(BUILD)/tests/%: tests/%.c $(LIB) tests/es_test.h | $(BUILD)/tests
-	$(CC) $(CPPFLAGS) $(CFLAGS) -Itests -MMD -MP $< $(LIB) $(LDLIBS) -lcmocka -o $@
+	$(CC) $(CPPFLAGS) $(CFLAGS) -Itests -MMD -MP -MF $@.d.tmp $< $(LIB) $(LDLIBS) -lcmocka -o $@ && \
+	  mv $@.d.tmp $@.d
 
-# The test programs are built by a make of their own with one job a core
-# unless this make was given -j (then its jobserver is shared); the tests
-# themselves run side by side too (tests/run_tests.sh, TEST_JOBS).
+# make check: the libraries, the programs and the two test programs the
+# scripts use as tools first (a make of its own with one job a core unless
+# this make was given -j: then its jobserver is shared); then the tests, side
+# by side (tests/run_tests.sh, TEST_JOBS), while one more make compiles the
+# other test programs (ES_TEST_BUILD: the runner holds the unit tests back
+# until it is done).
 ES_JOBS ?= $(shell nproc 2>/dev/null || echo 2)
-.PHONY: es-check-build
+ES_E2E_TOOLS := $(BUILD)/tests/test_h5_schema $(BUILD)/tests/test_store_checks
+.PHONY: es-check-build es-check-prereq
 es-check-build: $(LIB) $(BINS) $(TESTS)
+es-check-prereq: $(LIB) $(BINS) $(ES_E2E_TOOLS)
 check:
-	@$(MAKE) --no-print-directory $(if $(filter -j%,$(MAKEFLAGS)),,-j$(ES_JOBS)) es-check-build
-	@BUILD=$(BUILD) tests/run_tests.sh
+	@$(MAKE) --no-print-directory $(if $(filter -j%,$(MAKEFLAGS)),,-j$(ES_JOBS)) es-check-prereq
+	@BUILD=$(BUILD) ES_TEST_BUILD="$(MAKE) -k -s --no-print-directory BUILD=$(BUILD) $(TESTS)" \
+	  tests/run_tests.sh
 
 clean:
 	rm -rf $(BUILD) bin figures/*.pdf figures/*.png paper/reproduction.pdf paper/numbers.tex

@@ -2,75 +2,69 @@
 # Runs every unit test binary (cmocka), every end-to-end script (lines
 # "ok - ..." / "not ok - ...") and the layer/symbol checks; keeps the logs in
 # $BUILD/test-logs and ends with one "N passed, N failed" line.
-# The tests are independent (each works in its own scratch directory) and run
-# TEST_JOBS at a time (default: the number of cores). The summary lines come
-# in a fixed order whatever order the tests finish in: a test's line is
-# printed once it and every test listed before it are done. The slowest
-# tests are started first, so that a long one does not start last.
+# The tests are independent (each works in its own scratch directory). The
+# summary lines come in a fixed order whatever order the tests finish in.
+#   run_tests.sh             all tests, TEST_JOBS at a time (default: the
+#                            number of cores), the slowest first
+#   run_tests.sh --order     the test names in start order
+#   run_tests.sh --one NAME  one test: its log and its result
+# With ES_TEST_BUILD set (make check: a make command that builds the unit
+# test programs), that command runs first as one of the jobs, beside the
+# scripts, and the unit tests wait for it; otherwise (make check-asan) the
+# unit test programs must be built.
 set -u
 cd "$(dirname "$0")/.."
 BUILD=${BUILD:-build}
 logs=$BUILD/test-logs
 res=$logs/.results
-mkdir -p "$logs"
-rm -rf "$res" && mkdir -p "$res"
-jobs=${TEST_JOBS:-$(nproc 2>/dev/null || echo 2)}
 # Tests run side by side on the cores: an idle OpenMP thread that spins
 # while it waits for work (libgomp's default) takes a core from the other
 # test. Waiting passively changes no result (measured: 32 -> 28 s).
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
-[ "$jobs" -ge 1 ] 2>/dev/null || jobs=1
 
 # The fixed order of the summary: unit tests, end-to-end scripts, checks.
-names=() paths=()
-for t in "$BUILD"/tests/test_*; do
-  [ -f "$t" ] && [ -x "$t" ] || continue
-  names+=("$(basename "$t")") paths+=("$t")
+names=()
+declare -A path=()
+for t in tests/test_*.c; do
+  [ -f "$t" ] || continue
+  n=${t##*/}; n=${n%.c}
+  names+=("$n"); path[$n]=$BUILD/tests/$n
 done
 for t in tests/e2e_*.sh tests/check_*.sh; do
   [ -f "$t" ] || continue
-  names+=("$(basename "$t" .sh)") paths+=("$t")
+  n=${t##*/}; n=${n%.sh}
+  names+=("$n"); path[$n]=$t
 done
 count=${#names[@]}
 
-index_of() { local i; for i in "${!names[@]}"; do [ "${names[$i]}" = "$1" ] && echo "$i"; done; }
-# Tests that must not run beside each other run one after the other in one
-# job: e2e_sweep and e2e_slurm both run `make sweep` in this tree (two makes
+# Tests that must not run beside each other run one after the other:
+# e2e_sweep and e2e_slurm both run `make sweep` in this tree (two makes
 # building bin/sweep at once would race).
 chain=" e2e_sweep e2e_slurm "
 # Start order: the slowest first (measured), then the rest in summary order.
-# A unit is one test, or the chain (started where its first member is).
-slow=" e2e_sweep e2e_determinism e2e_figures e2e_zenodo e2e_bad_input e2e_greens e2e_claims e2e_install e2e_core e2e_files test_dns "
-chain_idx=""
-for c in $chain; do chain_idx+=" $(index_of "$c")"; done
-units=()
-add_unit() { # index
-  if [[ " $chain_idx " == *" $1 "* ]]; then
-    [ -n "${chain_started:-}" ] && return
-    chain_started=1
-    units+=("$(echo $chain_idx)")
-  else
-    units+=("$1")
-  fi
-}
-for s in $slow; do i=$(index_of "$s"); [ -n "$i" ] && add_unit "$i"; done
-for i in "${!names[@]}"; do [[ $slow == *" ${names[$i]} "* ]] || add_unit "$i"; done
+slow=" e2e_sweep e2e_figures e2e_determinism e2e_zenodo e2e_bad_input e2e_install test_dns e2e_core e2e_claims e2e_trust e2e_greens e2e_noise "
+order=()
+for s in $slow; do [ -n "${path[$s]:-}" ] && order+=("$s"); done
+for n in "${names[@]}"; do [[ $slow == *" $n "* ]] || order+=("$n"); done
 
-# run_one INDEX: runs one test, writes its log and "passed failed seconds"
-# to $res/INDEX (through a temporary name: the reader sees it whole). A
+# run_one NAME: runs one test, writes its log and "passed failed seconds" to
+# $res/NAME (through a temporary name: the reader sees it whole). A
 # background job of a script starts with SIGINT and SIGQUIT ignored, and a
 # program keeps an ignored signal ignored: the tests get them back at their
 # default (e2e_files and e2e_interrupt send them; Ctrl-C must stop a test).
 dflt=(env --default-signal=INT,QUIT)
 run_one() {
-  local i=$1 name=${names[$1]} t=${paths[$1]} log=$logs/${names[$1]}.log
-  local start rc p f
+  local name=$1 t=${path[$1]:-} log=$logs/$1.log start rc p f
+  [ -n "$t" ] || { echo "run_tests: no test '$name'" >&2; return 2; }
   start=$(date +%s%N)
   if [[ $t == *.sh ]]; then
     BUILD=$BUILD "${dflt[@]}" bash "$t" > "$log" 2>&1 < /dev/null
     rc=$?
     p=$(grep -c '^ok ' "$log")
     f=$(grep -c '^not ok ' "$log")
+  elif [ ! -x "$t" ]; then
+    echo "$t is not built" > "$log"
+    rc=1 p=0 f=1
   else
     "${dflt[@]}" "$t" > "$log" 2>&1 < /dev/null
     rc=$?
@@ -80,15 +74,21 @@ run_one() {
   if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then f=1; fi
   local secs
   secs=$(awk -v a="$start" -v b="$(date +%s%N)" 'BEGIN {printf "%.1f", (b - a) / 1e9}')
-  echo "$p $f $secs" > "$res/$i.tmp" && mv "$res/$i.tmp" "$res/$i"
+  echo "$p $f $secs" > "$res/$name.tmp" && mv "$res/$name.tmp" "$res/$name"
 }
 
 pass=0 fail=0 failed_names=() next=0
-# print_ready: the summary lines of the finished prefix of the list
+# print_ready [all]: the summary lines of the finished prefix of the list
+# (all: every test, a missing result counted as a failure)
 print_ready() {
-  while [ "$next" -lt "$count" ] && [ -f "$res/$next" ]; do
-    local name=${names[$next]} t=${paths[$next]} p f secs
-    read -r p f secs < "$res/$next"
+  while [ "$next" -lt "$count" ]; do
+    local name=${names[$next]} t p f secs
+    t=${path[$name]}
+    if [ ! -f "$res/$name" ]; then
+      [ "${1:-}" = all ] || return 0
+      echo "0 1 0" > "$res/$name" # its runner died: no result
+    fi
+    read -r p f secs < "$res/$name"
     pass=$((pass + p)); fail=$((fail + f))
     if [ "$f" -eq 0 ]; then
       printf '%-28s %4d passed  (%ss)\n' "$name" "$p" "$secs"
@@ -98,33 +98,79 @@ print_ready() {
       if [[ $t == *.sh ]]; then
         grep -E '^not ok' "$logs/$name.log" | head -20 | sed 's/^/    /'
       else
-        grep -E '^\[  FAILED  \]|^\[  ERROR   \]|error|expected' "$logs/$name.log" | head -20 | sed 's/^/    /'
+        grep -E '^\[  FAILED  \]|^\[  ERROR   \]|error|expected|not built' "$logs/$name.log" | head -20 | sed 's/^/    /'
       fi
     fi
     next=$((next + 1))
   done
 }
+summary_line() {
+  [ ${#failed_names[@]} -gt 0 ] && echo "failing: ${failed_names[*]}"
+  echo "$pass passed, $fail failed"
+  [ "$fail" -eq 0 ]
+}
 
+# With ES_TEST_BUILD the scripts come first and the unit tests last, so that
+# the build of their programs is done before they are reached.
+build=${ES_TEST_BUILD:-}
+if [ -n "$build" ]; then
+  first=() last=()
+  for n in "${order[@]}"; do if [[ $n == test_* ]]; then last+=("$n"); else first+=("$n"); fi; done
+  order=("${first[@]}" "${last[@]}")
+fi
+
+case ${1:-} in
+  --order) printf '%s\n' "${order[@]}"; exit 0 ;;
+  --one) mkdir -p "$res"; run_one "$2"; exit 0 ;; # its result file says how it went
+  "") ;;
+  *) echo "usage: run_tests.sh [--order | --one NAME]" >&2; exit 2 ;;
+esac
+
+# ---- all tests, TEST_JOBS at a time ------------------------------------------
+rm -rf "$res" && mkdir -p "$res"
+jobs=${TEST_JOBS:-$(nproc 2>/dev/null || echo 2)}
+[ "$jobs" -ge 1 ] 2>/dev/null || jobs=1
+# A unit is one test, or the chain (started where its first member is).
+units=() chain_started=
+for n in "${order[@]}"; do
+  if [[ $chain == *" $n "* ]]; then
+    [ -n "$chain_started" ] && continue
+    chain_started=1
+    u=""
+    for c in $chain; do [ -n "${path[$c]:-}" ] && u+=" $c"; done
+    units+=("$u")
+  else
+    units+=("$n")
+  fi
+done
 # an interrupted run stops its tests too
 trap 'kill $(jobs -p) 2>/dev/null; exit 130' INT TERM
 start=$(date +%s%N)
 running=0
+if [ -n "$build" ]; then # one of the jobs: the unit test programs
+  ( bash -c "$build" > "$logs/test-programs.log" 2>&1 < /dev/null ||
+      { echo "run_tests: building the test programs failed (see $logs/test-programs.log)" >&2
+        tail -20 "$logs/test-programs.log" >&2; }
+    touch "$res/.built" ) &
+  running=1
+fi
 for u in "${units[@]}"; do
   if [ "$running" -ge "$jobs" ]; then
     wait -n
     running=$((running - 1))
     print_ready
   fi
-  ( for i in $u; do run_one "$i"; done ) &
+  ( for n in $u; do
+      # a unit test waits for the build of the test programs
+      if [[ -n $build && $n == test_* ]]; then
+        while [ ! -e "$res/.built" ]; do sleep 0.1; done
+      fi
+      run_one "$n"
+    done ) &
   running=$((running + 1))
 done
 wait
-# a test whose runner died left no result: count it as failed
-for i in "${!names[@]}"; do [ -f "$res/$i" ] || echo "0 1 0" > "$res/$i"; done
-print_ready
+print_ready all
 secs=$(awk -v a="$start" -v b="$(date +%s%N)" 'BEGIN {printf "%.1f", (b - a) / 1e9}')
 echo "# $count tests, $jobs at a time, ${secs} s"
-
-[ ${#failed_names[@]} -gt 0 ] && echo "failing: ${failed_names[*]}"
-echo "$pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+summary_line
