@@ -86,6 +86,7 @@ refuse "--mu = 1" "mu = 2" "paper.conf" -- bin/prc -i "$tmp/lc2.h5" --params dat
 refuse "n = 64" "n = 128" -- bin/prc -i "$tmp/lc64.h5" --params data/params/cycle.conf
 refuse "--mu = 3" "mu = 1" "$tmp/prc.h5" -- bin/noise -i "$tmp/prc.h5" --D 1e-4 --mu 3
 refuse "-n/--n = 64" "n = 128" -- bin/noise -i "$tmp/prc.h5" --D 1e-4 -n 64
+refuse "--mu = 3" "mu = 1" "$tmp/prc.h5" -- bin/energy -i "$tmp/prc.h5" --mu 3
 # the premise looks at mu through the cycle's relaxation (Floquet exponent)
 refuse "relaxation" "Floquet exponent -0.03" -- bin/gamma --mu 0.03 --scene B
 bin/gamma -q --mu 0.3 --scene B > /dev/null 2> "$tmp/w.err" && [ ! -s "$tmp/w.err" ] &&

@@ -100,10 +100,11 @@ static es_status run_stage(es_stage_run *run) {
   es_energy_split_workspace *sw = NULL;
   es_energy_split sp;
   es_status s = es_params_check_separation(p, p->theta1, p->theta2, p->d, err);
-  if (s == ES_OK) s = es_stage_run_output(run);
-  if (s == ES_OK) s = es_stage_prepare_gamma(p, &run->self, &run->lc, &run->z, NULL, err);
+  /* the cycle as the other stages read it: an input's μ, n and rtol must
+   * agree with the command line, and the output records what was used */
   es_pair g;
   es_params_pair(&g, p);
+  if (s == ES_OK) s = es_stage_run_prepare(run, &g, 1);
   double k = es_params_stiffness(p);
   if (s == ES_OK) s = es_stage_weak_check(p, &g, &run->lc, stage.prog, 1, err);
   if (s == ES_OK) s = es_energy_workspace_alloc(&ew, &run->lc, p->cheb, err);
