@@ -101,3 +101,6 @@ bad "axis twice" "given twice" --axis mu=1:2:2 --axis mu=1:3:2
 bad "d and d-over-l" "not both" --axis d=50:60:2 --axis d-over-l=2:3:2
 bad "--dphi0-list with phase" "--dphi0-list" --axis mu=1:2:2 --dphi0-list 0.5
 bad "--tile 0" "--tile" --axis mu=1:2:2 --tile 0
+"$BIN"/limitcycle -q -n 64 -o "$tmp/lc64.h5" > /dev/null && "$BIN"/prc -q -i "$tmp/lc64.h5" -o "$tmp/prc64.h5" > /dev/null
+bad "-i with a conflicting --mu" "mu = 1 of the input" -i "$tmp/prc64.h5" --mu 3 --axis theta1=0:1:2
+bad "-i with a conflicting -n" "n = 64 of the input" -i "$tmp/prc64.h5" -n 128 --axis theta1=0:1:2

@@ -171,7 +171,10 @@ int main(int argc, char **argv) {
     return rc;
   }
   es_sweep w;
-  es_status s = setup(&w, &run.p, &o, &run.err);
+  /* an input's cycle as the stages read it: its mu, n and rtol are the ones
+   * used and recorded, a conflicting command-line value is refused */
+  es_status s = run.p.input[0] ? es_stage_run_cycle(&run) : ES_OK;
+  if (s == ES_OK) s = setup(&w, &run.p, &o, &run.err);
   if (s == ES_OK && o.dry_run) {
     if (rank == 0) s = dry_run(&w, size, &run.err);
     MPI_Finalize();
