@@ -207,6 +207,9 @@ case_ "option without its value" 2 "--mu" "needs a value" -- limitcycle --mu
 case_ "--method bogus" 2 "--method" "adjoint|direct" -- prc --method bogus
 case_ "--geometry liquid" 2 "--geometry" "dynamic" -- gamma -i "$p" --geometry liquid
 case_ "--scene D" 2 "--scene" "A, B, C" -- dns -i "$p" --scene D
+case_ "--compliance table" 2 "--compliance" "'exact' nor 'chebyshev'" -- dns -i "$p" --compliance table
+case_ "--compliance chebyshev, frozen" 2 "--compliance chebyshev" "frozen" -- dns -i "$p" --compliance chebyshev --geometry frozen
+case_ "--compliance for gamma (a dns option)" 2 "unknown option '--compliance'" -- gamma -i "$p" --compliance exact
 case_ "--d and --d-over-l" 2 "--d" "--d-over-l" -- compliance --d 50 --d-over-l 2.5
 case_ "--at 1 (no Y)" 2 "--at" "X,Y" -- greens --at 1
 case_ "--quiet=maybe (a flag given a value)" 2 "--quiet" "takes no value" -- greens --quiet=maybe

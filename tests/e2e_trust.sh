@@ -123,3 +123,17 @@ for e in x:x_max z:normalisation; do
     ok "edited input ($w) exits 1 naming the $word check and the file" ||
     nok "edited input ($w): rc $rc: $(cat "$tmp/p.err")"
 done
+
+# ---- dns --compliance chebyshev: the interpolants of M, recorded ------------------
+bin/dns -i "$tmp/prc.h5" --scene B --tmax 3000 -o "$tmp/dx.h5" > "$tmp/dx.out" 2> /dev/null &&
+  bin/dns -i "$tmp/prc.h5" --scene B --tmax 3000 --compliance chebyshev -o "$tmp/dc.h5" > "$tmp/dc.out" 2> /dev/null
+rc=$?
+e=$(sed -n 's/^compliance_error = //p' "$tmp/dc.out")
+fx=$(sed -n 's/^final_dphi = //p' "$tmp/dx.out")
+fc=$(sed -n 's/^final_dphi = //p' "$tmp/dc.out")
+par=$(h5dump -a /parameters/compliance "$tmp/dc.h5" 2>/dev/null | sed -n 's/^ *(0): "\(.*\)"$/\1/p')
+attr=$(h5dump -a /compliance_error "$tmp/dc.h5" 2>/dev/null | sed -n 's/^ *(0): //p')
+[ $rc = 0 ] && awk -v e="$e" -v a="$fx" -v b="$fc" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(e > 0 && e <= 1e-12 && d <= 1e-9) }' &&
+  [ "$par" = chebyshev ] && [ -n "$attr" ] && ! grep -q compliance_error "$tmp/dx.out" &&
+  ok "dns --compliance chebyshev: M to $e, final dphi $fc against $fx with the kernels; recorded in /parameters and as compliance_error" ||
+  nok "dns --compliance chebyshev: rc $rc, error '$e', final dphi '$fc' vs '$fx', /parameters/compliance '$par', attribute '$attr'"

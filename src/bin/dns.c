@@ -3,6 +3,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "es_cli.h"
 #include "es_dns.h"
@@ -15,7 +16,7 @@
 #include "es_params.h"
 
 static const char *const opts[] = {ES_STAGE_CYCLE_OPTIONS, ES_STAGE_GAMMA_OPTIONS, "scene",
-                                   "dphi0", "tmax", "dt", "method", NULL};
+                                   "dphi0", "tmax", "dt", "method", "compliance", NULL};
 static const es_stage stage = {
     "dns",
     "Direct simulation of two coupled cells with phase read-out and the phase model "
@@ -59,6 +60,14 @@ static es_status run_stage(es_stage_run *run) {
   es_params_pair(&g, p);
   double k = es_params_stiffness(p);
   es_status s = es_params_check_separation(p, p->theta1, p->theta2, p->d, err);
+  /* M: the kernels (the paper's) or the interpolants (dynamic geometry only) */
+  int cheb = !strcmp(p->compliance, "chebyshev");
+  if (s == ES_OK && !cheb && strcmp(p->compliance, "exact"))
+    s = es_err_set(err, ES_EINVAL, stage.prog, "--compliance: '%s' is neither 'exact' nor 'chebyshev'",
+                   p->compliance);
+  if (s == ES_OK && cheb && p->geometry == ES_GEOMETRY_FROZEN)
+    s = es_err_set(err, ES_EINVAL, stage.prog,
+                   "--compliance chebyshev: the frozen geometry inverts M once; it needs no interpolant");
   if (s == ES_OK) s = es_stage_run_prepare(run, &g, 1);
   const es_limitcycle *lc = &run->lc;
   if (s == ES_OK && !(p->dt <= lc->T0 / 4))
@@ -78,7 +87,7 @@ static es_status run_stage(es_stage_run *run) {
                        .geometry = p->geometry},
                        .method = p->method_index == METHOD_ADAPTIVE ? ES_DNS_ADAPTIVE : ES_DNS_RK4,
                        .dt = p->dt, .rtol = p->rtol > 1e-13 ? p->rtol : 1e-13, .tmax = p->tmax,
-                       .dphi0 = p->dphi0};
+                       .dphi0 = p->dphi0, .compliance = cheb ? ES_DNS_M_CHEBYSHEV : ES_DNS_M_EXACT};
     s = es_dns_run(&c, lc, &r, err);
   }
   const es_gamma_result *gr = ws ? es_gamma_workspace_result(ws) : NULL;
@@ -99,11 +108,24 @@ static es_status run_stage(es_stage_run *run) {
       {"T_over_T0_self_exact", m.T_over_T0_self_exact, TO_BOTH}};
   size_t nsv = sizeof sv / sizeof sv[0];
   if (s == ES_OK && run->out) s = write_output(run->out, &r, pt, pd, np, sv, nsv, err);
+  if (s == ES_OK && cheb && run->out) { /* what the interpolants cost in accuracy */
+    s = es_h5_attr_double(run->out, "/", "compliance_error", r.cheb_error, err);
+    if (s == ES_OK) s = es_h5_attr_int(run->out, "/", "compliance_degree_self", r.cheb_degree[0], err);
+    if (s == ES_OK) s = es_h5_attr_int(run->out, "/", "compliance_degree_cross", r.cheb_degree[1], err);
+    if (s == ES_OK)
+      s = es_h5_attr_int(run->out, "/", "compliance_fallbacks", (long)r.cheb_fallbacks, err);
+  }
   if (s == ES_OK) s = es_stage_run_commit(run);
   if (s == ES_OK) {
     for (size_t i = 0; i < nsv; i++)
       if (sv[i].to & TO_STDOUT) es_cli_print_double(sv[i].name, sv[i].value);
     es_cli_print_int("beats", (long)r.nbeats);
+    if (cheb) {
+      es_cli_print_double("compliance_error", r.cheb_error);
+      es_cli_print_int("compliance_degree_self", r.cheb_degree[0]);
+      es_cli_print_int("compliance_degree_cross", r.cheb_degree[1]);
+      es_cli_print_int("compliance_fallbacks", (long)r.cheb_fallbacks);
+    }
     es_stage_run_print_resolution(run);
     char what[128];
     snprintf(what, sizeof what, "direct simulation, %zu steps, %zu beats", r.steps, r.nbeats);

@@ -1,5 +1,7 @@
 #include "es_dns.h"
 
+#include "es_mcheb.h"
+
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
 #include <math.h>
@@ -9,6 +11,8 @@
 typedef struct {
   const es_dns_config *c;
   double Minv_frozen[4];
+  const es_mcheb *fit;  /* the interpolants of M, or NULL: the kernels */
+  size_t fallbacks;     /* evaluations outside the interpolants' box */
   es_status status;
   es_err *err;
 } rhs_ctx;
@@ -36,7 +40,15 @@ static int minv(rhs_ctx *x, int n, const double *const qs[], double Mi[][4]) {
     X1[p] = qs[p][0];
     X2[p] = qs[p][2];
   }
-  es_compliance_matrix_batch(c->pair, n, X1, X2, M);
+  if (x->fit) { /* the interpolants inside their box, the kernels outside */
+    for (int p = 0; p < n; p++)
+      if (es_mcheb_matrix(x->fit, X1[p], X2[p], M[p])) {
+        es_compliance_matrix(c->pair, X1[p], X2[p], M[p]);
+        x->fallbacks++;
+      }
+  } else {
+    es_compliance_matrix_batch(c->pair, n, X1, X2, M);
+  }
   for (int p = 0; p < n; p++)
     if (es_compliance_inverse(M[p], Mi[p], x->err) != ES_OK) {
       x->status = ES_EFAIL;
@@ -160,36 +172,26 @@ static double refine_crossing(gsl_odeiv2_step *st, const gsl_odeiv2_system *sys,
   return t0 + tau;
 }
 
-es_status es_dns_run(const es_dns_config *c, const es_limitcycle *lc, es_dns_result *r,
-                     es_err *err) {
+/* The run itself, with the right-hand side's context x (see es_dns_run). */
+static es_status integrate(const es_dns_config *c, const es_limitcycle *lc, rhs_ctx *x,
+                           es_dns_result *r, es_err *err) {
   const char *fn = "es_dns_run";
-  memset(r, 0, sizeof *r);
-  if (!(c->tmax > 0)) return es_err_set(err, ES_EINVAL, fn, "--tmax: %g must be positive", c->tmax);
-  if (c->method == ES_DNS_RK4 && !(c->dt > 0 && c->dt <= lc->T0 / 4))
-    return es_err_set(err, ES_EINVAL, fn, "--dt: %g must lie in (0, T0/4 = %g]", c->dt,
-                      lc->T0 / 4);
-  rhs_ctx x = {.c = c, .status = ES_OK, .err = err};
-  if (c->sys.geometry == ES_GEOMETRY_FROZEN) {
-    double M[4];
-    es_compliance_matrix(c->sys.pair, 0, 0, M);
-    if (es_compliance_inverse(M, x.Minv_frozen, err) != ES_OK) return es_err_chain(err, fn);
-  }
   double q[4], q1[2], q2[2];
   es_status s = es_limitcycle_state(lc, 0.0, q1, err);
   if (s == ES_OK) s = es_limitcycle_state(lc, c->dphi0, q2, err);
   if (s != ES_OK) return es_err_chain(err, fn);
   q[0] = q1[0]; q[1] = q1[1]; q[2] = q2[0]; q[3] = q2[1];
-  gsl_odeiv2_system sys = {rhs, NULL, 4, &x};
+  gsl_odeiv2_system sys = {rhs, NULL, 4, x};
   beats b = {NAN, NAN};
   double dq[4], t = 0;
-  if (rhs(0, q, dq, &x) != GSL_SUCCESS) return es_err_chain(err, fn);
+  if (rhs(0, q, dq, x) != GSL_SUCCESS) return es_err_chain(err, fn);
 
   if (c->method == ES_DNS_RK4) {
     double h = c->dt, k1[4], qn[4], dqn[4];
     size_t nsteps = (size_t)ceil(c->tmax / h - 1e-9);
     memcpy(k1, dq, sizeof k1);
     for (size_t step = 0; step < nsteps && s == ES_OK; step++) {
-      if (rk4_step(&x, q, k1, h, qn, dqn)) break;
+      if (rk4_step(x, q, k1, h, qn, dqn)) break;
       /* the two cells' crossings inside one step are handled in time order */
       double tc[2] = {NAN, NAN};
       for (int cell = 0; cell < 2; cell++) {
@@ -223,7 +225,7 @@ es_status es_dns_run(const es_dns_config *c, const es_limitcycle *lc, es_dns_res
       memcpy(q0, q, sizeof q0);
       int gs = gsl_odeiv2_evolve_apply(ev, ctl, st, &sys, &t, c->tmax, &h, q);
       if (gs != GSL_SUCCESS) {
-        s = x.status != ES_OK ? x.status : es_err_gsl(err, gs, fn, "adaptive step");
+        s = x->status != ES_OK ? x->status : es_err_gsl(err, gs, fn, "adaptive step");
         break;
       }
       r->steps++;
@@ -244,7 +246,7 @@ es_status es_dns_run(const es_dns_config *c, const es_limitcycle *lc, es_dns_res
     if (st) gsl_odeiv2_step_free(st);
     if (st2) gsl_odeiv2_step_free(st2);
   }
-  if (s == ES_OK && x.status != ES_OK) s = x.status;
+  if (s == ES_OK && x->status != ES_OK) s = x->status;
   if (s != ES_OK) {
     es_dns_result_free(r);
     return es_err_chain(err, fn);
@@ -260,6 +262,36 @@ es_status es_dns_run(const es_dns_config *c, const es_limitcycle *lc, es_dns_res
   r->final_dphi = r->dphi[r->nbeats - 1];
   r->sync_time = es_dns_sync_time(r->t, r->dphi, r->nbeats, 0.1);
   return ES_OK;
+}
+
+es_status es_dns_run(const es_dns_config *c, const es_limitcycle *lc, es_dns_result *r,
+                     es_err *err) {
+  const char *fn = "es_dns_run";
+  memset(r, 0, sizeof *r);
+  if (!(c->tmax > 0)) return es_err_set(err, ES_EINVAL, fn, "--tmax: %g must be positive", c->tmax);
+  if (c->method == ES_DNS_RK4 && !(c->dt > 0 && c->dt <= lc->T0 / 4))
+    return es_err_set(err, ES_EINVAL, fn, "--dt: %g must lie in (0, T0/4 = %g]", c->dt,
+                      lc->T0 / 4);
+  rhs_ctx x = {.c = c, .status = ES_OK, .err = err};
+  if (c->sys.geometry == ES_GEOMETRY_FROZEN) {
+    double M[4];
+    es_compliance_matrix(c->sys.pair, 0, 0, M);
+    if (es_compliance_inverse(M, x.Minv_frozen, err) != ES_OK) return es_err_chain(err, fn);
+  }
+  es_mcheb fit = {0};
+  if (c->sys.geometry != ES_GEOMETRY_FROZEN && c->compliance == ES_DNS_M_CHEBYSHEV) {
+    if (es_mcheb_fit(&fit, c->sys.pair, ES_DNS_CHEB_MARGIN * lc->x_max, ES_DNS_CHEB_TOL, err) !=
+        ES_OK)
+      return es_err_chain(err, fn);
+    x.fit = &fit;
+    r->cheb_degree[0] = fit.ps;
+    r->cheb_degree[1] = fit.pc;
+    r->cheb_error = fit.error;
+  }
+  es_status s = integrate(c, lc, &x, r, err);
+  r->cheb_fallbacks = x.fallbacks;
+  es_mcheb_free(&fit);
+  return s;
 }
 
 void es_dns_result_free(es_dns_result *r) {

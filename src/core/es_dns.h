@@ -14,6 +14,13 @@
 #include "es_limitcycle.h"
 
 typedef enum { ES_DNS_RK4 = 0, ES_DNS_ADAPTIVE = 1 } es_dns_method;
+/* M in the dynamic geometry: the kernels at every evaluation (the paper's),
+ * or Chebyshev interpolants over the cycle's range (es_mcheb, relative error
+ * ES_DNS_CHEB_TOL; a point outside the box takes the kernels). */
+typedef enum { ES_DNS_M_EXACT = 0, ES_DNS_M_CHEBYSHEV = 1 } es_dns_compliance;
+#define ES_DNS_CHEB_TOL 1e-12
+/* the box: this factor times the bare cycle's x_max in each extension */
+#define ES_DNS_CHEB_MARGIN 1.25
 
 /* The coupled pair itself: what the direct simulation and the Langevin runs
  * (es_noise) integrate. */
@@ -32,6 +39,7 @@ typedef struct {
   double rtol;       /* adaptive tolerance */
   double tmax;
   double dphi0;      /* initial φ2 - φ1, both on the bare limit cycle */
+  es_dns_compliance compliance; /* how M is evaluated (dynamic geometry) */
 } es_dns_config;
 
 typedef struct {
@@ -42,6 +50,11 @@ typedef struct {
   double final_dphi; /* Δφ of the last beat */
   double sync_time;  /* see es_dns_sync_time */
   size_t steps;      /* integrator steps taken */
+  /* with ES_DNS_M_CHEBYSHEV: the interpolants' degrees (self, cross), their
+   * measured relative error, and the evaluations outside the box (exact) */
+  int cheb_degree[2];
+  double cheb_error;
+  size_t cheb_fallbacks;
 } es_dns_result;
 
 /* The right-hand side of c at the state q = (X1, Y1, X2, Y2) [µm, µm ω]

@@ -70,6 +70,7 @@ static const key_def keys[] = {
     {"tmax", 0, K_DOUBLE, F(tmax), 0, "1/omega", "duration of the direct simulation", "40000"},
     {"dphi0", 0, K_ANGLE, F(dphi0), 0, "rad", "initial phase difference phi2 - phi1", "90deg"},
     {"method", 0, K_TEXT, TXT(method), "", "numerical method", ""},
+    {"compliance", 0, K_TEXT, TXT(compliance), "", "M in the dynamic direct simulation: exact (the kernels at every evaluation, the paper's) or chebyshev (interpolants over the cycle's range, 1e-12 relative)", "exact"},
     {"model", 0, K_TEXT, TXT(model), "", "model tier: auto, far-field, frozen or dynamic (default: as --geometry)", ""},
     {"tolerance", 0, K_DOUBLE, F(tolerance), 0, "1", "error the auto model tier may make, relative to dGamma", "1e-6"},
     {"cycle", 0, K_TEXT, TXT(cycle), "", "cycle of the phase reduction: bare (the paper's) or self (with the self-response)", "bare"},

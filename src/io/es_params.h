@@ -47,6 +47,7 @@ typedef struct {
   double dphi0;          /* DNS initial phase difference [rad] */
   char method[ES_NAME_LEN]; /* stage-specific method name */
   int method_index;         /* its position in the stage's methods list (0: the first) */
+  char compliance[ES_NAME_LEN]; /* exact or chebyshev (bin/dns) */
   char model[ES_NAME_LEN];  /* "" (as geometry), auto, far-field, frozen, dynamic */
   double tolerance;         /* declared relative error of the auto tier */
   char cycle[ES_NAME_LEN];  /* "bare" or "self": cycle the phase reduction uses */

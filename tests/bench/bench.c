@@ -42,6 +42,7 @@
 #define MAXSTAGES 32
 #define NMAPS 2
 #define MAXCPU 8
+#define NDNS 4
 
 typedef struct {
   char name[64];
@@ -62,7 +63,10 @@ typedef struct {
   int peer_ran;
   double peer_seconds, peer_cell, max_rel_diff, max_star_diff;
   int states_agree;
-  double dns_rate[3], dns_sim_rate[3]; /* steps/s, simulated time per s */
+  /* DNS variants: RK4 dynamic, RK4 frozen, adaptive dynamic, RK4 dynamic with
+   * the Chebyshev interpolants of M */
+  double dns_rate[NDNS], dns_sim_rate[NDNS]; /* steps/s, simulated time per s */
+  double cheb_dphi_diff, cheb_sync_rel;      /* interpolants against the kernels */
   double cell_map[2];          /* per map cell, both maps: 1 thread, 2 threads */
   double cell_map_cpu;         /* per map cell, 1 thread, CPU time of the thread */
   double cheb_cpu_cell;        /* the matched peer's CPU time per cell */
@@ -71,12 +75,13 @@ typedef struct {
   double cheb_cell, cheb_max_rel, cheb_median_rel;
   double flops_cell;           /* operation count per computed cell */
   double mhz;
-  double dns_cpu_rate[3];              /* steps per second of this thread's CPU time */
+  double dns_cpu_rate[NDNS];           /* steps per second of this thread's CPU time */
   double load;
   /* one thread pinned to each core in turn: the cores of a virtual machine
    * need not be alike (here one runs everything ~1.4x slower) */
   int ncpu, cpu_id[MAXCPU], best_cpu;
   double cell_on_cpu[MAXCPU], dns_on_cpu[MAXCPU]; /* s per map cell; RK4 dynamic steps/s */
+  double dns_cheb_on_cpu[MAXCPU];                 /* the same with the interpolants */
 } bench;
 
 static es_status fail(es_err *err, const char *what) {
@@ -281,8 +286,9 @@ static es_status dns_rates(const es_params *p, const es_limitcycle *lc, bench *b
     es_dns_config c = {.sys = {.pair = &g, .mu = lc->mu, .k = es_params_stiffness(p), .scale = 1,
                        .geometry = v == 1 ? ES_GEOMETRY_FROZEN : ES_GEOMETRY_DYNAMIC},
                        .method = v == 2 ? ES_DNS_ADAPTIVE : ES_DNS_RK4, .dt = 0.1,
-                       .rtol = 1e-12, .tmax = tmax, .dphi0 = 1.0};
-    double best = INFINITY, best_cpu = INFINITY;
+                       .rtol = 1e-12, .tmax = tmax, .dphi0 = 1.0,
+                       .compliance = v == 3 ? ES_DNS_M_CHEBYSHEV : ES_DNS_M_EXACT};
+    double best = INFINITY, best_cpu = INFINITY, fin = NAN, sync = NAN;
     size_t steps = 0;
     for (int r = 0; r < 5; r++) {
       es_dns_result res;
@@ -291,6 +297,8 @@ static es_status dns_rates(const es_params *p, const es_limitcycle *lc, bench *b
       double dt = es_cli_clock() - t0, dc = thread_cpu() - c0;
       if (s != ES_OK) return s;
       steps = res.steps;
+      fin = res.final_dphi;
+      sync = res.sync_time;
       es_dns_result_free(&res);
       best = fmin(best, dt);
       best_cpu = fmin(best_cpu, dc);
@@ -298,6 +306,11 @@ static es_status dns_rates(const es_params *p, const es_limitcycle *lc, bench *b
     b->dns_rate[v] = (double)steps / best;
     b->dns_cpu_rate[v] = (double)steps / best_cpu;
     b->dns_sim_rate[v] = tmax / best;
+    if (v == 0) b->cheb_dphi_diff = fin, b->cheb_sync_rel = sync; /* the reference */
+    if (v == 3) {
+      b->cheb_dphi_diff = fabs(fin - b->cheb_dphi_diff);
+      b->cheb_sync_rel = fabs(sync / b->cheb_sync_rel - 1);
+    }
   }
   return ES_OK;
 }
@@ -427,18 +440,19 @@ static es_status write_h5(const char *path, const es_params *p, const bench *b, 
     s = es_h5_write_double(h, "/maps/counts", cnt, 2, nc3, "cells: in, anti, intermediate", err);
   if (s == ES_OK) s = es_h5_attr_int(h, "/maps", "threads", b->threads, err);
   if (s == ES_OK) s = es_h5_attr_double(h, "/maps", "cells_per_map", map_cells(p), err);
-  double dns[6] = {b->dns_rate[0], b->dns_rate[1], b->dns_rate[2],
-                   b->dns_sim_rate[0], b->dns_sim_rate[1], b->dns_sim_rate[2]};
-  size_t n6[1] = {6};
+  double dns[2 * NDNS];
+  for (int v = 0; v < NDNS; v++) dns[v] = b->dns_rate[v], dns[NDNS + v] = b->dns_sim_rate[v];
+  size_t n8[1] = {2 * NDNS}, n4[1] = {NDNS};
   if (s == ES_OK)
-    s = es_h5_write_double(h, "/dns/rates", dns, 1, n6,
-                           "steps/s (RK4 dynamic, RK4 frozen, adaptive dynamic), then simulated "
-                           "time units per s (same order)", err);
-  size_t n3[1] = {3};
+    s = es_h5_write_double(h, "/dns/rates", dns, 1, n8,
+                           "steps/s (RK4 dynamic, RK4 frozen, adaptive dynamic, RK4 dynamic with "
+                           "the Chebyshev interpolants of M), then simulated time units per s "
+                           "(same order)", err);
   if (s == ES_OK)
-    s = es_h5_write_double(h, "/dns/cpu_rates", b->dns_cpu_rate, 1, n3,
-                           "steps per s of CPU time (RK4 dynamic, RK4 frozen, adaptive dynamic)",
-                           err);
+    s = es_h5_write_double(h, "/dns/cpu_rates", b->dns_cpu_rate, 1, n4,
+                           "steps per s of CPU time (same order)", err);
+  if (s == ES_OK) s = es_h5_attr_double(h, "/dns", "cheb_final_dphi_difference", b->cheb_dphi_diff, err);
+  if (s == ES_OK) s = es_h5_attr_double(h, "/dns", "cheb_sync_time_rel_difference", b->cheb_sync_rel, err);
   if (s == ES_OK) s = es_h5_write_double(h, "/peer/theta1", b->theta1, 1, nc, "rad", err);
   if (s == ES_OK) s = es_h5_write_double(h, "/peer/theta2", b->theta2, 1, nc, "rad", err);
   if (s == ES_OK) s = es_h5_write_double(h, "/peer/d", b->d, 1, nc, "um", err);
@@ -487,6 +501,9 @@ static es_status write_h5(const char *path, const es_params *p, const bench *b, 
     if (s == ES_OK)
       s = es_h5_write_double(h, "/cpu/dns_rk4_dynamic_rate", b->dns_on_cpu, 1, ncpu,
                              "steps/s (1 thread pinned to the core; scene B)", err);
+    if (s == ES_OK)
+      s = es_h5_write_double(h, "/cpu/dns_rk4_dynamic_cheb_rate", b->dns_cheb_on_cpu, 1, ncpu,
+                             "steps/s (the same with the Chebyshev interpolants of M)", err);
     if (s == ES_OK) s = es_h5_attr_int(h, "/cpu", "best", b->best_cpu, err);
   }
   if (s == ES_OK) s = es_h5_attr_double(h, "/", "both_maps_seconds", maps_total, err);
@@ -535,11 +552,15 @@ static es_status write_md(const char *path, const es_params *p, const bench *b, 
           maps_total <= 5 ? "goal met" : "goal missed");
   fprintf(f, "\n| DNS, scene B, t = 25000 (best of 5) | steps/s (wall) | steps/s (CPU time) | "
           "simulated time / s (wall) |\n|---|---|---|---|\n");
-  const char *dn[3] = {"RK4 dt = 0.1, dynamic geometry", "RK4 dt = 0.1, frozen geometry",
-                       "adaptive rk8pd rtol 1e-12, dynamic"};
-  for (int v = 0; v < 3; v++)
+  const char *dn[NDNS] = {"RK4 dt = 0.1, dynamic geometry", "RK4 dt = 0.1, frozen geometry",
+                          "adaptive rk8pd rtol 1e-12, dynamic",
+                          "RK4 dt = 0.1, dynamic, `--compliance chebyshev`"};
+  for (int v = 0; v < NDNS; v++)
     fprintf(f, "| %s | %.3g | %.3g | %.3g |\n", dn[v], b->dns_rate[v], b->dns_cpu_rate[v],
             b->dns_sim_rate[v]);
+  fprintf(f, "\nThe interpolants of M against the kernels in the same run: final Δφ differs by "
+          "%.2g rad, the synchronisation time by %.2g relative.\n", b->cheb_dphi_diff,
+          b->cheb_sync_rel);
   fmt_t(t1, sizeof t1, b->cell_1core);
   fprintf(f, "\nNumPy/SciPy peer (tests/bench/statemap_peer.py: i0e/i1e kernel, nodal sums "
           "over all n² node pairs, brentq roots) on %d cells of the two maps:\n\n",
@@ -586,8 +607,9 @@ static es_status write_md(const char *path, const es_params *p, const bench *b, 
   if (b->ncpu > 1) { /* the cores one by one: they need not be alike */
     fprintf(f, "\nOne thread pinned to each core in turn:");
     for (int c = 0; c < b->ncpu; c++)
-      fprintf(f, "%s core %d %.2f µs a map cell, %.3g DNS steps/s (RK4, dynamic)",
-              c ? ";" : "", b->cpu_id[c], 1e6 * b->cell_on_cpu[c], b->dns_on_cpu[c]);
+      fprintf(f, "%s core %d %.2f µs a map cell, %.3g DNS steps/s (RK4, dynamic; %.3g with "
+              "the interpolants of M)", c ? ";" : "", b->cpu_id[c], 1e6 * b->cell_on_cpu[c],
+              b->dns_on_cpu[c], b->dns_cheb_on_cpu[c]);
     fprintf(f, ". The one-core figures above and both peers ran on the fastest, core %d.\n",
             b->best_cpu);
   }
@@ -648,8 +670,9 @@ static es_status per_cpu(const es_params *p, const es_limitcycle *lc, const es_p
     b->cpu_id[i] = c;
     s = pin(c, keep, saved, err);
     if (s == ES_OK) s = maps_per_cell(p, lc, z, 1, &b->cell_on_cpu[i], NULL, err);
-    if (s == ES_OK) s = dns_rates(p, lc, b, 1, err);
+    if (s == ES_OK) s = dns_rates(p, lc, b, NDNS, err);
     b->dns_on_cpu[i] = b->dns_rate[0];
+    b->dns_cheb_on_cpu[i] = b->dns_rate[3];
   }
   int best = 0;
   for (int i = 1; i < b->ncpu; i++)
@@ -753,7 +776,7 @@ int main(int argc, char **argv) {
   if (s == ES_OK) fprintf(stderr, "[bench] µs per map cell on 1 and 2 threads ...\n");
   if (s == ES_OK) s = maps_per_cell(&p, &lc, &z, 1, &b->cell_map[0], &b->cell_map_cpu, &err);
   if (s == ES_OK) fprintf(stderr, "[bench] DNS steps per second ...\n");
-  if (s == ES_OK) s = dns_rates(&p, &lc, b, 3, &err);
+  if (s == ES_OK) s = dns_rates(&p, &lc, b, NDNS, &err);
   if (s == ES_OK) s = pin(-1, &keep, &saved, &err);
   if (s == ES_OK) s = maps_per_cell(&p, &lc, &z, 2, &b->cell_map[1], NULL, &err);
   if (s == ES_OK) {
