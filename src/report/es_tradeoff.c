@@ -809,6 +809,41 @@ static es_status knobs_dns(study *S, es_tradeoff *t, es_err *err) {
   snprintf(Ka->why, sizeof Ka->why,
            "Available as --method adaptive (rtol = --rtol, 1e-12 by default, floored at 1e-13): "
            "for references and stiff cases.");
+  /* how M is evaluated: the kernels, or the interpolants, each at the default step */
+  es_tradeoff_knob *Kc = new_knob(t, "dns_compliance", "dns_m", "DNS: M from kernels or interpolants");
+  snprintf(Kc->metric, sizeof Kc->metric,
+           "max over beats of |dphi_k - dphi_k,ref| [rad], scene B, dphi0 = %g, t <= %g",
+           DNS_DPHI0, DNS_TMAX);
+  snprintf(Kc->reference, sizeof Kc->reference, "RK4 at dt = %g with the kernels", p->dt);
+  snprintf(Kc->cost, sizeof Kc->cost, "one run of %g time units", DNS_TMAX);
+  snprintf(Kc->ops_unit, sizeof Kc->ops_unit, "integrator steps");
+  snprintf(Kc->aux_name, sizeof Kc->aux_name, "measured relative error of the interpolants of M");
+  snprintf(Kc->setting_name, sizeof Kc->setting_name,
+           "--compliance: 0 exact (kernels), 1 chebyshev");
+  dns_ctx kr = {.c = base, .lc = &S->lc};
+  kr.c.method = ES_DNS_RK4;
+  if (s == ES_OK) s = dns_task(&kr, err);
+  for (int m = 0; m < 2 && s == ES_OK; m++) {
+    dns_ctx d = {.c = kr.c, .lc = &S->lc};
+    d.c.compliance = m ? ES_DNS_M_CHEBYSHEV : ES_DNS_M_EXACT;
+    double tt = 0;
+    s = timed(dns_task, &d, &tt, err);
+    if (s == ES_OK)
+      add_point(Kc, m, m ? "chebyshev" : "exact (reference)", dns_error(&d.r, &kr.r), tt,
+                (double)d.r.steps, d.r.cheb_error, m == 0);
+    es_dns_result_free(&d.r);
+  }
+  es_dns_result_free(&kr.r);
+  if (s == ES_OK) {
+    int ic = point_at(Kc, 1), ie = Kc->def;
+    snprintf(Kc->why, sizeof Kc->why,
+             "The interpolants (degree 8 in each variable for 1e-12) reproduce M to %.2g and "
+             "the phases to %.2g rad, at %.2gx the time of the kernels: the batched kernels "
+             "cost about what a degree-8 tensor series does, so the paper's exact evaluation "
+             "stays the default.",
+             measured(Kc->aux, ic), measured(Kc->error, ic),
+             measured(Kc->time, ic) / measured(Kc->time, ie));
+  }
   return s;
 }
 

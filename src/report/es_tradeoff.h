@@ -15,7 +15,7 @@
 #include "es_h5.h"
 #include "es_params.h"
 
-#define ES_TRADEOFF_MAX_KNOBS 12
+#define ES_TRADEOFF_MAX_KNOBS 16
 #define ES_TRADEOFF_MAX_POINTS 16
 
 typedef struct {
