@@ -24,6 +24,13 @@ static es_pair scene_pair(int s) {
   return g;
 }
 
+/* The interpolants of scene s on [-R, R]², asserted to fit. */
+static void fit_scene(int s, double R, es_mcheb *f) {
+  es_pair g = scene_pair(s);
+  es_err err;
+  assert_int_equal(es_mcheb_fit(f, &g, R, ES_DNS_CHEB_TOL, &err), ES_OK);
+}
+
 /* Expected: on 401 points of a pseudo-random scatter in the box, each entry
  * within tol (1e-12) of the largest modulus of that entry, times 4 (the
  * check grid is finite; measured: the error stays below the fit's own
@@ -33,9 +40,8 @@ static void test_scenes_within_tolerance(void **state) {
   for (int s = 0; s < ES_SCENE_COUNT; s++) {
     es_pair g = scene_pair(s);
     es_mcheb f;
-    es_err err;
     double R = ES_DNS_CHEB_MARGIN * LC.x_max;
-    assert_int_equal(es_mcheb_fit(&f, &g, R, ES_DNS_CHEB_TOL, &err), ES_OK);
+    fit_scene(s, R, &f);
     assert_true(f.error <= ES_DNS_CHEB_TOL);
     double big[2] = {0, 0}, worst[2] = {0, 0};
     unsigned long u = 12345;
@@ -66,10 +72,8 @@ static void test_scenes_within_tolerance(void **state) {
  * box's edge is inside. */
 static void test_box(void **state) {
   (void)state;
-  es_pair g = scene_pair(1);
   es_mcheb f;
-  es_err err;
-  assert_int_equal(es_mcheb_fit(&f, &g, 2.0, ES_DNS_CHEB_TOL, &err), ES_OK);
+  fit_scene(1, 2.0, &f);
   double M[4] = {7, 7, 7, 7};
   assert_int_equal(es_mcheb_matrix(&f, 2.0000001, 0, M), 1);
   assert_int_equal(es_mcheb_matrix(&f, 0, -2.5, M), 1);
