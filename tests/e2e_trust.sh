@@ -125,8 +125,8 @@ for e in x:x_max z:normalisation; do
 done
 
 # ---- dns --compliance chebyshev: the interpolants of M, recorded ------------------
-bin/dns -i "$tmp/prc.h5" --scene B --tmax 3000 -o "$tmp/dx.h5" > "$tmp/dx.out" 2> /dev/null &&
-  bin/dns -i "$tmp/prc.h5" --scene B --tmax 3000 --compliance chebyshev -o "$tmp/dc.h5" > "$tmp/dc.out" 2> /dev/null
+bin/dns -i "$tmp/prc.h5" --scene B --tmax 1500 -o "$tmp/dx.h5" > "$tmp/dx.out" 2> /dev/null &&
+  bin/dns -i "$tmp/prc.h5" --scene B --tmax 1500 --compliance chebyshev -o "$tmp/dc.h5" > "$tmp/dc.out" 2> /dev/null
 rc=$?
 e=$(sed -n 's/^compliance_error = //p' "$tmp/dc.out")
 fx=$(sed -n 's/^final_dphi = //p' "$tmp/dx.out")

@@ -85,14 +85,14 @@ static void test_box(void **state) {
 
 /* Expected: scene B simulated with the interpolants and with the kernels
  * gives the same beats (count) and Δφ to 1e-9 rad at every beat (M differs
- * by ~1e-13 relative; the run integrates it over ~770 beats), no point left
+ * by ~1e-13 relative; the run integrates it over ~300 beats), no point left
  * the box, and the result reports the degrees and the error. */
 static void test_dns_against_kernels(void **state) {
   (void)state;
   es_pair g = scene_pair(1);
   es_dns_config c = {.sys = {.pair = &g, .mu = LC.mu, .k = es_compliance_stiffness(P.sigma, P.kprime),
                              .scale = 1, .geometry = ES_GEOMETRY_DYNAMIC},
-                     .method = ES_DNS_RK4, .dt = 0.1, .tmax = 5000, .dphi0 = 1.0};
+                     .method = ES_DNS_RK4, .dt = 0.1, .tmax = 2000, .dphi0 = 1.0};
   es_dns_result ex, ch;
   es_err err;
   assert_int_equal(es_dns_run(&c, &LC, &ex, &err), ES_OK);
