@@ -111,8 +111,7 @@ $(BUILD)/tests/%: tests/%.c $(LIB) tests/es_test.h | $(BUILD)/tests
 # until it is done).
 ES_JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 ES_E2E_TOOLS := $(BUILD)/tests/test_h5_schema $(BUILD)/tests/test_store_checks
-.PHONY: es-check-build es-check-prereq
-es-check-build: $(LIB) $(BINS) $(TESTS)
+.PHONY: es-check-prereq
 es-check-prereq: $(LIB) $(BINS) $(ES_E2E_TOOLS)
 check:
 	@$(MAKE) --no-print-directory $(if $(filter -j%,$(MAKEFLAGS)),,-j$(ES_JOBS)) es-check-prereq

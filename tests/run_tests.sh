@@ -2,12 +2,10 @@
 # Runs every unit test binary (cmocka), every end-to-end script (lines
 # "ok - ..." / "not ok - ...") and the layer/symbol checks; keeps the logs in
 # $BUILD/test-logs and ends with one "N passed, N failed" line.
-# The tests are independent (each works in its own scratch directory). The
-# summary lines come in a fixed order whatever order the tests finish in.
-#   run_tests.sh             all tests, TEST_JOBS at a time (default: the
-#                            number of cores), the slowest first
-#   run_tests.sh --order     the test names in start order
-#   run_tests.sh --one NAME  one test: its log and its result
+# The tests are independent (each works in its own scratch directory) and run
+# TEST_JOBS at a time (default: the number of cores), the slowest first. The
+# summary lines come in a fixed order whatever order the tests finish in: a
+# test's line is printed once it and every test listed before it are done.
 # With ES_TEST_BUILD set (make check: a make command that builds the unit
 # test programs), that command runs first as one of the jobs, beside the
 # scripts, and the unit tests wait for it; otherwise (make check-asan) the
@@ -54,8 +52,7 @@ for n in "${names[@]}"; do [[ $slow == *" $n "* ]] || order+=("$n"); done
 # default (e2e_files and e2e_interrupt send them; Ctrl-C must stop a test).
 dflt=(env --default-signal=INT,QUIT)
 run_one() {
-  local name=$1 t=${path[$1]:-} log=$logs/$1.log start rc p f
-  [ -n "$t" ] || { echo "run_tests: no test '$name'" >&2; return 2; }
+  local name=$1 t=${path[$1]} log=$logs/$1.log start rc p f
   start=$(date +%s%N)
   if [[ $t == *.sh ]]; then
     BUILD=$BUILD "${dflt[@]}" bash "$t" > "$log" 2>&1 < /dev/null
@@ -104,11 +101,6 @@ print_ready() {
     next=$((next + 1))
   done
 }
-summary_line() {
-  [ ${#failed_names[@]} -gt 0 ] && echo "failing: ${failed_names[*]}"
-  echo "$pass passed, $fail failed"
-  [ "$fail" -eq 0 ]
-}
 
 # With ES_TEST_BUILD the scripts come first and the unit tests last, so that
 # the build of their programs is done before they are reached.
@@ -119,14 +111,6 @@ if [ -n "$build" ]; then
   order=("${first[@]}" "${last[@]}")
 fi
 
-case ${1:-} in
-  --order) printf '%s\n' "${order[@]}"; exit 0 ;;
-  --one) mkdir -p "$res"; run_one "$2"; exit 0 ;; # its result file says how it went
-  "") ;;
-  *) echo "usage: run_tests.sh [--order | --one NAME]" >&2; exit 2 ;;
-esac
-
-# ---- all tests, TEST_JOBS at a time ------------------------------------------
 rm -rf "$res" && mkdir -p "$res"
 jobs=${TEST_JOBS:-$(nproc 2>/dev/null || echo 2)}
 [ "$jobs" -ge 1 ] 2>/dev/null || jobs=1
@@ -173,4 +157,6 @@ wait
 print_ready all
 secs=$(awk -v a="$start" -v b="$(date +%s%N)" 'BEGIN {printf "%.1f", (b - a) / 1e9}')
 echo "# $count tests, $jobs at a time, ${secs} s"
-summary_line
+[ ${#failed_names[@]} -gt 0 ] && echo "failing: ${failed_names[*]}"
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]

@@ -16,8 +16,7 @@
 #include "es_selfcycle.h"
 #include "es_stage.h"
 
-static const char *const opts[] = {"input", "n", "rtol", "cycle", ES_STAGE_GAMMA_OPTIONS,
-                                   "scene", NULL};
+static const char *const opts[] = {ES_STAGE_CYCLE_OPTIONS, ES_STAGE_GAMMA_OPTIONS, "scene", NULL};
 static const es_stage stage = {
     "energy",
     "Elastic energy of the substrate against the phase difference (H_X displacement-, H_F "

@@ -19,9 +19,9 @@
 #include "es_stage.h"
 #include "es_weak.h"
 
-static const char *const opts[] = {"input", "n", "rtol", ES_STAGE_GAMMA_OPTIONS, "scene", "method",
-                                   "D", "beat-cv", "realisations", "tmax", "dt", "seed", "d-min",
-                                   "d-max", "n-d", NULL};
+static const char *const opts[] = {ES_STAGE_CYCLE_OPTIONS, ES_STAGE_GAMMA_OPTIONS, "scene",
+                                   "method", "D", "beat-cv", "realisations", "tmax", "dt", "seed",
+                                   "d-min", "d-max", "n-d", NULL};
 static const es_stage stage = {
     "noise",
     "Synchronisation through noise: R, <cos dphi>, slip rate and P(dphi) of a noisy pair "

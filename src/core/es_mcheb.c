@@ -80,11 +80,13 @@ static double fit_cross(const es_pair *g, double R, int p, double *c, double *bu
     for (int i = 0; i < n; i++) c[(size_t)i * n + j] = out[i];
   }
   int nc = 2 * n + 1;
-  double cx[2 * PMAX + 3], *ce = malloc(sizeof(double) * (size_t)nc * (size_t)nc);
+  double cx[2 * PMAX + 3], ck[2 * PMAX + 3]; /* check points on [-1, 1] and in µm */
+  double *ce = malloc(sizeof(double) * (size_t)nc * (size_t)nc);
   if (!ce) return INFINITY;
-  for (int m = 0; m < nc; m++) cx[m] = cos(M_PI * m / (2.0 * n));
-  double ck[2 * PMAX + 3];
-  for (int m = 0; m < nc; m++) ck[m] = R * cx[m];
+  for (int m = 0; m < nc; m++) {
+    cx[m] = cos(M_PI * m / (2.0 * n));
+    ck[m] = R * cx[m];
+  }
   es_compliance_cross_grid(g, nc, ck, nc, ck, ce);
   double big = 0, worst = 0;
   for (int a = 0; a < nc; a++)

@@ -63,8 +63,8 @@ typedef struct {
   int peer_ran;
   double peer_seconds, peer_cell, max_rel_diff, max_star_diff;
   int states_agree;
-  /* DNS variants: RK4 dynamic, RK4 frozen, adaptive dynamic, RK4 dynamic with
-   * the Chebyshev interpolants of M */
+  /* DNS variants: RK4 dynamic, the same with the Chebyshev interpolants of M,
+   * RK4 frozen, adaptive dynamic (the first two are measured on every core) */
   double dns_rate[NDNS], dns_sim_rate[NDNS]; /* steps/s, simulated time per s */
   double cheb_dphi_diff, cheb_sync_rel;      /* interpolants against the kernels */
   double cell_map[2];          /* per map cell, both maps: 1 thread, 2 threads */
@@ -78,7 +78,7 @@ typedef struct {
   double dns_cpu_rate[NDNS];           /* steps per second of this thread's CPU time */
   double load;
   /* one thread pinned to each core in turn: the cores of a virtual machine
-   * need not be alike (here one runs everything ~1.4x slower) */
+   * need not be alike (here one ran everything ~1.4x slower, at times) */
   int ncpu, cpu_id[MAXCPU], best_cpu;
   double cell_on_cpu[MAXCPU], dns_on_cpu[MAXCPU]; /* s per map cell; RK4 dynamic steps/s */
   double dns_cheb_on_cpu[MAXCPU];                 /* the same with the interpolants */
@@ -281,14 +281,14 @@ static es_status dns_rates(const es_params *p, const es_limitcycle *lc, bench *b
   es_pair g;
   es_params_pair(&g, p);
   es_compliance_pair_set(&g, 0, 0, 2.5 * p->l); /* scene B */
-  double tmax = 25000;
+  double tmax = 25000, fin[NDNS], sync[NDNS];
   for (int v = 0; v < variants; v++) {
     es_dns_config c = {.sys = {.pair = &g, .mu = lc->mu, .k = es_params_stiffness(p), .scale = 1,
-                       .geometry = v == 1 ? ES_GEOMETRY_FROZEN : ES_GEOMETRY_DYNAMIC},
-                       .method = v == 2 ? ES_DNS_ADAPTIVE : ES_DNS_RK4, .dt = 0.1,
+                       .geometry = v == 2 ? ES_GEOMETRY_FROZEN : ES_GEOMETRY_DYNAMIC},
+                       .method = v == 3 ? ES_DNS_ADAPTIVE : ES_DNS_RK4, .dt = 0.1,
                        .rtol = 1e-12, .tmax = tmax, .dphi0 = 1.0,
-                       .compliance = v == 3 ? ES_DNS_M_CHEBYSHEV : ES_DNS_M_EXACT};
-    double best = INFINITY, best_cpu = INFINITY, fin = NAN, sync = NAN;
+                       .compliance = v == 1 ? ES_DNS_M_CHEBYSHEV : ES_DNS_M_EXACT};
+    double best = INFINITY, best_cpu = INFINITY;
     size_t steps = 0;
     for (int r = 0; r < 5; r++) {
       es_dns_result res;
@@ -297,8 +297,8 @@ static es_status dns_rates(const es_params *p, const es_limitcycle *lc, bench *b
       double dt = es_cli_clock() - t0, dc = thread_cpu() - c0;
       if (s != ES_OK) return s;
       steps = res.steps;
-      fin = res.final_dphi;
-      sync = res.sync_time;
+      fin[v] = res.final_dphi;
+      sync[v] = res.sync_time;
       es_dns_result_free(&res);
       best = fmin(best, dt);
       best_cpu = fmin(best_cpu, dc);
@@ -306,11 +306,10 @@ static es_status dns_rates(const es_params *p, const es_limitcycle *lc, bench *b
     b->dns_rate[v] = (double)steps / best;
     b->dns_cpu_rate[v] = (double)steps / best_cpu;
     b->dns_sim_rate[v] = tmax / best;
-    if (v == 0) b->cheb_dphi_diff = fin, b->cheb_sync_rel = sync; /* the reference */
-    if (v == 3) {
-      b->cheb_dphi_diff = fabs(fin - b->cheb_dphi_diff);
-      b->cheb_sync_rel = fabs(sync / b->cheb_sync_rel - 1);
-    }
+  }
+  if (variants > 1) { /* the interpolants against the kernels */
+    b->cheb_dphi_diff = fabs(fin[1] - fin[0]);
+    b->cheb_sync_rel = fabs(sync[1] / sync[0] - 1);
   }
   return ES_OK;
 }
@@ -445,8 +444,8 @@ static es_status write_h5(const char *path, const es_params *p, const bench *b, 
   size_t n8[1] = {2 * NDNS}, n4[1] = {NDNS};
   if (s == ES_OK)
     s = es_h5_write_double(h, "/dns/rates", dns, 1, n8,
-                           "steps/s (RK4 dynamic, RK4 frozen, adaptive dynamic, RK4 dynamic with "
-                           "the Chebyshev interpolants of M), then simulated time units per s "
+                           "steps/s (RK4 dynamic, the same with the Chebyshev interpolants of "
+                           "M, RK4 frozen, adaptive dynamic), then simulated time units per s "
                            "(same order)", err);
   if (s == ES_OK)
     s = es_h5_write_double(h, "/dns/cpu_rates", b->dns_cpu_rate, 1, n4,
@@ -552,9 +551,9 @@ static es_status write_md(const char *path, const es_params *p, const bench *b, 
           maps_total <= 5 ? "goal met" : "goal missed");
   fprintf(f, "\n| DNS, scene B, t = 25000 (best of 5) | steps/s (wall) | steps/s (CPU time) | "
           "simulated time / s (wall) |\n|---|---|---|---|\n");
-  const char *dn[NDNS] = {"RK4 dt = 0.1, dynamic geometry", "RK4 dt = 0.1, frozen geometry",
-                          "adaptive rk8pd rtol 1e-12, dynamic",
-                          "RK4 dt = 0.1, dynamic, `--compliance chebyshev`"};
+  const char *dn[NDNS] = {"RK4 dt = 0.1, dynamic geometry",
+                          "RK4 dt = 0.1, dynamic, `--compliance chebyshev`",
+                          "RK4 dt = 0.1, frozen geometry", "adaptive rk8pd rtol 1e-12, dynamic"};
   for (int v = 0; v < NDNS; v++)
     fprintf(f, "| %s | %.3g | %.3g | %.3g |\n", dn[v], b->dns_rate[v], b->dns_cpu_rate[v],
             b->dns_sim_rate[v]);
@@ -655,9 +654,6 @@ static es_status pin(int cpu, cpu_set_t *keep, int *saved, es_err *err) {
   return ES_OK;
 }
 
-static es_status dns_rates(const es_params *p, const es_limitcycle *lc, bench *b, int variants,
-                           es_err *err);
-
 /* The one-thread map cell and the dynamic DNS rate on every core this
  * process may use; leaves the thread pinned to the fastest one (b->best_cpu). */
 static es_status per_cpu(const es_params *p, const es_limitcycle *lc, const es_prc *z, bench *b,
@@ -670,9 +666,9 @@ static es_status per_cpu(const es_params *p, const es_limitcycle *lc, const es_p
     b->cpu_id[i] = c;
     s = pin(c, keep, saved, err);
     if (s == ES_OK) s = maps_per_cell(p, lc, z, 1, &b->cell_on_cpu[i], NULL, err);
-    if (s == ES_OK) s = dns_rates(p, lc, b, NDNS, err);
+    if (s == ES_OK) s = dns_rates(p, lc, b, 2, err); /* RK4 dynamic, kernels and interpolants */
     b->dns_on_cpu[i] = b->dns_rate[0];
-    b->dns_cheb_on_cpu[i] = b->dns_rate[3];
+    b->dns_cheb_on_cpu[i] = b->dns_rate[1];
   }
   int best = 0;
   for (int i = 1; i < b->ncpu; i++)
@@ -731,7 +727,11 @@ int main(int argc, char **argv) {
       return 2;
     }
   }
-  if (only && !strcmp(only, "cells") && params && prc) return cells_only(params, prc);
+  if (only && strcmp(only, "cells")) {
+    fprintf(stderr, "bench: --only: '%s' is not 'cells'\n", only);
+    return 2;
+  }
+  if (only && params && prc) return cells_only(params, prc);
   if (!params || !prc || !stages || !scratch || !out || ncells < 2 || ncells % 2) {
     fprintf(stderr, "usage: bench --params FILE --prc FILE --stages FILE --scratch DIR --out DIR "
             "[--peer CMD] [--peer-cheb CMD] [--cells EVEN]\n"
