@@ -5,40 +5,50 @@ SHELL := /bin/bash
 .SUFFIXES:
 
 # ---- dependencies: probe once per make run, install when missing ----------
+# One shell answers the probe and every pkg-config question (each $(shell) is
+# a process, and the tests start make ~40 times): "@ok" and one word a
+# question, its blanks as ^ (es_pkg NAME reads one back).
 DEPS_PROBE := pkg-config --exists gsl hdf5 cairo cmocka && command -v gnuplot >/dev/null \
               && command -v h5dump >/dev/null && command -v cc >/dev/null \
               && command -v jq >/dev/null && command -v help2man >/dev/null
-ifneq ($(shell $(DEPS_PROBE) && echo ok),ok)
+ES_PKG_ASK := echo @ok; for q in 'cflags gsl hdf5 cairo' 'libs gsl' 'libs hdf5' 'libs gsl cairo'; do \
+  a=$$(pkg-config --$$q) || exit 1; q=$${q// /_}; a="$$q $$a"; echo "$${a// /^}"; done
+ES_PKG := $(shell $(DEPS_PROBE) && { $(ES_PKG_ASK); })
+ifneq ($(firstword $(ES_PKG)),@ok)
   ifneq ($(shell src/deps.sh >&2 && echo ok),ok)
     $(error missing Debian packages (see the message above))
   endif
+  ES_PKG := $(shell $(ES_PKG_ASK))
 endif
+es_pkg = $(subst ^, ,$(patsubst $(subst $(es_blank),_,$(1))^%,%,$(filter $(subst $(es_blank),_,$(1))^%,$(ES_PKG))))
+es_empty :=
+es_blank := $(es_empty) $(es_empty)
 
 CC      := gcc
 OPT     ?= -O2
 CFLAGS  ?= $(OPT) -g
 # Determinism: no FMA contraction, no -march=native.
-CFLAGS  += -std=c11 -Wall -Wextra -ffp-contract=off -fopenmp -D_DEFAULT_SOURCE
+# (override: a CFLAGS given on the command line keeps them too)
+override CFLAGS += -std=c11 -Wall -Wextra -ffp-contract=off -fopenmp -D_DEFAULT_SOURCE
 # The layers (the include scan tests/check_layers.sh keeps them apart):
 #   src/core    the physics: includes only core headers, GSL, OpenMP and libc
 #   src/io      parameters and CLI, HDF5 readers/writers, atomic files
 #   src/report  claims ledger, plots, trade-off study, Zenodo import
 #   src/bin     thin stage mains
 LAYERS   := core io report
-CPPFLAGS := $(addprefix -Isrc/,$(LAYERS)) -Ibuild $(shell pkg-config --cflags gsl hdf5 cairo)
+CPPFLAGS := $(addprefix -Isrc/,$(LAYERS)) -Ibuild $(call es_pkg,cflags gsl hdf5 cairo)
 # --as-needed: a program records only the shared libraries it calls (the
 # stages that draw nothing do not load cairo).
-LIBS_CORE := $(shell pkg-config --libs gsl) -lm
 # HDF5 from its static archive where Debian ships one (libhdf5-dev does):
 # the shared libhdf5 loads libcurl, GnuTLS, Kerberos and LDAP for its S3
 # driver, 30 libraries that cost ~25 ms at every start of every stage (the
 # tests start the stages ~1000 times). Same library code, same files.
-ES_HDF5_LIBS := $(shell pkg-config --libs hdf5)
+ES_HDF5_LIBS := $(call es_pkg,libs hdf5)
 ES_HDF5_A := $(firstword $(wildcard $(addsuffix /libhdf5.a,$(patsubst -L%,%,$(filter -L%,$(ES_HDF5_LIBS))))))
 ifneq ($(ES_HDF5_A),)
   ES_HDF5_LIBS := $(ES_HDF5_A) -lsz -lz -ldl
 endif
-LDLIBS  := -Wl,--as-needed $(shell pkg-config --libs gsl cairo) $(ES_HDF5_LIBS) -lm
+LDLIBS  := -Wl,--as-needed $(call es_pkg,libs gsl cairo) $(ES_HDF5_LIBS) -lm
 LDFLAGS += -fopenmp
 BUILD   ?= build
 # Where the programs go (the -O0 and sanitizer builds put theirs elsewhere).
@@ -59,11 +69,14 @@ BINS     := $(patsubst src/bin/%.c,$(BINDIR)/%,$(BIN_SRC))
 TEST_SRC := $(wildcard tests/test_*.c)
 TESTS    := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 
-GIT_REV := $(shell git describe --always --dirty 2>/dev/null || echo unknown)
-# (a temporary name of its own: tests run makes in this tree side by side)
-$(shell mkdir -p $(BUILD) && echo '#define ES_GIT_REVISION "$(GIT_REV)"' > $(BUILD)/revision.h.new.$$$$ && \
-  (cmp -s $(BUILD)/revision.h.new.$$$$ $(BUILD)/revision.h || mv $(BUILD)/revision.h.new.$$$$ $(BUILD)/revision.h); \
-  rm -f $(BUILD)/revision.h.new.$$$$)
+# The revision, and build/revision.h rewritten (through a temporary name of
+# its own: tests run makes in this tree side by side) only when it changes;
+# one shell, bash builtins but git.
+GIT_REV := $(shell r=$$(git describe --always --dirty 2>/dev/null) || r=unknown; \
+  h="#define ES_GIT_REVISION \"$$r\""; f=$(BUILD)/revision.h; \
+  { [ -d $(BUILD) ] || mkdir -p $(BUILD); } && \
+  { [ -f $$f ] && [ "$$(< $$f)" = "$$h" ] || { echo "$$h" > $$f.new.$$$$ && mv $$f.new.$$$$ $$f; }; }; \
+  echo "$$r")
 
 .PHONY: all programs check clean distclean bench
 .DEFAULT_GOAL := all

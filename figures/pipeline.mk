@@ -23,20 +23,40 @@ ES_BIN := $(or $(BINDIR),bin)
 # grid of fig3.conf, dt/tmax of fig2, decades) are read here, with
 # $(call es_conf,FILE,KEY), which refuses a key given twice.
 es_hash := \#
-# A key is matched with '-' and '_' alike, as the stages do.
-es_conf_key = $(subst -,[-_],$(2))
-# One sed per (file, key) and make run: each occurrence of the key comes out
-# as "@@value", so that make can count them; the result is kept in
-# es_memo_<file>__<key> (a recipe asks for the same key many times).
-es_conf_scan = $(shell sed -n -e 's/[[:space:]]*$(es_hash).*//' \
-  -e 's/^[[:space:]]*$(es_conf_key)[[:space:]]*=[[:space:]]*/@@/p' $(PARAMS)/$(1).conf 2>/dev/null)
-es_conf_load = $(eval es_conf_found := $(call es_conf_scan,$(1),$(2)))$(if \
+# Read by make itself ($(file <), no process: a make run reads a dozen keys,
+# and the tests start make ~40 times). The file's lines become words (their
+# blanks turned into ^), a comment is cut at $(es_hash), and a line counts
+# when the part before its first '=' is the key, '-' and '_' alike, as the
+# stages match keys. A missing file reads as empty.
+es_empty :=
+es_sp := $(es_empty) $(es_empty)
+es_tab := $(es_empty)	$(es_empty)
+define es_nl
+
+
+endef
+es_conf_lines = $(subst $(es_nl), ,$(subst $(es_sp),^,$(subst $(es_tab),^,$(file <$(PARAMS)/$(1).conf))))
+# es_conf_kv LINE: the line without its comment, as "KEY VALUE-WORDS"
+es_conf_kv = $(subst =, ,$(patsubst @%,%,$(firstword $(subst $(es_hash), ,@$(1)))))
+es_conf_keyof = $(subst _,-,$(subst ^,,$(firstword $(1))))
+# each occurrence of the key comes out as "@@value" (value blanks as ^), so
+# that make can count them; the result is kept in es_memo_<file>__<key> (a
+# recipe asks for the same key many times)
+es_conf_scan = $(foreach l,$(call es_conf_lines,$(1)),$(if $(filter $(subst _,-,$(2)),$(call \
+  es_conf_keyof,$(call es_conf_kv,$(l)))),@@$(subst $(es_sp),=,$(wordlist 2,999,$(call es_conf_kv,$(l))))))
+es_conf_load = $(eval es_conf_found := $$(call es_conf_scan,$(1),$(2)))$(if \
   $(filter-out 0 1,$(words $(filter @@%,$(es_conf_found)))),$(error \
   $(PARAMS)/$(1).conf: key '$(2)' given more than once))$(eval \
-  es_memo_$(1)__$(2) := $$(strip $$(patsubst @@%,%,$$(es_conf_found))))
+  es_memo_$(1)__$(2) := $$(strip $$(subst ^, ,$$(patsubst @@%,%,$$(es_conf_found)))))
 es_conf = $(if $(filter undefined,$(origin es_memo_$(1)__$(2))),$(call \
   es_conf_load,$(1),$(2)))$(or $(es_memo_$(1)__$(2)),$(error \
   $(PARAMS)/$(1).conf: no value for '$(2)'))
+# 1 2 ... N without a process (N up to 69: more runs of one scene than any
+# figure draws is refused)
+es_count := $(foreach a,0 1 2 3 4 5 6,$(foreach b,0 1 2 3 4 5 6 7 8 9,$(a)$(b)))
+es_count := $(patsubst 0%,%,$(filter-out 00,$(es_count)))
+es_seq = $(if $(word $(1),$(es_count)),$(wordlist 1,$(1),$(es_count)),$(error \
+  more than $(words $(es_count)) entries in a list of runs))
 PAPER := --params $(PARAMS)/paper.conf
 # The stages that read data/prc.h5 get cycle.conf too: they check the
 # input's mu, n and rtol against it and refuse a file made otherwise.
@@ -50,7 +70,7 @@ SCENES := A B C
 # Runs of Fig. 2 (known when the makefile is read): $(DATA)/dns_<scene>_<k>.h5,
 # k = 1.. over the dphi0 list of $(PARAMS)/fig2-<scene>.conf.
 es_dphi0 = $(call es_conf,fig2-$(1),dphi0)
-es_runs = $(shell seq $(words $(call es_dphi0,$(1))))
+es_runs = $(call es_seq,$(words $(call es_dphi0,$(1))))
 DNS_IDS := $(foreach s,$(SCENES),$(foreach k,$(call es_runs,$(s)),$(s)_$(k)))
 # Panels of Fig. 3: one state map per d/l of $(PARAMS)/fig3.conf.
 MAP_DS := $(call es_conf,fig3,d-over-l)

@@ -14,7 +14,9 @@ mandir     ?= $(PREFIX)/share/man
 pkgconfigdir ?= $(libdir)/pkgconfig
 
 # The version the programs print (one definition, in es_params.c).
-ES_VERSION := $(shell sed -n 's/^\#define ES_VERSION "\(.*\)"$$/\1/p' src/io/es_params.c)
+# (read by make itself: the word after "ES_VERSION", quoted)
+ES_VERSION := $(patsubst ES_VERSION="%",%,$(filter ES_VERSION="%",$(subst \
+  ES_VERSION$(es_blank)",ES_VERSION=",$(file <src/io/es_params.c))))
 # help2man dates the pages; a fixed date keeps them reproducible (the paper's).
 ES_MAN_EPOCH ?= 1767225600
 ES_CORE_H := $(wildcard src/core/*.h)
