@@ -30,7 +30,11 @@ done
 md5() { md5sum < "$1" | cut -d' ' -f1; }
 
 # ---- zenodo/fetch against a local server -----------------------------------------
-if ! command -v python3 > /dev/null || ! command -v curl > /dev/null; then
+# Debian's python3 (src/deps.sh installs it); a python3 earlier on PATH may
+# be a version manager's shim, which costs 0.2 s a start.
+PY=/usr/bin/python3
+[ -x "$PY" ] || PY=$(command -v python3 || echo python3)
+if ! command -v "$PY" > /dev/null || ! command -v curl > /dev/null; then
   echo "ok - skipped: fetch tests need python3 and curl # SKIP"
 else
   srv=$tmp/srv
@@ -38,7 +42,7 @@ else
   printf 'x,y\n1,2\n3,4\n' > "$srv/files/a.csv"
   head -c 3000 /dev/urandom > "$srv/files/b.bin"
   # port 0: the OS picks a free port, the server prints it
-  timeout 60 python3 -u -m http.server 0 --bind 127.0.0.1 --directory "$srv" > "$tmp/http.log" 2>&1 &
+  timeout 60 "$PY" -u -m http.server 0 --bind 127.0.0.1 --directory "$srv" > "$tmp/http.log" 2>&1 &
   srv_pid=$!
   port=
   for _ in $(seq 50); do
@@ -113,7 +117,7 @@ bin/h5cols "$d/gamma_B.h5" /dphi /Gamma | awk 'NR > 1 {printf "%s %.17g\n", $1, 
 cp "$d/gamma_B.h5" "$rec/copy.h5"
 bin/h5cols "$d/gamma_B.h5" /Gamma | awk 'NR > 1' > "$tmp/g.txt"
 bin/h5cols --grid "$d/sm.h5" /theta1 /theta2 /state | awk '!/^#/ && NF == 3 {print $3}' > "$tmp/s.txt"
-python3 - "$tmp/g.txt" "$tmp/s.txt" "$rec" <<'EOF'
+"$PY" - "$tmp/g.txt" "$tmp/s.txt" "$rec" <<'EOF'
 import struct, sys
 def npy(path, vals, shape, fmt="<f8"):
     sh = ", ".join(map(str, shape)) + ("," if len(shape) == 1 else "")
@@ -201,7 +205,7 @@ check '(cd "$tmp/out1" && md5sum -c --quiet MD5SUMS && sha256sum -c --quiet SHA2
 mkdir -p "$tmp/x" && tar -xzf "$tmp/out1/elastosync-reproduction.tar.gz" -C "$tmp/x"
 check 'awk -F"\t" -v d="$tmp/x" "NR > 1 {c = \"sha256sum < \" d \"/\" \$1; c | getline s; close(c); split(s, a, \" \"); if (a[1] != \$4) bad = 1; n++} END {exit bad || n != 3}" "$tmp/out1/MANIFEST.tsv"' \
   "deposit: MANIFEST.tsv has the SHA-256 of every extracted file"
-check 'python3 -c "import json,sys; m = json.load(open(sys.argv[1])); assert m[\"upload_type\"] == \"dataset\" and m[\"version\"] == \"v-test\" and m[\"creators\"]" "$tmp/out1/.zenodo.json"' \
+check '"$PY" -c "import json,sys; m = json.load(open(sys.argv[1])); assert m[\"upload_type\"] == \"dataset\" and m[\"version\"] == \"v-test\" and m[\"creators\"]" "$tmp/out1/.zenodo.json"' \
   "deposit: .zenodo.json is valid JSON with the Zenodo fields"
 dep out2
 check 'cmp -s "$tmp/out1/elastosync-reproduction.tar.gz" "$tmp/out2/elastosync-reproduction.tar.gz" && cmp -s "$tmp/out1/MD5SUMS" "$tmp/out2/MD5SUMS"' \
