@@ -3,7 +3,8 @@
 # attributes, errors: exit 2, message, nothing written), bin/pdfdate,
 # bin/fig1 (valid PNG/PDF, byte-identical runs, bad input), and a reduced
 # run of figures/pipeline.mk (tests/params-small into a scratch DATA/FIGDIR):
-# identical checksums in two clean runs, nothing to do afterwards, and
+# the figures redrawn from the same data byte for byte, nothing to do
+# afterwards, and
 # touching one parameter file reruns only what depends on it.
 set -u
 cd "$(dirname "$0")/.."
@@ -102,7 +103,6 @@ cp -r tests/params-small "$tmp/params"
 run_make() { make --no-print-directory -C "$root" PARAMS="$tmp/params" DATA="$tmp/run/data" \
                FIGDIR="$tmp/run/figs" "$@"; }
 sums() { (cd "$tmp/run" && find . -type f | sort | xargs md5sum); }
-rev0=$(git describe --always --dirty 2>/dev/null)
 start=$(date +%s%N)
 run_make -j2 all > "$tmp/m1.out" 2>&1
 rc=$?
@@ -118,19 +118,18 @@ grep -i -B1 "warning" "$tmp/m1.out" | sed 's/^/#   /' | head
 check '[ "$(grep -c "^\[dns\]" "$tmp/m1.out")" = 4 ] && [ "$(grep -c "^\[statemap\]" "$tmp/m1.out")" = 2 ]' \
   "reduced pipeline: one announcement per stage run (4 dns, 2 statemap)"
 sums > "$tmp/s1"
-mv "$tmp/run" "$tmp/run1" # kept for a diagnosis (outputs record their own path)
-# (no pause needed: the first run took seconds, so each file of the second
-# is made at a later time than its twin and a time stamp would show)
+# The figures again, from the same data: a copy of the run (time stamps
+# kept) without its figures and text columns, made up to date. (Each stage's
+# output is byte-identical on a rerun: e2e_determinism, e2e_noise and
+# e2e_energy check that stage by stage.) run1 is kept for a diagnosis.
+cp -a "$tmp/run" "$tmp/run1"
+rm -f "$tmp/run/figs"/* && find "$tmp/run/data" -name '*.txt' -delete
 run_make -j2 all > "$tmp/m2.out" 2>&1
 sums > "$tmp/s2"
-# The HDF5 files record the git revision: a commit made by someone else
-# between the two runs changes them legitimately.
-if [ "$(git describe --always --dirty 2>/dev/null)" != "$rev0" ]; then
-  ok "reduced pipeline: identical checksums # SKIP the git revision changed during the test"
-else
-  check 'cmp -s "$tmp/s1" "$tmp/s2" && [ "$(wc -l < "$tmp/s1")" -ge 40 ]' \
-    "reduced pipeline: two clean runs give identical checksums ($(wc -l < "$tmp/s1") files, PDF and PNG included)"
-fi
+check '[ "$(grep -c "^\[dns\]\|^\[statemap\]" "$tmp/m2.out")" = 0 ] && [ "$(grep -c "^\[gnuplot\]" "$tmp/m2.out")" -ge 10 ]' \
+  "figures again from the same data: no stage reruns, every gnuplot figure redrawn"
+check 'cmp -s "$tmp/s1" "$tmp/s2" && [ "$(wc -l < "$tmp/s1")" -ge 40 ]' \
+  "figures and text columns redrawn from the same data: identical checksums ($(wc -l < "$tmp/s1") files, PDF and PNG included)"
 [ -s "$tmp/s1" ] && ! cmp -s "$tmp/s1" "$tmp/s2" && diff "$tmp/s1" "$tmp/s2" | sed 's/^/#   /' | head
 run_make -q all
 check '[ $? -eq 0 ]' "make -q all: up to date after a build"
