@@ -32,7 +32,7 @@ BENCH_BIN := $(BUILD)/bench/bench
 $(BUILD)/bench:
 	mkdir -p $@
 $(BENCH_BIN): tests/bench/bench.c $(LIB) | $(BUILD)/bench
-	$(CC) $(CPPFLAGS) $(CFLAGS) -MMD -MP $< $(LIB) $(LDLIBS) -o $@
+	$(CC) $(CPPFLAGS) $(CFLAGS) $(LDFLAGS) -MMD -MP $< $(LIB) $(LDLIBS) -o $@
 -include $(BUILD)/bench/bench.d
 
 # Always re-measured (a benchmark, not a build product).
