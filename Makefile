@@ -116,6 +116,10 @@ $(BINDIR)/%: $(BUILD)/bin/%.o $$(call es_prog_libs,$$*) | $(BINDIR)
 
 # (the dependency file through a temporary name: the makes that tests run in
 # this tree read it while another make may be compiling a test)
+# The tests' own code at -O1 (they test the library, which keeps its -O2;
+# 24 programs compile in 6.7 s instead of 8.0). private: the libraries they
+# depend on are not built with it.
+$(BUILD)/tests/%: private OPT := -O1
 $(BUILD)/tests/%: tests/%.c $(LIB) tests/es_test.h | $(BUILD)/tests
 	$(CC) $(CPPFLAGS) $(CFLAGS) $(LDFLAGS) -Itests -MMD -MP -MF $@.d.tmp $< $(LIB) $(LDLIBS) -lcmocka -o $@ && \
 	  mv $@.d.tmp $@.d
