@@ -51,27 +51,46 @@ for n in "${names[@]}"; do [[ $slow == *" $n "* ]] || order+=("$n"); done
 # program keeps an ignored signal ignored: the tests get them back at their
 # default (e2e_files and e2e_interrupt send them; Ctrl-C must stop a test).
 dflt=(env --default-signal=INT,QUIT)
+# (the runner's own bookkeeping in bash builtins: no process a test for
+# the clock or for counting)
+now_us() { local t=${EPOCHREALTIME/./}; echo "${t#0}"; }
+since() { # START_US: seconds since, one decimal
+  local d=$(( $(now_us) - $1 ))
+  printf '%d.%d' $((d / 1000000)) $((d % 1000000 / 100000))
+}
+# count_log LOG sh|cmocka: "passed failed" of an "ok"/"not ok" log or of
+# cmocka's [  PASSED  ] N / [  FAILED  ] N lines
+count_log() {
+  local p=0 f=0 line
+  while IFS= read -r line || [ -n "$line" ]; do
+    if [ "$2" = sh ]; then
+      case $line in "ok "*) p=$((p + 1)) ;; "not ok "*) f=$((f + 1)) ;; esac
+    else
+      case $line in
+        "[  PASSED  ] "[0-9]*) line=${line#"[  PASSED  ] "}; p=$((p + ${line%%[!0-9]*})) ;;
+        "[  FAILED  ] "[0-9]*) line=${line#"[  FAILED  ] "}; f=$((f + ${line%%[!0-9]*})) ;;
+      esac
+    fi
+  done < "$1"
+  echo "$p $f"
+}
 run_one() {
   local name=$1 t=${path[$1]} log=$logs/$1.log start rc p f
-  start=$(date +%s%N)
+  start=$(now_us)
   if [[ $t == *.sh ]]; then
     BUILD=$BUILD "${dflt[@]}" bash "$t" > "$log" 2>&1 < /dev/null
     rc=$?
-    p=$(grep -c '^ok ' "$log")
-    f=$(grep -c '^not ok ' "$log")
+    read -r p f < <(count_log "$log" sh)
   elif [ ! -x "$t" ]; then
     echo "$t is not built" > "$log"
     rc=1 p=0 f=1
   else
     "${dflt[@]}" "$t" > "$log" 2>&1 < /dev/null
     rc=$?
-    p=$(grep -Eo '^\[  PASSED  \] [0-9]+' "$log" | awk '{s+=$4} END {print s+0}')
-    f=$(grep -Eo '^\[  FAILED  \] [0-9]+' "$log" | awk '{s+=$4} END {print s+0}')
+    read -r p f < <(count_log "$log" cmocka)
   fi
   if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then f=1; fi
-  local secs
-  secs=$(awk -v a="$start" -v b="$(date +%s%N)" 'BEGIN {printf "%.1f", (b - a) / 1e9}')
-  echo "$p $f $secs" > "$res/$name.tmp" && mv "$res/$name.tmp" "$res/$name"
+  echo "$p $f $(since "$start")" > "$res/$name.tmp" && mv "$res/$name.tmp" "$res/$name"
 }
 
 pass=0 fail=0 failed_names=() next=0
@@ -129,7 +148,7 @@ for n in "${order[@]}"; do
 done
 # an interrupted run stops its tests too
 trap 'kill $(jobs -p) 2>/dev/null; exit 130' INT TERM
-start=$(date +%s%N)
+start=$(now_us)
 running=0
 if [ -n "$build" ]; then # one of the jobs: the unit test programs
   ( bash -c "$build" > "$logs/test-programs.log" 2>&1 < /dev/null ||
@@ -155,7 +174,7 @@ for u in "${units[@]}"; do
 done
 wait
 print_ready all
-secs=$(awk -v a="$start" -v b="$(date +%s%N)" 'BEGIN {printf "%.1f", (b - a) / 1e9}')
+secs=$(since "$start")
 echo "# $count tests, $jobs at a time, ${secs} s"
 [ ${#failed_names[@]} -gt 0 ] && echo "failing: ${failed_names[*]}"
 echo "$pass passed, $fail failed"
