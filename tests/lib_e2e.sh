@@ -27,21 +27,24 @@ le() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a != "" && b != "" && a + 0 <= b 
 # file and no temporary file, and leave an existing output (a copy of
 # REFERENCE) byte-identical.
 bad_input() {
-  local name=$1 word=$2 ref=$3 prog=$4
+  local name=$1 word=$2 ref=$3 prog=$4 err left
   shift 4
-  rm -f "$tmp/new.h5"
+  # (bash builtins where they serve: the stage tests run this ~80 times)
+  [ ! -e "$tmp/new.h5" ] || rm -f "$tmp/new.h5"
   "$prog" "$@" -o "$tmp/new.h5" > "$tmp/bout" 2> "$tmp/berr"
   local rc=$?
   if [ "$rc" -eq 2 ]; then ok "$name: exit status 2"; else nok "$name: exit status 2 (got $rc)"; fi
-  if grep -q -- "$word" "$tmp/berr"; then ok "$name: message names $word"
-  else nok "$name: message names $word (got: $(head -c 300 "$tmp/berr"))"; fi
+  IFS= read -r -d '' err < "$tmp/berr"
+  if [[ $err == *"$word"* ]]; then ok "$name: message names $word"
+  else nok "$name: message names $word (got: ${err:0:300})"; fi
   if [ ! -e "$tmp/new.h5" ]; then ok "$name: no output file"; else nok "$name: no output file"; fi
   if [ ! -s "$tmp/bout" ]; then ok "$name: nothing on stdout"; else nok "$name: nothing on stdout"; fi
   cp "$ref" "$tmp/keep.h5"
   "$prog" "$@" -o "$tmp/keep.h5" > /dev/null 2>&1
   if cmp -s "$ref" "$tmp/keep.h5"; then ok "$name: existing output left byte-identical"
   else nok "$name: existing output left byte-identical"; fi
-  if ! ls "$tmp"/.new.h5.tmp.* "$tmp"/.keep.h5.tmp.* > /dev/null 2>&1; then ok "$name: no temporary file left"
+  left=$(shopt -s nullglob; echo "$tmp"/.new.h5.tmp.* "$tmp"/.keep.h5.tmp.*)
+  if [ -z "$left" ]; then ok "$name: no temporary file left"
   else nok "$name: no temporary file left"; fi
 }
 
