@@ -37,3 +37,11 @@ if grep -n 'es_params\b' src/core/*.[ch] > /dev/null; then
 else
   echo "ok - src/core does not know the command-line parameter struct"
 fi
+# The core names quantities ("tmax: ..."), not options: no option spelling
+# in its strings (es_cli_fail turns a leading key into the option).
+opt=$(grep -n '"[^"]*\(^\|[ (]\)-\(-[a-z]\|[a-z]/--\)' src/core/*.c | grep -v '^[^:]*:[0-9]*:[[:space:]]*/\?\*' | head -5)
+if [ -n "$opt" ]; then
+  echo "not ok - src/core names command-line options in its messages: $opt"
+else
+  echo "ok - src/core's messages name quantities, not command-line options"
+fi

@@ -313,7 +313,7 @@ static void test_bad_input(void **state) {
   es_err err;
   es_err_clear(&err);
   assert_int_equal(es_energy_workspace_alloc(&ws, &LC, 0, &err), ES_EINVAL);
-  assert_non_null(strstr(err.msg, "--cheb"));
+  assert_int_equal(strncmp(err.msg, "cheb: ", 6), 0); /* the quantity; the CLI shows --cheb */
   assert_null(ws);
   ES_ASSERT_OK(es_energy_workspace_alloc(&ws, &LC, 8, &err));
   es_pair g = pair_at(0, 0, 50);

@@ -178,7 +178,7 @@ static void test_mu_range(void **state) {
   assert_int_equal(es_limitcycle_compute(&lc, 0.0, 128, 1e-12, NULL, NULL, &err), ES_EINVAL);
   assert_int_equal(es_limitcycle_compute(&lc, -1.0, 128, 1e-12, NULL, NULL, &err), ES_EINVAL);
   assert_int_equal(es_limitcycle_compute(&lc, 1.0, 7, 1e-12, NULL, NULL, &err), ES_EINVAL);
-  assert_non_null(strstr(err.msg, "-n"));
+  assert_int_equal(strncmp(err.msg, "n: 7 ", 5), 0); /* the quantity; the CLI shows -n/--n */
 }
 
 static void test_timing(void **state) {

@@ -18,7 +18,7 @@ static void test_parse(void **state) {
   assert_int_equal(es_model_parse("far-field", &m, &err), ES_OK);
   assert_int_equal(m, ES_MODEL_FAR_FIELD);
   assert_int_equal(es_model_parse("exact", &m, &err), ES_EINVAL);
-  assert_non_null(strstr(err.msg, "--model"));
+  assert_int_equal(strncmp(err.msg, "model: ", 7), 0); /* the CLI shows --model */
 }
 
 static void test_auto_meets_declared_error(void **state) {

@@ -316,7 +316,33 @@ static void test_h5_roundtrip(void **state) {
   unlink(path);
 }
 
+/* The core names a quantity by its key; the command line shows the option.
+ * Only a leading "key:" of a known key is rewritten. */
+static void test_option_message(void **state) {
+  (void)state;
+  static const char *const cases[][2] = {
+      {"tmax: 0 must be positive", "--tmax: 0 must be positive"},
+      {"n: 4 phase points, need at least 8", "-n/--n: 4 phase points, need at least 8"},
+      {"d_over_l: 0.5 too small", "--d-over-l: 0.5 too small"},
+      {"cheb: Chebyshev degree 0 must lie in [1, 64]", "--cheb: Chebyshev degree 0 must lie in [1, 64]"},
+      {"--tmax: already an option", "--tmax: already an option"},
+      {"prc.h5: cannot read", "prc.h5: cannot read"},
+      {"frobnicate: not a key", "frobnicate: not a key"},
+      {"tmax = 3 of the input", "tmax = 3 of the input"},
+      {"mu", "mu"},
+      {"", ""},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    char out[128];
+    es_params_option_message(cases[i][0], out, sizeof out);
+    assert_string_equal(out, cases[i][1]);
+  }
+  char small[8]; /* truncated, still terminated */
+  es_params_option_message("tmax: 0 must be positive", small, sizeof small);
+  assert_string_equal(small, "--tmax:");
+}
+
 ES_TEST_MAIN(NULL, NULL, test_defaults_are_the_papers, test_options_and_units,
              test_scene_and_precedence, test_bad_options, test_bad_files, test_separation,
              test_h5_roundtrip, test_repeated_and_abbreviated, test_number_spellings,
-             test_file_messages)
+             test_file_messages, test_option_message)

@@ -179,7 +179,7 @@ static void test_stretch(void **state) {
     assert_int_equal(w.verdict, ES_WEAK_FAIL);
     assert_true(w.stretch == xs[i] / P.l && w.excess == w.stretch);
     assert_non_null(strstr(err.msg, "reaches the cell length"));
-    assert_non_null(strstr(err.msg, "--geometry frozen"));
+    assert_non_null(strstr(err.msg, "the frozen geometry or a smaller mu"));
     assert_int_equal(es_weak_check(&G, K, xs[i], LC.floquet, ES_GEOMETRY_FROZEN, 1.0, &w, &err), ES_OK);
     assert_int_equal(w.verdict, ES_WEAK_OK);
     assert_true(w.stretch == xs[i] / P.l);

@@ -254,7 +254,7 @@ static es_status integrate(const es_dns_config *c, const es_limitcycle *lc, rhs_
   if (r->nbeats < 4) {
     es_dns_result_free(r);
     return es_err_set(err, ES_EINVAL, fn,
-                      "--tmax: %g gives fewer than 4 beats; run longer (T0 = %g)", c->tmax,
+                      "tmax: %g gives fewer than 4 beats; run longer (T0 = %g)", c->tmax,
                       lc->T0);
   }
   size_t half = r->nbeats / 2;
@@ -268,9 +268,9 @@ es_status es_dns_run(const es_dns_config *c, const es_limitcycle *lc, es_dns_res
                      es_err *err) {
   const char *fn = "es_dns_run";
   memset(r, 0, sizeof *r);
-  if (!(c->tmax > 0)) return es_err_set(err, ES_EINVAL, fn, "--tmax: %g must be positive", c->tmax);
+  if (!(c->tmax > 0)) return es_err_set(err, ES_EINVAL, fn, "tmax: %g must be positive", c->tmax);
   if (c->method == ES_DNS_RK4 && !(c->dt > 0 && c->dt <= lc->T0 / 4))
-    return es_err_set(err, ES_EINVAL, fn, "--dt: %g must lie in (0, T0/4 = %g]", c->dt,
+    return es_err_set(err, ES_EINVAL, fn, "dt: %g must lie in (0, T0/4 = %g]", c->dt,
                       lc->T0 / 4);
   rhs_ctx x = {.c = c, .status = ES_OK, .err = err};
   if (c->sys.geometry == ES_GEOMETRY_FROZEN) {

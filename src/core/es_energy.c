@@ -64,7 +64,7 @@ es_status es_energy_workspace_alloc(es_energy_workspace **out, const es_limitcyc
   if (!lc || lc->n < 8 || !lc->x)
     return es_err_set(err, ES_EINVAL, fn, "the cycle needs a grid of >= 8 points");
   if (cheb < 1 || cheb > 64)
-    return es_err_set(err, ES_EINVAL, fn, "--cheb: degree %d must lie in [1, 64]", cheb);
+    return es_err_set(err, ES_EINVAL, fn, "cheb: Chebyshev degree %d must lie in [1, 64]", cheb);
   es_energy_workspace *ws = calloc(1, sizeof *ws);
   if (!ws) return es_err_set(err, ES_ENOMEM, fn, "out of memory");
   int n = lc->n, p = cheb, q = p + 1, nm = n / 2 + 1;

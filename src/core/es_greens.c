@@ -571,7 +571,7 @@ es_status es_greens_quadrature(const es_elastic *m, double x, double y, double r
       !isfinite(y))
     return es_err_set(err, ES_EINVAL, fn, "bad medium or point");
   if (!(rtol >= 1e-14 && rtol <= 1e-2))
-    return es_err_set(err, ES_EINVAL, fn, "--rtol: %g must lie in [1e-14, 1e-2]", rtol);
+    return es_err_set(err, ES_EINVAL, fn, "rtol: %g must lie in [1e-14, 1e-2]", rtol);
   quad_ctx c = {0};
   c.r = hypot(x, y);
   c.phir = atan2(y, x);

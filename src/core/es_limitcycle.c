@@ -316,10 +316,10 @@ void es_limitcycle_field(const es_limitcycle *lc, const double q[2], double F[2]
 es_status es_limitcycle_alloc(es_limitcycle *lc, double mu, int n, double rtol, es_err *err) {
   const char *fn = "es_limitcycle_alloc";
   memset(lc, 0, sizeof *lc);
-  if (!(mu > 0) || !isfinite(mu)) return es_err_set(err, ES_EINVAL, fn, "--mu: %g must be positive", mu);
-  if (n < 8) return es_err_set(err, ES_EINVAL, fn, "-n/--n: %d phase points, need at least 8", n);
+  if (!(mu > 0) || !isfinite(mu)) return es_err_set(err, ES_EINVAL, fn, "mu: %g must be positive", mu);
+  if (n < 8) return es_err_set(err, ES_EINVAL, fn, "n: %d phase points, need at least 8", n);
   if (!(rtol > 0) || !(rtol < 1))
-    return es_err_set(err, ES_EINVAL, fn, "--rtol: %g must lie in (0, 1)", rtol);
+    return es_err_set(err, ES_EINVAL, fn, "rtol: %g must lie in (0, 1)", rtol);
   lc->mu = mu;
   lc->n = n;
   lc->rtol = rtol;

@@ -18,7 +18,7 @@ es_status es_model_parse(const char *name, es_model *out, es_err *err) {
       return ES_OK;
     }
   return es_err_set(err, ES_EINVAL, "es_model_parse",
-                    "--model: '%s' is not one of auto, far-field, frozen, dynamic",
+                    "model: '%s' is not one of auto, far-field, frozen, dynamic",
                     name ? name : "");
 }
 

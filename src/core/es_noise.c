@@ -399,7 +399,7 @@ es_status es_noise_pair_field(const es_noise_langevin_config *c, const double q[
 es_status es_noise_pair_advance(const es_noise_langevin_config *c, double q[4], size_t nsteps,
                                 gsl_rng *r, es_err *err) {
   const char *fn = "es_noise_pair_advance";
-  if (!(c->D >= 0)) return es_err_set(err, ES_EINVAL, fn, "--D: %g must not be negative", c->D);
+  if (!(c->D >= 0)) return es_err_set(err, ES_EINVAL, fn, "D: %g must not be negative", c->D);
   if (c->D > 0 && !r) return es_err_set(err, ES_EINVAL, fn, "noise without a random stream");
   pair_ctx x;
   if (pair_ctx_init(&x, c, err) != ES_OK) return es_err_chain(err, fn);
@@ -485,14 +485,14 @@ es_status es_noise_langevin_run(const es_noise_langevin_config *c, const es_limi
                                 const es_prc *z, es_noise_langevin_result *res, es_err *err) {
   const char *fn = "es_noise_langevin_run";
   memset(res, 0, sizeof *res);
-  if (!(c->D >= 0)) return es_err_set(err, ES_EINVAL, fn, "--D: %g must not be negative", c->D);
+  if (!(c->D >= 0)) return es_err_set(err, ES_EINVAL, fn, "D: %g must not be negative", c->D);
   if (!(c->dt > 0 && c->dt <= lc->T0 / 4))
-    return es_err_set(err, ES_EINVAL, fn, "--dt: %g must lie in (0, T0/4 = %g]", c->dt, lc->T0 / 4);
+    return es_err_set(err, ES_EINVAL, fn, "dt: %g must lie in (0, T0/4 = %g]", c->dt, lc->T0 / 4);
   if (!(c->tmax >= 10 * lc->T0))
-    return es_err_set(err, ES_EINVAL, fn, "--tmax: %g must be at least 10 periods (%g)", c->tmax,
+    return es_err_set(err, ES_EINVAL, fn, "tmax: %g must be at least 10 periods (%g)", c->tmax,
                       10 * lc->T0);
   if (c->realisations < 2)
-    return es_err_set(err, ES_EINVAL, fn, "--realisations: %d must be at least 2 (for the errors)",
+    return es_err_set(err, ES_EINVAL, fn, "realisations: %d must be at least 2 (for the errors)",
                       c->realisations);
   if (c->nbins < 1) return es_err_set(err, ES_EINVAL, fn, "histogram bins %d < 1", c->nbins);
   es_noise_readout *ro = NULL;
@@ -610,13 +610,13 @@ es_status es_noise_free_run(const es_limitcycle *lc, const es_prc *z, double D, 
                             es_noise_free_result *res, es_err *err) {
   const char *fn = "es_noise_free_run";
   memset(res, 0, sizeof *res);
-  if (!(D > 0)) return es_err_set(err, ES_EINVAL, fn, "--D: %g must be positive", D);
+  if (!(D > 0)) return es_err_set(err, ES_EINVAL, fn, "D: %g must be positive", D);
   if (!(dt > 0 && dt <= lc->T0 / 4))
-    return es_err_set(err, ES_EINVAL, fn, "--dt: %g must lie in (0, T0/4 = %g]", dt, lc->T0 / 4);
+    return es_err_set(err, ES_EINVAL, fn, "dt: %g must lie in (0, T0/4 = %g]", dt, lc->T0 / 4);
   if (!(tmax >= 20 * lc->T0))
-    return es_err_set(err, ES_EINVAL, fn, "--tmax: %g must be at least 20 periods", tmax);
+    return es_err_set(err, ES_EINVAL, fn, "tmax: %g must be at least 20 periods", tmax);
   if (realisations < 2)
-    return es_err_set(err, ES_EINVAL, fn, "--realisations: %d must be at least 2", realisations);
+    return es_err_set(err, ES_EINVAL, fn, "realisations: %d must be at least 2", realisations);
   free_out *outs = calloc((size_t)realisations, sizeof *outs);
   if (!outs) return es_err_set(err, ES_ENOMEM, fn, "out of memory");
   double x_max = lc->x[0], zx0 = z->Zx[0], Om = TWO_PI / lc->T0;

@@ -56,7 +56,7 @@ es_status es_prc_adjoint(const es_limitcycle *lc, double rtol, es_prc *z, es_err
   memset(z, 0, sizeof *z);
   es_status s = check_cycle(lc, fn, err);
   if (s != ES_OK) return s;
-  if (!(rtol > 0 && rtol < 1)) return es_err_set(err, ES_EINVAL, fn, "--rtol: %g must lie in (0, 1)", rtol);
+  if (!(rtol > 0 && rtol < 1)) return es_err_set(err, ES_EINVAL, fn, "rtol: %g must lie in (0, 1)", rtol);
   int n = lc->n;
   es_limitcycle tmp = *lc;
   tmp.rtol = rtol;
@@ -145,7 +145,7 @@ es_status es_prc_direct(const es_limitcycle *lc, double eps, double rtol, es_prc
   if (s != ES_OK) return s;
   if (!(eps > 0 && eps < 0.1))
     return es_err_set(err, ES_EINVAL, fn, "kick size %g must lie in (0, 0.1)", eps);
-  if (!(rtol > 0 && rtol < 1)) return es_err_set(err, ES_EINVAL, fn, "--rtol: %g must lie in (0, 1)", rtol);
+  if (!(rtol > 0 && rtol < 1)) return es_err_set(err, ES_EINVAL, fn, "rtol: %g must lie in (0, 1)", rtol);
   es_limitcycle tmp = *lc;
   tmp.rtol = rtol;
   es_limitcycle_flow *w = NULL;

@@ -24,7 +24,7 @@ es_status es_weak_check(const es_pair *g, double k, double x_max, double floquet
     snprintf(rep->message, sizeof rep->message,
              "dynamic geometry: the cycle's extension x_max = %.3g um reaches the cell length "
              "l = %.3g um (%.3gx): the poles of a cell would cross (l + X <= 0); use "
-             "--geometry frozen or a smaller --mu",
+             "the frozen geometry or a smaller mu",
              x_max, g->l, rep->stretch);
     return es_err_set(err, ES_EINVAL, fn, "%s", rep->message);
   }

@@ -60,7 +60,9 @@ int es_cli_start(es_params *p, const es_stage *st, int argc, char **argv) {
 }
 
 int es_cli_fail(const char *prog, const es_err *err) {
-  fprintf(stderr, "%s: error: %s\n", prog, err->msg);
+  char msg[ES_ERR_LEN];
+  es_params_option_message(err->msg, msg, sizeof msg); /* the core names quantities */
+  fprintf(stderr, "%s: error: %s\n", prog, msg);
   /* the chain of functions, for bug reports (ES_DEBUG=1 in the environment) */
   const char *dbg = getenv("ES_DEBUG");
   if (dbg && *dbg && *dbg != '0' && err->trace[0])

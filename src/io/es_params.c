@@ -124,6 +124,24 @@ static int key_index(const char *name) {
   return -1;
 }
 
+void es_params_option_message(const char *msg, char *out, size_t len) {
+  if (!len) return;
+  size_t w = 0;
+  while (msg[w] && (msg[w] == '-' || msg[w] == '_' || (msg[w] >= 'a' && msg[w] <= 'z') ||
+                    (msg[w] >= 'A' && msg[w] <= 'Z') || (msg[w] >= '0' && msg[w] <= '9')))
+    w++;
+  char word[64];
+  int i = -1;
+  if (w > 0 && w < sizeof word && msg[w] == ':' && msg[0] != '-') {
+    memcpy(word, msg, w);
+    word[w] = 0;
+    i = key_index(word);
+  }
+  if (i < 0) snprintf(out, len, "%s", msg);
+  else if (keys[i].shortopt) snprintf(out, len, "-%c/--%s%s", keys[i].shortopt, keys[i].name, msg + w);
+  else snprintf(out, len, "--%s%s", keys[i].name, msg + w);
+}
+
 int es_params_given(const es_params *p, const char *key) {
   int i = key_index(key);
   return i < 0 ? -1 : p->level[i];

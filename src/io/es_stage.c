@@ -49,7 +49,7 @@ es_status es_stage_statemap_config(const es_params *p, es_statemap_config *c, es
   c->tolerance = p->tolerance;
   c->model = ES_MODEL_DYNAMIC;
   if (c->use_model && es_model_parse(p->model, &c->model, err) != ES_OK)
-    return es_err_context(err, "--model");
+    return es_err_chain(err, "es_stage_statemap_config"); /* "model: ...": the option when printed */
   return ES_OK;
 }
 
