@@ -6,7 +6,7 @@ SHELL := /bin/bash
 
 # ---- dependencies: probe once per make run, install when missing ----------
 # One shell answers the probe and every pkg-config question (each $(shell) is
-# a process, and the tests start make ~40 times): "@ok" and one word a
+# a process, and make check starts make 18 times): "@ok" and one word a
 # question, its blanks as ^ (es_pkg NAME reads one back); "@gold" where
 # binutils' gold linker is there.
 DEPS_PROBE := pkg-config --exists gsl hdf5 cairo cmocka && command -v gnuplot >/dev/null \

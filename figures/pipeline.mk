@@ -24,7 +24,7 @@ ES_BIN := $(or $(BINDIR),bin)
 # $(call es_conf,FILE,KEY), which refuses a key given twice.
 es_hash := \#
 # Read by make itself ($(file <), no process: a make run reads a dozen keys,
-# and the tests start make ~40 times). The file's lines become words (their
+# and make check starts make 18 times). The file's lines become words (their
 # blanks turned into ^), a comment is cut at $(es_hash), and a line counts
 # when the part before its first '=' is the key, '-' and '_' alike, as the
 # stages match keys. A missing file reads as empty.
