@@ -2,7 +2,8 @@
  * the far-field formula and its (l/d)² approach, the far path against an
  * independent quadruple-precision four-term sum (d/l from 5 to 1e7), the
  * continuity of the automatic switch, the inverse and the force split, the
- * paper's self-response coefficient, the pole-span factor, and timings. */
+ * paper's self-response coefficient and the pole-span factor. (Speed:
+ * make bench.) */
 #include <gsl/gsl_errno.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,12 +13,6 @@
 #include "es_compliance.h"
 #include "es_quad.h"
 #include "es_params.h"
-
-static double now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 /* fixed-seed LCG (Knuth's MMIX constants): reproducible geometries */
 static uint64_t lcg_state = 12345u;
@@ -378,31 +373,6 @@ static void test_force(void **state) {
   assert_int_equal(es_compliance_force(&g, 0.0, X1, X2, self, inter, &err), ES_EINVAL);
 }
 
-static void test_timing(void **state) {
-  (void)state;
-  es_pair g = paper_pair(0.3, 1.2, 2.5);
-  double s = 0, M[4];
-  int n = 500000;
-  double t0 = now();
-  for (int i = 0; i < n; i++) s += es_compliance_cross_direct(&g, 1e-6 * i, -1e-6 * i);
-  double t1 = now();
-  ES_LOG("es_compliance_cross_direct: %.0f ns per call", (t1 - t0) / n * 1e9);
-  t0 = now();
-  for (int i = 0; i < n; i++) {
-    es_compliance_matrix(&g, 1e-6 * i, -1e-6 * i, M);
-    s += M[0] + M[1];
-  }
-  t1 = now();
-  ES_LOG("es_compliance_matrix (d/l = 2.5, direct path): %.0f ns per call", (t1 - t0) / n * 1e9);
-  es_compliance_pair_set(&g, 0.3, 1.2, 10 * g.l);
-  n = 20000;
-  t0 = now();
-  for (int i = 0; i < n; i++) s += es_compliance_cross_far(&g, 1e-6 * i, -1e-6 * i);
-  t1 = now();
-  ES_LOG("es_compliance_cross_far (d/l = 10): %.0f ns per call", (t1 - t0) / n * 1e9);
-  assert_true(isfinite(s));
-}
-
 /* Pole span p = 2 (poles at ±(l+X)) is the pair of cell length 2l evaluated
  * at extension 2X: a_i = (0.5·2)(l + X) and 0.5(2l + 2X) are the same double
  * (scaling by 2 is exact), so M agrees bit for bit on every path (direct
@@ -438,4 +408,4 @@ static void test_pole_span(void **state) {
 ES_TEST_MAIN(es_test_setup_init, NULL, test_quad_reference_sane, test_reciprocity,
              test_self_isotropy, test_far_formula, test_far_large, test_crossover, test_overlap,
              test_far_accuracy, test_far_convergence, test_paper_self, test_self_dynamic,
-             test_inverse, test_matrix_batch_bitwise, test_force, test_timing, test_pole_span)
+             test_inverse, test_matrix_batch_bitwise, test_force, test_pole_span)

@@ -400,23 +400,30 @@ static void test_tabulate(void **state) {
                    ES_EINVAL);
 }
 
-static void test_timing(void **state) {
+/* 2·10⁶ points along a line (X = r²/4σ² from 5.7 to 17.7, the Taylor
+ * tables; test_speed_equiv covers the other branch): the scalar kernel and
+ * the batched one (es_greens_kernel_project_n, what the state maps use)
+ * give the same sum bit for bit. The time per scalar call is
+ * logged for the report (paper/lognumbers.sh); make bench measures speed. */
+static void test_kernel_line_batch(void **state) {
   (void)state;
   const es_elastic *m = &paper;
-  double a[2] = {1, 0}, b[2] = {0.6, 0.8}, s = 0;
-  int n = 2000000;
+  double a[2] = {1, 0}, b[2] = {0.6, 0.8}, s = 0, sb = 0;
+  enum { N = 2000000, CHUNK = 1000 };
   double t0 = now();
-  for (int i = 0; i < n; i++) s += es_greens_kernel_project(m, 20.0 + 1e-5 * i, 13.0, a, b);
+  for (int i = 0; i < N; i++) s += es_greens_kernel_project(m, 20.0 + 1e-5 * i, 13.0, a, b);
   double t1 = now();
-  ES_LOG("es_greens_kernel_project: %.1f ns per call (checksum %.6g)", (t1 - t0) / n * 1e9, s);
-  n = 200000;
-  t0 = now();
-  for (int i = 0; i < n; i++) s += es_greens_kernel_dd(m, 100.0 + 1e-4 * i, 13.0, a, b);
-  t1 = now();
-  ES_LOG("es_greens_kernel_dd (X ~ 100): %.1f ns per call (checksum %.6g)", (t1 - t0) / n * 1e9, s);
-  assert_true(isfinite(s));
+  ES_LOG("es_greens_kernel_project: %.1f ns per call (checksum %.17g)", (t1 - t0) / N * 1e9, s);
+  static double x[CHUNK], y[CHUNK], v[CHUNK];
+  for (int c = 0; c < N; c += CHUNK) {
+    for (int k = 0; k < CHUNK; k++) x[k] = 20.0 + 1e-5 * (c + k), y[k] = 13.0;
+    es_greens_kernel_project_n(m, CHUNK, x, y, a, b, v);
+    for (int k = 0; k < CHUNK; k++) sb += v[k];
+  }
+  assert_true(isfinite(s) && s != 0);
+  assert_true(sb == s);
 }
 
 ES_TEST_MAIN(es_test_setup_init, NULL, test_quadrature, test_origin, test_far_field, test_extreme,
              test_isotropy, test_bessel_derivs, test_kernel_dd, test_mixed_difference,
-             test_fast_bessel, test_bessel_batch_bitwise, test_timing, test_tabulate)
+             test_fast_bessel, test_bessel_batch_bitwise, test_kernel_line_batch, test_tabulate)

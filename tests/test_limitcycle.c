@@ -181,20 +181,29 @@ static void test_mu_range(void **state) {
   assert_int_equal(strncmp(err.msg, "n: 7 ", 5), 0); /* the quantity; the CLI shows -n/--n */
 }
 
-static void test_timing(void **state) {
+/* A cycle computed again is the same bits (no state is carried between
+ * calls: the stages and the maps rely on it); the time per cycle is logged
+ * for the report (paper/lognumbers.sh), make bench measures speed. */
+static void test_repeat_bitwise(void **state) {
   (void)state;
   int ns[2] = {128, 256};
   for (int i = 0; i < 2; i++) {
+    es_limitcycle first = es_test_cycle(1.0, ns[i], 1e-12);
     double t0 = es_test_now();
     for (int r = 0; r < 10; r++) {
       es_limitcycle lc = es_test_cycle(1.0, ns[i], 1e-12);
+      assert_true(lc.T0 == first.T0 && lc.floquet == first.floquet && lc.x_max == first.x_max);
+      assert_memory_equal(lc.x, first.x, sizeof(double) * (size_t)ns[i]);
+      assert_memory_equal(lc.y, first.y, sizeof(double) * (size_t)ns[i]);
       es_limitcycle_free(&lc);
     }
     ES_LOG("timing: mu = 1, n = %d: %.2f ms per cycle", ns[i], 1e2 * (es_test_now() - t0));
+    es_limitcycle_free(&first);
   }
   double t0 = es_test_now();
   es_limitcycle lc = es_test_cycle(100.0, 128, 1e-12);
   ES_LOG("timing: mu = 100, n = 128: %.2f ms", 1e3 * (es_test_now() - t0));
+  assert_true(isfinite(lc.T0) && lc.T0 > 0 && lc.floquet < 0);
   es_limitcycle_free(&lc);
 }
 
@@ -335,5 +344,5 @@ static void test_h5_round_trip(void **state) {
 }
 
 ES_TEST_MAIN(es_test_setup_init, NULL, test_mu1_oracles, test_small_mu_series, test_large_mu_asymptote,
-             test_mu_range, test_timing, test_state_between_nodes, test_spectrum_documents_n,
+             test_mu_range, test_repeat_bitwise, test_state_between_nodes, test_spectrum_documents_n,
              test_force_hook_scaling, test_h5_round_trip)
