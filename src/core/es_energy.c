@@ -12,6 +12,7 @@
 
 #include "es_phase.h"
 #include "es_series.h"
+#include "es_statemap.h"
 
 struct es_energy_workspace {
   int n, nm, p, ns;
@@ -536,21 +537,22 @@ es_status es_energy_map_compute(const es_energy_map_config *cfg, const es_limitc
                                 es_err *err) {
   const char *fn = "es_energy_map_compute";
   memset(m, 0, sizeof *m);
-  if (n1 < 2 || n2 < 2)
-    return es_err_set(err, ES_EINVAL, fn, "angle grid %d x %d: need at least 2 points each", n1, n2);
-  es_status s = es_compliance_check_separation(&cfg->pair, 0.0, 0.0, d, err);
-  if (s != ES_OK) return es_err_chain(err, fn);
+  /* the grid of es_statemap, so that cells correspond one to one */
+  es_status s = es_statemap_grid_alloc(n1, n2, &m->theta1, &m->theta2, err);
+  if (s == ES_OK) s = es_compliance_check_separation(&cfg->pair, 0.0, 0.0, d, err);
+  if (s != ES_OK) {
+    es_energy_map_free(m);
+    return es_err_chain(err, fn);
+  }
   size_t cells = (size_t)n1 * (size_t)n2;
   m->n1 = n1;
   m->n2 = n2;
   m->d = d;
-  m->theta1 = malloc(sizeof(double) * (size_t)n1);
-  m->theta2 = malloc(sizeof(double) * (size_t)n2);
   m->state_HX = malloc(cells);
   m->state_HF = malloc(cells);
   m->HX_in_minus_anti = malloc(sizeof(double) * cells);
   m->HF_in_minus_anti = malloc(sizeof(double) * cells);
-  int ok = m->theta1 && m->theta2 && m->state_HX && m->state_HF && m->HX_in_minus_anti &&
+  int ok = m->state_HX && m->state_HF && m->HX_in_minus_anti &&
            m->HF_in_minus_anti;
   if (z) {
     m->state = malloc(cells);
@@ -562,9 +564,6 @@ es_status es_energy_map_compute(const es_energy_map_config *cfg, const es_limitc
     es_energy_map_free(m);
     return es_err_set(err, ES_ENOMEM, fn, "out of memory for %zu cells", cells);
   }
-  /* the grid of es_statemap, so that cells correspond one to one */
-  for (int i = 0; i < n1; i++) m->theta1[i] = 0.5 * M_PI * i / (n1 - 1);
-  for (int j = 0; j < n2; j++) m->theta2[j] = M_PI * j / (n2 - 1);
   es_status shared = ES_OK;
   es_err first;
   es_err_clear(&first);

@@ -68,20 +68,35 @@ static void mirror_orbits(int n1, int n2, long *rep, signed char *flip) {
   }
 }
 
+es_status es_statemap_grid_alloc(int n1, int n2, double **theta1, double **theta2, es_err *err) {
+  *theta1 = *theta2 = NULL;
+  if (n1 < 2 || n2 < 2)
+    return es_err_set(err, ES_EINVAL, "es_statemap_grid_alloc",
+                      "angle grid %d x %d: need at least 2 points each", n1, n2);
+  *theta1 = malloc(sizeof(double) * (size_t)n1);
+  *theta2 = malloc(sizeof(double) * (size_t)n2);
+  if (!*theta1 || !*theta2) {
+    free(*theta1), free(*theta2);
+    *theta1 = *theta2 = NULL;
+    return es_err_set(err, ES_ENOMEM, "es_statemap_grid_alloc", "out of memory for the angle grid");
+  }
+  for (int i = 0; i < n1; i++) (*theta1)[i] = 0.5 * M_PI * i / (n1 - 1);
+  for (int j = 0; j < n2; j++) (*theta2)[j] = M_PI * j / (n2 - 1);
+  return ES_OK;
+}
+
 es_status es_statemap_compute(const es_statemap_config *cfg, const es_limitcycle *lc,
                               const es_prc *z, double d, int n1, int n2,
                               es_progress_fn progress, void *ctx, es_statemap *m,
                               es_err *err) {
   const char *fn = "es_statemap_compute";
   memset(m, 0, sizeof *m);
-  if (n1 < 2 || n2 < 2)
-    return es_err_set(err, ES_EINVAL, fn, "angle grid %d x %d: need at least 2 points each", n1, n2);
+  if (es_statemap_grid_alloc(n1, n2, &m->theta1, &m->theta2, err) != ES_OK)
+    return es_err_chain(err, fn);
   size_t cells = (size_t)n1 * (size_t)n2;
   m->n1 = n1;
   m->n2 = n2;
   m->d = d;
-  m->theta1 = malloc(sizeof(double) * (size_t)n1);
-  m->theta2 = malloc(sizeof(double) * (size_t)n2);
   m->state = malloc(cells);
   m->n_stable = malloc(cells);
   m->dGamma = malloc(sizeof(double) * cells);
@@ -95,15 +110,13 @@ es_status es_statemap_compute(const es_statemap_config *cfg, const es_limitcycle
   }
   long *rep = malloc(sizeof(long) * cells), *todo = malloc(sizeof(long) * cells);
   signed char *flip = malloc(cells);
-  if (!m->theta1 || !m->theta2 || !m->state || !m->n_stable || !m->dGamma || !m->dphi_star ||
+  if (!m->state || !m->n_stable || !m->dGamma || !m->dphi_star ||
       (tiers && (!m->model || !m->model_error)) || !rep || !todo || !flip) {
     free(rep), free(todo), free(flip);
     es_statemap_free(m);
     return es_err_set(err, ES_ENOMEM, fn, "out of memory for %zu cells (%.3g MB)", cells,
                       cells * 26.0 / 1e6);
   }
-  for (int i = 0; i < n1; i++) m->theta1[i] = 0.5 * M_PI * i / (n1 - 1);
-  for (int j = 0; j < n2; j++) m->theta2[j] = M_PI * j / (n2 - 1);
   /* the closest approach over all orientations is the collinear one */
   es_status s = es_compliance_check_separation(&cfg->pair, 0.0, 0.0, d, err);
   if (s != ES_OK) {

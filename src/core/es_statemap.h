@@ -25,6 +25,12 @@ typedef struct {
   long counts[ES_STATE_COUNT];
 } es_statemap;
 
+/* The orientation grid of the maps (es_statemap and es_energy_map share it,
+ * so that their cells correspond one to one): θ1 = (π/2) i/(n1 - 1) and
+ * θ2 = π j/(n2 - 1) [rad] into newly allocated *theta1 (n1) and *theta2
+ * (n2); free() both. ES_EINVAL if n1 or n2 < 2, ES_ENOMEM (then both NULL). */
+es_status es_statemap_grid_alloc(int n1, int n2, double **theta1, double **theta2, es_err *err);
+
 /* progress: called from one thread with the fraction done (may be NULL). */
 typedef void (*es_progress_fn)(void *ctx, double fraction);
 
