@@ -21,9 +21,9 @@ ifneq ($(firstword $(ES_PKG)),@ok)
   endif
   ES_PKG := $(shell $(ES_PKG_ASK))
 endif
-es_pkg = $(subst ^, ,$(patsubst $(subst $(es_blank),_,$(1))^%,%,$(filter $(subst $(es_blank),_,$(1))^%,$(ES_PKG))))
 es_empty :=
 es_blank := $(es_empty) $(es_empty)
+es_pkg = $(subst ^, ,$(patsubst $(subst $(es_blank),_,$(1))^%,%,$(filter $(subst $(es_blank),_,$(1))^%,$(ES_PKG))))
 
 CC      := gcc
 OPT     ?= -O2
@@ -114,12 +114,12 @@ es_prog_libs = $(if $(filter $(REPORT_PROGS),$(1)),$(LIB),$(LIB_IO) $(LIB_CORE))
 $(BINDIR)/%: $(BUILD)/bin/%.o $$(call es_prog_libs,$$*) | $(BINDIR)
 	$(CC) $(LDFLAGS) $< $(call es_prog_libs,$*) $(LDLIBS) -o $@
 
-# (the dependency file through a temporary name: the makes that tests run in
-# this tree read it while another make may be compiling a test)
 # The tests' own code at -O1 (they test the library, which keeps its -O2;
 # 24 programs compile in 6.7 s instead of 8.0). private: the libraries they
 # depend on are not built with it.
 $(BUILD)/tests/%: private OPT := -O1
+# (the dependency file through a temporary name: the makes that tests run in
+# this tree read it while another make may be compiling a test)
 $(BUILD)/tests/%: tests/%.c $(LIB) tests/es_test.h | $(BUILD)/tests
 	$(CC) $(CPPFLAGS) $(CFLAGS) $(LDFLAGS) -Itests -MMD -MP -MF $@.d.tmp $< $(LIB) $(LDLIBS) -lcmocka -o $@ && \
 	  mv $@.d.tmp $@.d

@@ -28,14 +28,13 @@ es_hash := \#
 # blanks turned into ^), a comment is cut at $(es_hash), and a line counts
 # when the part before its first '=' is the key, '-' and '_' alike, as the
 # stages match keys. A missing file reads as empty.
-es_empty :=
-es_sp := $(es_empty) $(es_empty)
+# (es_empty and es_blank come from the top Makefile)
 es_tab := $(es_empty)	$(es_empty)
 define es_nl
 
 
 endef
-es_conf_lines = $(subst $(es_nl), ,$(subst $(es_sp),^,$(subst $(es_tab),^,$(file <$(PARAMS)/$(1).conf))))
+es_conf_lines = $(subst $(es_nl), ,$(subst $(es_blank),^,$(subst $(es_tab),^,$(file <$(PARAMS)/$(1).conf))))
 # es_conf_kv LINE: the line without its comment, as "KEY VALUE-WORDS"
 es_conf_kv = $(subst =, ,$(patsubst @%,%,$(firstword $(subst $(es_hash), ,@$(1)))))
 es_conf_keyof = $(subst _,-,$(subst ^,,$(firstword $(1))))
@@ -43,7 +42,7 @@ es_conf_keyof = $(subst _,-,$(subst ^,,$(firstword $(1))))
 # that make can count them; the result is kept in es_memo_<file>__<key> (a
 # recipe asks for the same key many times)
 es_conf_scan = $(foreach l,$(call es_conf_lines,$(1)),$(if $(filter $(subst _,-,$(2)),$(call \
-  es_conf_keyof,$(call es_conf_kv,$(l)))),@@$(subst $(es_sp),=,$(wordlist 2,999,$(call es_conf_kv,$(l))))))
+  es_conf_keyof,$(call es_conf_kv,$(l)))),@@$(subst $(es_blank),=,$(wordlist 2,999,$(call es_conf_kv,$(l))))))
 es_conf_load = $(eval es_conf_found := $$(call es_conf_scan,$(1),$(2)))$(if \
   $(filter-out 0 1,$(words $(filter @@%,$(es_conf_found)))),$(error \
   $(PARAMS)/$(1).conf: key '$(2)' given more than once))$(eval \
