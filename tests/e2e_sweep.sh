@@ -54,12 +54,13 @@ pid=$!
 pids+=("$pid")
 # (polled for up to a minute: under load, with other tests beside it,
 # mpirun and the first simulations may take more than the 10 s once allowed)
-for _ in $(seq 1200); do [ "$(ls "$tmp/ck" 2>/dev/null | grep -c '^tile-')" -ge 2 ] && break; sleep 0.05; done
+count_tiles() { local f; ntiles=0; for f in "$tmp"/ck/tile-*; do [ -e "$f" ] && ntiles=$((ntiles + 1)); done; }
+for _ in $(seq 1200); do count_tiles; [ "$ntiles" -ge 2 ] && break; sleep 0.05; done
 # the ranks first (all at once, by their command line, which mpirun's shares):
 # killing mpirun alone leaves them running to the end while it is waited for
 pkill -9 -f "sweep.*$tmp/ck" 2>/dev/null
 kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
-have=$(ls "$tmp/ck" | grep -c '^tile-')
+count_tiles; have=$ntiles
 check "killed mid-run: some tiles kept ($have of 6), no output" [ "$have" -ge 1 -a ! -e "$tmp/dns.h5" ]
 OMP_NUM_THREADS=1 mpi 3 "$BIN"/sweep "${dns[@]}" --checkpoint "$tmp/ck" -o "$tmp/dns.h5" > "$tmp/out" 2>&1
 check "resumed on 3 ranks: tiles taken from the checkpoint" grep -q "tiles_from_checkpoint = [1-9]" "$tmp/out"
