@@ -177,9 +177,12 @@ es_status es_atomic_begin(es_atomic *a, const char *path, const char *option,
     if (e == ENOENT || e == ENOTDIR)
       return es_err_set(err, ES_EINVAL, fn, "%s: cannot create '%s': the directory '%s' does "
                         "not exist", opt, path, dir);
-    if (e == EACCES || e == EROFS || e == EPERM)
-      return es_err_set(err, ES_EINVAL, fn, "%s: cannot create '%s' in '%s': %s", opt, path, dir,
-                        strerror(e));
+    if (e == EROFS)
+      return es_err_set(err, ES_EINVAL, fn, "%s: cannot create '%s': the directory '%s' is on a "
+                        "read-only file system", opt, path, dir);
+    if (e == EACCES || e == EPERM)
+      return es_err_set(err, ES_EINVAL, fn, "%s: cannot create '%s': the directory '%s' is "
+                        "read-only for this user (%s)", opt, path, dir, strerror(e));
     return es_err_set(err, ES_EFAIL, fn, "%s: cannot create '%s': %s", opt, path, strerror(e));
   }
   slot_add(a->tmp);
