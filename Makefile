@@ -11,7 +11,8 @@ SHELL := /bin/bash
 # binutils' gold linker is there.
 DEPS_PROBE := pkg-config --exists gsl hdf5 cairo cmocka && command -v gnuplot >/dev/null \
               && command -v h5dump >/dev/null && command -v cc >/dev/null \
-              && command -v jq >/dev/null && command -v help2man >/dev/null
+              && command -v jq >/dev/null && command -v help2man >/dev/null \
+              && command -v groff >/dev/null
 ES_PKG_ASK := echo @ok; ! command -v ld.gold >/dev/null || echo @gold; for q in 'cflags gsl hdf5 cairo' 'libs gsl' 'libs hdf5' 'libs gsl cairo'; do \
   a=$$(pkg-config --$$q) || exit 1; q=$${q// /_}; a="$$q $$a"; echo "$${a// /^}"; done
 ES_PKG := $(shell $(DEPS_PROBE) && { $(ES_PKG_ASK); })

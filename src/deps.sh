@@ -12,7 +12,7 @@ fi
 if [ $# -gt 0 ]; then
   PKGS="$*"
 else
-  PKGS="build-essential pkg-config libgsl-dev libhdf5-dev hdf5-tools libcairo2-dev gnuplot-nox libcmocka-dev fonts-dejavu-core strace curl python3 jq help2man"
+  PKGS="build-essential pkg-config libgsl-dev libhdf5-dev hdf5-tools libcairo2-dev gnuplot-nox libcmocka-dev fonts-dejavu-core strace curl python3 jq help2man groff-base"
 fi
 missing=""
 for p in $PKGS; do
