@@ -81,13 +81,26 @@ ok "a single-node Slurm is up (node $host, $(nproc) CPUs)"
 grid="--axis theta1=0:90deg:3 --axis theta2=0:90deg:2"
 mkdir -p "$tmp/work/bin"
 cp "$BIN/sweep" "$tmp/work/bin/"
-( cd "$tmp/work" && GRID="$grid" TMAX=600 OUT="$tmp/work/slurm.h5" CKPT="$tmp/work/ck" \
+# Submitted, then its state polled every 0.1 s: sbatch --wait learns of the
+# end only at its next poll, 10 s after a job of 0.3 s.
+jid=$( cd "$tmp/work" && GRID="$grid" TMAX=600 OUT="$tmp/work/slurm.h5" CKPT="$tmp/work/ck" \
   MPIRUN_FLAGS="--allow-run-as-root --oversubscribe" \
-  sbatch --wait --ntasks=2 --output="$tmp/work/job.log" "$root/examples/sweep-map.sbatch" \
-  > "$tmp/sbatch.out" 2>&1 ) 2>/dev/null
-rc=$?
-if [ "$rc" -eq 0 ] && [ -f "$tmp/work/slurm.h5" ]; then ok "sbatch --wait examples/sweep-map.sbatch: the job finished"
-else nok "sbatch: exit $rc ($(head -c 300 "$tmp/sbatch.out"); job log: $(tail -3 "$tmp/work/job.log" 2>/dev/null))"; fi
+  sbatch --parsable --ntasks=2 --output="$tmp/work/job.log" "$root/examples/sweep-map.sbatch" \
+  2> "$tmp/sbatch.out" )
+rc=$? state=
+if [ "$rc" -eq 0 ]; then
+  jid=${jid%%;*}
+  for _ in $(seq 600); do
+    state=$(scontrol -o show job "$jid" 2>/dev/null)
+    state=${state##*JobState=}; state=${state%% *}
+    case $state in PENDING | CONFIGURING | RUNNING | COMPLETING | "") sleep 0.1 ;; *) break ;; esac
+  done
+fi
+if [ "$state" = COMPLETED ] && [ -f "$tmp/work/slurm.h5" ]; then
+  ok "sbatch examples/sweep-map.sbatch: job $jid completed"
+else
+  nok "sbatch: exit $rc, job ${jid:-?} ${state:-unknown} ($(head -c 300 "$tmp/sbatch.out"); job log: $(tail -3 "$tmp/work/job.log" 2>/dev/null))"
+fi
 OMP_NUM_THREADS=1 mpirun --allow-run-as-root --oversubscribe -np 2 "$BIN/sweep" -q --method dns \
   $grid --d-over-l 2.5 --tmax 600 --tile 1 -o "$tmp/mpirun.h5" > /dev/null 2>&1
 if cmp -s "$tmp/work/slurm.h5" "$tmp/mpirun.h5"; then ok "the batch job's result: the same bytes as the mpirun run"
