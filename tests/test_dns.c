@@ -238,6 +238,42 @@ static void test_rk4_against_adaptive(void **state) {
   release(&b);
 }
 
+/* A cell's poles meet at X = -l, where M is singular: the check refuses
+ * extensions within 10⁻³ l of it and says the run went away far beyond it
+ * or on a NaN. A coupling 10⁴ times the paper's drives cell 2 of scene B
+ * there: the adaptive integrator used to creep towards X = -l with steps
+ * of 1e-9 (hours for t = 50); now every method stops with that message. */
+static void test_pole_crossing(void **state) {
+  (void)state;
+  es_pair g;
+  es_params_pair(&g, &P);
+  es_compliance_pair_set(&g, 0.0, 0.0, 50.0);
+  es_dns_system sys = {.pair = &g, .mu = P.mu, .k = es_params_stiffness(&P), .scale = 1e4,
+                       .geometry = ES_GEOMETRY_DYNAMIC};
+  es_err err;
+  double l = g.l;
+  assert_int_equal(es_dns_check_extensions(&sys, 1.2, -1.2, &err), ES_OK);
+  assert_int_equal(es_dns_check_extensions(&sys, 3 * l, -0.998 * l, &err), ES_OK);
+  assert_int_equal(es_dns_check_extensions(&sys, 0.0, -0.9995 * l, &err), ES_EFAIL);
+  assert_non_null(strstr(err.msg, "reached -l"));
+  assert_int_equal(es_dns_check_extensions(&sys, -1.5 * l, 0.0, &err), ES_EFAIL);
+  assert_non_null(strstr(err.msg, "reached -l"));
+  assert_int_equal(es_dns_check_extensions(&sys, -3 * l, 0.0, &err), ES_EFAIL);
+  assert_non_null(strstr(err.msg, "ran away"));
+  assert_int_equal(es_dns_check_extensions(&sys, NAN, -0.5 * l, &err), ES_EFAIL);
+  assert_non_null(strstr(err.msg, "ran away"));
+  const es_dns_method methods[2] = {ES_DNS_ADAPTIVE, ES_DNS_RK4};
+  for (int m = 0; m < 2; m++) {
+    es_dns_config c = {.sys = sys, .method = methods[m], .dt = P.dt, .rtol = 1e-11, .tmax = 50,
+                       .dphi0 = 0.5};
+    es_dns_result r;
+    assert_int_equal(es_dns_run(&c, &LC, &r, &err), ES_EFAIL);
+    ES_LOG("coupling x1e4, %s: %s", m ? "RK4" : "adaptive", err.msg);
+    assert_true(strstr(err.msg, "reached -l") || strstr(err.msg, "ran away") ||
+                strstr(err.msg, "not finite"));
+  }
+}
+
 ES_TEST_MAIN(setup, teardown, test_sync_time_rule, test_readout_sign_and_conservation,
              test_follows_phase_model, test_coupled_period, test_rk4_against_adaptive,
-             test_scenes_lock)
+             test_scenes_lock, test_pole_crossing)

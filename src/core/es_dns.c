@@ -27,6 +27,20 @@ void es_dns_force(const es_dns_system *c, const double q[4], const double Mi[4],
   dq[3] = c->mu * (1 - q[3] * q[3]) * q[3] - q[2] - F2;
 }
 
+es_status es_dns_check_extensions(const es_dns_system *c, double X1, double X2, es_err *err) {
+  double l = c->pair->l;
+  if (l + X1 > 1e-3 * l && l + X2 > 1e-3 * l) return ES_OK;
+  if (isfinite(X1) && isfinite(X2) && X1 > -2 * l && X2 > -2 * l)
+    return es_err_set(err, ES_EFAIL, "es_dns_check_extensions",
+                      "the extensions X = (%.4g, %.4g) um reached -l = %.4g um: the poles of a "
+                      "cell cross and the dynamic geometry breaks down (coupling-scale = %g too "
+                      "strong; the frozen geometry has no such limit)", X1, X2, -l, c->scale);
+  return es_err_set(err, ES_EFAIL, "es_dns_check_extensions",
+                    "the simulation ran away (X = (%.4g, %.4g) um) at coupling-scale = %g: the "
+                    "coupling destabilises the pair, or the time step is too large", X1, X2,
+                    c->scale);
+}
+
 /* M⁻¹ at the extensions of n states qs[p] (n <= 2): the frozen matrix, or
  * the dynamic M(X1, X2) of all of them in one batch of kernel evaluations. */
 static int minv(rhs_ctx *x, int n, const double *const qs[], double Mi[][4]) {
@@ -39,6 +53,10 @@ static int minv(rhs_ctx *x, int n, const double *const qs[], double Mi[][4]) {
   for (int p = 0; p < n; p++) {
     X1[p] = qs[p][0];
     X2[p] = qs[p][2];
+    if (es_dns_check_extensions(c, X1[p], X2[p], x->err) != ES_OK) {
+      x->status = ES_EFAIL;
+      return 1;
+    }
   }
   if (x->fit) { /* the interpolants inside their box, the kernels outside */
     for (int p = 0; p < n; p++)
@@ -209,7 +227,9 @@ static es_status integrate(const es_dns_config *c, const es_limitcycle *lc, rhs_
       r->steps++;
       for (int i = 0; i < 4; i++)
         if (!isfinite(q[i])) {
-          s = es_err_set(err, ES_EFAIL, fn, "state is not finite at t = %g (dt too large?)", t);
+          s = es_err_set(err, ES_EFAIL, fn,
+                         "state is not finite at t = %g: dt = %g is too large, or "
+                         "coupling-scale = %g too strong", t, c->dt, c->sys.scale);
           break;
         }
     }

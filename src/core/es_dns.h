@@ -61,6 +61,13 @@ typedef struct {
  * with Mi = M⁻¹ at its extensions (the frozen or the dynamic one, row-major)
  * into dq (the one place the model's equations are written). */
 void es_dns_force(const es_dns_system *c, const double q[4], const double Mi[4], double dq[4]);
+/* ES_OK if at the extensions (X1, X2) [µm] both cells keep a length
+ * l + X > 10⁻³ l: their poles, at ±p(l + X)/2, meet at X = -l, where M is
+ * singular (and an adaptive integrator creeps towards it with ever smaller
+ * steps). Otherwise ES_EFAIL, the message naming the extensions, or saying
+ * that the run went away where they are far beyond -l or not finite.
+ * Only the dynamic geometry needs it. */
+es_status es_dns_check_extensions(const es_dns_system *c, double X1, double X2, es_err *err);
 
 /* Runs c from cell 1 at phase 0 and cell 2 at phase c->dphi0 of the bare
  * cycle lc (used for the initial state and T0 only) up to c->tmax, and reads

@@ -367,6 +367,7 @@ static int pair_field(void *vctx, const double *q, double *f) {
     memcpy(Mi, x->Minv_frozen, sizeof Mi);
   } else {
     double M[4];
+    if (es_dns_check_extensions(&c->sys, q[0], q[2], x->err) != ES_OK) return 1;
     es_compliance_matrix(c->sys.pair, q[0], q[2], M);
     if (es_compliance_inverse(M, Mi, x->err) != ES_OK) return 1;
   }
@@ -450,7 +451,8 @@ static void one_realisation(const es_noise_langevin_config *c, const es_noise_re
     if (i + 1 <= burn || (i + 1 - burn) % every) continue;
     if (!isfinite(q[0] + q[1] + q[2] + q[3])) {
       o->status = es_err_set(&o->err, ES_EFAIL, "es_noise_langevin_run",
-                             "state is not finite at t = %g (dt too large?)", (double)(i + 1) * c->dt);
+                             "state is not finite at t = %g: dt = %g is too large, or coupling-scale = %g "
+                             "too strong", (double)(i + 1) * c->dt, c->dt, c->sys.scale);
       break;
     }
     double dphi = es_phase_wrap(es_noise_readout_phase(ro, q + 2) - es_noise_readout_phase(ro, q));
