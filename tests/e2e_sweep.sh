@@ -84,6 +84,20 @@ check "a damaged and a truncated tile: recomputed (4 of 6 from the checkpoint)" 
   grep -q "tiles_from_checkpoint = 4" "$tmp/out"
 check "damaged tiles: the result of a fresh run" cmp -s "$tmp/fixed.h5" "$tmp/stale_ref.h5"
 
+# ---- a point where the model breaks down is marked, the sweep goes on ---------------
+# (coupling x1e4 drives a cell's poles together in every run of the second point)
+OMP_NUM_THREADS=1 "$BIN"/sweep -q --method dns --axis coupling-scale=1:10000:2 --d-over-l 2.5 \
+  --tmax 100 -o "$tmp/bd.h5" > "$tmp/bd.out" 2>&1
+rc=$?
+raw "$tmp/bd.h5" /state_dns "$tmp/bd.bin"
+states=$(od -An -v -t d1 "$tmp/bd.bin" | tr -s ' \n' '  ' | sed 's/^ //; s/ $//')
+breakdown_ok() {
+  [ "$rc" -eq 0 ] && grep -q '^fraction_breakdown_dns = 0.5$' "$tmp/bd.out" &&
+    [[ $states == *" -2 -2 -2 -2" && ${states%% -2 -2 -2 -2} != *-2* ]]
+}
+check "dns sweep with a point where the model breaks down: exit 0, that point's four runs -2 ($states), fraction_breakdown_dns = 0.5" \
+  breakdown_ok
+
 # ---- dry run and bad input ------------------------------------------------------------
 "$BIN"/sweep "${grid[@]}" --dry-run > "$tmp/dry" 2>&1
 check "--dry-run: points, cost per point and core-hours" \

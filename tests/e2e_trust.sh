@@ -137,3 +137,27 @@ attr=$(h5dump -a /compliance_error "$tmp/dc.h5" 2>/dev/null | sed -n 's/^ *(0): 
   [ "$par" = chebyshev ] && [ -n "$attr" ] && ! grep -q compliance_error "$tmp/dx.out" &&
   ok "dns --compliance chebyshev: M to $e, final dphi $fc against $fx with the kernels; recorded in /parameters and as compliance_error" ||
   nok "dns --compliance chebyshev: rc $rc, error '$e', final dphi '$fc' vs '$fx', /parameters/compliance '$par', attribute '$attr'"
+
+# ---- where the model itself breaks down, the simulations refuse too -------------------
+# (the weak-coupling premise only warns for dns and noise, which run the full
+# model; poles that would cross, x_max >= l in the dynamic geometry, leave no
+# model to run: exit 2 before any work, no output)
+for cmd in "bin/dns -q --l 1 --tmax 500" "bin/noise -q --l 1 --beat-cv 0.01 --method langevin --realisations 2 --tmax 400"; do
+  rm -f "$tmp/xl.h5"
+  $cmd -o "$tmp/xl.h5" > /dev/null 2> "$tmp/xl.err"
+  rc=$?
+  [ $rc = 2 ] && grep -q "reaches the cell length" "$tmp/xl.err" && [ ! -e "$tmp/xl.h5" ] &&
+    ok "${cmd%% *} with x_max >= l (dynamic geometry): refused, exit 2, no output" ||
+    nok "${cmd%% *} with x_max >= l: rc $rc, $(head -c 200 "$tmp/xl.err")"
+done
+# a run that breaks down on the way (coupling x1e4 drives a cell's poles
+# together) stops at once with exit 1 and says so (it used to creep on for
+# hours with the adaptive integrator)
+for m in rk4 adaptive; do
+  rm -f "$tmp/xr.h5"
+  timeout 60 bin/dns -q --scene B --coupling-scale 1e4 --tmax 50 --method $m -o "$tmp/xr.h5" > /dev/null 2> "$tmp/xr.err"
+  rc=$?
+  [ $rc = 1 ] && grep -Eq "reached -l|ran away" "$tmp/xr.err" && [ ! -e "$tmp/xr.h5" ] &&
+    ok "dns --method $m, coupling x1e4: stops, exit 1, names the breakdown, no output" ||
+    nok "dns --method $m, coupling x1e4: rc $rc, $(head -c 200 "$tmp/xr.err")"
+done

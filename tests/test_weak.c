@@ -139,6 +139,7 @@ static void test_thresholds(void **state) {
   assert_int_equal(w.verdict, ES_WEAK_WARN);
   assert_int_equal(check_at(hi * ES_WEAK_SELF_FAIL, tiny, &w, &err), ES_EINVAL);
   assert_int_equal(w.verdict, ES_WEAK_FAIL);
+  assert_int_equal(w.undefined, 0); /* the full model still runs */
   assert_non_null(strstr(w.message, "weak-coupling premise fails: self-response"));
   assert_string_equal(err.msg, w.message);
   ES_ASSERT_REL(w.excess, hi, 8 * ES_EPS);
@@ -152,6 +153,7 @@ static void test_thresholds(void **state) {
   assert_int_equal(w.verdict, ES_WEAK_WARN);
   assert_int_equal(check_at(tiny, hi * ES_WEAK_INTER_FAIL, &w, &err), ES_EINVAL);
   assert_int_equal(w.verdict, ES_WEAK_FAIL);
+  assert_int_equal(w.undefined, 0); /* the full model still runs */
   assert_non_null(strstr(w.message, "premise fails: interaction"));
   ES_ASSERT_REL(w.excess, hi, 8 * ES_EPS);
   /* both over: the message names the worse one relative to its limit */
@@ -177,6 +179,7 @@ static void test_stretch(void **state) {
     es_err_clear(&err);
     assert_int_equal(es_weak_check(&G, K, xs[i], LC.floquet, ES_GEOMETRY_DYNAMIC, 1.0, &w, &err), ES_EINVAL);
     assert_int_equal(w.verdict, ES_WEAK_FAIL);
+    assert_int_equal(w.undefined, 1); /* no simulation either */
     assert_true(w.stretch == xs[i] / P.l && w.excess == w.stretch);
     assert_non_null(strstr(err.msg, "reaches the cell length"));
     assert_non_null(strstr(err.msg, "the frozen geometry or a smaller mu"));

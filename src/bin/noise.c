@@ -73,7 +73,10 @@ static es_status run_stage(es_stage_run *run) {
     es_err e;
     es_err_clear(&e);
     es_weak_check(&g, k, run->lc.x_max, run->lc.floquet, p->geometry, p->coupling_scale, &rep, &e);
-    if (rep.verdict != ES_WEAK_OK && !p->quiet)
+    if (rep.undefined) { /* the model itself breaks down: no Langevin run either */
+      *err = e;
+      s = ES_EINVAL;
+    } else if (rep.verdict != ES_WEAK_OK && !p->quiet)
       fprintf(stderr, "%s: %s%s\n", stage.prog, rep.verdict == ES_WEAK_FAIL ? "warning: " : "",
               rep.message);
   }

@@ -273,6 +273,7 @@ int main(int argc, char **argv) {
       es_cli_print_double("fraction_multistable_dns", sm.multistable);
       es_cli_print_double("fraction_intermediate_dns", sm.intermediate);
       es_cli_print_double("fraction_not_locked", sm.not_locked);
+      es_cli_print_double("fraction_breakdown_dns", sm.broke_down);
       es_cli_print_double("fraction_multistable_phase", sm.phase_multistable);
     }
     char what[160];

@@ -33,12 +33,13 @@ es_status es_dns_check_extensions(const es_dns_system *c, double X1, double X2, 
   if (isfinite(X1) && isfinite(X2) && X1 > -2 * l && X2 > -2 * l)
     return es_err_set(err, ES_EFAIL, "es_dns_check_extensions",
                       "the extensions X = (%.4g, %.4g) um reached -l = %.4g um: the poles of a "
-                      "cell cross and the dynamic geometry breaks down (coupling-scale = %g too "
-                      "strong; the frozen geometry has no such limit)", X1, X2, -l, c->scale);
+                      "cell cross and the dynamic geometry breaks down (the oscillation or the "
+                      "coupling, coupling-scale = %g, is too large for cells of this length; the "
+                      "frozen geometry has no such limit)", X1, X2, -l, c->scale);
   return es_err_set(err, ES_EFAIL, "es_dns_check_extensions",
-                    "the simulation ran away (X = (%.4g, %.4g) um) at coupling-scale = %g: the "
-                    "coupling destabilises the pair, or the time step is too large", X1, X2,
-                    c->scale);
+                    "the simulation ran away (X = (%.4g, %.4g) um): the time step is too large "
+                    "for the substrate's stiffness here, or the pair is unstable (coupling-scale "
+                    "= %g)", X1, X2, c->scale);
 }
 
 /* M⁻¹ at the extensions of n states qs[p] (n <= 2): the frozen matrix, or
@@ -228,8 +229,9 @@ static es_status integrate(const es_dns_config *c, const es_limitcycle *lc, rhs_
       for (int i = 0; i < 4; i++)
         if (!isfinite(q[i])) {
           s = es_err_set(err, ES_EFAIL, fn,
-                         "state is not finite at t = %g: dt = %g is too large, or "
-                         "coupling-scale = %g too strong", t, c->dt, c->sys.scale);
+                         "state is not finite at t = %g: dt = %g is too large for the "
+                         "substrate's stiffness here, or the pair is unstable (coupling-scale = "
+                         "%g)", t, c->dt, c->sys.scale);
           break;
         }
     }

@@ -451,8 +451,9 @@ static void one_realisation(const es_noise_langevin_config *c, const es_noise_re
     if (i + 1 <= burn || (i + 1 - burn) % every) continue;
     if (!isfinite(q[0] + q[1] + q[2] + q[3])) {
       o->status = es_err_set(&o->err, ES_EFAIL, "es_noise_langevin_run",
-                             "state is not finite at t = %g: dt = %g is too large, or coupling-scale = %g "
-                             "too strong", (double)(i + 1) * c->dt, c->dt, c->sys.scale);
+                             "state is not finite at t = %g: dt = %g is too large for the substrate's "
+                             "stiffness here, or the pair is unstable (coupling-scale = %g)",
+                             (double)(i + 1) * c->dt, c->dt, c->sys.scale);
       break;
     }
     double dphi = es_phase_wrap(es_noise_readout_phase(ro, q + 2) - es_noise_readout_phase(ro, q));

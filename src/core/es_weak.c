@@ -20,6 +20,7 @@ es_status es_weak_check(const es_pair *g, double k, double x_max, double floquet
   int dynamic = geometry != ES_GEOMETRY_FROZEN;
   if (dynamic && !(x_max < g->l)) {
     rep->verdict = ES_WEAK_FAIL;
+    rep->undefined = 1;
     rep->excess = rep->stretch;
     snprintf(rep->message, sizeof rep->message,
              "dynamic geometry: the cycle's extension x_max = %.3g um reaches the cell length "
@@ -39,6 +40,7 @@ es_status es_weak_check(const es_pair *g, double k, double x_max, double floquet
       es_err e;
       if (es_compliance_inverse(M, Mi, &e) != ES_OK || !(Mi[0] > 0) || !(Mi[3] > 0)) {
         rep->verdict = ES_WEAK_FAIL;
+        rep->undefined = 1;
         rep->excess = INFINITY;
         snprintf(rep->message, sizeof rep->message,
                  "compliance matrix singular or not positive definite at X = (%.3g, %.3g) um "

@@ -50,6 +50,8 @@ typedef struct {
   double stretch;      /* x_max / l */
   double excess;       /* worst κ / its refusal limit: >= 1 means refused */
   es_weak_verdict verdict;
+  int undefined;       /* 1: the model itself breaks down (the dynamic geometry's poles
+                        * cross, or M is singular): no direct simulation either */
   char message[512];   /* empty when ES_WEAK_OK */
 } es_weak_report;
 

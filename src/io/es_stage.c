@@ -60,7 +60,7 @@ es_status es_stage_weak_check(const es_params *p, const es_pair *g, const es_lim
   es_err_clear(&e);
   es_status s = es_weak_check(g, es_params_stiffness(p), lc->x_max, lc->floquet, p->geometry,
                               p->coupling_scale, &rep, &e);
-  if (s != ES_OK && refuse) {
+  if (s != ES_OK && (refuse || rep.undefined)) { /* (a simulation cannot run there either) */
     *err = e;
     return s;
   }

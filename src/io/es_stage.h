@@ -117,7 +117,10 @@ int es_stage_main(const es_stage *st, es_status (*body)(es_stage_run *), int arg
 
 /* es_weak_check on the stage's parameters; a warning (or, with refuse = 0,
  * a failure) is printed on stderr unless p->quiet; with refuse != 0 a
- * failure is returned as ES_EINVAL. */
+ * failure is returned as ES_EINVAL, and so is, whatever refuse, a failure
+ * where the model itself breaks down (es_weak_report.undefined: the poles
+ * of the dynamic geometry cross, M is singular), where a simulation
+ * cannot run either. */
 es_status es_stage_weak_check(const es_params *p, const es_pair *g, const es_limitcycle *lc,
                               const char *prog, int refuse, es_err *err);
 

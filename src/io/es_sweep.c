@@ -256,7 +256,7 @@ static es_status point(es_sweep_worker *k, size_t i, double *v, es_err *err) {
   if (es_compliance_check_separation(&g, p.theta1, p.theta2, p.d, &e) != ES_OK) return ES_OK;
   es_weak_report rep;
   if (es_weak_check(&g, kk, k->lc.x_max, k->lc.floquet, p.geometry, p.coupling_scale, &rep, &e) != ES_OK &&
-      w->method == ES_SWEEP_PHASE)
+      (w->method == ES_SWEEP_PHASE || rep.undefined)) /* (no model to simulate either) */
     return ES_OK;
   s = es_gamma_compute(k->ws, &g, kk, p.geometry, p.coupling_scale, err);
   if (s != ES_OK) return s;
@@ -277,6 +277,15 @@ static es_status point(es_sweep_worker *k, size_t i, double *v, es_err *err) {
     double *pt = NULL, *pd = NULL;
     size_t np = 0;
     s = es_dns_run(&c, &k->lc, &d, err);
+    if (s == ES_EFAIL) { /* the model broke down on the way: this run is marked, the sweep goes on */
+      double *b = v + V_PHASE + 3 * run;
+      b[0] = b[1] = NAN;
+      b[2] = -2.0;
+      es_dns_result_free(&d);
+      es_err_clear(err);
+      s = ES_OK;
+      continue;
+    }
     if (s == ES_OK) s = es_dns_phase_model(r, w->dphi0[run], p.tmax, k->T0, &pt, &pd, &np, err);
     if (s == ES_OK) {
       double *b = v + V_PHASE + 3 * run;
@@ -355,7 +364,7 @@ void es_sweep_summarize(const es_sweep *w, const double *values, es_sweep_summar
   memset(sm, 0, sizeof *sm);
   if (w->method != ES_SWEEP_DNS) return;
   size_t vpp = es_sweep_values_per_point(w);
-  double agree = 0, all = 0, multi = 0, inter = 0, nolock = 0, pmulti = 0;
+  double agree = 0, all = 0, multi = 0, inter = 0, nolock = 0, broke = 0, pmulti = 0;
   for (size_t i = 0; i < w->npoints; i++) {
     const double *v = values + i * vpp;
     if (v[V_STATE] == NOT_COMPUTED) continue;
@@ -364,12 +373,13 @@ void es_sweep_summarize(const es_sweep *w, const double *values, es_sweep_summar
     agree += a;
     all += a == 1.0;
     pmulti += v[V_NSTABLE] >= 2;
-    int clusters = 0, has_inter = 0, has_free = 0;
+    int clusters = 0, has_inter = 0, has_free = 0, has_broken = 0;
     double seen[ES_SWEEP_RUNS];
     for (int r = 0; r < w->nruns; r++) {
       const double *b = v + V_PHASE + 3 * r;
       if (b[2] < 0) {
-        has_free = 1;
+        if (b[2] == -2.0) has_broken = 1;
+        else has_free = 1;
         continue;
       }
       has_inter |= b[2] == (double)ES_STATE_INTERMEDIATE;
@@ -380,6 +390,7 @@ void es_sweep_summarize(const es_sweep *w, const double *values, es_sweep_summar
     multi += clusters >= 2;
     inter += has_inter;
     nolock += has_free;
+    broke += has_broken;
   }
   double n = sm->computed ? (double)sm->computed : 1.0;
   sm->agree_all = all / n;
@@ -387,6 +398,7 @@ void es_sweep_summarize(const es_sweep *w, const double *values, es_sweep_summar
   sm->multistable = multi / n;
   sm->intermediate = inter / n;
   sm->not_locked = nolock / n;
+  sm->broke_down = broke / n;
   sm->phase_multistable = pmulti / n;
 }
 
@@ -456,7 +468,8 @@ es_status es_sweep_write(const es_sweep *w, const double *values, es_h5 *h, es_e
     if (s == ES_OK) s = column(h, "/sync_time", values, np, vpp, V_PHASE + 1, R, 0, "1/omega", err);
     if (s == ES_OK)
       s = column(h, "/state_dns", values, np, vpp, V_PHASE + 2, R, 1,
-                 "locked state of each run by the 0.1 rad rule, -1 not locked", err);
+                 "locked state of each run by the 0.1 rad rule, -1 not locked, -2 the model broke "
+                 "down on the way (a cell's poles met, or the run went away)", err);
     if (s == ES_OK)
       s = column(h, "/agreement", values, np, vpp, V_PHASE + 3 * R, 1, 0,
                  "fraction of runs ending within 0.1 rad of the phase model's end", err);
@@ -466,6 +479,7 @@ es_status es_sweep_write(const es_sweep *w, const double *values, es_h5 *h, es_e
         {"points_computed", (double)sm.computed}, {"fraction_agree_all", sm.agree_all},
         {"mean_agreement", sm.agree_mean},         {"fraction_multistable_dns", sm.multistable},
         {"fraction_intermediate_dns", sm.intermediate}, {"fraction_not_locked", sm.not_locked},
+        {"fraction_breakdown_dns", sm.broke_down},
         {"fraction_multistable_phase", sm.phase_multistable}};
     for (size_t i = 0; s == ES_OK && i < sizeof at / sizeof at[0]; i++)
       s = es_h5_attr_double(h, "/", at[i].name, at[i].v, err);

@@ -96,6 +96,8 @@ typedef struct {
   double multistable;         /* fraction whose locked runs end on >= 2 attractors (0.1 rad apart) */
   double intermediate;        /* fraction with a run locked to an intermediate state */
   double not_locked;          /* fraction with a run not locked by tmax */
+  double broke_down;          /* fraction with a run where the model broke down on the way
+                               * (a cell's poles met, or the run went away): state_dns -2 */
   double phase_multistable;   /* fraction the phase reduction gives >= 2 stable roots */
 } es_sweep_summary;
 
