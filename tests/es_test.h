@@ -12,11 +12,20 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <time.h>
 #include <cmocka.h>
 
 #include "es_error.h"
 
 #define ES_EPS DBL_EPSILON
+
+/* Seconds on the monotonic clock (for the times a test logs; speed itself
+ * is measured by make bench). */
+static inline double es_test_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 static inline double es_test_relerr(double got, double want) {
   if (want == 0.0) return fabs(got);

@@ -1,11 +1,10 @@
 /* Limit cycles and phase sensitivities computed by a test itself (besides
  * or instead of the shared fixture of es_test_cycle.h): computed or the test
  * fails with the message; the linear force f(x) = κx of the force-hook
- * tests; a monotonic clock for the timing lines of the logs. */
+ * tests. */
 #ifndef ES_TEST_LC_H
 #define ES_TEST_LC_H
 
-#include <time.h>
 
 #include "es_test.h"
 
@@ -52,13 +51,6 @@ static inline es_limitcycle es_test_linear_cycle(double mu, int n, double rtol, 
   if (s != ES_OK) print_error("%s\n", err.msg);
   assert_int_equal(s, ES_OK);
   return lc;
-}
-
-/* Seconds on the monotonic clock. */
-static inline double es_test_now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 #endif

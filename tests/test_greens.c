@@ -5,18 +5,11 @@
  * far-field compliance path. */
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_sf_bessel.h>
-#include <time.h>
 
 #include "es_test.h"
 #include "es_greens.h"
 
 static const es_elastic paper = {5.0, 0.49, 1.0};
-
-static double now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 static double tensor_norm(const double K[3]) {
   return fmax(fabs(K[0]), fabs(K[2])) + fabs(K[1]);
@@ -410,9 +403,9 @@ static void test_kernel_line_batch(void **state) {
   const es_elastic *m = &paper;
   double a[2] = {1, 0}, b[2] = {0.6, 0.8}, s = 0, sb = 0;
   enum { N = 2000000, CHUNK = 1000 };
-  double t0 = now();
+  double t0 = es_test_now();
   for (int i = 0; i < N; i++) s += es_greens_kernel_project(m, 20.0 + 1e-5 * i, 13.0, a, b);
-  double t1 = now();
+  double t1 = es_test_now();
   ES_LOG("es_greens_kernel_project: %.1f ns per call (checksum %.17g)", (t1 - t0) / N * 1e9, s);
   static double x[CHUNK], y[CHUNK], v[CHUNK];
   for (int c = 0; c < N; c += CHUNK) {

@@ -132,7 +132,7 @@ void es_params_option_message(const char *msg, char *out, size_t len) {
     w++;
   char word[64];
   int i = -1;
-  if (w > 0 && w < sizeof word && msg[w] == ':' && msg[0] != '-') {
+  if (w > 0 && w < sizeof word && msg[w] == ':') { /* (no key starts with '-') */
     memcpy(word, msg, w);
     word[w] = 0;
     i = key_index(word);

@@ -100,13 +100,13 @@ void es_params_default(es_params *p);
 es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc,
                               char **argv, int *done, es_err *err);
 
-/* Where the value of key came from: 0 the default (or a scene), 1 a
- * parameter file, 2 the command line; -1 for an unknown key. */
 /* A message of the core, which names a quantity by its parameter key
  * ("tmax: 0 must be positive"), as the command line names it: a leading
  * "key:" of a known key becomes the option ("--tmax:", "-n/--n:"); any other
  * message is copied as it is. out gets at most len bytes, NUL-terminated. */
 void es_params_option_message(const char *msg, char *out, size_t len);
+/* Where the value of key came from: 0 the default (or a scene), 1 a
+ * parameter file, 2 the command line; -1 for an unknown key. */
 int es_params_given(const es_params *p, const char *key);
 /* Marks key as given at level (0 default, 1 file, 2 command line). */
 void es_params_mark(es_params *p, const char *key, int level);
