@@ -12,6 +12,7 @@
 #include <gsl/gsl_rng.h>
 #include <gsl/gsl_sf_bessel.h>
 #include <gsl/gsl_sf_expint.h>
+#include <omp.h>
 #include <string.h>
 
 #include "es_test.h"
@@ -503,6 +504,28 @@ static void test_table_random(void **state) {
   ES_LOG("table vs exact over random media: max error %.3g of the table scale", worst);
 }
 
+/* The table is the same at any thread count (each node is one independent
+ * quadrature): 1 and 3 threads, bit for bit at 50 points. */
+static void test_table_threads(void **state) {
+  (void)state;
+  es_layer_medium m = {5.0, 0.49, 1.0, 20.0, ES_LAYER_NO_SLIP};
+  es_layer_table *t[2];
+  int saved = omp_get_max_threads();
+  for (int k = 0; k < 2; k++) {
+    omp_set_num_threads(k == 0 ? 1 : 3);
+    ES_ASSERT_OK(es_layer_table_build(&t[k], &m, 100.0, 1e-12, NULL));
+  }
+  omp_set_num_threads(saved);
+  for (int i = 0; i < 50; i++) {
+    double r = 2.0 * i, a[2], b[2];
+    es_layer_table_radial(t[0], r, &a[0], &a[1]);
+    es_layer_table_radial(t[1], r, &b[0], &b[1]);
+    assert_memory_equal(a, b, sizeof a);
+  }
+  es_layer_table_free(t[0]);
+  es_layer_table_free(t[1]);
+}
+
 /* h = inf: every path is the half-space closed form, bit for bit. */
 static void test_halfspace_type(void **state) {
   (void)state;
@@ -616,4 +639,4 @@ static void test_bad_input(void **state) {
 ES_TEST_MAIN(es_test_setup_init, NULL, test_fourier_transfer, test_fourier_excess,
              test_fourier_limits, test_exact_reference, test_point_reference,
              test_halfspace_limit, test_thin_noslip, test_thin_freeslip, test_table_random,
-             test_halfspace_type, test_merkel, test_bad_input)
+             test_table_threads, test_halfspace_type, test_merkel, test_bad_input)

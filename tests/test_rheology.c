@@ -1,4 +1,4 @@
-/* Tests of es_rheology (doc/layer.md §8): the SLS modulus against its
+/* Tests of es_rheology (doc/layer.md §9): the SLS modulus against its
  * defining formula and its limits (ω -> 0, ω -> inf, τ -> 0, τ -> inf), the
  * loss peak at ωτ = 1, reciprocity of the two factors, the harmonic filter,
  * and the time-domain Maxwell arm, whose steady response to a sinusoidal

@@ -1,4 +1,4 @@
-/* es_rheology: standard linear solid (doc/layer.md §8). */
+/* es_rheology: standard linear solid (doc/layer.md §9). */
 #include "es_rheology.h"
 
 #include <math.h>

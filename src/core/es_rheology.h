@@ -1,5 +1,5 @@
 /* es_rheology: the frequency response of the substrate's material
- * (doc/layer.md §8). A standard linear solid (SLS) with relaxed modulus E_r,
+ * (doc/layer.md §9). A standard linear solid (SLS) with relaxed modulus E_r,
  * unrelaxed modulus E_u >= E_r and relaxation time τ, at constant ν:
  *   E*(ω) = E_u − (E_u − E_r)/(1 + iωτ)     (time dependence e^{+iωt}).
  * By the correspondence principle the compliance at frequency ω is the
