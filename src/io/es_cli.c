@@ -1,5 +1,7 @@
 #include "es_cli.h"
 
+#include "es_atomic.h"
+
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
@@ -32,6 +34,7 @@ static void check_stdout_at_exit(void) {
 
 es_status es_cli_guard_stdout(const char *prog, es_err *err) {
   stdout_prog = prog;
+  es_atomic_track_inputs(); /* a program is one run: no output may replace an input */
   /* a closed fd 1 would be reused by the next open() (the output file), and
    * the results printed into it: refuse before opening anything */
   if (fcntl(STDOUT_FILENO, F_GETFD) == -1 && errno == EBADF)
