@@ -4,12 +4,20 @@
  *   test_h5_schema                          the unit tests
  *   test_h5_schema --write PATH PROG VER    writes a minimal file of schema
  *       PROG whose root attribute schema_version is VER (for
- *       tests/e2e_bad_input.sh: a file "from a newer build") */
+ *       tests/e2e_bad_input.sh: a file "from a newer build")
+ *   test_h5_schema --write-hostile PATH KIND TARGET [SCHEMA]
+ *       writes a file whose dataset /x points into TARGET (KIND external:
+ *       HDF5 external raw-data storage, TARGET any file; elink: an external
+ *       link to TARGET's /phase; vds: a virtual dataset mapped from it),
+ *       with the root attributes of SCHEMA's output if given: the files the
+ *       readers must refuse rather than follow */
 #include "es_test.h"
 
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+
+#include <hdf5.h>
 
 #include "es_h5.h"
 #include "es_params.h"
@@ -29,6 +37,54 @@ static es_status write_file(const char *path, const char *prog, long version, es
   if (s == ES_OK) return es_h5_commit(h, err);
   es_h5_discard(h);
   return s;
+}
+
+/* /x of path points into target (see the header); 0 on success. */
+static int write_hostile(const char *path, const char *kind, const char *target,
+                         const char *schema) {
+  hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  /* checksummed metadata, as es_h5_create writes (VDS needs the 1.10 format) */
+  H5Pset_libver_bounds(fapl, strcmp(kind, "vds") ? H5F_LIBVER_V18 : H5F_LIBVER_LATEST,
+                       H5F_LIBVER_LATEST);
+  hid_t f = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+  H5Pclose(fapl);
+  if (f < 0) return 1;
+  int bad = 0;
+  hsize_t n = 8;
+  if (schema) {
+    hid_t sp = H5Screate(H5S_SCALAR), t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, strlen(schema));
+    hid_t a = H5Acreate2(f, "schema", t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    bad |= a < 0 || H5Awrite(a, t, schema) < 0;
+    H5Aclose(a);
+    long v = ES_H5_SCHEMA_VERSION;
+    a = H5Acreate2(f, "schema_version", H5T_NATIVE_LONG, sp, H5P_DEFAULT, H5P_DEFAULT);
+    bad |= a < 0 || H5Awrite(a, H5T_NATIVE_LONG, &v) < 0;
+    H5Aclose(a);
+    H5Tclose(t);
+    H5Sclose(sp);
+  }
+  hid_t space = H5Screate_simple(1, &n, NULL), dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  if (!strcmp(kind, "external")) {
+    bad |= H5Pset_external(dcpl, target, 0, (hsize_t)(n * sizeof(double))) < 0;
+    hid_t ds = H5Dcreate2(f, "/x", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    bad |= ds < 0;
+    H5Dclose(ds);
+  } else if (!strcmp(kind, "elink")) {
+    bad |= H5Lcreate_external(target, "/phase", f, "/x", H5P_DEFAULT, H5P_DEFAULT) < 0;
+  } else if (!strcmp(kind, "vds")) {
+    hid_t src = H5Screate_simple(1, &n, NULL);
+    bad |= H5Pset_virtual(dcpl, space, target, "/phase", src) < 0;
+    hid_t ds = H5Dcreate2(f, "/x", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    bad |= ds < 0;
+    H5Dclose(ds);
+    H5Sclose(src);
+  } else {
+    bad = 1;
+  }
+  H5Pclose(dcpl);
+  H5Sclose(space);
+  return H5Fclose(f) < 0 || bad;
 }
 
 static char dir[64];
@@ -101,6 +157,47 @@ static void test_not_hdf5_and_missing_are_refused(void **state) {
   assert_non_null(strstr(err.msg, "none.h5"));
 }
 
+/* A file pointing into another file is opened, but /x is not read, and the
+ * message says why. */
+typedef struct {
+  const char *kind, *word;
+} hostile_case;
+static const hostile_case hostile[] = {
+    {"external", "external storage"},
+    {"elink", "external link"},
+    {"vds", "virtual dataset"},
+};
+
+static void test_hostile_case(void **state) {
+  const hostile_case *c = *state;
+  es_err err;
+  es_err_clear(&err);
+  char target[128], path[128];
+  snprintf(target, sizeof target, "%s", path_in_dir("target.h5"));
+  snprintf(path, sizeof path, "%s/%s.h5", dir, c->kind);
+  assert_int_equal(write_file(target, "limitcycle", ES_H5_SCHEMA_VERSION, &err), ES_OK);
+  assert_int_equal(write_hostile(path, c->kind, target, "prc"), 0);
+  es_h5 *h = NULL;
+  assert_int_equal(es_h5_open(&h, path, "prc", &err), ES_OK);
+  double *v = NULL;
+  size_t dims[2];
+  es_status s = es_h5_read_double(h, "/x", &v, dims, NULL, &err);
+  ES_LOG("%s: %s", c->kind, s == ES_OK ? "read" : err.msg);
+  assert_int_equal(s, ES_EINVAL);
+  assert_null(v);
+  assert_non_null(strstr(err.msg, c->word));
+  assert_non_null(strstr(err.msg, "/x"));
+  if (!strcmp(c->kind, "elink")) { /* attributes are not read through the link either */
+    double a;
+    es_err_clear(&err);
+    assert_int_equal(es_h5_read_attr_double(h, "/x", "T0", &a, &err), ES_EINVAL);
+    assert_non_null(strstr(err.msg, "external link"));
+  }
+  es_h5_close(h);
+  unlink(path);
+  unlink(target);
+}
+
 static int setup(void **state) {
   (void)state;
   strcpy(dir, "/tmp/es_h5_schema_XXXXXX");
@@ -115,6 +212,11 @@ static int teardown(void **state) {
 }
 
 int main(int argc, char **argv) {
+  if ((argc == 5 || argc == 6) && !strcmp(argv[1], "--write-hostile")) {
+    if (write_hostile(argv[2], argv[3], argv[4], argc == 6 ? argv[5] : NULL) == 0) return 0;
+    fprintf(stderr, "test_h5_schema: cannot write '%s'\n", argv[2]);
+    return 1;
+  }
   if (argc == 5 && !strcmp(argv[1], "--write")) {
     es_err err;
     es_err_clear(&err);
@@ -130,6 +232,9 @@ int main(int argc, char **argv) {
       ES_TEST_CASE(test_older_version_is_refused, test_schema_case, &cases[2]),
       ES_TEST_CASE(test_other_stage_is_refused_naming_both, test_schema_case, &cases[3]),
       cmocka_unit_test(test_not_hdf5_and_missing_are_refused),
+      ES_TEST_CASE(test_external_storage_is_not_read, test_hostile_case, &hostile[0]),
+      ES_TEST_CASE(test_external_link_is_not_followed, test_hostile_case, &hostile[1]),
+      ES_TEST_CASE(test_virtual_dataset_is_not_read, test_hostile_case, &hostile[2]),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -31,12 +31,15 @@ static void usage(FILE *f) {
 
 typedef es_status (*writer_fn)(const es_claims *, FILE *, es_err *);
 
-/* Temporary file beside the target, renamed on success ("-" is stdout). */
-static es_status write_atomic(const char *path, writer_fn w, const es_claims *c, es_err *err) {
+/* Temporary file beside the target, renamed on success ("-" is stdout);
+ * option names it in messages. es_atomic refuses a target that is a file
+ * claims read (a ledger, a data file). */
+static es_status write_atomic(const char *path, const char *option, writer_fn w,
+                              const es_claims *c, es_err *err) {
   if (!strcmp(path, "-")) return w(c, stdout, err);
   es_atomic out;
   FILE *f;
-  es_status s = es_atomic_begin_stream(&out, path, "-o", NULL, &f, err);
+  es_status s = es_atomic_begin_stream(&out, path, option, NULL, &f, err);
   if (s == ES_OK) s = w(c, f, err);
   if (s == ES_OK) s = es_atomic_commit(&out, err);
   es_atomic_abort(&out);
@@ -86,9 +89,9 @@ int main(int argc, char **argv) {
     return s == ES_OK ? 0 : es_cli_fail(prog, &err);
   }
   if (s == ES_OK) s = es_claims_evaluate(cl, data, &err);
-  if (s == ES_OK && md) s = write_atomic(md, es_claims_write_md, cl, &err);
-  if (s == ES_OK && tex) s = write_atomic(tex, es_claims_write_tex, cl, &err);
-  if (s == ES_OK && tsv) s = write_atomic(tsv, es_claims_write_tsv, cl, &err);
+  if (s == ES_OK && md) s = write_atomic(md, "-o", es_claims_write_md, cl, &err);
+  if (s == ES_OK && tex) s = write_atomic(tex, "--tex", es_claims_write_tex, cl, &err);
+  if (s == ES_OK && tsv) s = write_atomic(tsv, "--tsv", es_claims_write_tsv, cl, &err);
   if (s == ES_OK && !md && !tex && !tsv) s = es_claims_write_md(cl, stdout, &err);
   if (s == ES_OK && !quiet) {
     int cnt[ES_VERDICT_COUNT] = {0, 0, 0, 0}, n = es_claims_count(cl);

@@ -212,7 +212,10 @@ int main(int argc, char **argv) {
       if (ls != ES_OK) continue;
       size_t t = (size_t)rank + (size_t)m * (size_t)size;
       double *v = local + (size_t)m * tvals;
-      if (o.checkpoint && es_sweep_checkpoint_load(&w, o.checkpoint, t, v)) {
+      int have = 0;
+      if (o.checkpoint) ls = es_sweep_checkpoint_load(&w, o.checkpoint, t, v, &have, &e);
+      if (ls != ES_OK) continue;
+      if (have) {
         loaded++;
         continue;
       }

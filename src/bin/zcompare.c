@@ -76,6 +76,8 @@ int main(int argc, char **argv) {
     es_err_set(&err, ES_EINVAL, prog, "--overlay: '%s' is not a directory", ov);
     return es_cli_fail(prog, &err);
   }
+  /* what will be read, before -o is opened: an -o naming one is refused */
+  es_import_note_inputs(e, ne, rec_dir, data);
   FILE *rep = NULL;
   es_atomic out;
   if (md) {

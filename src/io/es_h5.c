@@ -318,8 +318,10 @@ static es_status read_long_attr(hid_t obj, const char *name, long *v) {
  * 1024, 2048, ...: the version byte follows the 8-byte signature. */
 static int checksummed(const char *path) {
   static const unsigned char sig[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
-  FILE *f = fopen(path, "rb");
-  if (!f) return 0;
+  FILE *f;
+  es_err e;
+  es_err_clear(&e);
+  if (es_atomic_input(path, "-i/--input", 0, 0, &f, &e) != ES_OK) return 0;
   int ok = 0;
   for (long off = 0; off <= (1L << 30); off = off ? 2 * off : 512) {
     unsigned char b[9];
@@ -333,15 +335,67 @@ static int checksummed(const char *path) {
   return ok;
 }
 
+/* ---- reading only what is in the file ------------------------------------------
+ * HDF5 follows, by default, external links (to objects of other files),
+ * external raw-data storage (a dataset whose values are the bytes of any
+ * file, say /etc/passwd) and virtual datasets (mapped from other files).
+ * The readers refuse all three: every path is opened through link access
+ * properties whose external-link callback refuses the traversal, and a
+ * dataset's creation properties are checked before it is read. */
+static herr_t refuse_elink(const char *parent_file, const char *parent_group,
+                           const char *child_file, const char *child_object,
+                           unsigned *acc_flags, hid_t fapl, void *op_data) {
+  (void)parent_file, (void)parent_group, (void)child_object, (void)acc_flags, (void)fapl;
+  char *seen = op_data;
+  snprintf(seen, 256, "%s", child_file ? child_file : "?");
+  return -1;
+}
+static char elink_seen[256]; /* the file an external link pointed to, "" if none */
+
+/* Link (lapl) or dataset (dapl) access properties without external links. */
+static hid_t no_elinks(hid_t cls) {
+  hid_t pl = H5Pcreate(cls);
+  if (pl >= 0 && H5Pset_elink_cb(pl, refuse_elink, elink_seen) < 0) {
+    H5Pclose(pl);
+    pl = -1;
+  }
+  return pl;
+}
+
+static es_status elink_refused(es_h5 *h, const char *name, es_err *err) {
+  return es_err_set(err, ES_EINVAL, "es_h5_read",
+                    "'%s': '%s' is an external link to the file '%s'; a file that points "
+                    "into other files is not read", h->path, name, elink_seen);
+}
+
+/* ES_OK when the dataset keeps its values in this file. */
+static es_status own_storage(es_h5 *h, hid_t ds, const char *name, es_err *err) {
+  hid_t dcpl = H5Dget_create_plist(ds);
+  if (dcpl < 0) return es_err_set(err, ES_EINVAL, "es_h5_read", "'%s': '%s': no creation "
+                                  "properties (damaged file?)", h->path, name);
+  int next = H5Pget_external_count(dcpl);
+  H5D_layout_t lay = H5Pget_layout(dcpl);
+  H5Pclose(dcpl);
+  if (next != 0)
+    return es_err_set(err, ES_EINVAL, "es_h5_read", "'%s': '%s' keeps its values in %s "
+                      "(HDF5 external storage); a file that points into other files is "
+                      "not read", h->path, name, next > 0 ? "other files" : "an unknown place");
+  if (lay == H5D_VIRTUAL || lay < 0)
+    return es_err_set(err, ES_EINVAL, "es_h5_read", "'%s': '%s' is %s; a file that "
+                      "points into other files is not read", h->path, name,
+                      lay < 0 ? "of an unknown layout" : "a virtual dataset (mapped from "
+                      "other files)");
+  return ES_OK;
+}
+
 /* schema == NULL (es_h5_open_any) skips the schema and version checks. */
 static es_status open_file(es_h5 **out, const char *path, const char *schema, es_err *err) {
   const char *fn = schema ? "es_h5_open" : "es_h5_open_any";
   quiet_hdf5();
   *out = NULL;
   if (!path || !*path) return es_err_set(err, ES_EINVAL, fn, "-i/--input: no input file given");
-  if (access(path, R_OK) != 0)
-    return es_err_set(err, ES_EINVAL, fn, "-i/--input: cannot read '%s': %s", path,
-                      strerror(errno));
+  /* before HDF5 opens it: a FIFO would block, and an output may not be read */
+  if (es_atomic_input(path, "-i/--input", 0, 0, NULL, err) != ES_OK) return err->status;
   if (H5Fis_hdf5(path) <= 0)
     return es_err_set(err, ES_EINVAL, fn, "-i/--input: '%s' is not an HDF5 file", path);
   if (schema && !checksummed(path))
@@ -404,10 +458,24 @@ es_status es_h5_read_double(es_h5 *h, const char *name, double **data, size_t di
                             int *rank, es_err *err) {
   const char *fn = "es_h5_read_double";
   *data = NULL;
-  if (H5Lexists(h->file, name, H5P_DEFAULT) <= 0)
+  hid_t lapl = no_elinks(H5P_LINK_ACCESS), dapl = no_elinks(H5P_DATASET_ACCESS);
+  elink_seen[0] = '\0';
+  htri_t there = lapl >= 0 ? H5Lexists(h->file, name, lapl) : -1;
+  hid_t ds = there > 0 && dapl >= 0 ? H5Dopen2(h->file, name, dapl) : -1;
+  if (lapl >= 0) H5Pclose(lapl);
+  if (dapl >= 0) H5Pclose(dapl);
+  if (elink_seen[0]) {
+    if (ds >= 0) H5Dclose(ds);
+    return elink_refused(h, name, err);
+  }
+  if (there <= 0)
     return es_err_set(err, ES_EINVAL, fn, "'%s' has no dataset '%s'", h->path, name);
-  hid_t ds = H5Dopen2(h->file, name, H5P_DEFAULT);
   if (ds < 0) return es_err_set(err, ES_EINVAL, fn, "'%s': cannot open '%s'", h->path, name);
+  es_status own = own_storage(h, ds, name, err);
+  if (own != ES_OK) {
+    H5Dclose(ds);
+    return own;
+  }
   hid_t space = H5Dget_space(ds);
   int r = H5Sget_simple_extent_ndims(space);
   hsize_t hd[2] = {0, 1};
@@ -461,8 +529,15 @@ es_status es_h5_read_double(es_h5 *h, const char *name, double **data, size_t di
 es_status es_h5_read_attr_double(es_h5 *h, const char *object, const char *name,
                                  double *value, es_err *err) {
   const char *fn = "es_h5_read_attr_double";
-  hid_t o = object && strcmp(object, "/") ? H5Oopen(h->file, object, H5P_DEFAULT)
-                                         : H5Gopen2(h->file, "/", H5P_DEFAULT);
+  hid_t lapl = no_elinks(H5P_LINK_ACCESS);
+  elink_seen[0] = '\0';
+  hid_t o = lapl < 0 ? -1 : object && strcmp(object, "/") ? H5Oopen(h->file, object, lapl)
+                                                         : H5Gopen2(h->file, "/", H5P_DEFAULT);
+  if (lapl >= 0) H5Pclose(lapl);
+  if (elink_seen[0]) {
+    if (o >= 0) H5Oclose(o);
+    return elink_refused(h, object, err);
+  }
   if (o < 0) return es_err_set(err, ES_EINVAL, fn, "'%s' has no object '%s'", h->path, object);
   es_status s = ES_OK;
   if (H5Aexists(o, name) <= 0) {

@@ -1,4 +1,5 @@
 #include "es_params.h"
+#include "es_atomic.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -329,10 +330,8 @@ static es_status read_file(es_params *p, const es_stage *st, const char *path,
                            int *level, int *scene_level, int *plain, int *seen,
                            const char **seen_in, es_err *err) {
   const char *fn = "es_params_read_file";
-  FILE *f = fopen(path, "r");
-  if (!f)
-    return es_err_set(err, ES_EINVAL, fn, "--params: cannot open '%s': %s", path,
-                      strerror(errno));
+  FILE *f; /* a regular file of at most 1 MiB (not a FIFO, not /dev/zero) */
+  if (es_atomic_input(path, "--params", 1 << 20, 0, &f, err) != ES_OK) return err->status;
   char *line = NULL, unused[1024] = "";
   size_t cap = 0;
   ssize_t len;

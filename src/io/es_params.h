@@ -140,7 +140,8 @@ void es_params_visit(const es_params *p, es_params_visitor f, void *ctx);
 /* Writes the resolved parameters as a parameter file. */
 void es_params_print(FILE *out, const es_params *p);
 
-/* Parses a number, with the "deg" suffix allowed when angle != 0. */
+/* Parses a number, with the "deg" suffix allowed when angle != 0. key is the
+ * option without its dashes ("sigma", "axis d"): messages say "--KEY". */
 es_status es_params_parse_double(const char *key, const char *text, int angle,
                                  double *out, es_err *err);
 

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "es_atomic.h"
 #include "es_dns.h"
@@ -53,7 +54,7 @@ es_status es_sweep_parse_axis(const char *text, es_sweep_axis *a, es_err *err) {
     return es_err_set(err, ES_EINVAL, fn, "--axis: '%s' is not NAME=START:STOP:COUNT", text);
   *c1 = *c2 = '\0';
   char key[40];
-  snprintf(key, sizeof key, "--axis %s", a->name);
+  snprintf(key, sizeof key, "axis %s", a->name); /* the parser adds the "--" */
   es_status s = es_params_parse_double(key, buf, kinds[kind].angle, &a->start, err);
   if (s == ES_OK) s = es_params_parse_double(key, c1 + 1, kinds[kind].angle, &a->stop, err);
   if (s != ES_OK) return s;
@@ -79,7 +80,7 @@ es_status es_sweep_parse_runs(const char *text, es_sweep *w, es_err *err) {
     if (w->nruns == ES_SWEEP_RUNS)
       return es_err_set(err, ES_EINVAL, "es_sweep_parse_runs", "--dphi0-list: more than %d values",
                         ES_SWEEP_RUNS);
-    es_status s = es_params_parse_double("--dphi0-list", tok, 1, &w->dphi0[w->nruns], err);
+    es_status s = es_params_parse_double("dphi0-list", tok, 1, &w->dphi0[w->nruns], err);
     if (s != ES_OK) return s;
     w->nruns++;
   }
@@ -321,22 +322,31 @@ static void tile_path(const char *dir, size_t t, char *out, size_t size) {
   snprintf(out, size, "%s/tile-%06zu.bin", dir, t);
 }
 
-int es_sweep_checkpoint_load(const es_sweep *w, const char *dir, size_t t, double *values) {
+es_status es_sweep_checkpoint_load(const es_sweep *w, const char *dir, size_t t,
+                                   double *values, int *loaded, es_err *err) {
   char path[ES_ATOMIC_PATH];
   tile_path(dir, t, path, sizeof path);
-  FILE *f = fopen(path, "rb");
-  if (!f) return 0;
+  *loaded = 0;
+  struct stat sb;
+  if (lstat(path, &sb) != 0 && errno == ENOENT) return ES_OK; /* not computed yet */
   size_t first, n, vpp = es_sweep_values_per_point(w);
   es_sweep_tile_range(w, t, &first, &n);
+  /* a FIFO or device planted as a tile is refused before it can block; the
+   * reads below take the tile's exact size (more: stale, recomputed); the
+   * sweep replaces its own tiles (ES_ATOMIC_OWN) */
+  FILE *f;
+  es_status s = es_atomic_input(path, "--checkpoint", 0, ES_ATOMIC_OWN, &f, err);
+  if (s != ES_OK) return s;
   char m[8];
   uint64_t head[4], want[4] = {w->key, (uint64_t)t, (uint64_t)n, (uint64_t)vpp}, sum;
   int ok = fread(m, 1, 8, f) == 8 && !memcmp(m, magic, 8) && fread(head, sizeof head, 1, f) == 1 &&
            !memcmp(head, want, sizeof head) && fread(values, sizeof(double), n * vpp, f) == n * vpp &&
            fread(&sum, sizeof sum, 1, f) == 1 && fgetc(f) == EOF;
   fclose(f);
-  if (!ok) return 0;
+  if (!ok) return ES_OK;
   uint64_t h = fnv(fnv(fnv(FNV0, m, 8), head, sizeof head), values, sizeof(double) * n * vpp);
-  return h == sum;
+  *loaded = h == sum;
+  return ES_OK;
 }
 
 es_status es_sweep_checkpoint_store(const es_sweep *w, const char *dir, size_t t,

@@ -82,9 +82,12 @@ es_status es_sweep_compute_tile(es_sweep_worker *k, size_t t, double *values, es
 /* Points of tile t: [*first, *first + *n). */
 void es_sweep_tile_range(const es_sweep *w, size_t t, size_t *first, size_t *n);
 
-/* Checkpoint files. load returns 1 when DIR holds a complete, matching tile
- * t (values filled), 0 otherwise (missing, stale or damaged: recompute). */
-int es_sweep_checkpoint_load(const es_sweep *w, const char *dir, size_t t, double *values);
+/* Checkpoint files. load sets *loaded = 1 when DIR holds a complete, matching
+ * tile t (values filled), 0 otherwise (missing, stale or damaged: recompute);
+ * it fails (ES_EINVAL) on a tile that is not a regular file (a FIFO, a
+ * device), which the sweep could neither read nor replace. */
+es_status es_sweep_checkpoint_load(const es_sweep *w, const char *dir, size_t t,
+                                   double *values, int *loaded, es_err *err);
 es_status es_sweep_checkpoint_store(const es_sweep *w, const char *dir, size_t t,
                                     const double *values, es_err *err);
 

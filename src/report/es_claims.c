@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "es_gamma.h"
+#include "es_atomic.h"
 #include "es_h5.h"
 #include "es_text.h"
 
@@ -156,10 +157,12 @@ static cl_file *find_file(es_claims *c, const char *alias) {
   return NULL;
 }
 
-/* "bin/program: message" of a refusal record, NULL if path is not one. */
-static char *read_refusal(const char *path) {
-  FILE *in = fopen(path, "r");
-  if (!in) return NULL;
+/* "bin/program: message" of a refusal record into *out, NULL if path is not
+ * one. Fails on a file that cannot be read (a FIFO, a device). */
+static es_status read_refusal(const char *path, char **out, es_err *err) {
+  *out = NULL;
+  FILE *in;
+  if (es_atomic_input(path, "data file", 0, 0, &in, err) != ES_OK) return err->status;
   char line[1024], prog[128] = "a stage", msg[900] = "";
   int is = fgets(line, sizeof line, in) && !strncmp(line, ES_CLAIMS_REFUSAL_MAGIC,
                                                     strlen(ES_CLAIMS_REFUSAL_MAGIC));
@@ -169,10 +172,11 @@ static char *read_refusal(const char *path) {
     else if (!strncmp(line, "message = ", 10)) snprintf(msg, sizeof msg, "%.899s", line + 10);
   }
   fclose(in);
-  if (!is) return NULL;
+  if (!is) return ES_OK;
   char buf[1100];
   snprintf(buf, sizeof buf, "%s: %s", prog, msg);
-  return dupstr(buf);
+  *out = dupstr(buf);
+  return *out ? ES_OK : es_err_set(err, ES_ENOMEM, "es_claims", "out of memory");
 }
 
 static int open_file(px *x, cl_file *f) {
@@ -188,7 +192,11 @@ static int open_file(px *x, cl_file *f) {
     free(full);
     return 0;
   }
-  if (!f->refusal) f->refusal = read_refusal(full);
+  if (!f->refusal && read_refusal(full, &f->refusal, x->err) != ES_OK) {
+    free(full);
+    es_err_chain(x->err, "es_claims");
+    return 0;
+  }
   if (f->refusal) {
     free(full);
     if (!x->c->refused[0])
@@ -970,8 +978,8 @@ static es_status check_claim(const cl_claim *cl, es_err *err) {
 }
 
 static es_status load_one(es_claims *c, const char *src, es_err *err) {
-  FILE *f = fopen(src, "r");
-  if (!f) return es_err_set(err, ES_EINVAL, "es_claims_load", "cannot read ledger '%s'", src);
+  FILE *f; /* a regular file (not a FIFO) of at most 16 MiB */
+  if (es_atomic_input(src, "ledger", 16 << 20, 0, &f, err) != ES_OK) return err->status;
   char line[4096];
   int ln = 0;
   cl_claim *cur = NULL;

@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 #include <sys/types.h>
 
+#include "es_atomic.h"
 #include "es_h5.h"
 
 /* ---- CSV / TXT tables ---------------------------------------------------------------- */
@@ -129,8 +130,9 @@ static int parse_num(const char *s, double *v) {
 es_status es_import_table(const char *path, const char *column, es_array *a, es_err *err) {
   const char *fn = "es_import_table";
   memset(a, 0, sizeof *a);
-  FILE *f = fopen(path, "r");
-  if (!f) return es_err_set(err, ES_EINVAL, fn, "cannot read '%s'", path);
+  FILE *f; /* a regular file (a FIFO would block) of at most 2 GiB */
+  if (es_atomic_input(path, "record", ES_NPY_MAX_BYTES, 0, &f, err) != ES_OK)
+    return err->status;
   char *line = NULL;
   size_t cap = 0;
   ssize_t got;
@@ -478,8 +480,8 @@ es_status es_import_manifest(const char *path, es_zentry **entries, int *n, es_e
   const char *fn = "es_import_manifest";
   *entries = NULL;
   *n = 0;
-  FILE *f = fopen(path, "r");
-  if (!f) return es_err_set(err, ES_EINVAL, fn, "cannot read manifest '%s'", path);
+  FILE *f; /* a regular file (not a FIFO, not /dev/zero) of at most 1 MiB */
+  if (es_atomic_input(path, "manifest", 1 << 20, 0, &f, err) != ES_OK) return err->status;
   char line[4096];
   int ln = 0, cap = 0;
   es_status s = ES_OK;
@@ -565,6 +567,38 @@ int es_import_record_present(const char *dir, const char *spec) {
 }
 
 
+/* The file of ours (SCHEMA:FILE:/dataset or SCHEMA:FILE@attribute) under data. */
+static void ours_file(const char *data_dir, const char *spec, char *path, size_t len) {
+  const char *colon = strchr(spec, ':');
+  char rest[1024];
+  snprintf(rest, sizeof rest, "%s", colon ? colon + 1 : spec);
+  char *cut = strstr(rest, ":/");
+  if (!cut) cut = strrchr(rest, '@');
+  if (cut) *cut = 0;
+  join(path, len, data_dir, rest);
+}
+
+void es_import_note_inputs(const es_zentry *e, int n, const char *rec_dir, const char *data_dir) {
+  es_err ignored;
+  char path[2048];
+  for (int i = 0; i < n; i++) {
+    es_err_clear(&ignored);
+    if (rec_dir && es_import_record_present(rec_dir, e[i].record)) {
+      snprintf(path, sizeof path, "%s/%s", rec_dir, e[i].record);
+      char *h = strrchr(path, '#');
+      if (h) *h = 0;
+      es_atomic_input(path, "record", 0, 0, NULL, &ignored);
+    }
+    const char *ours[] = {e[i].ours, e[i].x, e[i].y};
+    for (int k = 0; k < 3; k++) {
+      if (!ours[k][0]) continue;
+      ours_file(data_dir, ours[k], path, sizeof path);
+      if (access(path, F_OK) == 0) es_atomic_input(path, "ours", 0, 0, NULL, &ignored);
+    }
+  }
+}
+
+
 /* Overlay columns: 1-D "x rec ours", 2-D "x y rec ours" for cells outside
  * tolerance (where the record's state map disagrees with ours). */
 es_status es_import_write_overlay(const char *dir, const es_zentry *e, const char *data,
@@ -580,11 +614,12 @@ es_status es_import_write_overlay(const char *dir, const es_zentry *e, const cha
   if (s == ES_OK && two && y.n != rec->shape[1])
     s = es_err_set(err, ES_EINVAL, "es_import_write_overlay", "%s: y= has %zu values for %zu", e->name, y.n,
                    rec->shape[1]);
-  char path[2048], tmp[2100];
+  char path[2048];
   snprintf(path, sizeof path, "%s/%s.txt", dir, e->overlay);
-  snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
-  FILE *f = s == ES_OK ? fopen(tmp, "w") : NULL;
-  if (s == ES_OK && !f) s = es_err_set(err, ES_EINVAL, "es_import_write_overlay", "cannot write '%s'", path);
+  /* through es_atomic: a temporary file renamed, never over an input */
+  es_atomic out;
+  FILE *f = NULL;
+  if (s == ES_OK) s = es_atomic_begin_stream(&out, path, "--overlay", NULL, &f, err);
   if (f) {
     fprintf(f, "# %s: record %s against ours %s\n", e->name, e->record, e->ours);
     if (two) {
@@ -600,10 +635,8 @@ es_status es_import_write_overlay(const char *dir, const es_zentry *e, const cha
         fprintf(f, "%.17g %.17g %.17g\n", x.n ? x.data[i] : (double)i, rec->data[i],
                 i < ours->n ? ours->data[i] : NAN);
     }
-    if (fclose(f) != 0 || rename(tmp, path) != 0) {
-      remove(tmp);
-      s = es_err_set(err, ES_EFAIL, "es_import_write_overlay", "write error on '%s'", path);
-    }
+    s = es_atomic_commit(&out, err);
+    es_atomic_abort(&out);
   }
   es_array_free(&x);
   es_array_free(&y);

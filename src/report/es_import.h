@@ -70,6 +70,12 @@ es_status es_import_manifest(const char *path, es_zentry **entries, int *n, es_e
 
 /* The record file of a spec (without its #selector) is readable under dir. */
 int es_import_record_present(const char *dir, const char *spec);
+/* Remembers the files a comparison of the n entries will read (the record
+ * files there are under rec_dir, ours under data_dir) as inputs
+ * (es_atomic_input), so that an output naming one (-o, --overlay) is refused
+ * before anything is compared. A file that cannot be read is left to the
+ * comparison, which reports it. */
+void es_import_note_inputs(const es_zentry *e, int n, const char *rec_dir, const char *data_dir);
 /* Overlay columns for zenodo/fig*.gp, written atomically to DIR/<overlay>.txt:
  * 1-D "x rec ours"; 2-D "x y rec ours" for the cells outside tolerance. */
 es_status es_import_write_overlay(const char *dir, const es_zentry *e, const char *data,

@@ -6,6 +6,8 @@
  * by '\n', then the raw data. */
 #include "es_npy.h"
 
+#include "es_atomic.h"
+
 #include <ctype.h>
 #include <math.h>
 #include <stdint.h>
@@ -209,8 +211,9 @@ es_status es_npy_parse(const unsigned char *buf, size_t len, const char *name, e
 
 es_status es_npy_read(const char *path, es_array *a, es_err *err) {
   memset(a, 0, sizeof *a);
-  FILE *f = fopen(path, "rb");
-  if (!f) return es_err_set(err, ES_EINVAL, "es_npy_read", "cannot read '%s'", path);
+  FILE *f; /* a regular file (a FIFO would block) of at most 2 GiB */
+  if (es_atomic_input(path, "record", ES_NPY_MAX_BYTES, 0, &f, err) != ES_OK)
+    return err->status;
   size_t cap = 1 << 16, len = 0;
   unsigned char *buf = malloc(cap);
   es_status s = ES_OK;
@@ -253,10 +256,10 @@ es_status es_npy_write(const char *path, const double *data, int ndim, const siz
   size_t pad = 64 - ((size_t)(10 + hl + 1) % 64);
   if (pad == 64) pad = 0;
   size_t hlen = (size_t)hl + pad + 1;
-  char tmp[4096];
-  snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
-  FILE *f = fopen(tmp, "wb");
-  if (!f) return es_err_set(err, ES_EINVAL, fn, "cannot write '%s'", path);
+  es_atomic out; /* a temporary file renamed, never over an input */
+  FILE *f;
+  es_status s = es_atomic_begin_stream(&out, path, "npy file", NULL, &f, err);
+  if (s != ES_OK) return s;
   unsigned char pre[10] = {0x93, 'N', 'U', 'M', 'P', 'Y', 1, 0, (unsigned char)(hlen & 0xff),
                            (unsigned char)(hlen >> 8)};
   fwrite(pre, 1, 10, f);
@@ -274,11 +277,8 @@ es_status es_npy_write(const char *path, const double *data, int ndim, const siz
       }
     fwrite(b, 1, 8, f);
   }
-  int bad = ferror(f);
-  if (fclose(f) != 0) bad = 1;
-  if (bad || rename(tmp, path) != 0) {
-    remove(tmp);
-    return es_err_set(err, ES_EFAIL, fn, "write error on '%s'", path);
-  }
+  s = es_atomic_commit(&out, err);
+  es_atomic_abort(&out);
+  if (s != ES_OK) return s;
   return ES_OK;
 }

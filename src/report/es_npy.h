@@ -12,6 +12,8 @@
 #include "es_error.h"
 
 #define ES_ARRAY_MAXDIM 8
+/* The largest record file read (.npy or a text table): 2 GiB, 2^28 doubles. */
+#define ES_NPY_MAX_BYTES (1LL << 31)
 
 /* An n-dimensional array of doubles, C order. ndim = 0 is a scalar (n = 1). */
 typedef struct {

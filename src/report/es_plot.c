@@ -286,8 +286,9 @@ es_status es_plot_pdf_set_date(const char *path, const char *pdf16, int *count, 
   if (strlen(pdf16) != 16 || strncmp(pdf16, "D:", 2))
     return es_err_set(err, ES_EINVAL, fn, "date '%s' is not of the form D:YYYYMMDDHHMMSS",
                       pdf16);
-  FILE *f = fopen(path, "rb");
-  if (!f) return es_err_set(err, ES_EINVAL, fn, "cannot read '%s': %s", path, strerror(errno));
+  FILE *f; /* dated in place (ES_ATOMIC_OWN); a regular file of at most 1 GiB */
+  if (es_atomic_input(path, "PDF file", 1LL << 30, ES_ATOMIC_OWN, &f, err) != ES_OK)
+    return err->status;
   char *buf = NULL;
   size_t n = 0, cap = 0;
   for (;;) {
