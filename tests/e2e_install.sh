@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
-# make install into a staged tree (DESTDIR): the files are there, the
-# pkg-config file builds examples/dgamma.c, which prints bin/gamma's ΔΓ for
-# scene A; the core library links with GSL, -lm and OpenMP alone (no HDF5,
-# no cairo); make uninstall leaves no file. Assumes the programs are built
-# (make check builds them first).
+# make install into a staged tree (DESTDIR, with blanks in it): every program
+# as elastosync-NAME and no file with a bare stage name, the man pages under
+# the installed names, the pkg-config file builds examples/dgamma.c, which
+# prints bin/gamma's ΔΓ for scene A (and so does the README's block, run as
+# written); the core library links with GSL, -lm and OpenMP alone (no HDF5,
+# no cairo); make uninstall leaves no file, and with a two-word DESTDIR
+# deletes nothing outside it; a relative PREFIX is refused (doc/install.md).
+# Assumes the programs are built (make check builds them first).
 set -u
 cd "$(dirname "$0")/.."
 . tests/lib_e2e.sh
@@ -16,34 +19,51 @@ es_make() { env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -s --no-print-directory
 # The sanitizer build (make check-asan) installs an instrumented library.
 san=""
 nm "$BUILD/libelastosync-core.a" 2>/dev/null | grep -q ' U __asan_' && san="-fsanitize=address,undefined"
-stages=$(ls src/bin/*.c | sed 's|src/bin/\(.*\)\.c|\1|' | grep -v '^sweep$')  # bin/sweep: make sweep (MPI)
+stages=$(ls src/bin/*.c | sed 's|src/bin/\(.*\)\.c|\1|' | grep -v '^sweep$')
+[ -x bin/sweep ] && stages="$stages sweep" # installed once make sweep built it
+all_stages=$(ls src/bin/*.c | sed 's|src/bin/\(.*\)\.c|\1|')
 
 if es_make -j2 install DESTDIR="$stage" PREFIX=$prefix > "$tmp/install.log" 2>&1; then ok "make install DESTDIR PREFIX=$prefix"
 else nok "make install: $(tail -5 "$tmp/install.log")"; fi
 root=$stage$prefix
 
 missing=""
-for s in $stages; do [ -x "$root/bin/$s" ] || missing="$missing bin/$s"; done
+for s in $stages; do [ -x "$root/bin/elastosync-$s" ] || missing="$missing bin/elastosync-$s"; done
 [ -f "$root/lib/libelastosync-core.a" ] || missing="$missing lib/libelastosync-core.a"
 for h in src/core/*.h; do [ -f "$root/include/elastosync/${h##*/}" ] || missing="$missing ${h##*/}"; done
 [ -f "$root/lib/pkgconfig/elastosync.pc" ] || missing="$missing elastosync.pc"
-if [ -z "$missing" ]; then ok "programs, core library, core headers and elastosync.pc installed"
+if [ -z "$missing" ]; then ok "programs as elastosync-NAME ($(echo $stages | wc -w)$([ -x bin/sweep ] && echo ", sweep among them")), core library, core headers and elastosync.pc installed"
 else nok "not installed:$missing"; fi
 if [ -z "$(ls "$root/lib" | grep -E 'libelastosync-(io|report)')" ]; then ok "only the core library is installed"
 else nok "io/report libraries installed"; fi
+# names bare_names FILE...: the files whose name is a stage's (or its page)
+bare_names() {
+  local f b s
+  for f in "$@"; do
+    b=${f##*/}
+    for s in $all_stages; do [ "$b" = "$s" ] || [ "$b" = "$s.1" ] && echo "$f"; done
+  done
+}
+mapfile -t files < <(find "$stage" ! -type d)
+bare=$(bare_names "${files[@]}")
+if [ ${#files[@]} -gt 0 ] && [ -z "$bare" ]; then ok "none of the ${#files[@]} installed files has a bare stage name"
+else nok "installed under a bare stage name: $(echo $bare)"; fi
 
-bad=""
+bad="" mentions=""
 for s in $stages; do
-  page=$root/share/man/man1/$s.1
-  # the page renders (groff: what man -l runs, without its start-up time)
-  # and names the stage in its NAME section
-  if [ ! -s "$page" ] || ! groff -man -Tascii -P-cbou "$page" 2>/dev/null | grep -A1 '^NAME' \
-       | grep -qE "^ +$s +- "; then
+  page=$root/share/man/man1/elastosync-$s.1
+  # the page renders (groff: what man -l runs, without its start-up time),
+  # names the program as installed in NAME and its usage, and says nothing of bin/
+  text=$(groff -man -Tascii -P-cbou "$page" 2>/dev/null)
+  if [ ! -s "$page" ] || ! grep -A1 '^NAME' <<< "$text" | grep -qE "^ +elastosync-$s +- " ||
+     ! grep -qE "usage: +elastosync-$s( |$)" <<< "$text"; then
     bad="$bad $s"
   fi
+  grep -q 'bin/' <<< "$text" && mentions="$mentions $s"
 done
-if [ -z "$bad" ]; then ok "a readable man page for each of the $(echo $stages | wc -w) stages"
-else nok "man pages missing or unreadable:$bad"; fi
+if [ -z "$bad" ]; then ok "a readable man page elastosync-NAME.1 for each of the $(echo $stages | wc -w) programs, NAME and usage as installed"
+else nok "man pages missing, unreadable or not under the installed name:$bad"; fi
+if [ -z "$mentions" ]; then ok "no man page mentions bin/"; else nok "man pages mention bin/:$mentions"; fi
 
 # the example through the installed pkg-config file (the sysroot maps the
 # .pc's /usr/local onto the staged tree)
@@ -76,3 +96,59 @@ if es_make uninstall DESTDIR="$stage" PREFIX=$prefix > "$tmp/uninstall.log" 2>&1
 else nok "make uninstall: $(tail -5 "$tmp/uninstall.log")"; fi
 left=$(find "$stage" ! -type d)
 if [ -z "$left" ]; then ok "uninstall leaves no file"; else nok "left after uninstall: $(echo $left)"; fi
+
+# A DESTDIR with blanks: every path quoted, nothing made beside it (no with/
+# and spaces/ in the checkout), uninstall removes it all (F2)
+blank="$tmp/st with spaces"
+before=$(ls -A)
+es_make install DESTDIR="$blank" PREFIX=$prefix > "$tmp/blank.log" 2>&1
+rc=$?
+n_blank=$(find "$blank" ! -type d 2>/dev/null | wc -l)
+if [ $rc -eq 0 ] && [ "$(ls -A)" = "$before" ] && [ ! -e "$tmp/st" ] && [ "$n_blank" -eq ${#files[@]} ]; then
+  ok "make install DESTDIR='\$tmp/st with spaces': its $n_blank files there, nothing beside it"
+else nok "install with blanks in DESTDIR: exit $rc, $n_blank files, new in the checkout: $(comm -13 <(echo "$before") <(ls -A))"; fi
+es_make uninstall DESTDIR="$blank" PREFIX=$prefix > "$tmp/blank.log" 2>&1
+left=$(find "$blank" ! -type d 2>/dev/null)
+if [ -z "$left" ]; then ok "make uninstall DESTDIR='\$tmp/st with spaces' leaves no file"
+else nok "left after uninstall with blanks: $(echo $left)"; fi
+
+# DESTDIR of two words: the second word is not a tree of its own (F2)
+mkdir -p "$tmp/victim/p/bin" "$tmp/victim/p/share/man/man1"
+: > "$tmp/victim/p/bin/elastosync-gamma"; : > "$tmp/victim/p/bin/gamma"; : > "$tmp/victim/p/share/man/man1/elastosync-gamma.1"
+es_make uninstall DESTDIR="$tmp/nothere $tmp/victim" PREFIX=/p > "$tmp/un2.log" 2>&1
+if [ -e "$tmp/victim/p/bin/elastosync-gamma" ] && [ -e "$tmp/victim/p/bin/gamma" ] &&
+   [ -e "$tmp/victim/p/share/man/man1/elastosync-gamma.1" ]; then
+  ok "make uninstall DESTDIR='\$tmp/nothere \$tmp/victim' PREFIX=/p deletes nothing under \$tmp/victim"
+else nok "uninstall with a two-word DESTDIR deleted files under the second word"; fi
+
+# a relative PREFIX (or a blank in it) is refused before anything is built or copied (F7)
+for bad_prefix in relpfx "/opt/my app"; do
+  es_make install PREFIX="$bad_prefix" DESTDIR="$tmp/rel" > "$tmp/rel.log" 2>&1
+  rc=$?
+  if [ $rc -ne 0 ] && grep -q "PREFIX=" "$tmp/rel.log" && grep -qE "absolute path|blank" "$tmp/rel.log" &&
+     [ ! -e relpfx ] && [ ! -e "$tmp/rel" ]; then
+    ok "make install PREFIX='$bad_prefix' refused (exit $rc): $(grep -o 'PREFIX=.*' "$tmp/rel.log" | head -1)"
+  else nok "make install PREFIX='$bad_prefix': exit $rc, $(tail -2 "$tmp/rel.log")"; rm -rf relpfx; fi
+done
+
+# The README's block, pasted: a staged install in $(mktemp -d), pkg-config
+# through PKG_CONFIG_SYSROOT_DIR, the example built and run against it.
+# mktemp makes its directory in this test's $tmp (TMPDIR); make is the
+# isolated es_make.
+block=$(awk '/^```sh$/ { n = 0; inb = 1; b = ""; next }
+             inb && /^```$/ { inb = 0; if (b ~ /PKG_CONFIG_SYSROOT_DIR/) { printf "%s", b; exit } next }
+             inb { b = b $0 "\n" }' README.md)
+if [ -z "$block" ]; then nok "README.md has no sh block with PKG_CONFIG_SYSROOT_DIR"
+else
+  mkdir -p "$tmp/readme"
+  got=$(export TMPDIR="$tmp/readme" BUILD; export -f es_make; make() { es_make "$@"; }; export -f make
+        bash -e -c "$block" 2> "$tmp/readme.err" | tail -1)
+  d=$(ls -d "$tmp/readme"/tmp.* 2>/dev/null | head -1)
+  mapfile -t rfiles < <([ -n "$d" ] && find "$d" ! -type d)
+  rbare=$(bare_names "${rfiles[@]}")
+  if [ -n "$want" ] && [ "$got" = "$want" ]; then ok "README's install block, as written, builds and runs the example: $got"
+  else nok "README's block printed '$got' (want '$want'): $(tail -3 "$tmp/readme.err")"; fi
+  if [ ${#rfiles[@]} -gt 0 ] && [ -z "$rbare" ] && [ -x "$d$prefix/bin/elastosync-gamma" ]; then
+    ok "make install DESTDIR=\$(mktemp -d): ${#rfiles[@]} files, none with a bare stage name"
+  else nok "README's staged tree: ${#rfiles[@]} files, bare names: $(echo $rbare)"; fi
+fi
