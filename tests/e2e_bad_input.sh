@@ -229,7 +229,7 @@ case_ "params: an action as key" 2 "$tmp/action.conf:1" "'help'" -- decay -i "$p
 case_ "params: nested params key" 2 "$tmp/nested.conf:1" "'params'" -- dns -i "$p" --params "$tmp/nested.conf"
 case_ "params: overflowing number" 2 "$tmp/overflow.conf:1" "--sigma" "finite" -- greens --params "$tmp/overflow.conf"
 case_ "params: a directory" 2 "--params" "$tmp/adir" -- prc --params "$tmp/adir"
-case_ "--params twice, the first missing" 2 "--params" "$tmp/none.conf" "cannot open" -- prc --params "$tmp/none.conf" --params "$tmp/dup.conf"
+case_ "--params twice, the first missing" 2 "--params" "$tmp/none.conf" "cannot read" -- prc --params "$tmp/none.conf" --params "$tmp/dup.conf"
 case_ "--params empty" 2 "--params" "empty" -- limitcycle --params ""
 case_ "params: a NUL byte" 2 "$tmp/nul.conf:2" "NUL byte" -- limitcycle --params "$tmp/nul.conf"
 case_ "params: a UTF-8 byte-order mark" 2 "$tmp/bom.conf:1" "byte-order mark" -- limitcycle --params "$tmp/bom.conf"
@@ -259,6 +259,91 @@ if [ "$(id -u)" -ne 0 ]; then
 else
   # root may write anywhere on disk; /proc refuses new files even to root
   out_case "-o in a read-only directory (/proc, as root)" 2 "/proc/es_out.h5" "/proc/es_out.h5" "read-only" -- statemap -i "$p" --n-theta1 3 --n-theta2 5
+fi
+
+# ---- hostile input: other programs, and inputs that point elsewhere or never end --
+# gen_case NAME STATUS PROTECT WORD... -- PROG ARGS...: PROG ARGS as given (no
+# -o added), judged as above, within 20 s (a FIFO must not block); PROTECT
+# (a file, or -) is left byte-identical.
+gen_case() {
+  local name=$1 want=$2 keep=$3; shift 3
+  local words skip; split_words "$@"; shift "$skip"
+  local prog=$1; shift
+  local why="" rc sum=""
+  [ "$keep" != - ] && sum=$(md5sum < "$keep")
+  timeout 20 "bin/$prog" "$@" > "$tmp/out" 2> "$tmp/err" < /dev/null
+  rc=$?
+  [ $rc -eq 124 ] && why+=" still running after 20 s (killed);"
+  judge "$rc" "$want" "${words[@]}"
+  [ "$keep" != - ] && [ "$(md5sum < "$keep")" != "$sum" ] && why+=" $keep changed;"
+  tmpfiles "$h" && why+=" temporary file left;"
+  report "$prog" "$name" "$rc"
+}
+h=$tmp/h
+mkdir "$h"
+cp "$g/gamma.h5" "$h/gamma.h5"
+printf 'file z = gamma gamma.h5\n[x]\nclaim = c\npaper = p\ncriterion = true\nvalue = z@dGamma\n' > "$h/L.conf"
+ln -s L.conf "$h/L.link"
+ln "$h/L.conf" "$h/L.hard"
+printf 'file z = gamma fifo.h5\n[x]\nclaim = c\npaper = p\ncriterion = true\nvalue = z@dGamma\n' > "$h/Lfifo.conf"
+mkfifo "$h/fifo" "$h/fifo.h5"
+mkdir "$h/rec"
+printf 'dGamma\n1e-4\n' > "$h/rec/g.csv"
+printf 'g g.csv#dGamma gamma:gamma.h5@dGamma rtol=1e-6 atol=0\n' > "$h/M"
+cp tests/params-small/fig1.conf "$h/p.h5" # tradeoff's -o must end in .h5
+head -c 2000000 /dev/zero | tr '\0' '#' > "$h/big.conf"
+for k in external:/etc/passwd elink:$g/limitcycle.h5 vds:$g/limitcycle.h5; do
+  "$schema_tool" --write-hostile "$h/${k%%:*}.h5" "${k%%:*}" "${k#*:}" ||
+    { nok "the HDF5 file with $k could not be made"; exit 1; }
+done
+# F1: an output that is an input (itself, a symbolic or a hard link) is refused by every writer
+C=(-q --data "$h")
+gen_case "-o the ledger itself" 2 "$h/L.conf" "-o" "$h/L.conf" "destroy the input" -- claims "${C[@]}" -o "$h/L.conf" "$h/L.conf"
+gen_case "--tsv a symbolic link to the ledger" 2 "$h/L.conf" "--tsv" "destroy the input" -- claims "${C[@]}" --tsv "$h/L.link" "$h/L.conf"
+gen_case "--tex a hard link to the ledger" 2 "$h/L.conf" "--tex" "destroy the input" -- claims "${C[@]}" --tex "$h/L.hard" "$h/L.conf"
+gen_case "-o a data file the ledger reads" 2 "$h/gamma.h5" "-o" "gamma.h5" "destroy the input" -- claims "${C[@]}" -o "$h/gamma.h5" "$h/L.conf"
+gen_case "-o the manifest" 2 "$h/M" "-o" "$h/M" "destroy the input" -- zcompare --record "$h/rec" --data "$h" -o "$h/M" "$h/M"
+gen_case "-o a record file" 2 "$h/rec/g.csv" "-o" "g.csv" "destroy the input" -- zcompare --record "$h/rec" --data "$h" -o "$h/rec/g.csv" "$h/M"
+gen_case "-o one of our data files" 2 "$h/gamma.h5" "-o" "gamma.h5" "destroy the input" -- zcompare --record "$h/rec" --data "$h" -o "$h/gamma.h5" "$h/M"
+gen_case "-o its --params file" 2 "$h/p.h5" "-o/--output" "destroy the input" -- tradeoff -q --params "$h/p.h5" -o "$h/p.h5"
+# F5: HDF5 that points into other files is not followed
+gen_case "external raw-data storage (/etc/passwd)" 2 - "$h/external.h5" "external storage" -- h5cols "$h/external.h5" /x
+gen_case "an external link" 2 - "$h/elink.h5" "external link" -- h5cols "$h/elink.h5" /x
+gen_case "a virtual dataset" 2 - "$h/vds.h5" "virtual dataset" -- h5cols "$h/vds.h5" /x
+# F8: what is read is bounded; F9: nothing blocks on a FIFO or reads a device forever
+gen_case "--params /dev/zero" 2 - "--params" "/dev/zero" "not a regular file" -- gamma -q --params /dev/zero
+gen_case "--params a file of 2 MB" 2 - "--params" "big.conf" "1048576" -- limitcycle -q --params "$h/big.conf"
+gen_case "--params a FIFO" 2 - "--params" "$h/fifo" "not a regular file" -- prc -q --params "$h/fifo"
+gen_case "a FIFO as the file" 2 - "$h/fifo" "not a regular file" -- h5cols "$h/fifo" /x
+gen_case "a FIFO as the ledger" 2 - "ledger" "$h/fifo" "not a regular file" -- claims "${C[@]}" "$h/fifo"
+gen_case "a FIFO as a data file of the ledger" 2 - "data file" "fifo.h5" "not a regular file" -- claims "${C[@]}" "$h/Lfifo.conf"
+gen_case "a FIFO as the manifest" 2 - "manifest" "$h/fifo" "not a regular file" -- zcompare --record "$h/rec" "$h/fifo"
+gen_case "/dev/zero as the manifest" 2 - "manifest" "/dev/zero" "not a regular file" -- zcompare --record "$h/rec" /dev/zero
+# a record that cannot be read is a finding on stdout, exit 1 (zcompare's contract)
+mv "$h/rec/g.csv" "$h/g.csv" && mkfifo "$h/rec/g.csv"
+timeout 20 bin/zcompare --record "$h/rec" --data "$h" "$h/M" > "$tmp/out" 2> "$tmp/err" < /dev/null
+rc=$? ncase=$((ncase + 1))
+if [ $rc -eq 1 ] && grep -q "g: unreadable record: record: '$h/rec/g.csv' is not a regular file" "$tmp/out"; then
+  ok "zcompare: a FIFO as a record file: exit 1, '$(head -1 "$tmp/out")'"
+else nok "zcompare: a FIFO as a record file: exit $rc, $(head -c 300 "$tmp/out" "$tmp/err")"; fi
+rm "$h/rec/g.csv" && mv "$h/g.csv" "$h/rec/g.csv"
+# F11: a file name longer than NAME_MAX is bad input (exit 2), not a failed rename
+longname=$h/$(printf 'y%.0s' $(seq 1 300)).h5
+out_case "-o file name longer than NAME_MAX" 2 "$longname" "-o/--output" "NAME_MAX = 255" -- greens
+gen_case "-o file name longer than NAME_MAX" 2 - "-o" "NAME_MAX = 255" -- claims "${C[@]}" -o "$longname.md" "$h/L.conf"
+# F14: the option is named once, and the right one
+gen_case "--tex /dev/full" 2 - "error: --tex: '/dev/full'" "not a regular file" -- claims "${C[@]}" --tex /dev/full "$h/L.conf"
+if [ -x bin/sweep ] && ! nm "$BUILD/libelastosync-core.a" 2>/dev/null | grep -q ' U __asan_'; then
+  export OMPI_MCA_pml=${OMPI_MCA_pml:-ob1} OMPI_MCA_btl=${OMPI_MCA_btl:-self,vader}
+  export OMPI_MCA_osc=${OMPI_MCA_osc:-^ucx} OMPI_MCA_mtl=${OMPI_MCA_mtl:-^ofi}
+  gen_case "--axis theta1=nan:1:2 (the prefix once)" 2 - "error: --axis theta1: 'nan'" "finite" -- sweep -q -o "$h/s.h5" --axis theta1=nan:1:2
+  gen_case "--dphi0-list 1,x (the prefix once)" 2 - "error: --dphi0-list: 'x'" -- sweep -q -o "$h/s.h5" --method dns --axis theta1=0:1:2 --dphi0-list 1,x
+  # F9: a FIFO planted as a checkpoint tile
+  mkdir "$h/ck" && mkfifo "$h/ck/tile-000000.bin"
+  gen_case "a FIFO as a checkpoint tile" 2 - "--checkpoint" "tile-000000.bin" "not a regular file" -- sweep -q -o "$h/s.h5" --axis theta1=0:1:2 --tile 1 --checkpoint "$h/ck"
+  [ -e "$h/s.h5" ] && nok "sweep: an output was written on a refused sweep"
+else
+  echo "ok - # SKIP sweep cases: bin/sweep is not built (make sweep) or this is the sanitizer build"
 fi
 
 # ---- a broken stdout: the results are lost, so the exit status says so ---------
