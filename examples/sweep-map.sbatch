@@ -2,7 +2,7 @@
 # The simulation-verified state map at d/l = 2.5 on a 1-degree grid: 91 x 181
 # orientations, four initial phase differences a cell (65 884 direct
 # simulations of 1e5 time units, 1e6 RK4 steps, each). Measured here with
-# --dry-run (README, "Sweeps"): 2.16 s a cell on one core, 9.9 core-hours in
+# --dry-run (doc/sweeps.md): 2.16 s a cell on one core, 9.9 core-hours in
 # all; on 4 nodes of 32 cores about 5 minutes. Restartable: resubmit the same
 # script after a time-out or a failure and it continues from the checkpoint.
 #
