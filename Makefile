@@ -43,8 +43,8 @@ CPPFLAGS := $(addprefix -Isrc/,$(LAYERS)) -Ibuild $(call es_pkg,cflags gsl hdf5 
 # stages that draw nothing do not load cairo).
 # HDF5 from its static archive where Debian ships one (libhdf5-dev does):
 # the shared libhdf5 loads libcurl, GnuTLS, Kerberos and LDAP for its S3
-# driver, 30 libraries that cost ~25 ms at every start of every stage (the
-# tests start the stages ~1000 times). Same library code, same files.
+# driver, 30 libraries loaded at every start of every stage (the tests
+# start the stages ~1000 times). Same library code, same files.
 ES_HDF5_LIBS := $(call es_pkg,libs hdf5)
 ES_HDF5_A := $(firstword $(wildcard $(addsuffix /libhdf5.a,$(patsubst -L%,%,$(filter -L%,$(ES_HDF5_LIBS))))))
 ifneq ($(ES_HDF5_A),)

@@ -1,6 +1,6 @@
 /* greens: the Gaussian-smoothed surface Green tensor K = G*S at a point
  * (--at X,Y) and, with -o, a radial table, with --quad-check checked against
- * quadrature (opt-in: it is 99% of the run time, ~1 s, and
+ * quadrature (opt-in: it is 99% of the run time, and
  * tests/test_greens.c checks the same quadrature agreement).
  * Table layout: /r (0 .. 100 sigma, dense near 0), /K_parallel, /K_perp and
  * (--quad-check) /quad_rel_error on /r; /r_G = /r[1:] with /G_parallel,

@@ -151,7 +151,7 @@ static es_status dry_run(const es_sweep *w, int nranks, es_err *err) {
 
 int main(int argc, char **argv) {
   /* Run without mpirun, Open MPI starts a helper daemon in case the
-   * process spawns others (0.1-0.2 s); sweep never spawns. (A user's own
+   * process spawns others, a cost at every start; sweep never spawns. (A user's own
    * setting is kept; other MPIs ignore the variable.) */
   setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
   MPI_Init(&argc, &argv);

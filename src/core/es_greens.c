@@ -107,8 +107,8 @@ void es_greens_bessel_i0_j(double X, double *i0, double *j) { bessel_i0_j(X, i0,
 
 /* ---- batched ĩ0, j ---------------------------------------------------------
  * One right-hand side of the dynamic DNS needs six independent pairs. One by
- * one, each Horner chain waits on its own multiply-add latency (~42 ns a
- * pair); here the chains of up to BATCH values advance together, ĩ0 and j of
+ * one, each Horner chain waits on its own multiply-add latency, pair after
+ * pair; here the chains of up to BATCH values advance together, ĩ0 and j of
  * one value side by side in a two-lane vector, so the latencies overlap.
  * Per value the operations and their order are those of bessel_i0_j
  * (a = a s + c_k, k descending; the same s, the same asymptotic series): the

@@ -72,7 +72,8 @@ double es_greens_mixed_difference(const es_elastic *m, double dx, double dy,
  * near 0); K along and across r̂, the point tensor G at r_k (k >= 1; entry 0
  * is left for the caller: G is singular there) [µm/nN] and, unless quad_rel
  * is NULL, the relative difference of the closed form to
- * es_greens_quadrature(rtol) at (r_k, 0) (the costly part: ~4 ms a point).
+ * es_greens_quadrature(rtol) at (r_k, 0) (the costly part: a 2-D adaptive
+ * quadrature a point).
  * Arrays of n, allocated by the caller. ES_EINVAL if n < 2 or rmax <= 0;
  * errors of es_greens_quadrature are passed on (arrays then partly
  * filled). */

@@ -42,12 +42,11 @@ struct es_limitcycle_flow {
 static const gsl_odeiv2_step_type *choose_stepper(double mu) {
   /* Measured at rtol 1e-12 against rtol 1e-14 runs (period, x_max):
    * rk8pd is the most accurate of rk8pd/bsimp/msbdf/rk4imp for all μ <= 100
-   * (relative period error <= 2e-14) and about as fast as bsimp there (22 ms
-   * against 11 ms per cycle at μ = 100). Beyond, its step is bounded by
-   * stability (|μ(1 - 3y²)| h < ~5): 0.12 s at μ = 300 and 0.9 s at
-   * μ = 1000, where the Bulirsch–Stoer implicit stepper takes 13–14 ms at
-   * a period error of 2e-12 (40 ms at 4e-14 with the tighter tolerance of
-   * flow_new). msbdf (order <= 5) lost 3 digits at this
+   * (relative period error <= 2e-14) and within 2x of bsimp's cost there.
+   * Beyond, its step is bounded by stability (|μ(1 - 3y²)| h < ~5), so its
+   * cost grows with μ: at μ = 1000 it is ~65x that of the Bulirsch–Stoer
+   * implicit stepper, which reaches a period error of 2e-12 (4e-14 with the
+   * tighter tolerance of flow_new). msbdf (order <= 5) lost 3 digits at this
    * tolerance, rk4imp was slower than both. */
   return mu > STIFF_MU ? gsl_odeiv2_step_bsimp : gsl_odeiv2_step_rk8pd;
 }
