@@ -7,8 +7,11 @@
 #                   maps, DNS steps per second and the NumPy/SciPy peer
 #                   (tests/bench/statemap_peer.py) on a subset of the cells:
 #                   $(DATA)/bench.h5 and $(DATA)/bench.md
-# Neither is a test: nothing in `make check` asserts on time.
-.PHONY: tradeoff bench
+#   make timings    times make all and make check in a clean clone of HEAD and
+#                   writes the table into doc/timings.md (with $(DATA)/bench.md
+#                   if make bench has run); tests/bench/timings.sh
+# None is a test: nothing in `make check` asserts on time.
+.PHONY: tradeoff bench timings
 
 # ---- trade-off study -------------------------------------------------------------
 TRADEOFF_KNOBS := kernel_closed kernel_quadrature kernel_fft far_switch rtol n cheb \
@@ -39,3 +42,7 @@ $(BENCH_BIN): tests/bench/bench.c $(LIB) | $(BUILD)/bench
 bench: $(BENCH_BIN) programs
 	$(Q)mkdir -p $(DATA) && BUILD=$(BUILD) BIN=$(ES_BIN) DATA=$(DATA) PARAMS=$(PARAMS) \
 	  tests/bench/bench.sh
+
+# Always re-measured; the clone is of the committed HEAD.
+timings:
+	$(Q)DATA=$(DATA) tests/bench/timings.sh
