@@ -19,9 +19,11 @@ set output out
 P = fmt eq 'pdf' ? 0.5 : 1.0
 
 scenes = 'A B C'
-title(s) = s eq 'A' ? '(A)  θ_1 = θ_2 = π/2,  d/l = 2' : \
-           s eq 'B' ? '(B)  θ_1 = θ_2 = 0,  d/l = 2.5' : \
-                      '(C)  θ_1 = π/2, θ_2 = 0,  d/l = 2'
+# panels (a)-(c) on top, (d)-(f) below; A, B, C are the scenes
+title(s) = s eq 'A' ? '(a)  A:  θ_1 = θ_2 = π/2,  d/l = 2' : \
+           s eq 'B' ? '(b)  B:  θ_1 = θ_2 = 0,  d/l = 2.5' : \
+                      '(c)  C:  θ_1 = π/2, θ_2 = 0, d/l = 2'
+letter(i) = i == 1 ? 'd' : i == 2 ? 'e' : 'f'
 dphi0s(s) = s eq 'A' ? dA : s eq 'B' ? dB : dC
 nruns(s) = words(dphi0s(s))
 tmax(s) = s eq 'A' ? tA : s eq 'B' ? tB : tC
@@ -38,7 +40,7 @@ wrap(x, l) = x - 2*pi*floor((x - l)/(2*pi))
 # one colour per initial condition
 array col[6] = ['#0050b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#17becf']
 
-set multiplot layout 2,3 margins 0.07,0.985,0.085,0.95 spacing 0.085,0.11
+set multiplot layout 2,3 margins 0.07,0.985,0.085,0.95 spacing 0.085,0.15
 set tics out nomirror scale 0.6
 set minussign   # U+2212 in the tick labels, not a hyphen
 set border 3
@@ -92,9 +94,10 @@ do for [i = 1:3] {
   S = word(scenes, i)
   L = lo(S)
   f = sprintf('%s/gamma_%s.txt', dir, S)
-  unset title
+  set title sprintf('(%s)  Γ(Δφ) of scene %s', letter(i), S) offset 0,-0.4
   set xlabel 'Δφ' offset 0,0.4
-  set ylabel (i == 1 ? sprintf('Γ(Δφ) / 10^{%s}', minus(sprintf('%d', e))) : '') offset 1,0
+  # Γ = dΔφ/dτ, τ = ωt: rad per time unit 1/ω
+  set ylabel (i == 1 ? sprintf('Γ(Δφ)  [10^{%s} rad·ω]', minus(sprintf('%d', e))) : '') offset 1,0
   # the Δφ window of the panel above; a hair wider: roots at its ends land
   # a rounding error outside
   set xrange [L - pi*1e-9 : L + 2*pi*(1 + 1e-9)]

@@ -26,19 +26,21 @@ slot = 0.98 / n
 
 # The states that are not on the colour bars (intermediate: black) are also
 # marked by a dot a few cells wide: a single 1° cell is invisible at column
-# width. One key for them under the last colour bar. A further state gets a
-# name, a colour (as es_plot_state_rgb draws it) and a point type here.
+# width. Their key sits under the colour bar of each panel that has such
+# cells, naming only the states it has. A further state gets a name, a
+# colour (as es_plot_state_rgb draws it) and a point type here.
 mark_names = 'intermediate multistable'
 # 0xRRGGBB of the state's cells: black; ES_PLOT_MULTISTABLE_R,G,B (es_plot.h)
 array mark_rgb[2] = [0, 150*65536 + 60*256 + 200]
 array mark_pt[2] = [7, 5]
 nmark = words(mark_names)
-# does any panel have multistable cells (its count line)?
-has_multi = 0
-do for [i = 1:words(maps)] {
-  nms = system(sprintf("sed -n 's/^# multistable cells: //p' '%s/statemap_%s_rgb.txt'", dir, word(maps, i)))
-  if (strlen(nms) > 0) { has_multi = 1 }
-}
+# how many cells of panel i are in marked state m: the count lines h5cols
+# writes ("# cells: ... intermediate N ..."; "# multistable cells: N" only
+# where there are some)
+cnt(s) = strlen(s) > 0 ? s + 0 : 0
+count(i, m) = cnt(system(sprintf(m == 1 ? \
+  "sed -n 's/^# cells: .*intermediate \\([0-9]*\\).*/\\1/p' '%s/statemap_%s_rgb.txt'" : \
+  "sed -n 's/^# multistable cells: \\([0-9]*\\).*/\\1/p' '%s/statemap_%s_rgb.txt'", dir, word(maps, i))))
 rgb(r, g, b) = int(r)*65536 + int(g)*256 + int(b)
 is_mark(r, g, b, m) = rgb(r, g, b) == mark_rgb[m] ? 1 : NaN
 MPS = fmt eq 'pdf' ? 0.8 : 1.6  # pdfcairo points are about twice pngcairo's
@@ -74,7 +76,8 @@ do for [i = 1:n] {
   bx = x0 + mw + 0.03; bw = 0.05
   set lmargin at screen bx; set rmargin at screen bx + bw
   set bmargin at screen 0.40; set tmargin at screen 0.86
-  set title 'ΔΓ' offset 0,-0.6
+  # ΔΓ in rad per time unit 1/ω (Γ = dΔφ/dτ, τ = ωt)
+  set title 'ΔΓ [rad·ω]' offset 0,-0.6
   set xrange [-0.5:1.5]; set yrange [lo:hi]
   set xtics ('in-phase' 0, 'anti-phase' 1) scale 0 rotate by 90 right offset 0,0.2
   # ΔΓ labelled at 1, 2 and 5 of every decade, minor tics at the others
@@ -94,17 +97,13 @@ do for [i = 1:n] {
   }
   set y2range [lo:hi]
   unset xlabel; unset ylabel
-  # the key of the marked states, once, under the last bar: intermediate
-  # always, multistable where some panel has such cells (h5cols writes its
-  # count line only then)
-  if (i == n) {
-    row = 0
-    do for [m = 1:nmark] {
-      if (m == 1 || has_multi) {
-        row = row + 1
-        set label 100 + m word(mark_names, m) at screen bx, screen 0.19 - 0.05*row left \
-          point pt mark_pt[m] ps MPS lc rgb sprintf('#%06x', mark_rgb[m]) offset 1.2,0
-      }
+  # the key of the marked states this panel has, under its colour bar
+  row = 0
+  do for [m = 1:nmark] {
+    if (count(i, m) > 0) {
+      row = row + 1
+      set label 100 + m word(mark_names, m) at screen bx, screen 0.19 - 0.05*row left \
+        point pt mark_pt[m] ps MPS lc rgb sprintf('#%06x', mark_rgb[m]) offset 1.2,0
     }
   }
   plot f index 1 every :::0::1 using 2:1:3:4:5 with rgbimage

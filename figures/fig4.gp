@@ -19,7 +19,7 @@ set output out
 P = fmt eq 'pdf' ? 0.5 : 1.0
 f = dir.'/decay.txt'
 array name[3] = ['A', 'B', 'C']
-array desc[3] = ['(A) θ_1 = θ_2 = π/2', '(B) θ_1 = θ_2 = 0', '(C) θ_1 = π/2, θ_2 = 0']
+array desc[3] = ['A: θ_1 = θ_2 = π/2', 'B: θ_1 = θ_2 = 0', 'C: θ_1 = π/2, θ_2 = 0']
 array col[3] = ['#0050b4', '#2ca02c', '#d62728']
 
 stats f using 1 nooutput
@@ -40,7 +40,7 @@ l = 20.0  # l_cell of the paper, for the d/l axis on top (µm)
 set multiplot
 set tics out scale 0.6
 set minussign   # U+2212 in the tick labels (%g and %T), not a hyphen
-set lmargin at screen 0.15; set rmargin at screen 0.96
+set lmargin at screen 0.17; set rmargin at screen 0.96
 set logscale x
 set xrange [dmin*0.97 : dmax*1.03]
 set xtics (40, 50, 60, 70, 80, 90, 100, 120) nomirror
@@ -52,7 +52,8 @@ set logscale y
 set format y '10^{%T}'
 set yrange [ymin/3 : ymax*3]
 set ytics nomirror
-set ylabel 'ΔΓ' offset 1,0
+# ΔΓ in rad per time unit 1/ω (Γ = dΔφ/dτ, τ = ωt); the label clear of the 10^{-n} tics
+set ylabel 'ΔΓ  [rad·ω]' offset -0.5,0
 set x2range [dmin*0.97/l : dmax*1.03/l]
 set logscale x2
 set x2tics (2, 2.5, 3, 4, 5, 6) nomirror
@@ -71,7 +72,7 @@ unset logscale y
 set format y '%g'
 set format x '%g'
 set xlabel 'd  [µm]' offset 0,0.4
-set ylabel 'd ln ΔΓ / d ln d' offset 1,0
+set ylabel 'd ln ΔΓ / d ln d' offset 0,0
 set yrange [*:*]
 set ytics autofreq
 unset key

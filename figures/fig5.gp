@@ -30,7 +30,7 @@ set cbrange [0:2]
 unset colorbox
 bot = 0.14; top = 0.86
 mw = (top - bot) * H / W / 2.0
-slot = 0.31
+slot = 0.28
 set multiplot
 set tics out scale 0.6
 do for [i = 1:3] {
@@ -66,10 +66,23 @@ set xrange [0:1]; set yrange [0:1]
 set object 11 rect from graph 0.05, 0.80 to graph 0.2, 0.86 fc rgb '#0d40cc' fs solid noborder
 set object 12 rect from graph 0.05, 0.70 to graph 0.2, 0.76 fc rgb '#d91410' fs solid noborder
 set object 13 rect from graph 0.05, 0.60 to graph 0.2, 0.66 fc rgb 'black' fs solid noborder
-set object 14 rect from graph 0.05, 0.50 to graph 0.2, 0.56 fc rgb '#f0b0b0' fs solid border lc rgb 'black'
 set label 11 'in-phase' at graph 0.25, 0.83
 set label 12 'anti-phase' at graph 0.25, 0.73
 set label 13 'intermediate' at graph 0.25, 0.63
-set label 14 'differs' at graph 0.25, 0.53
-plot NaN notitle
+set label 14 "differs from (a);\npale: its own state" at graph 0.25, 0.53 - 0.015
+# the "differs" swatch drawn as the cells are, by the same three layers:
+# the state's colour (in-phase left half, anti-phase right), the white wash
+# and the dots, on a small grid of the maps' own cell size
+cw = (1.0 / 91) * (mw / (0.99 - (0.07 + 2 * slot + mw + 0.015)))  # a map cell, in graph units
+set print $swatch
+do for [ix = 0:int(0.15 / cw) - 1] {
+  do for [iy = 0:int(0.06 / cw) - 1] {
+    print sprintf('%g %g %d', 0.05 + (ix + 0.5) * cw, 0.50 + (iy + 0.5) * cw, ix < int(0.15 / cw) / 2 ? 0 : 1)
+  }
+  print ''  # one grid column a block, as the maps' files: `every 3:3` thins alike
+}
+unset print
+plot $swatch using 1:2:3 with image, \
+     $swatch using 1:2:(255):(255):(255):(150) with rgbalpha, \
+     $swatch every 3:3 using 1:2 with points pt 7 ps 0.12 lc rgb 'black'
 unset multiplot

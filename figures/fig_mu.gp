@@ -43,7 +43,8 @@ set format x '10^{%T}'
 set xlabel 'Rayleigh nonlinearity μ' offset 0,0.4
 set ylabel 'Γ′_{grad}(Δφ*) / Γ′(Δφ*),  cos ∠(Z_y, dX_0/dψ)'
 set yrange [-1.1:1.15]
-set key at graph 0.02, graph 0.45 left Left reverse samplen 2.5 spacing 1.05 box opaque font ',9'
+# in the empty band between the shares at 1 and the cosine near 0 (μ below the switch)
+set key at graph 0.02, graph 0.87 left top Left reverse samplen 2.5 spacing 1.05 box opaque font ',9'
 plot fd using 1:9 with linespoints lw 2 pt 7 ps 0.5 lc rgb '#d95f02' title 'gradient share, map median (dynamic)', \
      ff using 1:9 with lines lw 2 dt 2 lc rgb '#d95f02' title 'gradient share, map median (frozen)', \
      fd using 1:10 with lines lw 1 lc rgb '#0d40cc' title 'gradient share, scene A', \

@@ -59,10 +59,11 @@ do for [p = 1:3] {
   set xlabel (p == 2 ? '' : 'wall time [s]') offset 0,0.4
   set yrange [ymn[p] : ymx[p]]
   set xrange [p == 1 ? 1e-7 : (p == 2 ? 1e-2 : 1e-4) : p == 1 ? 30 : (p == 2 ? 3 : 10)]
-  # (a): the key in the empty lower right, below the FFT curve and clear of the zeros
+  # every key where its panel has no data: (a) right, between the FFT curve
+  # and the converged knobs; (b), (c) the upper right (the errors fall to the right)
   set key default
-  if (p == 1) { set key at graph 0.99, graph 0.66 right top samplen 1.5 spacing 1.0 width -3 font ',7.5' opaque box lc rgb '#bbbbbb' } \
-  else { set key bottom left samplen 2 spacing 1.05 font ',8.5' opaque box lc rgb '#bbbbbb' }
+  if (p == 1) { set key at graph 0.99, graph 0.64 right top samplen 1.5 spacing 1.0 width -3 font ',7.5' opaque box lc rgb '#bbbbbb' } \
+  else { set key top right samplen 2 spacing 1.05 font ',8.5' opaque box lc rgb '#bbbbbb' }
   plot for [k = k0[p]:k1[p]] f(k) using ($4 > 0 || $2 == 0 ? NaN : $1):2 with linespoints \
          pt pt[k] ps 0.9*P lw 1.2 lc rgb col[k] title label[k], \
        for [k = k0[p]:k1[p]] f(k) using ($4 == 0 && $2 == 0 ? $1 : NaN):(zero($2, p)) \
