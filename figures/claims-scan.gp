@@ -28,7 +28,9 @@ set xrange [fmin / 1.3 : fmax * 1.3]
 set format x '10^{%T}'
 set ylabel 'claims'
 set yrange [0 : 52]
-set key top center horizontal Left reverse box opaque samplen 2 width 1
+# the key in the wide left margin (kept for the lower panel's claim names),
+# under the y label: inside, every place is crossed by a curve at some f
+set key at screen 0.01, screen 0.70 left top vertical Left reverse box opaque samplen 1.2 width -1 font ',8'
 set grid xtics ytics lc rgb '#dddddd'
 set arrow 1 from mark, graph 0 to mark, graph 1 nohead dt 2 lw 1.5 lc rgb '#555555'
 set label 1 sprintf('%s = %.0f', mlabel, mark) at mark, graph 0.5 rotate by 90 offset -1, 0 center tc rgb '#555555'
