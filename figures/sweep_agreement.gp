@@ -23,7 +23,7 @@ set mxtics 10
 set ytics 0.2
 set xlabel 'coupling scale on the interaction'
 set ylabel 'fraction of cells'
-set key inside at graph 0.97, graph 0.74 right top vertical Left reverse samplen 1.5 spacing 1.05 font ',9' opaque
+set key at graph 0.97, graph 0.74 right top vertical Left reverse samplen 1.5 spacing 1.05 font ',9' opaque
 set grid ytics lc rgb '#dddddd'
 set title 'Simulations against the phase reduction, d/l = 2.5' font ',10'
 plot f using 1:2 with linespoints pt 7 ps 1.2 lc rgb '#0050b4' title 'all runs agree', \
