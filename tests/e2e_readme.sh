@@ -89,9 +89,12 @@ for ((b = 1; b <= nblocks; b++)); do
 
   touch "$tmp/start.$b"
   sleep 0.01
+  t0=${EPOCHREALTIME/./}
   env "${envs[@]}" bash "$script" > "$tmp/out.$b" 2> "$tmp/err.$b"
   rc=$?
-  if [ $rc -eq 0 ]; then ok "$name runs as written${envs:+ (with ${envs[*]//$tmp/<tmp>})}"
+  secs=$(( (${EPOCHREALTIME/./} - t0) / 100000 ))
+  secs="$((secs / 10)).$((secs % 10)) s"
+  if [ $rc -eq 0 ]; then ok "$name runs as written ($secs${envs:+; with ${envs[*]//$tmp/<tmp>}})"
   else nok "$name runs as written: exit $rc: $(tail -5 "$tmp/err.$b")"; fi
   if [ -s "$expect" ]; then
     check 'cmp -s "$expect" "$tmp/out.$b"' "$name prints what the README shows"
