@@ -17,7 +17,9 @@
 #       sweep` as root installs Open MPI)
 # several separated by " ; ". In a block whose lines start with "$ ", those
 # are the commands and the other lines their expected output, compared
-# exactly. `sudo` run as root where there is no sudo is the command itself.
+# exactly. `sudo` is run as the command itself, as root only (a real sudo
+# resets the environment: DESTDIR would be dropped and the install real);
+# not root, a block with sudo is skipped.
 # Beyond its exit status, every file a block names after -o must exist and
 # be newer than the block's start (a failure on the left of a pipe shows).
 set -u
@@ -42,7 +44,7 @@ nblocks=$(cat "$tmp/nblocks")
 check '[ "$nblocks" -ge 1 ]' "README has $nblocks sh blocks"
 
 sudo_shim=
-if ! command -v sudo > /dev/null 2>&1 && [ "$(id -u)" = 0 ]; then sudo_shim='sudo() { "$@"; }'; fi
+[ "$(id -u)" != 0 ] || sudo_shim='sudo() { "$@"; }'
 
 for ((b = 1; b <= nblocks; b++)); do
   f=$tmp/block.$b
@@ -63,8 +65,8 @@ for ((b = 1; b <= nblocks; b++)); do
   for p in "${needs[@]}"; do
     command -v "$p" > /dev/null 2>&1 || { ok "# SKIP $name: $p is not installed"; skip=1; }
   done
-  if grep -q '^\(\$ \)\?sudo ' "$f" && [ -z "$sudo_shim" ] && ! sudo -n true 2> /dev/null; then
-    ok "# SKIP $name: needs sudo, and sudo asks for a password"; skip=1
+  if grep -q '^\(\$ \)\?sudo ' "$f" && [ -z "$sudo_shim" ]; then
+    ok "# SKIP $name: uses sudo, run here only as root"; skip=1
   fi
   [ -z "$skip" ] || continue
 
@@ -96,6 +98,11 @@ for ((b = 1; b <= nblocks; b++)); do
   secs="$((secs / 10)).$((secs % 10)) s"
   if [ $rc -eq 0 ]; then ok "$name runs as written ($secs${envs:+; with ${envs[*]//$tmp/<tmp>}})"
   else nok "$name runs as written: exit $rc: $(tail -5 "$tmp/err.$b")"; fi
+  # a staged install went where it was sent (a make that ignored DESTDIR
+  # would have installed for real)
+  for e in "${envs[@]}"; do
+    case $e in DESTDIR=*) check '[ -d "${e#DESTDIR=}" ]' "$name installs under the staged DESTDIR" ;; esac
+  done
   if [ -s "$expect" ]; then
     check 'cmp -s "$expect" "$tmp/out.$b"' "$name prints what the README shows"
   fi
