@@ -45,7 +45,10 @@ timed() {
   shift
   echo "[timings] $label" >&2
   { t=$( { time "$@" > "$work/out" 2>&1; } 2>&1 ); } || {
-    echo "timings: '$*' failed; its last lines:" >&2; tail -20 "$work/out" >&2; exit 1; }
+    echo "timings: '$*' failed; its last lines:" >&2; tail -20 "$work/out" >&2
+    # a failing test: say which checks failed (the clone goes with the scratch folder)
+    grep -h '^not ok' build/test-logs/*.log 2> /dev/null | head -20 >&2
+    exit 1; }
   read -r wall u s <<< "$t"
   cpu=$(awk -v u="$u" -v s="$s" 'BEGIN { printf "%.1f", u + s }')
   passed=$(grep -Eo '^[0-9]+ passed, [0-9]+ failed' "$work/out" | tail -1)
