@@ -139,8 +139,10 @@ $(DATA)/decay.txt: $(DATA)/decay.h5 $(ES_BIN)/h5cols
 # gnuplot's pdfcairo stamps the current time into /CreationDate (cairo 1.16
 # ignores SOURCE_DATE_EPOCH): bin/pdfdate overwrites it in place with a fixed
 # date of the same length. TZ=UTC keeps the zone field the same length.
+# (LC_ALL=C.UTF-8: the scripts are UTF-8, `set encoding utf8`; in a C or
+# other locale gnuplot's iconv fails on the degree sign and warns)
 es_gnuplot = mkdir -p $(FIGDIR) && trap 'rm -f $@.tmp.$$$$' INT TERM HUP && \
-  { TZ=UTC gnuplot -e "fmt='$(1)'; out='$@.tmp.$$$$'; dir='$(DATA)'; $(2)" $< \
+  { TZ=UTC LC_ALL=C.UTF-8 gnuplot -e "fmt='$(1)'; out='$@.tmp.$$$$'; dir='$(DATA)'; $(2)" $< \
     && $(if $(filter pdf,$(1)),$(ES_BIN)/pdfdate $@.tmp.$$$$ &&) mv $@.tmp.$$$$ $@ \
     || { rm -f $@.tmp.$$$$; false; }; } && echo "[gnuplot] $@" >&2
 

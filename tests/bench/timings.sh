@@ -19,8 +19,7 @@
 # (default: nproc), TIMINGS_CLAIMS=1. Exit 0, or 1 if a timed command fails
 # (the document is then left as it was).
 set -u
-LC_ALL=C
-export LC_ALL
+LC_NUMERIC=C   # (not exported: the timed commands keep the caller's locale; bash's `time` prints 1.5, not 1,5)
 DOC=${DOC:-doc/timings.md}
 DATA=${DATA:-data}
 JOBS=${JOBS:-$(nproc)}
@@ -50,9 +49,9 @@ timed() {
     grep -h '^not ok' build/test-logs/*.log 2> /dev/null | head -20 >&2
     exit 1; }
   read -r wall u s <<< "$t"
-  cpu=$(awk -v u="$u" -v s="$s" 'BEGIN { printf "%.1f", u + s }')
+  cpu=$(LC_ALL=C awk -v u="$u" -v s="$s" 'BEGIN { printf "%.1f", u + s }')
   passed=$(grep -Eo '^[0-9]+ passed, [0-9]+ failed' "$work/out" | tail -1)
-  rows+=("| \`$label\` | $cpu s | $(awk -v w="$wall" 'BEGIN { printf "%.1f", w }') s |${passed:+ $passed}")
+  rows+=("| \`$label\` | $cpu s | $(LC_ALL=C awk -v w="$wall" 'BEGIN { printf "%.1f", w }') s |${passed:+ $passed}")
 }
 
 cd "$work/clone" || exit 1
