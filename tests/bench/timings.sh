@@ -38,11 +38,11 @@ load_before=$(cut -d' ' -f1-3 /proc/loadavg)
 rows=()
 TIMEFORMAT='%R %U %S'
 
-# timed LABEL COMMAND...: run COMMAND in the clone, append a table row.
+# timed NOTE COMMAND...: run COMMAND in the clone, append a table row.
 timed() {
-  local label=$1 t wall cpu passed=""
+  local note=$1 t wall cpu passed=""
   shift
-  echo "[timings] $label" >&2
+  echo "[timings] $* ($note)" >&2
   { t=$( { time "$@" > "$work/out" 2>&1; } 2>&1 ); } || {
     echo "timings: '$*' failed; its last lines:" >&2; tail -20 "$work/out" >&2
     # a failing test: say which checks failed (the clone goes with the scratch folder)
@@ -51,16 +51,16 @@ timed() {
   read -r wall u s <<< "$t"
   cpu=$(LC_ALL=C awk -v u="$u" -v s="$s" 'BEGIN { printf "%.1f", u + s }')
   passed=$(grep -Eo '^[0-9]+ passed, [0-9]+ failed' "$work/out" | tail -1)
-  rows+=("| \`$label\` | $cpu s | $(LC_ALL=C awk -v w="$wall" 'BEGIN { printf "%.1f", w }') s |${passed:+ $passed}")
+  rows+=("| \`$*\` | $note | $cpu s | $(LC_ALL=C awk -v w="$wall" 'BEGIN { printf "%.1f", w }') s | $passed |")
 }
 
 cd "$work/clone" || exit 1
-timed "make -j$JOBS all (clean clone)" make -j"$JOBS" all
-timed "make all (again, nothing to do)" make all
-timed "make check (first: compiles the tests)" make check
-timed "make check (again, everything built)" make check
+timed "from the clean clone" make -j"$JOBS" all
+timed "again, nothing to do" make all
+timed "the first time: the test programs compile" make check
+timed "again, everything built" make check
 if [ "${TIMINGS_CLAIMS:-0}" = 1 ]; then
-  timed "make claims (after make all)" make claims
+  timed "after make all" make claims
 fi
 cd "$top" || exit 1
 load_after=$(cut -d' ' -f1-3 /proc/loadavg)
@@ -72,11 +72,9 @@ table="$work/table.md"
   echo "$(nproc) cores ($(uname -m)), Open MPI installed: $mpi; load average before"
   echo "$load_before, after $load_after (1, 5, 15 min). CPU time is user + sys."
   echo
-  echo "| command | CPU time | wall time | tests |"
-  echo "|---|---|---|---|"
-  for r in "${rows[@]}"; do
-    case $r in *passed*) echo "$r |" ;; *) echo "$r | |" ;; esac
-  done
+  echo "| command | when | CPU time | wall time | tests |"
+  echo "|---|---|---|---|---|"
+  printf '%s\n' "${rows[@]}"
 } > "$table"
 
 bench="$work/bench.md"
