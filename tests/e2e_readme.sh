@@ -15,6 +15,9 @@
 #   <!-- readme-test: needs PROGRAM --> the block is skipped, as a skip,
 #       where PROGRAM is not installed (mpicc for the sweep: only `make
 #       sweep` as root installs Open MPI)
+#   <!-- readme-test: run-by TEST -->   another test runs this block as
+#       written (the pkg-config block: tests/e2e_install.sh, which checks
+#       what it prints); here only that TEST exists and reads README.md
 # several separated by " ; ". In a block whose lines start with "$ ", those
 # are the commands and the other lines their expected output, compared
 # exactly. `sudo` is run as the command itself, as root only (a real sudo
@@ -50,7 +53,7 @@ for ((b = 1; b <= nblocks; b++)); do
   f=$tmp/block.$b
   first=$(grep -m1 -v '^[[:space:]]*$' "$f" | sed 's/[[:space:]]*#.*//' | cut -c1-40)
   name="README block $b ('$first')"
-  envs=() omits=() needs=() skip=
+  envs=() omits=() needs=() runby=() skip=
   IFS=';' read -ra dirs < "$f.meta"
   for d in "${dirs[@]}"; do
     d=${d# } d=${d% }
@@ -58,9 +61,14 @@ for ((b = 1; b <= nblocks; b++)); do
       env\ *) read -ra kv <<< "${d#env }"; for x in "${kv[@]}"; do envs+=("${x//@tmp@/$tmp}"); done ;;
       omit\ *) omits+=("${d#omit }") ;;
       needs\ *) needs+=("${d#needs }") ;;
+      run-by\ *) runby+=("${d#run-by }") ;;
       "") ;;
       *) nok "$name: unknown directive '$d'"; skip=1 ;;
     esac
+  done
+  for t in "${runby[@]}"; do
+    check '[ -f "$t" ] && grep -q "README.md" "$t"' "$name is run as written by $t"
+    skip=1
   done
   for p in "${needs[@]}"; do
     command -v "$p" > /dev/null 2>&1 || { ok "# SKIP $name: $p is not installed"; skip=1; }
