@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Every ```sh block of README.md, run as written (in the checkout, in a
 # shell of its own, stopping at the first failing command), and the page's
-# own promises: one page, every figure the pipeline draws listed, every
-# relative link resolving.
+# own promises: one page, every module of src/ in its layout table, every
+# figure the pipeline draws listed, every relative link resolving.
 #
 # A block may be preceded by one HTML comment of directives, which the
 # README must explain in its visible text:
@@ -119,6 +119,12 @@ for ((b = 1; b <= nblocks; b++)); do
     o=${o//\$tmp/$tmp}
     check '[ -f "$o" ] && [ "$o" -nt "$tmp/start.$b" ]' "$name writes $o"
   done
+done
+
+# ---- every module in the layout table --------------------------------------------
+for h in src/core/*.h src/io/*.h src/report/*.h; do
+  m=${h##*/} m=${m%.h}
+  check 'grep -q "\`$m\`" "$readme"' "module $m is in the README's layout table"
 done
 
 # ---- every figure listed, every link resolving --------------------------------
