@@ -74,11 +74,13 @@ BINS     := $(patsubst src/bin/%.c,$(BINDIR)/%,$(BIN_SRC))
 TEST_SRC := $(wildcard tests/test_*.c)
 TESTS    := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 
-# The revision, and build/revision.h rewritten (through a temporary name of
-# its own: tests run makes in this tree side by side) only when it changes;
-# one shell, bash builtins but git.
+# The version (one line in VERSION, read by make itself) and the revision;
+# build/revision.h rewritten (through a temporary name of its own: tests run
+# makes in this tree side by side) only when one of them changes; one shell,
+# bash builtins but git.
+ES_VERSION := $(strip $(file <VERSION))
 GIT_REV := $(shell r=$$(git describe --always --dirty 2>/dev/null) || r=unknown; \
-  h="#define ES_GIT_REVISION \"$$r\""; f=$(BUILD)/revision.h; \
+  h="#define ES_VERSION \"$(ES_VERSION)\""$$'\n'"#define ES_GIT_REVISION \"$$r\""; f=$(BUILD)/revision.h; \
   { [ -d $(BUILD) ] || mkdir -p $(BUILD); } && \
   { [ -f $$f ] && [ "$$(< $$f)" = "$$h" ] || { echo "$$h" > $$f.new.$$$$ && mv $$f.new.$$$$ $$f; }; }; \
   echo "$$r")

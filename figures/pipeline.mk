@@ -1,6 +1,6 @@
 # The figure pipeline, included by the top Makefile: stage outputs in
 # $(DATA)/*.h5, text columns for gnuplot in $(DATA)/*.txt, figures in
-# $(FIGDIR)/fig1..4.{pdf,png}. Every output depends on the program that makes
+# $(FIGDIR)/fig1..fig6.{pdf,png} (and fig_mu, make energy-mu). Every output depends on the program that makes
 # it, its input files and the parameter files under $(PARAMS)/ it reads, so
 # editing one parameter file rebuilds exactly what depends on it.
 #   make all | fig1 | fig2 | fig3 | fig4 | data      (V=1 shows the commands)

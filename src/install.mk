@@ -28,10 +28,7 @@ $(foreach v,$(ES_INSTALL_DIRS),$(if $(filter /%,$($(v))),,\
 $(if $(findstring ',$(DESTDIR)),$(error DESTDIR='$(DESTDIR)' holds a single quote; give another directory))
 endif
 
-# The version the programs print (one definition, in es_params.c).
-# (read by make itself: the word after "ES_VERSION", quoted)
-ES_VERSION := $(patsubst ES_VERSION="%",%,$(filter ES_VERSION="%",$(subst \
-  ES_VERSION$(es_blank)",ES_VERSION=",$(file <src/io/es_params.c))))
+# The version the programs print: ES_VERSION, from VERSION (top Makefile).
 # help2man dates the pages; a fixed date keeps them reproducible (the paper's).
 ES_MAN_EPOCH ?= 1767225600
 ES_CORE_H := $(wildcard src/core/*.h)

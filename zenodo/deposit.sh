@@ -41,7 +41,7 @@ cat > "$out/.zenodo.json.tmp.$$" <<JSON
   "title": "elastosync: a reproduction of Tomiie & Uchida (2026), Dynamical Theory of Elastic Synchronization of Cardiomyocytes (data and figures)",
   "version": "$(esc "$version")",
   "creators": [{"name": "elastosync contributors"}],
-  "description": "HDF5 outputs of every stage (smoothed Green tensor, compliance, limit cycle, phase sensitivity, coupling functions, direct simulations, state maps, distance decay), the figures 1-4, and the claims ledger that checks the paper's statements against them. $(esc "${summary:+Ledger: $summary.}") Built by make zenodo-deposit; MANIFEST.tsv lists the MD5 and SHA-256 of every file in the tarball.",
+  "description": "HDF5 outputs of every stage (smoothed Green tensor, compliance, limit cycle, phase sensitivity, coupling functions, direct simulations, state maps, distance decay), the figures (Figs. 1-6), and the claims ledger that checks the paper's statements against them. $(esc "${summary:+Ledger: $summary.}") Built by make zenodo-deposit; MANIFEST.tsv lists the MD5 and SHA-256 of every file in the tarball.",
   "keywords": ["cardiomyocytes", "elastic synchronization", "phase reduction", "Rayleigh oscillator", "reproduction"],
   "related_identifiers": [
     {"identifier": "arXiv:2604.13391", "relation": "references", "scheme": "arxiv"},

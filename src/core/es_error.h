@@ -2,7 +2,8 @@
  * Every library function that can fail returns an es_status and fills an
  * es_err with two texts: msg, what the user reads (the quantity, option or
  * file and the problem), and trace, the chain of functions it came through
- * ("outer < inner"), shown only on request (--debug). Callers add their name
+ * ("outer < inner"), shown only on request (ES_DEBUG=1 in the
+ * environment). Callers add their name
  * to the trace with es_err_chain and user-facing context (an option name, a
  * file) to the message with es_err_context. */
 #ifndef ES_ERROR_H

@@ -12,15 +12,17 @@
 #include <strings.h>
 #include <sys/stat.h>
 
+#include "es_scene.h"
+#include "es_text.h"
+
+/* build/revision.h (written by make from VERSION and git) defines both */
 #if defined(__has_include)
 #if __has_include("revision.h")
 #include "revision.h"
-#include "es_scene.h"
-#include "es_text.h"
 #endif
 #endif
 #ifndef ES_VERSION
-#define ES_VERSION "0.1.0"
+#define ES_VERSION "unknown"
 #endif
 #ifndef ES_GIT_REVISION
 #define ES_GIT_REVISION "unknown"
