@@ -4,6 +4,7 @@
 #include <stdio.h>
 
 #include "es_compliance.h"
+#include "es_defaults.h"
 #include "es_gamma.h"
 
 #define PI 3.14159265358979323846 /* M_PI is not ISO C */
@@ -13,15 +14,17 @@ int main(void) {
   es_limitcycle lc = {0};
   es_prc z = {0};
   es_gamma_workspace *ws = NULL;
-  es_elastic medium = {5.0, 0.49, 1.0}; /* σ [µm], ν, E [kPa] */
-  double l = 20.0, k = es_compliance_stiffness(5.0, 1.0); /* k' = 1 nN/µm³ */
+  /* the paper's values and the stages' numerical defaults (es_defaults.h) */
+  es_elastic medium = {ES_PAPER_SIGMA, ES_PAPER_NU, ES_PAPER_E};
+  double l = ES_PAPER_L, k = es_compliance_stiffness(ES_PAPER_SIGMA, ES_PAPER_KPRIME);
   es_pair g;
-  es_compliance_pair_init(&g, &medium, l, 8.0, PI / 2, PI / 2, 2 * l); /* far switch 8l */
+  es_compliance_pair_init(&g, &medium, l, ES_DEFAULT_FAR_SWITCH, PI / 2, PI / 2, 2 * l);
   es_err_clear(&err);
   es_status s = es_init(&err);
-  if (s == ES_OK) s = es_limitcycle_compute(&lc, 1.0, 128, 1e-12, NULL, NULL, &err); /* μ, n, rtol */
-  if (s == ES_OK) s = es_prc_adjoint(&lc, 1e-12, &z, &err);
-  if (s == ES_OK) s = es_gamma_workspace_alloc(&ws, &lc, &z, 8, &err); /* Chebyshev degree */
+  if (s == ES_OK) s = es_limitcycle_compute(&lc, ES_PAPER_MU, ES_DEFAULT_N, ES_DEFAULT_RTOL, NULL,
+                                            NULL, &err);
+  if (s == ES_OK) s = es_prc_adjoint(&lc, ES_DEFAULT_RTOL, &z, &err);
+  if (s == ES_OK) s = es_gamma_workspace_alloc(&ws, &lc, &z, ES_DEFAULT_CHEB, &err);
   if (s == ES_OK) s = es_gamma_compute(ws, &g, k, ES_GEOMETRY_DYNAMIC, 1.0, &err);
   if (s == ES_OK) printf("dGamma = %.17g\n", es_gamma_workspace_result(ws)->dGamma);
   else fprintf(stderr, "dgamma: %s\n", err.msg);

@@ -75,7 +75,7 @@ static es_status run_stage(es_stage_run *run) {
       snprintf(what, sizeof what, "table of K on %d radii to 100 sigma", NTAB);
     es_stage_run_announce(run, what);
   }
-  if (p->have_at || !p->output[0]) { /* without -o: K at --at (default: the origin) */
+  if (es_params_given(p, "at") > 0 || !p->output[0]) { /* without -o: K at --at (default: the origin) */
     double K[3];
     es_greens_kernel(&m, p->at_x, p->at_y, K);
     es_cli_print_double("Kxx", K[0]);

@@ -31,75 +31,35 @@ const char *es_version = ES_VERSION;
 const char *es_git_revision = ES_GIT_REVISION;
 
 typedef enum {
-  K_DOUBLE, K_ANGLE, K_INT, K_TEXT, K_GEOMETRY, K_SCENE, K_FLAG, K_XY, K_ACTION
+  K_DOUBLE, K_ANGLE, K_INT, K_NAME, K_PATH, K_GEOMETRY, K_SCENE, K_FLAG, K_XY, K_ACTION
 } key_kind;
 
 typedef struct {
   const char *name;  /* option spelling; the file accepts '_' for '-' */
   char shortopt;
   key_kind kind;
-  size_t off;
-  size_t size;       /* buffer size for K_TEXT */
+  size_t off;        /* of the member (XY: of X) */
+  size_t size;       /* buffer size for K_NAME, K_PATH; XY: the offset of Y */
+  const char *arg;   /* placeholder of the value in --help */
   const char *unit;
   const char *help;
   const char *def;   /* default, as a user would write it; "": none (a number: unset, NaN) */
 } key_def;
 
-#define F(field) offsetof(es_params, field)
-#define TXT(field) offsetof(es_params, field), sizeof(((es_params *)0)->field)
-
-static const key_def keys[] = {
-    {"l", 0, K_DOUBLE, F(l), 0, "um", "resting cell length l_cell", "20"},
-    {"sigma", 0, K_DOUBLE, F(sigma), 0, "um", "Gaussian width of each pole", "5"},
-    {"E", 0, K_DOUBLE, F(E), 0, "kPa", "Young's modulus of the substrate", "1"},
-    {"nu", 0, K_DOUBLE, F(nu), 0, "1", "Poisson ratio, in (-1, 0.5]", "0.49"},
-    {"mu", 0, K_DOUBLE, F(mu), 0, "1", "Rayleigh nonlinearity, > 0", "1"},
-    {"kprime", 0, K_DOUBLE, F(kprime), 0, "nN/um^3", "k' = k/(2 pi sigma^2)", "1"},
-    {"d", 0, K_DOUBLE, F(d), 0, "um", "centre-to-centre distance", "40"},
-    {"d-over-l", 0, K_DOUBLE, F(d_over_l), 0, "1", "distance in units of l (instead of --d)", ""},
-    {"theta1", 0, K_ANGLE, F(theta1), 0, "rad", "orientation of cell 1 (suffix deg for degrees)", "90deg"},
-    {"theta2", 0, K_ANGLE, F(theta2), 0, "rad", "orientation of cell 2 (suffix deg for degrees)", "90deg"},
-    {"geometry", 0, K_GEOMETRY, F(geometry), 0, "", "dynamic (poles move with X) or frozen (X = 0 in M)", "dynamic"},
-    {"x1", 0, K_DOUBLE, F(x1), 0, "um", "extension X1 of cell 1 (dynamic geometry)", "0"},
-    {"x2", 0, K_DOUBLE, F(x2), 0, "um", "extension X2 of cell 2 (dynamic geometry)", "0"},
-    {"coupling-scale", 0, K_DOUBLE, F(coupling_scale), 0, "1", "factor on the interaction force (studies, tests)", "1"},
-    {"pole-span", 0, K_DOUBLE, F(pole_span), 0, "1", "poles at +-p(l+X)/2 along the cell axis (1: the paper's; 2: poles at +-(l+X))", "1"},
-    {"scene", 0, K_SCENE, F(scene), 0, "", "paper's scene A, B or C: sets theta1, theta2 and d", ""},
-    {"n", 'n', K_INT, F(n), 0, "1", "points of the uniform phase grid", "128"},
-    {"cheb", 0, K_INT, F(cheb), 0, "1", "Chebyshev degree in X1, X2 for the dynamic geometry", "8"},
-    {"far-switch", 0, K_DOUBLE, F(far_switch), 0, "1", "d/l beyond which M12 uses the far-field path", "8"},
-    {"rtol", 0, K_DOUBLE, F(rtol), 0, "1", "relative tolerance of adaptive integrators", "1e-12"},
-    {"dt", 0, K_DOUBLE, F(dt), 0, "1/omega", "RK4 time step", "0.1"},
-    {"tmax", 0, K_DOUBLE, F(tmax), 0, "1/omega", "duration of the direct simulation", "40000"},
-    {"dphi0", 0, K_ANGLE, F(dphi0), 0, "rad", "initial phase difference phi2 - phi1", "90deg"},
-    {"method", 0, K_TEXT, TXT(method), "", "numerical method", ""},
-    {"compliance", 0, K_TEXT, TXT(compliance), "", "M in the dynamic direct simulation: exact (the kernels at every evaluation, the paper's) or chebyshev (interpolants over the cycle's range, 1e-12 relative)", "exact"},
-    {"model", 0, K_TEXT, TXT(model), "", "model tier: auto, far-field, frozen or dynamic (default: as --geometry)", ""},
-    {"tolerance", 0, K_DOUBLE, F(tolerance), 0, "1", "error the auto model tier may make, relative to dGamma", "1e-6"},
-    {"cycle", 0, K_TEXT, TXT(cycle), "", "cycle of the phase reduction: bare (the paper's) or self (with the self-response)", "bare"},
-    {"n-theta1", 0, K_INT, F(n_theta1), 0, "1", "grid points in theta1 on [0, pi/2]", "91"},
-    {"n-theta2", 0, K_INT, F(n_theta2), 0, "1", "grid points in theta2 on [0, pi]", "181"},
-    {"d-min", 0, K_DOUBLE, F(d_min), 0, "um", "smallest distance", "40"},
-    {"d-max", 0, K_DOUBLE, F(d_max), 0, "um", "largest distance", "120"},
-    {"n-d", 0, K_INT, F(n_d), 0, "1", "number of log-spaced distances", "33"},
-    {"D", 0, K_DOUBLE, F(noise_D), 0, "1/omega", "noise intensity on each cell's velocity equation (or --beat-cv)", ""},
-    {"beat-cv", 0, K_DOUBLE, F(beat_cv), 0, "1", "free cell's beat-interval CV, converted to --D by the phase diffusion", ""},
-    {"realisations", 0, K_INT, F(realisations), 0, "1", "Langevin realisations (at least 2)", "16"},
-    {"seed", 0, K_INT, F(seed), 0, "1", "random seed of the Langevin streams (>= 0)", "1"},
-    {"mu-min", 0, K_DOUBLE, F(mu_min), 0, "1", "smallest Rayleigh nonlinearity of a sweep", "0.05"},
-    {"mu-max", 0, K_DOUBLE, F(mu_max), 0, "1", "largest Rayleigh nonlinearity of a sweep", "30"},
-    {"n-mu", 0, K_INT, F(n_mu), 0, "1", "number of log-spaced values of mu", "25"},
-    {"at", 0, K_XY, F(at_x), 0, "um", "evaluation point X,Y", ""},
-    {"quad-check", 0, K_FLAG, F(quad_check), 0, "", "check the -o table against adaptive quadrature (~1 s)", ""},
-    {"accuracy", 0, K_DOUBLE, F(accuracy), 0, "1", "relative error asked of dGamma and the roots: chooses -n and --cheb unless given", "1e-8"},
-    {"strict", 0, K_FLAG, F(strict), 0, "", "an explicit -n or --cheb estimated too coarse for --accuracy is an error", ""},
-    {"input", 'i', K_TEXT, TXT(input), "", "input HDF5 file", ""},
-    {"output", 'o', K_TEXT, TXT(output), "", "output HDF5 file", ""},
-    {"params", 0, K_TEXT, TXT(params_file), "", "parameter file of key = value lines (up to 4 files, read in order)", ""},
-    {"quiet", 'q', K_FLAG, F(quiet), 0, "", "no progress or notes on stderr", ""},
-    {"help", 'h', K_ACTION, 0, 0, "", "print this help", ""},
-    {"version", 0, K_ACTION, 0, 0, "", "print version and git revision", ""},
-};
+/* The key table, from the one list (ES_PARAMS_LIST). */
+#define OFF_DOUBLE(f) offsetof(es_params, f), 0
+#define OFF_ANGLE(f) offsetof(es_params, f), 0
+#define OFF_INT(f) offsetof(es_params, f), 0
+#define OFF_NAME(f) offsetof(es_params, f), sizeof(((es_params *)0)->f)
+#define OFF_PATH(f) offsetof(es_params, f), sizeof(((es_params *)0)->f)
+#define OFF_GEOMETRY(f) offsetof(es_params, f), 0
+#define OFF_SCENE(f) offsetof(es_params, f), 0
+#define OFF_FLAG(f) offsetof(es_params, f), 0
+#define OFF_XY(f) offsetof(es_params, f##_x), offsetof(es_params, f##_y)
+#define OFF_ACTION(f) 0, 0
+#define KEY_DEF(field, key, shortopt, kind, arg, unit, def, help) \
+  {key, shortopt, K_##kind, OFF_##kind(field), arg, unit, help, def},
+static const key_def keys[] = {ES_PARAMS_LIST(KEY_DEF)};
 #define NKEYS ((int)(sizeof keys / sizeof keys[0]))
 _Static_assert(sizeof keys / sizeof keys[0] <= ES_PARAMS_MAX_KEYS, "raise ES_PARAMS_MAX_KEYS");
 
@@ -246,7 +206,8 @@ static es_status set_index(es_params *p, int i, const char *value, es_err *err) 
     case K_INT:
       s = parse_int(k->name, value, (int *)(base + k->off), err);
       break;
-    case K_TEXT:
+    case K_NAME:
+    case K_PATH:
       /* "" would silently mean "not given" (no output file, default model) */
       if (value && !*value)
         return es_err_set(err, ES_EINVAL, "es_params_set", "--%s: empty value", k->name);
@@ -296,9 +257,8 @@ static es_status set_index(es_params *p, int i, const char *value, es_err *err) 
       double x, y;
       if ((s = es_params_parse_double(k->name, xs, 0, &x, err)) != ES_OK) break;
       if ((s = es_params_parse_double(k->name, comma + 1, 0, &y, err)) != ES_OK) break;
-      p->at_x = x;
-      p->at_y = y;
-      p->have_at = 1;
+      *(double *)(base + k->off) = x;
+      *(double *)(base + k->size) = y;
       break;
     }
     case K_ACTION:
@@ -416,7 +376,8 @@ static void format_default(const key_def *k, const es_params *d, char *buf, size
     case K_DOUBLE:
     case K_ANGLE: snprintf(buf, n, "%.10g", *(const double *)(base + k->off)); break;
     case K_INT: snprintf(buf, n, "%d", *(const int *)(base + k->off)); break;
-    case K_TEXT: snprintf(buf, n, "%s", base + k->off); break;
+    case K_NAME:
+    case K_PATH: snprintf(buf, n, "%s", base + k->off); break;
     case K_GEOMETRY: snprintf(buf, n, "%s", d->geometry == ES_GEOMETRY_FROZEN ? "frozen" : "dynamic"); break;
     default: buf[0] = '\0';
   }
@@ -437,7 +398,7 @@ static void print_help(const es_stage *st) {
     format_default(k, &d, def, sizeof def);
     const char *help = k->help;
     char mbuf[160];
-    if (k->kind == K_TEXT && !strcmp(k->name, "method") && st->methods) {
+    if (!strcmp(k->name, "method") && st->methods) {
       snprintf(mbuf, sizeof mbuf, "method: %s", st->methods);
       help = mbuf;
     }
@@ -784,7 +745,8 @@ static void visit_key(const es_params *p, const key_def *k, es_params_visitor f,
     case K_ANGLE: f(ctx, name, *(const double *)(base + k->off), NULL, k->unit); break;
     case K_INT: f(ctx, name, *(const int *)(base + k->off), NULL, k->unit); break;
     case K_FLAG: break;
-    case K_TEXT: f(ctx, name, 0, base + k->off, ""); break;
+    case K_NAME:
+    case K_PATH: f(ctx, name, 0, base + k->off, ""); break;
     case K_GEOMETRY:
       f(ctx, name, 0, p->geometry == ES_GEOMETRY_FROZEN ? "frozen" : "dynamic", "");
       break;
@@ -793,10 +755,14 @@ static void visit_key(const es_params *p, const key_def *k, es_params_visitor f,
       f(ctx, name, 0, s, "");
       break;
     }
-    case K_XY:
-      f(ctx, "at_x", p->at_x, NULL, k->unit);
-      f(ctx, "at_y", p->at_y, NULL, k->unit);
+    case K_XY: {
+      char y[sizeof name + 2];
+      snprintf(y, sizeof y, "%s_y", name);
+      strcat(name, "_x");
+      f(ctx, name, *(const double *)(base + k->off), NULL, k->unit);
+      f(ctx, y, *(const double *)(base + k->size), NULL, k->unit);
       break;
+    }
     case K_ACTION: break;
   }
 }

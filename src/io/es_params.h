@@ -7,6 +7,7 @@
 #include <stdio.h>
 
 #include "es_compliance.h"
+#include "es_defaults.h"
 #include "es_error.h"
 #include "es_gamma.h"
 
@@ -21,57 +22,99 @@
  * in only one of them). */
 #define ES_PARAMS_MAX_FILES 4
 
+/* The parameters, one line each (the one list: the struct below, the key
+ * table of the parameter file and the options, their units, defaults and
+ * --help come from it):
+ *   X(field, key, short, kind, arg, unit, default, help)
+ * field: the member of es_params (kind XY: the pair field_x, field_y;
+ *        ACTION: none);
+ * key:   the option --key and the parameter-file key ('-' or '_');
+ * short: a one-letter option, or 0;
+ * kind:  DOUBLE, ANGLE (a double in rad, "deg" suffix allowed), INT, NAME
+ *        (text up to ES_NAME_LEN), PATH (up to ES_PATH_LEN), GEOMETRY, SCENE,
+ *        FLAG, XY (two doubles "X,Y"), ACTION (--help, --version);
+ * arg:   the value's placeholder in --help ("" for flags);
+ * unit:  "1" dimensionless, "" text;
+ * default: the text a user would write (es_defaults.h's values, read by the
+ *        same parser); "" none (a number: NaN, unset);
+ * help:  one line of --help.
+ * Adding a parameter is one line here (and its range check in
+ * es_params_validate). */
+#define ES_PARAMS_DEF(v) ES_DEFAULTS_TEXT(v)
+#define ES_PARAMS_LIST(X) \
+  /* physical */ \
+  X(l, "l", 0, DOUBLE, "UM", "um", ES_PARAMS_DEF(ES_PAPER_L), "resting cell length l_cell") \
+  X(sigma, "sigma", 0, DOUBLE, "UM", "um", ES_PARAMS_DEF(ES_PAPER_SIGMA), "Gaussian width of each pole") \
+  X(E, "E", 0, DOUBLE, "KPA", "kPa", ES_PARAMS_DEF(ES_PAPER_E), "Young's modulus of the substrate") \
+  X(nu, "nu", 0, DOUBLE, "NU", "1", ES_PARAMS_DEF(ES_PAPER_NU), "Poisson ratio, in (-1, 0.5]") \
+  X(mu, "mu", 0, DOUBLE, "MU", "1", ES_PARAMS_DEF(ES_PAPER_MU), "Rayleigh nonlinearity, in (0, 1000]") \
+  X(kprime, "kprime", 0, DOUBLE, "K", "nN/um^3", ES_PARAMS_DEF(ES_PAPER_KPRIME), "k' = k/(2 pi sigma^2)") \
+  X(d, "d", 0, DOUBLE, "UM", "um", ES_PARAMS_DEF(ES_PAPER_D), "centre-to-centre distance") \
+  X(d_over_l, "d-over-l", 0, DOUBLE, "R", "1", "", "distance in units of l (instead of --d)") \
+  X(theta1, "theta1", 0, ANGLE, "ANGLE", "rad", ES_PARAMS_DEF(ES_PAPER_THETA_DEG) "deg", "orientation of cell 1 (suffix deg for degrees)") \
+  X(theta2, "theta2", 0, ANGLE, "ANGLE", "rad", ES_PARAMS_DEF(ES_PAPER_THETA_DEG) "deg", "orientation of cell 2 (suffix deg for degrees)") \
+  X(geometry, "geometry", 0, GEOMETRY, "dynamic|frozen", "", "dynamic", "dynamic (poles move with X) or frozen (X = 0 in M)") \
+  X(x1, "x1", 0, DOUBLE, "UM", "um", "0", "extension X1 of cell 1 (dynamic geometry)") \
+  X(x2, "x2", 0, DOUBLE, "UM", "um", "0", "extension X2 of cell 2 (dynamic geometry)") \
+  X(coupling_scale, "coupling-scale", 0, DOUBLE, "F", "1", "1", "factor on the interaction force (studies, tests)") \
+  X(pole_span, "pole-span", 0, DOUBLE, "P", "1", "1", "poles at +-p(l+X)/2 along the cell axis (1: the paper's; 2: poles at +-(l+X))") \
+  X(scene, "scene", 0, SCENE, "A|B|C", "", "", "paper's scene A, B or C: sets theta1, theta2 and d") \
+  /* numerical */ \
+  X(n, "n", 'n', INT, "N", "1", ES_PARAMS_DEF(ES_DEFAULT_N), "points of the uniform phase grid") \
+  X(cheb, "cheb", 0, INT, "P", "1", ES_PARAMS_DEF(ES_DEFAULT_CHEB), "Chebyshev degree in X1, X2 for the dynamic geometry") \
+  X(far_switch, "far-switch", 0, DOUBLE, "R", "1", ES_PARAMS_DEF(ES_DEFAULT_FAR_SWITCH), "d/l beyond which M12 uses the far-field path") \
+  X(rtol, "rtol", 0, DOUBLE, "TOL", "1", ES_PARAMS_DEF(ES_DEFAULT_RTOL), "relative tolerance of adaptive integrators") \
+  X(dt, "dt", 0, DOUBLE, "DT", "1/omega", ES_PARAMS_DEF(ES_PAPER_DT), "RK4 time step") \
+  X(tmax, "tmax", 0, DOUBLE, "T", "1/omega", "40000", "duration of the direct simulation") \
+  X(dphi0, "dphi0", 0, ANGLE, "ANGLE", "rad", "90deg", "initial phase difference phi2 - phi1") \
+  X(method, "method", 0, NAME, "NAME", "", "", "numerical method") \
+  X(compliance, "compliance", 0, NAME, "exact|chebyshev", "", "exact", "M in the dynamic direct simulation: exact (the kernels at every evaluation, the paper's) or chebyshev (interpolants over the cycle's range, 1e-12 relative)") \
+  X(model, "model", 0, NAME, "TIER", "", "", "model tier: auto, far-field, frozen or dynamic (default: as --geometry)") \
+  X(tolerance, "tolerance", 0, DOUBLE, "TOL", "1", "1e-6", "error the auto model tier may make, relative to dGamma") \
+  X(cycle, "cycle", 0, NAME, "bare|self", "", "bare", "cycle of the phase reduction: bare (the paper's) or self (with the self-response)") \
+  X(n_theta1, "n-theta1", 0, INT, "N", "1", "91", "grid points in theta1 on [0, pi/2]") \
+  X(n_theta2, "n-theta2", 0, INT, "N", "1", "181", "grid points in theta2 on [0, pi]") \
+  X(d_min, "d-min", 0, DOUBLE, "UM", "um", "40", "smallest distance") \
+  X(d_max, "d-max", 0, DOUBLE, "UM", "um", "120", "largest distance") \
+  X(n_d, "n-d", 0, INT, "N", "1", "33", "number of log-spaced distances") \
+  X(noise_D, "D", 0, DOUBLE, "D", "1/omega", "", "noise intensity on each cell's velocity equation (or --beat-cv)") \
+  X(beat_cv, "beat-cv", 0, DOUBLE, "CV", "1", "", "free cell's beat-interval CV, converted to --D by the phase diffusion") \
+  X(realisations, "realisations", 0, INT, "N", "1", "16", "Langevin realisations (at least 2)") \
+  X(seed, "seed", 0, INT, "S", "1", "1", "random seed of the Langevin streams (>= 0)") \
+  X(mu_min, "mu-min", 0, DOUBLE, "MU", "1", "0.05", "smallest Rayleigh nonlinearity of a sweep") \
+  X(mu_max, "mu-max", 0, DOUBLE, "MU", "1", "30", "largest Rayleigh nonlinearity of a sweep") \
+  X(n_mu, "n-mu", 0, INT, "N", "1", "25", "number of log-spaced values of mu") \
+  X(at, "at", 0, XY, "X,Y", "um", "", "evaluation point X,Y") \
+  X(quad_check, "quad-check", 0, FLAG, "", "", "", "check the -o table against adaptive quadrature (~1 s)") \
+  X(accuracy, "accuracy", 0, DOUBLE, "EPS", "1", ES_PARAMS_DEF(ES_DEFAULT_ACCURACY), "relative error asked of dGamma and the roots: chooses -n and --cheb unless given") \
+  X(strict, "strict", 0, FLAG, "", "", "", "an explicit -n or --cheb estimated too coarse for --accuracy is an error") \
+  /* files and behaviour */ \
+  X(input, "input", 'i', PATH, "FILE", "", "", "input HDF5 file") \
+  X(output, "output", 'o', PATH, "FILE", "", "", "output HDF5 file") \
+  X(params_file, "params", 0, PATH, "FILE", "", "", "parameter file of key = value lines (up to 4 files, read in order)") \
+  X(quiet, "quiet", 'q', FLAG, "", "", "", "no progress or notes on stderr") \
+  X(help, "help", 'h', ACTION, "", "", "", "print this help") \
+  X(version, "version", 0, ACTION, "", "", "", "print version and git revision")
+
+/* The members of each kind. */
+#define ES_PARAMS_MEMBER_DOUBLE(f) double f;
+#define ES_PARAMS_MEMBER_ANGLE(f) double f;
+#define ES_PARAMS_MEMBER_INT(f) int f;
+#define ES_PARAMS_MEMBER_NAME(f) char f[ES_NAME_LEN];
+#define ES_PARAMS_MEMBER_PATH(f) char f[ES_PATH_LEN];
+#define ES_PARAMS_MEMBER_GEOMETRY(f) es_geometry f;
+#define ES_PARAMS_MEMBER_SCENE(f) char f;
+#define ES_PARAMS_MEMBER_FLAG(f) int f;
+#define ES_PARAMS_MEMBER_XY(f) double f##_x, f##_y;
+#define ES_PARAMS_MEMBER_ACTION(f)
+#define ES_PARAMS_MEMBER(field, key, shortopt, kind, arg, unit, def, help) \
+  ES_PARAMS_MEMBER_##kind(field)
+
 typedef struct {
-  /* physical */
-  double l;              /* resting cell length l_cell [µm] */
-  double sigma;          /* Gaussian pole width σ_cell [µm] */
-  double E;              /* Young's modulus [kPa] */
-  double nu;             /* Poisson ratio, (-1, 0.5] */
-  double mu;             /* Rayleigh nonlinearity, > 0 */
-  double kprime;         /* k' = k/(2πσ²) [nN/µm³] */
-  double d;              /* centre-to-centre distance [µm] */
-  double d_over_l;       /* alternative to d; NAN unless given */
-  double theta1, theta2; /* orientations [rad] */
-  double x1, x2;         /* extensions used by `compliance` [µm] */
-  es_geometry geometry;  /* dynamic (poles move with X) or frozen */
-  double coupling_scale; /* multiplies the interaction force (studies) */
-  double pole_span;      /* poles at ±p(l+X)/2 (1: the paper's equation) */
-  char scene;            /* 'A', 'B', 'C' or 0 */
-  /* numerical */
-  int n;                 /* phase grid points */
-  int cheb;              /* Chebyshev degree in X for the dynamic geometry */
-  double far_switch;     /* d/l beyond which M12 uses the far-field path */
-  double rtol;           /* relative tolerance of adaptive integrators */
-  double dt;             /* RK4 time step [1/ω] */
-  double tmax;           /* DNS duration [1/ω] */
-  double dphi0;          /* DNS initial phase difference [rad] */
-  char method[ES_NAME_LEN]; /* stage-specific method name */
-  int method_index;         /* its position in the stage's methods list (0: the first) */
-  char compliance[ES_NAME_LEN]; /* exact or chebyshev (bin/dns) */
-  char model[ES_NAME_LEN];  /* "" (as geometry), auto, far-field, frozen, dynamic */
-  double tolerance;         /* declared relative error of the auto tier */
-  char cycle[ES_NAME_LEN];  /* "bare" or "self": cycle the phase reduction uses */
-  int n_theta1, n_theta2;   /* state-map grid */
-  double d_min, d_max;      /* decay range [µm] */
-  int n_d;                  /* decay points */
-  double mu_min, mu_max;    /* μ sweep range (energymu) */
-  int n_mu;                 /* μ sweep points */
-  double at_x, at_y;        /* greens --at point [µm] */
-  double noise_D;           /* noise intensity on each velocity equation [1/omega]; NAN unless given */
-  double beat_cv;           /* free cell's beat-interval CV (instead of noise_D); NAN unless given */
-  int realisations;         /* Langevin realisations */
-  int seed;                 /* Langevin random seed */
-  int have_at;
-  int quad_check;           /* greens -o: check the table against quadrature */
-  /* files and behaviour */
-  char input[ES_PATH_LEN];
-  char output[ES_PATH_LEN];
-  char params_file[ES_PATH_LEN]; /* the first --params file */
-  char params_more[ES_PARAMS_MAX_FILES - 1][ES_PATH_LEN]; /* further ones, in order */
-  int quiet;
-  /* resolution */
-  double accuracy;          /* requested relative error of dGamma and the roots */
-  int strict;               /* an explicit -n/--cheb too coarse for accuracy is an error */
+  ES_PARAMS_LIST(ES_PARAMS_MEMBER)
+  /* further --params files, in order (the first is params_file) */
+  char params_more[ES_PARAMS_MAX_FILES - 1][ES_PATH_LEN];
+  int method_index; /* --method's position in the stage's methods list (0: the first) */
   /* where each key's value came from (es_params_given), by key index */
   signed char level[ES_PARAMS_MAX_KEYS];
 } es_params;

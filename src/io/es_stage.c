@@ -264,8 +264,9 @@ es_status es_stage_run_resolution(es_stage_run *r) {
   const es_params *p = &r->p;
   double e = r->grid_error + r->cheb_error;
   /* a note only where the estimate moved a value off its default */
-  int grew_n = es_params_given(p, "n") <= 0 && p->n != 128;
-  int grew_c = es_params_given(p, "cheb") <= 0 && p->cheb != 8 && p->geometry != ES_GEOMETRY_FROZEN;
+  int grew_n = es_params_given(p, "n") <= 0 && p->n != ES_DEFAULT_N;
+  int grew_c = es_params_given(p, "cheb") <= 0 && p->cheb != ES_DEFAULT_CHEB &&
+               p->geometry != ES_GEOMETRY_FROZEN;
   if (!p->quiet && (grew_n || grew_c))
     fprintf(stderr, "%s: resolution: n = %d phase points, Chebyshev degree %d, estimated "
             "relative error %.2g (--accuracy %g)\n", r->stage->prog, p->n, p->cheb, e,
