@@ -48,7 +48,7 @@ man: $(ES_MANS)
 # for --version (the report stages have none): the version comes from here.
 # It reads --help through src/manhelp.sh linked as elastosync-NAME, so the
 # page names the program as installed (and no bin/).
-ES_MAN_NAME := !/^usage:/ && !/^[ \t]/ && NF { s = $$0; sub(/ \(input:[^)]*\)/, "", s); \
+ES_MAN_NAME := !/^[Uu]sage:/ && !/^[ \t]/ && NF { s = $$0; sub(/ \(input:[^)]*\)/, "", s); \
   for (i = 1; i <= length(s); i++) { c = substr(s, i, 1); d += (c == "(") - (c == ")"); \
     if (c == ";" && d == 0) { s = substr(s, 1, i - 1); break } } \
   sub(/\.$$/, "", s); print s; exit }

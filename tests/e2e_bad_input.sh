@@ -251,8 +251,8 @@ case_ "-i HDF5 without metadata checksums (h5repack)" 2 "$tmp/old_format.h5" "wi
 out_case "-o in a missing directory" 2 "$tmp/missing/out.h5" "$tmp/missing/out.h5" "directory" -- limitcycle
 out_case "-o under a regular file" 2 "$tmp/afile/out.h5" "$tmp/afile/out.h5" -- prc -i "$g/limitcycle.h5"
 out_case "-o a directory" 2 "$tmp/adir" "$tmp/adir" "is a directory" -- greens
-long=$tmp/$(printf 'x%.0s' $(seq 1 1100)).h5
-out_case "-o path longer than 1024" 2 "$long" "--output" "too long" -- compliance
+long=$tmp/$(printf 'x%.0s' $(seq 1 4200)).h5
+out_case "-o path longer than PATH_MAX" 2 "$long" "--output" "too long" "PATH_MAX" -- compliance
 if [ "$(id -u)" -ne 0 ]; then
   mkdir "$tmp/ro" && chmod 555 "$tmp/ro"
   out_case "-o in a read-only directory" 2 "$tmp/ro/out.h5" "$tmp/ro/out.h5" "read-only" -- statemap -i "$p" --n-theta1 3 --n-theta2 5

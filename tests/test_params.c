@@ -9,7 +9,8 @@
 #include "es_params.h"
 
 static const char *const opts[] = {"scene", "n", "dphi0", "method", "n-theta1", "n-theta2", "dt", "tmax", "d-min", "d-max", NULL};
-static const es_stage stage = {"test", "parser test", opts, "rk4", "rk4|adaptive", NULL};
+static const es_stage stage = {.prog = "test", .purpose = "parser test", .options = opts,
+                               .default_method = "rk4", .methods = "rk4|adaptive"};
 
 static es_status parse(es_params *p, es_err *err, int argc, const char *const *argv) {
   int done = 0;

@@ -10,11 +10,24 @@
 
 static const char *const opts[] = {"x1", "x2", "far-switch", NULL};
 static const char *const ignores[] = {"mu", NULL};
+static const char *const examples[] = {
+    "--theta1 90deg --theta2 0 --d-over-l 2 --x1 0.5 --x2 -0.5", "M of a perpendicular pair with its poles moved",
+    "--scene C --geometry frozen", "M of the paper's scene C, poles at rest",
+    NULL};
 static const es_stage stage = {
-    "compliance",
-    "compliance matrix M (X = M F) of two Gaussian force dipoles at --theta1, --theta2, --d "
-    "and the coefficients of the reaction force M^-1 X / k",
-    opts, NULL, NULL, ignores};
+    .prog = "compliance",
+    .purpose = "Compliance matrix M (X = M F) of two Gaussian force dipoles",
+    .description =
+        "M(X1, X2) of the cells at --theta1, --theta2, --d with extensions --x1,\n"
+        "--x2, its inverse and the coefficients of the reaction force M^-1 X / k; a\n"
+        "cancellation-free far-field path for d >= --far-switch l.\n"
+        "\n"
+        "Prints key = value lines on stdout: M11, M12, M21, M22, self_coefficient,\n"
+        "interaction_coefficient, self_coefficient_2, interaction_coefficient_21,\n"
+        "far_field_path. With -o FILE writes an HDF5 file: /M, /M_inverse,\n"
+        "/coefficients and /parameters (the parameters used).",
+    .examples = examples,
+    .options = opts, .ignores = ignores};
 
 static es_status write_out(es_h5 *h, const double M[4], const double Mi[4], double k,
                            double X1, double X2, int far, es_err *err) {

@@ -15,11 +15,25 @@
 static const char *const opts[] = {ES_STAGE_CYCLE_OPTIONS, ES_STAGE_GAMMA_OPTIONS, "d-min",
                                    "d-max", "n-d", NULL};
 static const char *const ignores[] = {"theta1", "theta2", "d", "d-over-l", "scene", NULL};
+static const char *const examples[] = {
+    "-i prc.h5 --d-min 40 --d-max 120 --n-d 33 -o decay.h5", "Fig. 4: dGamma of A, B, C over the paper's distances",
+    NULL};
 static const es_stage stage = {
-    "decay",
-    "Coupling amplitude against distance for scenes A, B, C with the far-field d^-3 "
-    "asymptote (input: bin/prc output; without -i the cycle is computed)",
-    opts, NULL, NULL, ignores};
+    .prog = "decay",
+    .purpose = "Coupling amplitude against distance for the paper's scenes A, B, C",
+    .description =
+        "dGamma at --n-d log-spaced distances on [--d-min, --d-max] for the\n"
+        "orientations of A, B, C, the exact far-field asymptote a/d^3 and the\n"
+        "local log-slopes. The cycle and Z come from -i (an output of prc) or are\n"
+        "computed.\n"
+        "\n"
+        "Prints key = value lines on stdout: fit_slope_A/B/C (least-squares slope\n"
+        "of ln dGamma on ln d over the last third), slope_at_dmax_A/B/C,\n"
+        "far_constant_A/B/C, n_used, cheb_used, resolution_error. With -o FILE\n"
+        "writes an HDF5 file: /d, /dGamma_*, /far_field_*, /slope_*, the values as\n"
+        "attributes and /parameters (the parameters used).",
+    .examples = examples,
+    .options = opts, .ignores = ignores};
 
 static es_status write_output(es_h5 *h, const es_decay *o, es_err *err) {
   size_t n[1] = {(size_t)o->nd};

@@ -17,11 +17,31 @@
 
 static const char *const opts[] = {ES_STAGE_CYCLE_OPTIONS, ES_STAGE_GAMMA_OPTIONS, "scene",
                                    "dphi0", "tmax", "dt", "method", "compliance", NULL};
+static const char *const examples[] = {
+    "-i prc.h5 --scene C --dphi0 1.5708 --tmax 40000 -o dns_C.h5", "scene C from dphi = pi/2, beside the phase model",
+    NULL};
+static const char *const option_help[] = {
+    "tmax", "duration of the direct simulation",
+    "dt", "RK4 time step (the adaptive method's first step)",
+    NULL};
 static const es_stage stage = {
-    "dns",
-    "Direct simulation of two coupled cells with phase read-out and the phase model "
-    "(input: bin/prc output; without -i the cycle is computed)",
-    opts, "rk4", "rk4|adaptive", NULL};
+    .prog = "dns",
+    .purpose = "Direct simulation of two coupled cells beside the phase model",
+    .description =
+        "Integrates the coupled oscillators (RK4, or --method adaptive: rk8pd; M\n"
+        "from the kernels, or --compliance chebyshev: interpolants) and reads the\n"
+        "phase difference once a beat, from interpolated maxima of x; beside it\n"
+        "the phase model dDphi/dt = Gamma(Dphi). The cycle and Z come from -i (an\n"
+        "output of prc) or are computed. Refused where the dynamic geometry is\n"
+        "undefined; a run in which a cell's poles meet stops with exit status 1.\n"
+        "\n"
+        "Prints key = value lines on stdout: T_over_T0, final_dphi, sync_time,\n"
+        "phase_model_sync_time, phase_model_final_dphi, T_over_T0_phase_model,\n"
+        "T_over_T0_self_exact, beats, n_used, cheb_used, resolution_error. With -o\n"
+        "FILE writes an HDF5 file: /t, /dphi (per beat), /phase_model_t,\n"
+        "/phase_model_dphi, the values as attributes and /parameters.",
+    .examples = examples, .option_help = option_help,
+    .options = opts, .default_method = "rk4", .methods = "rk4|adaptive"};
 
 /* The methods of --method, in the order of stage.methods. */
 enum { METHOD_RK4, METHOD_ADAPTIVE };
@@ -83,11 +103,8 @@ static es_status run_stage(es_stage_run *run) {
   if (s == ES_OK) s = es_gamma_workspace_alloc(&ws, lc, &run->z, p->cheb, err);
   if (s == ES_OK) s = es_gamma_compute(ws, &g, k, p->geometry, p->coupling_scale, err);
   if (s == ES_OK) {
-    es_dns_config c = {.sys = {.pair = &g, .mu = lc->mu, .k = k, .scale = p->coupling_scale,
-                       .geometry = p->geometry},
-                       .method = p->method_index == METHOD_ADAPTIVE ? ES_DNS_ADAPTIVE : ES_DNS_RK4,
-                       .dt = p->dt, .rtol = p->rtol > 1e-13 ? p->rtol : 1e-13, .tmax = p->tmax,
-                       .dphi0 = p->dphi0, .compliance = cheb ? ES_DNS_M_CHEBYSHEV : ES_DNS_M_EXACT};
+    es_dns_config c = es_stage_dns_config(
+        p, &g, lc, p->method_index == METHOD_ADAPTIVE ? ES_DNS_ADAPTIVE : ES_DNS_RK4, p->dphi0);
     s = es_dns_run(&c, lc, &r, err);
   }
   const es_gamma_result *gr = ws ? es_gamma_workspace_result(ws) : NULL;

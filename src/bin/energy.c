@@ -17,12 +17,27 @@
 #include "es_stage.h"
 
 static const char *const opts[] = {ES_STAGE_CYCLE_OPTIONS, ES_STAGE_GAMMA_OPTIONS, "scene", NULL};
+static const char *const examples[] = {
+    "-i prc.h5 --scene A -o energy_A.h5", "the energies and the gradient split of the paper's scene A",
+    NULL};
 static const es_stage stage = {
-    "energy",
-    "Elastic energy of the substrate against the phase difference (H_X displacement-, H_F "
-    "force-controlled), energetic and dynamical states, gradient split of Zy (input: bin/prc "
-    "output; without -i the cycle is computed from --mu, -n)",
-    opts, NULL, NULL, NULL};
+    .prog = "energy",
+    .purpose = "Elastic energy of the substrate against the phase difference",
+    .description =
+        "H_X = <X^T M^-1 X/2> (displacement-controlled, the paper's H) and\n"
+        "H_F = <F^T M F/2> (force dipoles) against dphi, their minima and energetic\n"
+        "states beside the dynamical one; the split Zy = c dX0/dpsi + Zy_perp and\n"
+        "the share of Gamma'(dphi*) and dGamma the gradient part carries. The cycle\n"
+        "and Z come from -i (an output of prc) or are computed.\n"
+        "\n"
+        "Prints key = value lines on stdout: HX_in_minus_anti, HF_in_minus_anti,\n"
+        "HX_min_dphi, HF_min_dphi, state_HX, state_HF, state_dynamical, dphi_star,\n"
+        "projection_coefficient, projection_cosine, gradient_share, dGamma,\n"
+        "dGamma_grad_share, dGamma_perp_share, descent_HX, descent_HF,\n"
+        "gradient_flow. With -o FILE writes an HDF5 file: the energies against\n"
+        "dphi, the values as attributes and /parameters (the parameters used).",
+    .examples = examples,
+    .options = opts};
 
 static const char *flow_name(double c) {
   return c > 0 ? "descends H_X" : c < 0 ? "ascends H_X" : "neither";

@@ -25,11 +25,31 @@
 
 static const char *const opts[] = {"n", "rtol", ES_STAGE_GAMMA_OPTIONS, "n-theta1", "n-theta2",
                                    "mu-min", "mu-max", "n-mu", NULL};
+/* mu is swept (--mu-min..--mu-max), the orientations span the map */
+static const char *const ignores[] = {"mu", "theta1", "theta2", NULL};
+static const char *unused(const es_params *p, const char *key) {
+  return p->n_mu == 1 && !strcmp(key, "mu-max") ? "with --n-mu 1 (the one value is --mu-min)"
+                                                 : NULL;
+}
+static const char *const examples[] = {
+    "--d-over-l 2.5 --n-theta1 46 --n-theta2 91 --geometry frozen -o energy_mu_frozen.h5", "the sweep of make energy-mu, frozen geometry",
+    NULL};
 static const es_stage stage = {
-    "energymu",
-    "Energetic (H_X, H_F) against dynamical selection across mu: agreement over the state map "
-    "at one distance, multistable cells, projection of Zy on dX0/dpsi, gradient share",
-    opts, NULL, NULL, NULL};
+    .prog = "energymu",
+    .purpose = "Energetic against dynamical selection across the Rayleigh nonlinearity mu",
+    .description =
+        "For each mu of the log grid --mu-min..--mu-max (--n-mu points): the\n"
+        "fractions of the state map at one distance where the minimiser of H_X,\n"
+        "resp. H_F, gives the dynamical state (all cells, and without the\n"
+        "multistable ones), the multistable and intermediate cells, the projection\n"
+        "of Zy on dX0/dpsi and the gradient share at the selected root (map median\n"
+        "and the scenes A, B, C). The phase grid grows with mu.\n"
+        "\n"
+        "Prints one line a mu on stderr (unless -q). With -o FILE writes an HDF5\n"
+        "file: one dataset a quantity over /mu and /parameters (the parameters\n"
+        "used).",
+    .examples = examples,
+    .options = opts, .ignores = ignores, .unused = unused};
 
 enum { C_MU, C_N, C_C, C_COS, C_AX, C_AF, C_AXS, C_AFS, C_MULTI, C_INTER, C_IN, C_ANTI,
        C_GSMED, C_GSA, C_GSB, C_GSC, C_HXIN, C_HFIN, C_WEAK, NCOL };

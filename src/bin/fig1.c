@@ -11,12 +11,19 @@
 #include "es_stage.h"
 
 static const char *const opts[] = {NULL};
-static const char *const ignores[] = {"mu", "E", "nu", "kprime", "geometry", NULL};
+static const char *const ignores[] = {"mu", "E", "nu", "kprime", "geometry", "pole-span", NULL};
+static const char *const examples[] = {
+    "--theta1 30deg --theta2 120deg --d-over-l 2 -o fig1.pdf", "the schematic of make all",
+    NULL};
 static const es_stage stage = {
-    "fig1",
-    "Fig. 1: geometry schematic of two force dipoles (-o FILE.pdf or FILE.png; "
-    "angles and distance from --theta1 --theta2 --d-over-l)",
-    opts, NULL, NULL, ignores};
+    .prog = "fig1",
+    .purpose = "Fig. 1: geometry schematic of two force dipoles",
+    .description =
+        "Draws the two cells (--l, --sigma) at --theta1, --theta2 and distance --d\n"
+        "or --d-over-l with cairo, byte-stable. -o FILE.pdf or FILE.png (the\n"
+        "extension chooses the format) is required; nothing is printed on stdout.",
+    .examples = examples,
+    .options = opts, .ignores = ignores};
 
 static int ends_with(const char *s, const char *tail) {
   size_t n = strlen(s), m = strlen(tail);

@@ -3,6 +3,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "es_cli.h"
 #include "es_compliance.h"
@@ -17,11 +18,35 @@
 
 static const char *const opts[] = {ES_STAGE_CYCLE_OPTIONS, ES_STAGE_GAMMA_OPTIONS, "scene",
                                    "method", "model", "tolerance", NULL};
+/* a model tier computes by its own method; only auto weighs --tolerance */
+static const char *unused(const es_params *p, const char *key) {
+  if (!strcmp(key, "method") && p->model[0]) return "with --model (the tier chooses the method)";
+  if (!strcmp(key, "tolerance") && strcmp(p->model, "auto")) return "without --model auto";
+  return NULL;
+}
+static const char *const examples[] = {
+    "-i prc.h5 --scene A -o gamma_A.h5", "Gamma of the paper's scene A on the cycle prc wrote",
+    "--scene A --geometry frozen", "the same with the poles at rest, the cycle computed",
+    NULL};
 static const es_stage stage = {
-    "gamma",
-    "Phase-coupling function of two cells (input: bin/prc output; without -i the cycle "
-    "is computed from --mu, -n)",
-    opts, "chebyshev", "chebyshev|nodal", NULL};
+    .prog = "gamma",
+    .purpose = "Phase-coupling function Gamma of two cells, its roots and their stability",
+    .description =
+        "Gamma1, Gamma2 and Gamma = Gamma2 - Gamma1 of one configuration, all roots\n"
+        "(each once) with their stability, dGamma, the state by the paper's rule\n"
+        "and the self-shifted frequency Omega. The cycle and Z come from -i (an\n"
+        "output of prc; its mu, n, rtol are used) or are computed on the grid the\n"
+        "estimate chooses for --accuracy.\n"
+        "\n"
+        "Prints key = value lines on stdout: dGamma, n_stable, stable, unstable,\n"
+        "state, dphi_star, Omega, Omega0, Omega_self_exact (with --model:\n"
+        "model_used, model_error_estimate), n_used, cheb_used, resolution_error.\n"
+        "With -o FILE writes an HDF5 file: /dphi, /Gamma, /Gamma1, /Gamma2,\n"
+        "/stable_roots, /unstable_roots, the values above as attributes and\n"
+        "/parameters (the parameters used, with units).",
+    .examples = examples,
+    .options = opts, .default_method = "chebyshev", .methods = "chebyshev|nodal",
+    .unused = unused};
 
 static es_status write_output(const es_params *p, const es_gamma_result *r, double om_exact,
                               es_h5 *h, es_err *err) {

@@ -18,12 +18,25 @@
 
 static const char *const opts[] = {"at", "rtol", "quad-check", NULL};
 static const char *const ignores[] = {"l", "mu", "kprime", "d", "d-over-l", "theta1",
-                                      "theta2", "geometry", "scene", NULL};
+                                      "theta2", "geometry", "scene", "pole-span", NULL};
+static const char *const examples[] = {
+    "--at 10,5", "K at X = 10 um, Y = 5 um from a pole",
+    "-o greens.h5 --quad-check", "the radial table, checked against adaptive quadrature",
+    NULL};
 static const es_stage stage = {
-    "greens",
-    "Gaussian-smoothed surface Green tensor K = G*S (closed form): K at --at X,Y, "
-    "and with -o a radial table with the point tensor G (--quad-check: checked against quadrature)",
-    opts, NULL, NULL, ignores};
+    .prog = "greens",
+    .purpose = "Gaussian-smoothed surface Green tensor K = G*S of the substrate",
+    .description =
+        "Evaluates K in closed form (scaled Bessel functions) for the medium given\n"
+        "by --sigma, --nu, --E.\n"
+        "\n"
+        "Prints key = value lines on stdout: Kxx, Kxy, Kyy [um/nN] at --at X,Y (the\n"
+        "origin by default; with -o only when --at is given) and, with --quad-check,\n"
+        "quad_max_rel_error. With -o FILE writes an HDF5 file: the radial table /r,\n"
+        "/K_parallel, /K_perp, the point tensor /r_G, /G_parallel, /G_perp,\n"
+        "(--quad-check) /quad_rel_error and /parameters (the parameters used).",
+    .examples = examples,
+    .options = opts, .ignores = ignores};
 
 static es_status write_table(es_h5 *h, const es_elastic *m, double rtol, int check,
                              double *maxerr, es_err *err) {

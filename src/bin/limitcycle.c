@@ -10,11 +10,24 @@
 
 static const char *const opts[] = {ES_STAGE_GRID_OPTIONS, NULL};
 static const char *const ignores[] = {ES_STAGE_CYCLE_IGNORES, NULL};
+static const char *const examples[] = {
+    "--mu 1 -n 128 -o limitcycle.h5", "the paper's cycle on 128 phase points, written to limitcycle.h5",
+    "--mu 20", "a relaxation cycle: the grid grows until the estimate meets --accuracy",
+    NULL};
 static const es_stage stage = {
-    "limitcycle",
-    "limit cycle of x'' - mu (1 - x'^2) x' + x = 0 by Newton shooting on the section x' = 0 "
-    "(phase 0 at max x), resampled at t_k = k T0/n",
-    opts, NULL, NULL, ignores};
+    .prog = "limitcycle",
+    .purpose = "Limit cycle of the Rayleigh oscillator x'' - mu (1 - x'^2) x' + x = 0",
+    .description =
+        "Finds the cycle by Newton shooting on the section x' = 0 (phase 0 at the\n"
+        "maximum of x) and resamples it at t_k = k T0/n. Without -n the phase grid\n"
+        "starts at 128 points and doubles until the spectral-tail estimate meets\n"
+        "--accuracy.\n"
+        "\n"
+        "Prints key = value lines on stdout: T0, x_max, floquet_exponent, n_used,\n"
+        "resolution_error. With -o FILE writes an HDF5 file: /phase, /x, /y, the\n"
+        "same values as attributes and /parameters (the parameters used, with units).",
+    .examples = examples,
+    .options = opts, .ignores = ignores};
 
 /* The stage between parsing and the exit code: read, run, write. */
 static es_status run_stage(es_stage_run *run) {

@@ -16,12 +16,25 @@
 
 static const char *const opts[] = {"input", "method", ES_STAGE_GRID_OPTIONS, NULL};
 static const char *const ignores[] = {ES_STAGE_CYCLE_IGNORES, NULL};
+static const char *const examples[] = {
+    "-i limitcycle.h5 -o prc.h5", "Z of the cycle that limitcycle wrote",
+    "--mu 1 --method direct", "Z by kicking each phase node (a check of the adjoint)",
+    NULL};
 static const es_stage stage = {
-    "prc",
-    "phase sensitivity Z of the cycle read with -i (an output of bin/limitcycle, whose mu and n "
-    "then win over --mu/-n; without -i the cycle is computed from --mu and -n), normalised "
-    "Z.F = Omega0 = 2 pi/T0; --method direct kicks each node by +-1e-4 instead",
-    opts, "adjoint", "adjoint|direct", ignores};
+    .prog = "prc",
+    .purpose = "Phase sensitivity Z of the Rayleigh limit cycle",
+    .description =
+        "Computes Z by the adjoint method, normalised Z.F = Omega0 = 2 pi/T0, on the\n"
+        "cycle read with -i (an output of limitcycle, whose mu, n and rtol are used;\n"
+        "a different value given here is refused) or computed from --mu and -n.\n"
+        "--method direct kicks each node by +-1e-4 instead.\n"
+        "\n"
+        "Prints key = value lines on stdout: Omega0, normalization_residual, Zy0,\n"
+        "n_used, resolution_error. With -o FILE writes an HDF5 file: the cycle\n"
+        "(/phase, /x, /y), /Zx, /Zy and /parameters (the parameters used).",
+    .examples = examples,
+    .options = opts, .default_method = "adjoint", .methods = "adjoint|direct",
+    .ignores = ignores};
 
 /* The methods of --method, in the order of stage.methods. */
 enum { METHOD_ADJOINT, METHOD_DIRECT };

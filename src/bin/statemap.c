@@ -2,6 +2,7 @@
  * distance, with ΔΓ and the stable root used for the classification. */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 #include <unistd.h>
 
 #include "es_cli.h"
@@ -18,11 +19,30 @@
 static const char *const opts[] = {ES_STAGE_CYCLE_OPTIONS, ES_STAGE_GAMMA_OPTIONS, "n-theta1",
                                    "n-theta2", "model", "tolerance", NULL};
 static const char *const ignores[] = {"theta1", "theta2", "scene", NULL};
+/* only the auto model tier weighs --tolerance */
+static const char *unused(const es_params *p, const char *key) {
+  return !strcmp(key, "tolerance") && strcmp(p->model, "auto") ? "without --model auto" : NULL;
+}
+static const char *const examples[] = {
+    "-i prc.h5 --d-over-l 2.5 --n-theta1 91 --n-theta2 181 -o statemap_2.5.h5", "Fig. 3(a): the state on a 1-degree grid at d = 2.5 l",
+    NULL};
 static const es_stage stage = {
-    "statemap",
-    "State map over theta1 in [0, pi/2], theta2 in [0, pi] at one distance (input: bin/prc "
-    "output; without -i the cycle is computed)",
-    opts, NULL, NULL, ignores};
+    .prog = "statemap",
+    .purpose = "State map over the orientations of a pair at one distance",
+    .description =
+        "The state (in-phase, anti-phase, intermediate), dGamma and dphi* over\n"
+        "theta1 in [0, pi/2] x theta2 in [0, pi] at --d or --d-over-l (OpenMP; the\n"
+        "same bytes at any thread count), and the states at the minima of the\n"
+        "elastic energies H_X and H_F. The cycle and Z come from -i (an output of\n"
+        "prc) or are computed.\n"
+        "\n"
+        "Prints key = value lines on stdout: in_phase, anti_phase, intermediate,\n"
+        "multistable, agree_HX, agree_HF, n_used, cheb_used, resolution_error.\n"
+        "With -o FILE writes an HDF5 file: /theta1, /theta2, /state, /n_stable,\n"
+        "/dGamma, /dphi_star, /state_HX, /state_HF, /HX_in_minus_anti,\n"
+        "/HF_in_minus_anti (--model: /model, /model_error) and /parameters.",
+    .examples = examples,
+    .options = opts, .ignores = ignores, .unused = unused};
 
 typedef struct {
   double start, last;

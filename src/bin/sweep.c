@@ -18,14 +18,47 @@
 
 static const char *const opts[] = {"input", "n", "rtol", "cycle", ES_STAGE_GAMMA_OPTIONS, "dt",
                                    "tmax", "method", NULL};
+static const char *const examples[] = {
+    "--axis theta1=0:90deg:10 --axis theta2=0:180deg:19 --d-over-l 3 -o map.h5", "the phase reduction on a 10 x 19 map",
+    "--method dns --axis theta1=0:90deg:3 --axis theta2=0:90deg:2 --tmax 20000 -o dns.h5", "direct simulations on 6 points (under mpirun: the tiles spread over the ranks)",
+    NULL};
+static const char *const option_help[] = {
+    "tmax", "duration of each direct simulation (--method dns)",
+    "dt", "RK4 time step of the direct simulations (--method dns)",
+    NULL};
+/* the phase reduction has no time steps */
+static const char *unused(const es_params *p, const char *key) {
+  return p->method_index == 0 && (!strcmp(key, "dt") || !strcmp(key, "tmax"))
+             ? "with --method phase (the phase reduction has no time steps)"
+             : NULL;
+}
 static const es_stage stage = {
-    "sweep",
-    "Gamma (--method phase) or direct simulations (--method dns) over a grid of parameters, on "
-    "MPI ranks. Sweep options: --axis NAME=START:STOP:COUNT (repeatable, up to 4; NAME one of "
-    "theta1, theta2, d, d-over-l, mu, nu, sigma, coupling-scale; angles in rad or with deg), "
-    "--dphi0-list A,B,... (dns starts, default -2.5,-1,0.5,2), --tile N (points per tile), "
-    "--checkpoint DIR (keep finished tiles; a rerun resumes), --dry-run (cost of the job)",
-    opts, "phase", "phase|dns", NULL};
+    .prog = "sweep",
+    .purpose = "Gamma or direct simulations over a grid of parameters, on MPI ranks",
+    .description =
+        "The phase reduction (--method phase) or direct simulations from several\n"
+        "initial phase differences (--method dns) at each point of the product of\n"
+        "the --axis grids; tiles of points spread over MPI ranks and OpenMP\n"
+        "threads, the same bytes at any count; restartable from --checkpoint DIR.\n"
+        "Every point is validated as the stages would before any work. Runs\n"
+        "without mpirun as one process.\n"
+        "\n"
+        "Prints key = value lines on stdout: points, tiles, tiles_computed,\n"
+        "tiles_from_checkpoint (dns: the fractions of agreement, multistability,\n"
+        "intermediate, not locked, breakdown). -o FILE (required) gets /axes/*,\n"
+        "/grid_shape, /dGamma, /dphi_star, /Omega, /state, /n_stable (dns:\n"
+        "/dphi0, /final_dphi, /sync_time, /state_dns, /agreement) and /parameters.",
+    .examples = examples, .option_help = option_help,
+    .extra_options =
+        "      --axis NAME=START:STOP:COUNT  a grid axis (up to 4; NAME one of theta1,\n"
+        "                            theta2, d, d-over-l, mu, nu, sigma, coupling-scale;\n"
+        "                            angles in rad or with deg)\n"
+        "      --dphi0-list A,B,...  initial phase differences of --method dns\n"
+        "                            (default: -2.5,-1,0.5,2)\n"
+        "      --tile N              points per tile (default: 256, dns: 4)\n"
+        "      --checkpoint DIR      keep finished tiles in DIR; a rerun resumes\n"
+        "      --dry-run             time a few points and print the cost of the job\n",
+    .options = opts, .default_method = "phase", .methods = "phase|dns", .unused = unused};
 
 typedef struct {
   const char *axes[ES_SWEEP_AXES + 1];
@@ -179,6 +212,7 @@ int main(int argc, char **argv) {
    * used and recorded, a conflicting command-line value is refused */
   es_status s = run.p.input[0] ? es_stage_run_cycle(&run) : ES_OK;
   if (s == ES_OK) s = setup(&w, &run.p, &o, &run.err);
+  if (s == ES_OK) run.p = w.base; /* what is recorded: the axes' keys marked unused */
   if (s == ES_OK && o.dry_run) {
     if (rank == 0) s = dry_run(&w, size, &run.err);
     MPI_Finalize();

@@ -13,11 +13,22 @@
 #include "es_stage.h"
 
 static const char *const opts[] = {NULL};
+/* the study runs the paper's scenes, in the dynamic geometry */
+static const char *const ignores[] = {"theta1", "theta2", "d", "d-over-l", "scene", "geometry",
+                                      NULL};
+static const char *const examples[] = {
+    "-o tradeoff.h5", "the study, with the Markdown table tradeoff.md",
+    NULL};
 static const es_stage stage = {
-    "tradeoff",
-    "Speed against accuracy: error (against a converged reference) and wall time of every "
-    "numerical knob; -o FILE.h5 also writes the Markdown table FILE.md",
-    opts, NULL, NULL, NULL};
+    .prog = "tradeoff",
+    .purpose = "Speed against accuracy of every numerical knob",
+    .description =
+        "Error (against a converged reference) and wall time of each numerical\n"
+        "knob (phase grid, Chebyshev degree, tolerances, far switch, time step) on\n"
+        "the paper's scenes. -o FILE.h5 is required and also writes the Markdown\n"
+        "table FILE.md; the table is printed on stdout.",
+    .examples = examples,
+    .options = opts, .ignores = ignores};
 
 /* The table goes through a temporary file and a rename, like the HDF5. */
 static es_status write_table(const char *h5path, const es_tradeoff *t, char *md, size_t n,

@@ -1,6 +1,6 @@
 /* es_defaults: the paper's values (Tomiie & Uchida 2026, "Results" and
  * "Methods"), stated once, and the numerical defaults of the stages. The
- * parameter table (src/io/es_params.h) makes its defaults from them, the
+ * parameter list of the I/O layer makes its defaults from them, the
  * examples and tests use them. Plain decimal literals: the table reads each
  * as the text a user would give (ES_DEFAULTS_TEXT), so a default means what
  * the same option on the command line would. */

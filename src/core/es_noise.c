@@ -767,3 +767,120 @@ es_status es_noise_distance_at_R(es_gamma_workspace *ws, es_pair *pair, const es
   *d = exp(0.5 * (lo + hi));
   return ES_OK;
 }
+
+/* ---- the study of a noisy pair ----------------------------------------------- */
+void es_noise_study_free(es_noise_study *s) {
+  if (!s) return;
+  es_noise_stationary_free(&s->st);
+  es_noise_langevin_free(&s->lgv);
+  free(s->d);
+  free(s->R);
+  memset(s, 0, sizeof *s);
+}
+
+es_status es_noise_study_check(const es_noise_study_config *c, es_err *err) {
+  const char *fn = "es_noise_study_check";
+  const char *name = isnan(c->D) ? "beat_cv" : "D";
+  double given = isnan(c->D) ? c->beat_cv : c->D;
+  if (isnan(given))
+    return es_err_set(err, ES_EINVAL, fn,
+                      "beat_cv: no noise given (the free cell's beat-interval CV, or the "
+                      "intensity D)");
+  if (given == 0 && c->method == ES_NOISE_FREE)
+    return es_err_set(err, ES_EINVAL, fn, "%s: the free cell's beat CV needs a positive noise",
+                      name);
+  if (given == 0 && c->method == ES_NOISE_PHASE)
+    return es_err_set(err, ES_EINVAL, fn,
+                      "%s: the phase model needs a positive noise (its D = 0 limit is the lock)",
+                      name);
+  return ES_OK;
+}
+
+/* The noise as given (D or the free cell's CV) and what follows from it. */
+static es_status study_noise(const es_noise_study_config *c, const es_limitcycle *lc,
+                             const es_prc *z, es_noise_study *s, es_err *err) {
+  const char *fn = "es_noise_study_run";
+  int from_cv = isnan(c->D);
+  const char *name = from_cv ? "beat_cv" : "D";
+  double given = from_cv ? c->beat_cv : c->D;
+  if (es_noise_study_check(c, err) != ES_OK) return err->status;
+  s->zy2 = es_noise_zy2(z);
+  s->D = from_cv ? es_noise_D_from_cv(c->beat_cv, s->zy2, lc->T0) : c->D;
+  s->beat_cv = es_noise_beat_cv(s->D, s->zy2, lc->T0);
+  s->D_phi = s->D * s->zy2;
+  s->D_dphi = 2 * s->D_phi;
+  /* a positive noise must stay a positive, normal number through the
+   * conversions: a CV of 1e-300 gives D = 0, and R = 0 would be reported */
+  if (given > 0 && !(s->D >= DBL_MIN && s->D_dphi >= DBL_MIN && isfinite(s->D_dphi)))
+    return es_err_set(err, ES_EINVAL, fn,
+                      "%s: %g gives the noise intensity D = %g, D_dphi = %g, which %s: too %s "
+                      "to compute with", name, given, s->D, s->D_dphi,
+                      isfinite(s->D_dphi) ? "underflow (below 2.2e-308)" : "overflow",
+                      isfinite(s->D_dphi) ? "small" : "large");
+  return ES_OK;
+}
+
+/* R against log-spaced distances and where it crosses c->target. */
+static es_status study_distance(const es_noise_study_config *c, es_gamma_workspace *ws,
+                                es_noise_study *s, es_err *err) {
+  int nd = c->n_d;
+  s->d = malloc(sizeof(double) * (size_t)nd);
+  s->R = malloc(sizeof(double) * (size_t)nd);
+  if (!s->d || !s->R) return es_err_set(err, ES_ENOMEM, "es_noise_study_run", "out of memory");
+  s->n_d = nd;
+  es_pair gs = *c->sys.pair;
+  es_gamma_config gc = {c->sys.k, c->sys.geometry, c->sys.scale, c->cheb};
+  es_status st = ES_OK;
+  for (int i = 0; st == ES_OK && i < nd; i++) {
+    s->d[i] = c->d_min * pow(c->d_max / c->d_min, (double)i / (nd - 1));
+    es_compliance_pair_set(&gs, gs.theta1, gs.theta2, s->d[i]);
+    es_noise_stationary si;
+    st = es_gamma_compute(ws, &gs, c->sys.k, c->sys.geometry, c->sys.scale, err);
+    if (st == ES_OK) st = es_noise_stationary_compute(es_gamma_workspace_result(ws), s->D_dphi, &si, err);
+    if (st == ES_OK) {
+      s->R[i] = si.R;
+      es_noise_stationary_free(&si);
+    }
+  }
+  if (st == ES_OK)
+    st = es_noise_distance_at_R(ws, &gs, &gc, s->D_dphi, c->d_min, c->d_max, c->target,
+                                &s->d_half, err);
+  return st;
+}
+
+es_status es_noise_study_run(const es_noise_study_config *c, const es_limitcycle *lc,
+                             const es_prc *z, es_noise_study *s, es_err *err) {
+  const char *fn = "es_noise_study_run";
+  memset(s, 0, sizeof *s);
+  s->cv_half = s->d_half = s->dphi_star = NAN;
+  es_gamma_workspace *ws = NULL;
+  es_status st = study_noise(c, lc, z, s, err);
+  if (st == ES_OK) st = es_gamma_workspace_alloc(&ws, lc, z, c->cheb, err);
+  if (st == ES_OK)
+    st = es_gamma_compute(ws, c->sys.pair, c->sys.k, c->sys.geometry, c->sys.scale, err);
+  const es_gamma_result *g = st == ES_OK ? es_gamma_workspace_result(ws) : NULL;
+  if (g) {
+    s->dGamma = g->dGamma;
+    s->mean_Gamma = g->gre[0];
+    s->dphi_star = g->dphi_star;
+  }
+  if (st == ES_OK && s->D_dphi > 0) {
+    st = es_noise_stationary_compute(g, s->D_dphi, &s->st, err);
+    if (st != ES_OK) es_err_context(err, isnan(c->D) ? "beat_cv" : "D");
+  }
+  if (st == ES_OK) st = es_noise_cv_at_R(g, s->zy2, lc->T0, c->target, &s->cv_half, err);
+  if (st == ES_OK && c->method == ES_NOISE_LANGEVIN) {
+    /* at the lock: the stationary density is centred there, so the
+     * discarded first tenth covers the transient */
+    es_noise_langevin_config lc_ = {.sys = c->sys, .D = s->D, .dt = c->dt, .tmax = c->tmax,
+                                    .dphi0 = isnan(g->dphi_star) ? 0 : g->dphi_star,
+                                    .seed = c->seed, .realisations = c->realisations,
+                                    .nbins = c->nbins};
+    st = es_noise_langevin_run(&lc_, lc, z, &s->lgv, err);
+  }
+  if (st == ES_OK && c->method == ES_NOISE_FREE)
+    st = es_noise_free_run(lc, z, s->D, c->dt, c->tmax, c->seed, c->realisations, &s->free, err);
+  if (st == ES_OK && s->D_dphi > 0) st = study_distance(c, ws, s, err);
+  es_gamma_workspace_free(ws);
+  return st == ES_OK ? ES_OK : es_err_chain(err, fn);
+}

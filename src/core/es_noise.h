@@ -162,4 +162,48 @@ es_status es_noise_distance_at_R(es_gamma_workspace *ws, es_pair *pair, const es
                                  double D_dphi, double d_min, double d_max, double target,
                                  double *d, es_err *err);
 
+/* ---- the study of a noisy pair (bin/noise) ---------------------------------- */
+typedef enum { ES_NOISE_PHASE = 0, ES_NOISE_LANGEVIN = 1, ES_NOISE_FREE = 2 } es_noise_method;
+
+typedef struct {
+  es_noise_method method;
+  double D;          /* noise intensity [1/ω], >= 0; NaN: from beat_cv */
+  double beat_cv;    /* the free cell's beat-interval CV (when D is NaN) */
+  es_dns_system sys; /* the pair, k, coupling scale, geometry (mu: the cycle's) */
+  int cheb;          /* Chebyshev degree of Γ */
+  double d_min, d_max; /* R against distance on [d_min, d_max] [µm] (phase model) */
+  int n_d;           /* log-spaced distances, >= 2 */
+  double target;     /* the R of the thresholds cv_R_half, d_R_half (0.5) */
+  /* Langevin runs and the free cell (ES_NOISE_LANGEVIN, ES_NOISE_FREE) */
+  double dt, tmax;
+  unsigned long seed;
+  int realisations, nbins;
+} es_noise_study_config;
+
+typedef struct {
+  double zy2, D, D_phi, D_dphi, beat_cv; /* the noise as used, and the CV it gives */
+  double dGamma, mean_Gamma, dphi_star;   /* Γ of the pair */
+  double cv_half;  /* beat CV at which R = target (phase model) */
+  double d_half;   /* distance [µm] at which R = target; NaN if not crossed in range */
+  es_noise_stationary st;        /* at the pair's distance (n = 0 when D = 0) */
+  double *d, *R;                 /* R(d) on n_d distances (NULL when D = 0) */
+  int n_d;
+  es_noise_langevin_result lgv;  /* ES_NOISE_LANGEVIN */
+  es_noise_free_result free;     /* ES_NOISE_FREE */
+} es_noise_study;
+
+/* The checks of es_noise_study_run that need no cycle: the noise is given,
+ * and positive where the method needs it (c->sys is not read). */
+es_status es_noise_study_check(const es_noise_study_config *c, es_err *err);
+/* The study of the pair c->sys on the cycle lc with its Z: the noise from D
+ * or beat_cv, Γ, the stationary density and R(d) of the phase model, the
+ * thresholds, and by c->method a Langevin ensemble (started at the lock) or
+ * the free cell's measured CV. ES_EINVAL naming the quantity ("D", "beat_cv")
+ * when the noise is missing, when the phase model or the free cell is given
+ * none, or when a positive noise underflows in D, D_Δ (too small to compute
+ * with). s is filled (es_noise_study_free) even on failure. */
+es_status es_noise_study_run(const es_noise_study_config *c, const es_limitcycle *lc,
+                             const es_prc *z, es_noise_study *s, es_err *err);
+void es_noise_study_free(es_noise_study *s);
+
 #endif

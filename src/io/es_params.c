@@ -115,6 +115,11 @@ void es_params_mark(es_params *p, const char *key, int level) {
   if (i >= 0) p->level[i] = (signed char)level;
 }
 
+void es_params_mark_unused(es_params *p, const char *key) {
+  int i = key_index(key);
+  if (i >= 0) p->used[i] = 0;
+}
+
 
 static int stage_ignores(const es_stage *st, const char *name) {
   if (st && st->ignores)
@@ -211,9 +216,13 @@ static es_status set_index(es_params *p, int i, const char *value, es_err *err) 
       /* "" would silently mean "not given" (no output file, default model) */
       if (value && !*value)
         return es_err_set(err, ES_EINVAL, "es_params_set", "--%s: empty value", k->name);
-      if (!value || strlen(value) >= k->size)
-        return es_err_set(err, ES_EINVAL, "es_params_set", "--%s: value %s",
-                          k->name, value ? "too long" : "missing");
+      if (!value)
+        return es_err_set(err, ES_EINVAL, "es_params_set", "--%s: value missing", k->name);
+      if (strlen(value) >= k->size)
+        return es_err_set(err, ES_EINVAL, "es_params_set",
+                          "--%s: value too long (%zu bytes; at most %zu%s)", k->name,
+                          strlen(value), k->size - 1,
+                          k->kind == K_PATH ? ", the system's PATH_MAX" : "");
       strcpy(base + k->off, value);
       break;
     case K_GEOMETRY:
@@ -275,6 +284,7 @@ void es_params_default(es_params *p) {
   for (int i = 0; i < NKEYS; i++)
     if (*keys[i].def) set_index(p, i, keys[i].def, NULL);
     else if (keys[i].kind == K_DOUBLE) *(double *)((char *)p + keys[i].off) = NAN;
+  memset(p->used, 1, sizeof p->used);
 }
 
 es_status es_params_set(es_params *p, const char *key, const char *value, es_err *err) {
@@ -370,50 +380,62 @@ static es_status read_file(es_params *p, const es_stage *st, const char *path,
   return s;
 }
 
-static void format_default(const key_def *k, const es_params *d, char *buf, size_t n) {
-  const char *base = (const char *)d;
-  switch (k->kind) {
-    case K_DOUBLE:
-    case K_ANGLE: snprintf(buf, n, "%.10g", *(const double *)(base + k->off)); break;
-    case K_INT: snprintf(buf, n, "%d", *(const int *)(base + k->off)); break;
-    case K_NAME:
-    case K_PATH: snprintf(buf, n, "%s", base + k->off); break;
-    case K_GEOMETRY: snprintf(buf, n, "%s", d->geometry == ES_GEOMETRY_FROZEN ? "frozen" : "dynamic"); break;
-    default: buf[0] = '\0';
-  }
+/* A line of the exit statuses in --help. */
+static const struct {
+  int code;
+  const char *meaning;
+} exit_statuses[] = {
+    {0, "success"},
+    {1, "runtime failure (I/O, numerics, memory)"},
+    {2, "bad input: an option, a parameter file or an input file (the message names it)"},
+    /* >>> engineer h1: the premise-refusal status (the model's own premise fails)
+     * goes here, as {N, "..."}, once it is defined in es_error.h <<< */
+};
+
+static const char *option_help(const es_stage *st, const key_def *k) {
+  if (st->option_help)
+    for (const char *const *o = st->option_help; o[0]; o += 2)
+      if (key_equal(o[0], k->name)) return o[1];
+  return k->help;
 }
 
-static void print_help(const es_stage *st) {
-  es_params d;
-  es_params_default(&d);
-  if (st->default_method) snprintf(d.method, sizeof d.method, "%s", st->default_method);
-  printf("usage: %s [options]\n%s\n\noptions (units in brackets; defaults are the paper's):\n",
-         st->prog, st->purpose);
+/* --help: the usage, what the program does, reads, prints and writes, its
+ * options with placeholders, units and defaults, the parameter files, the
+ * exit statuses and examples; laid out for help2man (the man pages). */
+static void print_help(const es_stage *st, const char *name) {
+  printf("Usage: %s [OPTION]...\n%s\n", name, st->purpose);
+  if (st->description) printf("\n%s\n", st->description);
+  printf("\nOptions (units in brackets; defaults are the paper's):\n");
   for (int i = 0; i < NKEYS; i++) {
     const key_def *k = &keys[i];
     if (!stage_takes(st, k->name)) continue;
-    char opt[64], def[64];
-    if (k->shortopt) snprintf(opt, sizeof opt, "-%c, --%s", k->shortopt, k->name);
-    else snprintf(opt, sizeof opt, "    --%s", k->name);
-    format_default(k, &d, def, sizeof def);
-    const char *help = k->help;
-    char mbuf[160];
-    if (!strcmp(k->name, "method") && st->methods) {
-      snprintf(mbuf, sizeof mbuf, "method: %s", st->methods);
-      help = mbuf;
-    }
-    printf("  %-22s %s", opt, help);
+    int method = !strcmp(k->name, "method");
+    const char *arg = method && st->methods ? st->methods : k->arg;
+    char opt[96];
+    if (k->shortopt) snprintf(opt, sizeof opt, "-%c, --%s%s%s", k->shortopt, k->name, *arg ? " " : "", arg);
+    else snprintf(opt, sizeof opt, "    --%s%s%s", k->name, *arg ? " " : "", arg);
+    printf("  %-26s%s%s", opt, strlen(opt) >= 26 ? "  " : "", option_help(st, k));
     if (*k->unit && strcmp(k->unit, "1")) printf(" [%s]", k->unit);
-    if (*def && (!strcmp(k->name, "d-over-l") || !strcmp(def, "nan"))) printf(" (default: unset)");
-    else if (*def) printf(" (default: %s)", def);
+    const char *def = method && st->default_method ? st->default_method : k->def;
+    if (*def) printf(" (default: %s)", def);
+    else if (k->kind == K_DOUBLE || k->kind == K_ANGLE) printf(" (default: unset)");
     printf("\n");
   }
-  printf("\nA parameter file has one 'key = value' per line ('#' starts a comment);\n"
-         "options on the command line override it. Give each option once, its name\n"
-         "in full. Exit status: 0 success,\n"
-         "2 bad input, 1 runtime failure.\n");
+  if (st->extra_options) printf("%s", st->extra_options);
+  printf("\nParameter files:\n"
+         "  --params FILE reads one 'key = value' per line ('#' starts a comment; a key\n"
+         "  is an option's name, '-' or '_'); options on the command line override it.\n"
+         "  Give each option once, its name in full. A key this program does not use\n"
+         "  is noted and not recorded; such an option on the command line is refused.\n"
+         "\nExit status:\n");
+  for (size_t i = 0; i < sizeof exit_statuses / sizeof exit_statuses[0]; i++)
+    printf("  %d   %s\n", exit_statuses[i].code, exit_statuses[i].meaning);
+  if (st->examples && st->examples[0]) {
+    printf("\nExamples:\n");
+    for (const char *const *e = st->examples; e[0]; e += 2)
+      printf("  %s %s\n      %s\n", name, e[0], e[1]);
+  }
 }
-
 
 es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char **argv,
                               int *done, es_err *err) {
@@ -509,7 +531,8 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
       given_val[i] = optarg;
     }
     if (!strcmp(keys[i].name, "help")) {
-      print_help(st);
+      const char *slash = strrchr(argv[0], '/');
+      print_help(st, slash ? slash + 1 : argv[0]);
       *done = 1;
     } else if (!strcmp(keys[i].name, "version")) {
       printf("%s (elastosync) %s, git %s\n", st->prog, es_version, es_git_revision);
@@ -518,7 +541,9 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
       if (!*optarg)
         s = es_err_set(err, ES_EINVAL, fn, "--params: empty value, expected a file name");
       else if (strlen(optarg) >= sizeof p->params_file)
-        s = es_err_set(err, ES_EINVAL, fn, "--params: path too long");
+        s = es_err_set(err, ES_EINVAL, fn,
+                       "--params: path too long (%zu bytes; at most %zu, the system's PATH_MAX)",
+                       strlen(optarg), sizeof p->params_file - 1);
       else if (!more) strcpy(p->params_file, optarg);
       else {
         int f = 0;
@@ -591,6 +616,17 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
     if (!ok)
       return es_err_set(err, ES_EINVAL, fn, "--method: '%s' is not one of %s",
                         p->method, st->methods);
+  }
+  /* what the stage uses: a key it does not use, given on the command line,
+   * is an option with no effect, refused; from a file it is not recorded */
+  for (int i = 0; i < NKEYS; i++) {
+    const char *why = NULL;
+    p->used[i] = (unsigned char)stage_takes(st, keys[i].name);
+    if (p->used[i] && st->unused) why = st->unused(p, keys[i].name);
+    if (!why) continue;
+    p->used[i] = 0;
+    if (level[i] == LV_CLI)
+      return es_err_set(err, ES_EINVAL, fn, "--%s has no effect %s; drop it", keys[i].name, why);
   }
   if (es_params_validate(p, err) != ES_OK) return err->status;
   /* an angle beyond a full turn in radians is most likely meant in degrees;
@@ -767,13 +803,18 @@ static void visit_key(const es_params *p, const key_def *k, es_params_visitor f,
   }
 }
 
-void es_params_visit(const es_params *p, es_params_visitor f, void *ctx) {
+static void visit(const es_params *p, int all, es_params_visitor f, void *ctx) {
   for (int i = 0; i < NKEYS; i++)
     /* the output path is where the record goes, not part of it: files must
      * not differ by where they were written */
-    if (strcmp(keys[i].name, "params") && strcmp(keys[i].name, "output") &&
-        keys[i].kind != K_ACTION)
+    if ((all || p->used[i]) && strcmp(keys[i].name, "params") &&
+        strcmp(keys[i].name, "output") && keys[i].kind != K_ACTION)
       visit_key(p, &keys[i], f, ctx);
+}
+
+void es_params_visit(const es_params *p, es_params_visitor f, void *ctx) { visit(p, 0, f, ctx); }
+void es_params_visit_all(const es_params *p, es_params_visitor f, void *ctx) {
+  visit(p, 1, f, ctx);
 }
 
 static void print_one(void *ctx, const char *key, double value, const char *text,

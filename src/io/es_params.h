@@ -4,6 +4,7 @@
 #ifndef ES_PARAMS_H
 #define ES_PARAMS_H
 
+#include <limits.h>
 #include <stdio.h>
 
 #include "es_compliance.h"
@@ -11,7 +12,12 @@
 #include "es_error.h"
 #include "es_gamma.h"
 
-#define ES_PATH_LEN 1024
+/* a path may be as long as the system allows (PATH_MAX, counting the NUL) */
+#ifdef PATH_MAX
+#define ES_PATH_LEN PATH_MAX
+#else
+#define ES_PATH_LEN 4096
+#endif
 #define ES_NAME_LEN 32
 /* Largest length (--l, --d, --d-max, --at), in units of sigma, whose
  * results keep double precision (see es_params_validate). */
@@ -117,13 +123,27 @@ typedef struct {
   int method_index; /* --method's position in the stage's methods list (0: the first) */
   /* where each key's value came from (es_params_given), by key index */
   signed char level[ES_PARAMS_MAX_KEYS];
+  /* whether the program uses the key (es_params_parse_cli; all by default):
+   * only those are recorded (es_params_visit) */
+  unsigned char used[ES_PARAMS_MAX_KEYS];
 } es_params;
 
-/* A stage program: its name, one-line purpose and the option names it takes
- * beyond the common ones (NULL-terminated). */
+/* A stage program: its name, its --help text and the option names it takes
+ * beyond the common ones (NULL-terminated). Written with designated
+ * initializers; what is not given is NULL. */
 typedef struct {
   const char *prog;
-  const char *purpose;
+  const char *purpose;     /* one line, what the program is (the man page's NAME) */
+  /* what it reads, prints on stdout and writes with -o (--help's paragraphs,
+   * lines of at most 79 columns) */
+  const char *description;
+  /* pairs {arguments, what they do}, NULL-terminated: --help's examples */
+  const char *const *examples;
+  /* pairs {key, help}, NULL-terminated: this program's help of a key where
+   * the list's text (ES_PARAMS_LIST) would not fit it */
+  const char *const *option_help;
+  /* the program's own options, as --help lines (may be NULL) */
+  const char *extra_options;
   const char *const *options;
   const char *default_method; /* NULL if the stage has no --method */
   const char *methods;        /* "a|b" list of allowed methods */
@@ -131,6 +151,11 @@ typedef struct {
    * the command line they are refused ("--theta1 has no effect on ..."), in
    * a parameter file (shared by all stages) they are ignored */
   const char *const *ignores;
+  /* May be NULL. For a key the stage takes, NULL if the resolved parameters
+   * p use it, otherwise why not ("with --n-mu 1"): such a key given on the
+   * command line is refused ("--mu-max has no effect with --n-mu 1"), and
+   * from a parameter file it is not recorded. */
+  const char *(*unused)(const es_params *p, const char *key);
 } es_stage;
 
 /* Fills p with the defaults (the paper's values; a number without one is
@@ -153,6 +178,9 @@ void es_params_option_message(const char *msg, char *out, size_t len);
 int es_params_given(const es_params *p, const char *key);
 /* Marks key as given at level (0 default, 1 file, 2 command line). */
 void es_params_mark(es_params *p, const char *key, int level);
+/* Marks key as not used by the program (not recorded by es_params_visit):
+ * a sweep axis sets it point by point. */
+void es_params_mark_unused(es_params *p, const char *key);
 
 /* Sets one key (file or option spelling, '-' and '_' equivalent). */
 es_status es_params_set(es_params *p, const char *key, const char *value,
@@ -174,11 +202,15 @@ double es_params_stiffness(const es_params *p);
 void es_params_pair(es_pair *g, const es_params *p);
 es_gamma_config es_params_gamma_config(const es_params *p);
 
-/* Iterates over every parameter with its resolved value: numeric ones get
- * value and unit, text ones get text. Used to record parameters in outputs. */
+/* Iterates over the parameters the program uses (p->used) with their
+ * resolved values: numeric ones get value and unit, text ones get text.
+ * Records the parameters in outputs. (Flags, actions, --params and -o are
+ * not visited: an output must not differ by where it was written.) */
 typedef void (*es_params_visitor)(void *ctx, const char *key, double value,
                                   const char *text, const char *unit);
 void es_params_visit(const es_params *p, es_params_visitor f, void *ctx);
+/* The same over every parameter, used or not (a checkpoint's key). */
+void es_params_visit_all(const es_params *p, es_params_visitor f, void *ctx);
 
 /* Writes the resolved parameters as a parameter file. */
 void es_params_print(FILE *out, const es_params *p);

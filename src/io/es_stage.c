@@ -26,19 +26,41 @@ es_status es_stage_prepare_cycle(const es_params *p, es_limitcycle *lc, es_prc *
   return ES_OK;
 }
 
+es_status es_stage_self_cycle(const es_params *p, es_selfcycle *c, es_limitcycle *lc,
+                              es_prc *z, es_err *err) {
+  if (strcmp(p->cycle, "self")) return ES_OK;
+  es_pair g;
+  es_params_pair(&g, p);
+  es_selfcycle_init(c, &g, es_params_stiffness(p), p->geometry);
+  double mu = lc->mu, rtol = lc->rtol;
+  int n = lc->n;
+  es_prc_free(z);
+  es_limitcycle_free(lc);
+  return es_selfcycle_compute(c, mu, n, rtol, lc, z, err);
+}
+
 es_status es_stage_prepare_gamma(const es_params *p, es_selfcycle *c, es_limitcycle *lc,
                                  es_prc *z, double *T0_bare, es_err *err) {
   es_status s = es_stage_prepare_cycle(p, lc, z, err);
   if (s == ES_OK && T0_bare) *T0_bare = lc->T0;
-  if (s != ES_OK || strcmp(p->cycle, "self")) return s;
-  es_pair g;
-  es_params_pair(&g, p);
-  es_selfcycle_init(c, &g, es_params_stiffness(p), p->geometry);
-  double mu = lc->mu;
-  int n = lc->n;
-  es_prc_free(z);
-  es_limitcycle_free(lc);
-  return es_selfcycle_compute(c, mu, n, p->rtol, lc, z, err);
+  return s == ES_OK ? es_stage_self_cycle(p, c, lc, z, err) : s;
+}
+
+es_dns_system es_stage_dns_system(const es_params *p, const es_pair *g, const es_limitcycle *lc) {
+  es_dns_system sys = {.pair = g, .mu = lc->mu, .k = es_params_stiffness(p),
+                       .scale = p->coupling_scale, .geometry = p->geometry};
+  return sys;
+}
+
+es_dns_config es_stage_dns_config(const es_params *p, const es_pair *g, const es_limitcycle *lc,
+                                  es_dns_method method, double dphi0) {
+  es_dns_config c = {.sys = es_stage_dns_system(p, g, lc), .method = method, .dt = p->dt,
+                     /* the adaptive integrator's floor: below 1e-13 it only creeps */
+                     .rtol = p->rtol > 1e-13 ? p->rtol : 1e-13, .tmax = p->tmax,
+                     .dphi0 = dphi0,
+                     .compliance = !strcmp(p->compliance, "chebyshev") ? ES_DNS_M_CHEBYSHEV
+                                                                       : ES_DNS_M_EXACT};
+  return c;
 }
 
 es_status es_stage_statemap_config(const es_params *p, es_statemap_config *c, es_err *err) {
@@ -53,21 +75,55 @@ es_status es_stage_statemap_config(const es_params *p, es_statemap_config *c, es
   return ES_OK;
 }
 
-es_status es_stage_weak_check(const es_params *p, const es_pair *g, const es_limitcycle *lc,
-                              const char *prog, int refuse, es_err *err) {
-  es_weak_report rep;
+es_status es_stage_weak_check_report(const es_params *p, const es_pair *g,
+                                     const es_limitcycle *lc, const char *prog, int refuse,
+                                     es_weak_report *rep, es_err *err) {
   es_err e;
   es_err_clear(&e);
   es_status s = es_weak_check(g, es_params_stiffness(p), lc->x_max, lc->floquet, p->geometry,
-                              p->coupling_scale, &rep, &e);
-  if (s != ES_OK && (refuse || rep.undefined)) { /* (a simulation cannot run there either) */
+                              p->coupling_scale, rep, &e);
+  if (s != ES_OK && (refuse || rep->undefined)) { /* (a simulation cannot run there either) */
     *err = e;
     return s;
   }
-  if (rep.verdict != ES_WEAK_OK && !p->quiet)
-    fprintf(stderr, "%s: %s%s\n", prog, rep.verdict == ES_WEAK_FAIL ? "warning: " : "",
-            rep.message);
+  if (rep->verdict != ES_WEAK_OK && !p->quiet)
+    fprintf(stderr, "%s: %s%s\n", prog, rep->verdict == ES_WEAK_FAIL ? "warning: " : "",
+            rep->message);
   return ES_OK;
+}
+
+es_status es_stage_weak_check(const es_params *p, const es_pair *g, const es_limitcycle *lc,
+                              const char *prog, int refuse, es_err *err) {
+  es_weak_report rep;
+  return es_stage_weak_check_report(p, g, lc, prog, refuse, &rep, err);
+}
+
+const char *es_stage_weak_verdict(const es_weak_report *rep) {
+  return rep->verdict == ES_WEAK_OK ? "ok" : rep->verdict == ES_WEAK_WARN ? "marginal" : "fails";
+}
+
+es_status es_stage_write_values(es_h5 *h, const es_stage_value *v, size_t n, es_err *err) {
+  es_status s = ES_OK;
+  for (size_t i = 0; s == ES_OK && i < n; i++) {
+    if (v[i].off) continue;
+    switch (v[i].kind) {
+      case ES_STAGE_INT: s = es_h5_attr_int(h, "/", v[i].name, (long)v[i].value, err); break;
+      case ES_STAGE_TEXT: s = es_h5_attr_text(h, "/", v[i].name, v[i].text, err); break;
+      default: s = es_h5_attr_double(h, "/", v[i].name, v[i].value, err); break;
+    }
+  }
+  return s;
+}
+
+void es_stage_print_values(const es_stage_value *v, size_t n) {
+  for (size_t i = 0; i < n; i++) {
+    if (v[i].off) continue;
+    switch (v[i].kind) {
+      case ES_STAGE_DOUBLE: es_cli_print_double(v[i].name, v[i].value); break;
+      case ES_STAGE_TEXT: es_cli_print_text(v[i].name, v[i].text); break;
+      default: es_cli_print_int(v[i].name, (long)v[i].value); break;
+    }
+  }
 }
 
 int es_stage_run_begin(es_stage_run *r, const es_stage *st, int argc, char **argv) {
@@ -184,8 +240,7 @@ es_status es_stage_run_cycle(es_stage_run *r) {
     if (s == ES_OK) s = adopt_input_cycle(r);
     snprintf(what, sizeof what, "the input '%s' (n = %d)", p->input, p->n);
   } else if (es_params_given(p, "n") > 0) {
-    s = es_limitcycle_compute(&r->lc, p->mu, p->n, p->rtol, NULL, NULL, err);
-    if (s == ES_OK) s = es_prc_adjoint(&r->lc, p->rtol, &r->z, err);
+    s = es_stage_prepare_cycle(p, &r->lc, &r->z, err);
     snprintf(what, sizeof what, "-n %d", p->n);
   } else {
     s = es_resolution_choose_cycle(p->mu, p->n, p->rtol, p->accuracy, 1, &r->lc, &r->z,
@@ -196,16 +251,7 @@ es_status es_stage_run_cycle(es_stage_run *r) {
   if (s == ES_OK) s = es_resolution_cycle_error(&r->lc, &r->z, &r->grid_error, err);
   if (s == ES_OK && r->grid_error > p->accuracy) s = too_coarse(r, what, r->grid_error);
   if (s == ES_OK) r->T0_bare = r->lc.T0;
-  if (s == ES_OK && !strcmp(p->cycle, "self")) {
-    es_pair g;
-    es_params_pair(&g, p);
-    es_selfcycle_init(&r->self, &g, es_params_stiffness(p), p->geometry);
-    double mu = r->lc.mu, rtol = r->lc.rtol;
-    int n = r->lc.n;
-    es_prc_free(&r->z);
-    es_limitcycle_free(&r->lc);
-    s = es_selfcycle_compute(&r->self, mu, n, rtol, &r->lc, &r->z, err);
-  }
+  if (s == ES_OK) s = es_stage_self_cycle(p, &r->self, &r->lc, &r->z, err);
   if (s != ES_OK) {
     es_prc_free(&r->z);
     es_limitcycle_free(&r->lc);

@@ -5,6 +5,7 @@
 #ifndef ES_STAGE_H
 #define ES_STAGE_H
 
+#include "es_dns.h"
 #include "es_error.h"
 #include "es_h5.h"
 #include "es_limitcycle.h"
@@ -29,17 +30,31 @@
 #define ES_STAGE_GAMMA_OPTIONS "cheb", "coupling-scale", "far-switch"
 /* The common keys that the stages of the bare cycle (bin/limitcycle,
  * bin/prc) do not use (es_stage.ignores): the pair and its substrate. */
-#define ES_STAGE_CYCLE_IGNORES \
-  "l", "sigma", "E", "nu", "kprime", "d", "d-over-l", "theta1", "theta2", "geometry", "scene"
+#define ES_STAGE_CYCLE_IGNORES                                                                 \
+  "l", "sigma", "E", "nu", "kprime", "d", "d-over-l", "theta1", "theta2", "geometry", "scene", \
+      "pole-span"
 
 /* The cycle and Z: read from p->input (an output of bin/prc, schema
  * checked) if given, otherwise computed from p->mu, p->n, p->rtol. */
 es_status es_stage_prepare_cycle(const es_params *p, es_limitcycle *lc, es_prc *z, es_err *err);
-/* es_stage_prepare_cycle, then, with p->cycle = "self", the self-response
- * cycle in place of the bare one (c holds its force and must outlive lc);
- * T0_bare (may be NULL) receives the bare period. */
+/* With p->cycle = "self", the self-response cycle in place of the bare one
+ * lc, z (same mu, n, rtol; c holds its force and must outlive lc); with
+ * "bare" nothing changes. */
+es_status es_stage_self_cycle(const es_params *p, es_selfcycle *c, es_limitcycle *lc,
+                              es_prc *z, es_err *err);
+/* es_stage_prepare_cycle, then es_stage_self_cycle: the cycle of a sweep's
+ * point (the stages' es_stage_run_cycle also chooses the grid); T0_bare
+ * (may be NULL) receives the bare period. */
 es_status es_stage_prepare_gamma(const es_params *p, es_selfcycle *c, es_limitcycle *lc,
                                  es_prc *z, double *T0_bare, es_err *err);
+/* The coupled system of the parameters on the cycle lc (its mu), for the
+ * direct simulations and the Langevin runs. */
+es_dns_system es_stage_dns_system(const es_params *p, const es_pair *g, const es_limitcycle *lc);
+/* A direct simulation of the pair g from dphi0 by method, with the
+ * parameters' dt, tmax, rtol (floored at 1e-13) and --compliance: what
+ * bin/dns and the sweep's dns points run. */
+es_dns_config es_stage_dns_config(const es_params *p, const es_pair *g, const es_limitcycle *lc,
+                                  es_dns_method method, double dphi0);
 /* The state-map configuration of the parameters (ES_EINVAL naming --model
  * if the tier is unknown). */
 es_status es_stage_statemap_config(const es_params *p, es_statemap_config *c, es_err *err);
@@ -115,6 +130,34 @@ int es_stage_run_end(es_stage_run *r, es_status s);
  * exit code. */
 int es_stage_main(const es_stage *st, es_status (*body)(es_stage_run *), int argc, char **argv);
 
+/* A result under its name, for the tables a stage writes as root
+ * attributes of its output and prints as key = value lines. */
+typedef enum {
+  ES_STAGE_DOUBLE, /* a double attribute, printed %.17g */
+  ES_STAGE_INT,    /* an integer attribute, printed as an integer */
+  ES_STAGE_COUNT,  /* a double attribute, printed as an integer (counts kept as doubles) */
+  ES_STAGE_TEXT    /* a text attribute */
+} es_stage_kind;
+typedef struct {
+  const char *name;
+  es_stage_kind kind;
+  double value;     /* DOUBLE, INT, COUNT */
+  const char *text; /* TEXT */
+  int off;          /* nonzero: left out (a value of another method or case) */
+} es_stage_value;
+#define ES_STAGE_D(name, v) {(name), ES_STAGE_DOUBLE, (v), NULL, 0}
+#define ES_STAGE_D_IF(on, name, v) {(name), ES_STAGE_DOUBLE, (v), NULL, !(on)}
+#define ES_STAGE_I(name, v) {(name), ES_STAGE_INT, (double)(v), NULL, 0}
+#define ES_STAGE_I_IF(on, name, v) {(name), ES_STAGE_INT, (double)(v), NULL, !(on)}
+#define ES_STAGE_C_IF(on, name, v) {(name), ES_STAGE_COUNT, (double)(v), NULL, !(on)}
+#define ES_STAGE_T(name, t) {(name), ES_STAGE_TEXT, 0, (t), 0}
+#define ES_STAGE_T_IF(on, name, t) {(name), ES_STAGE_TEXT, 0, (t), !(on)}
+#define ES_STAGE_VALUES(table) (table), sizeof(table) / sizeof((table)[0])
+/* Writes the n values (those not off) as root attributes of h, in order. */
+es_status es_stage_write_values(es_h5 *h, const es_stage_value *v, size_t n, es_err *err);
+/* Prints them as key = value lines on stdout, in order. */
+void es_stage_print_values(const es_stage_value *v, size_t n);
+
 /* es_weak_check on the stage's parameters; a warning (or, with refuse = 0,
  * a failure) is printed on stderr unless p->quiet; with refuse != 0 a
  * failure is returned as ES_EINVAL, and so is, whatever refuse, a failure
@@ -123,5 +166,12 @@ int es_stage_main(const es_stage *st, es_status (*body)(es_stage_run *), int arg
  * cannot run either. */
 es_status es_stage_weak_check(const es_params *p, const es_pair *g, const es_limitcycle *lc,
                               const char *prog, int refuse, es_err *err);
+/* The verdict of the last check as an output records it: "ok", "marginal"
+ * or "fails". */
+const char *es_stage_weak_verdict(const es_weak_report *rep);
+/* es_stage_weak_check with the report in rep. */
+es_status es_stage_weak_check_report(const es_params *p, const es_pair *g,
+                                     const es_limitcycle *lc, const char *prog, int refuse,
+                                     es_weak_report *rep, es_err *err);
 
 #endif

@@ -53,8 +53,8 @@ es_status es_sweep_parse_axis(const char *text, es_sweep_axis *a, es_err *err) {
   if (!c1 || !c2 || strchr(c2 + 1, ':'))
     return es_err_set(err, ES_EINVAL, fn, "--axis: '%s' is not NAME=START:STOP:COUNT", text);
   *c1 = *c2 = '\0';
-  char key[40];
-  snprintf(key, sizeof key, "axis %s", a->name); /* the parser adds the "--" */
+  char key[40]; /* es_params_parse_double names it "--" key */
+  snprintf(key, sizeof key, "axis %s", a->name);
   es_status s = es_params_parse_double(key, buf, kinds[kind].angle, &a->start, err);
   if (s == ES_OK) s = es_params_parse_double(key, c1 + 1, kinds[kind].angle, &a->stop, err);
   if (s != ES_OK) return s;
@@ -73,19 +73,28 @@ es_status es_sweep_parse_axis(const char *text, es_sweep_axis *a, es_err *err) {
 }
 
 es_status es_sweep_parse_runs(const char *text, es_sweep *w, es_err *err) {
-  char buf[1024];
-  snprintf(buf, sizeof buf, "%s", text);
+  const char *fn = "es_sweep_parse_runs";
   w->nruns = 0;
-  for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+  /* item by item: an empty one ("1,,2", a trailing comma) is a typo, not
+   * a value to drop */
+  for (const char *item = text;; w->nruns++) {
+    size_t len = strcspn(item, ",");
+    char tok[128];
     if (w->nruns == ES_SWEEP_RUNS)
-      return es_err_set(err, ES_EINVAL, "es_sweep_parse_runs", "--dphi0-list: more than %d values",
-                        ES_SWEEP_RUNS);
+      return es_err_set(err, ES_EINVAL, fn, "--dphi0-list: more than %d values", ES_SWEEP_RUNS);
+    if (len == 0)
+      return es_err_set(err, ES_EINVAL, fn, "--dphi0-list: item %d of '%s' is empty",
+                        w->nruns + 1, text);
+    if (len >= sizeof tok)
+      return es_err_set(err, ES_EINVAL, fn, "--dphi0-list: item %d is too long", w->nruns + 1);
+    memcpy(tok, item, len);
+    tok[len] = '\0';
     es_status s = es_params_parse_double("dphi0-list", tok, 1, &w->dphi0[w->nruns], err);
     if (s != ES_OK) return s;
-    w->nruns++;
+    if (!item[len]) break;
+    item += len + 1;
   }
-  if (w->nruns == 0)
-    return es_err_set(err, ES_EINVAL, "es_sweep_parse_runs", "--dphi0-list: no values");
+  w->nruns++;
   return ES_OK;
 }
 
@@ -110,6 +119,80 @@ static void key_param(void *ctx, const char *key, double value, const char *text
   else *h = fnv(*h, &value, sizeof value);
 }
 
+static double axis_value(const es_sweep_axis *a, int j);
+
+/* The parameters at the axis indices idx[] (the d or d/l an axis leaves
+ * follows from it). */
+static void at_indices(const es_sweep *w, const int *idx, es_params *p) {
+  *p = w->base;
+  for (int a = 0; a < w->naxes; a++) {
+    double v = axis_value(&w->axis[a], idx[a]);
+    switch (w->axis[a].kind) {
+      case ES_AXIS_THETA1: p->theta1 = v; break;
+      case ES_AXIS_THETA2: p->theta2 = v; break;
+      case ES_AXIS_D: p->d = v; break;
+      case ES_AXIS_D_OVER_L: p->d_over_l = v; break;
+      case ES_AXIS_MU: p->mu = v; break;
+      case ES_AXIS_NU: p->nu = v; break;
+      case ES_AXIS_SIGMA: p->sigma = v; break;
+      case ES_AXIS_COUPLING_SCALE: p->coupling_scale = v; break;
+      default: break;
+    }
+  }
+  for (int a = 0; a < w->naxes; a++) {
+    if (w->axis[a].kind == ES_AXIS_D_OVER_L) p->d = p->d_over_l * p->l;
+    if (w->axis[a].kind == ES_AXIS_D) p->d_over_l = p->d / p->l;
+  }
+}
+
+/* The stage's validation (es_params_validate) of the point at idx[]; a
+ * refusal names the axis values ("--axis d: the value -40 is refused
+ * (...)"). */
+static es_status check_point(const es_sweep *w, const int *idx, int only, es_err *err) {
+  es_params p;
+  at_indices(w, idx, &p);
+  es_err e;
+  es_err_clear(&e);
+  if (es_params_validate(&p, &e) == ES_OK) return ES_OK;
+  char where[256] = "";
+  for (int a = 0; a < w->naxes; a++) {
+    if (only >= 0 && a != only) continue;
+    size_t len = strlen(where);
+    snprintf(where + len, sizeof where - len, "%s%s = %.10g", len ? ", " : "", w->axis[a].name,
+             axis_value(&w->axis[a], idx[a]));
+  }
+  if (only >= 0)
+    return es_err_set(err, ES_EINVAL, "es_sweep_init", "--axis %s: the value %s is refused (%s)",
+                      w->axis[only].name, strchr(where, '=') + 2, e.msg);
+  return es_err_set(err, ES_EINVAL, "es_sweep_init", "--axis: the point %s is refused (%s)", where,
+                    e.msg);
+}
+
+/* Every point goes through the stage's validation before any work. Its
+ * checks look at one parameter at a time, or are monotone in the ones they
+ * combine (d <= 1e50 sigma), so each axis value (the others at their first)
+ * and the corners of the grid stand for all its points. */
+static es_status check_points(const es_sweep *w, es_err *err) {
+  int idx[ES_SWEEP_AXES];
+  for (int a = 0; a < w->naxes; a++)
+    for (int j = 0; j < w->axis[a].count; j++) {
+      memset(idx, 0, sizeof idx);
+      idx[a] = j;
+      if (check_point(w, idx, a, err) != ES_OK) return err->status;
+    }
+  for (int c = 0; c < 1 << w->naxes; c++) {
+    for (int a = 0; a < w->naxes; a++) idx[a] = (c >> a) & 1 ? w->axis[a].count - 1 : 0;
+    if (check_point(w, idx, -1, err) != ES_OK) return err->status;
+  }
+  return ES_OK;
+}
+
+/* The keys an axis sets point by point: given on the command line too, the
+ * value would have no effect. */
+static const char *axis_partner(es_axis_kind k) {
+  return k == ES_AXIS_D ? "d-over-l" : k == ES_AXIS_D_OVER_L ? "d" : NULL;
+}
+
 es_status es_sweep_init(es_sweep *w, es_err *err) {
   const char *fn = "es_sweep_init";
   if (w->naxes < 1)
@@ -125,6 +208,15 @@ es_status es_sweep_init(es_sweep *w, es_err *err) {
   }
   if (seen[ES_AXIS_D] && seen[ES_AXIS_D_OVER_L])
     return es_err_set(err, ES_EINVAL, fn, "--axis: sweep d or d-over-l, not both");
+  for (int a = 0; a < w->naxes; a++) {
+    const char *keys[2] = {kinds[w->axis[a].kind].name, axis_partner(w->axis[a].kind)};
+    for (int i = 0; i < 2 && keys[i]; i++) {
+      if (es_params_given(&w->base, keys[i]) == 2)
+        return es_err_set(err, ES_EINVAL, fn, "--%s has no effect: --axis %s sets it; drop it",
+                          keys[i], w->axis[a].name);
+      es_params_mark_unused(&w->base, keys[i]); /* not recorded: /axes has the values */
+    }
+  }
   if (seen[ES_AXIS_MU] && w->base.input[0])
     return es_err_set(err, ES_EINVAL, fn,
                       "--axis mu: the cycle comes from -i '%s' (its mu); sweep mu without -i",
@@ -134,12 +226,13 @@ es_status es_sweep_init(es_sweep *w, es_err *err) {
     w->nruns = 4;
     memcpy(w->dphi0, d0, sizeof d0);
   }
+  if (check_points(w, err) != ES_OK) return err->status;
   w->npoints = n;
   if (w->tile <= 0) w->tile = w->method == ES_SWEEP_DNS ? 4 : 256;
   w->ntiles = (n + (size_t)w->tile - 1) / (size_t)w->tile;
   uint64_t h = FNV0;
   h = fnv(h, es_version, strlen(es_version) + 1);
-  es_params_visit(&w->base, key_param, &h);
+  es_params_visit_all(&w->base, key_param, &h);
   int head[4] = {(int)w->method, w->naxes, w->tile, w->nruns};
   h = fnv(h, head, sizeof head);
   for (int a = 0; a < w->naxes; a++) {
@@ -160,27 +253,12 @@ static double axis_value(const es_sweep_axis *a, int j) {
 }
 
 void es_sweep_point_params(const es_sweep *w, size_t i, es_params *p) {
-  *p = w->base;
+  int idx[ES_SWEEP_AXES] = {0};
   for (int a = w->naxes - 1; a >= 0; a--) { /* the last axis fastest */
-    int j = (int)(i % (size_t)w->axis[a].count);
+    idx[a] = (int)(i % (size_t)w->axis[a].count);
     i /= (size_t)w->axis[a].count;
-    double v = axis_value(&w->axis[a], j);
-    switch (w->axis[a].kind) {
-      case ES_AXIS_THETA1: p->theta1 = v; break;
-      case ES_AXIS_THETA2: p->theta2 = v; break;
-      case ES_AXIS_D: p->d = v; break;
-      case ES_AXIS_D_OVER_L: p->d_over_l = v; break;
-      case ES_AXIS_MU: p->mu = v; break;
-      case ES_AXIS_NU: p->nu = v; break;
-      case ES_AXIS_SIGMA: p->sigma = v; break;
-      case ES_AXIS_COUPLING_SCALE: p->coupling_scale = v; break;
-      default: break;
-    }
   }
-  for (int a = 0; a < w->naxes; a++) {
-    if (w->axis[a].kind == ES_AXIS_D_OVER_L) p->d = p->d_over_l * p->l;
-    if (w->axis[a].kind == ES_AXIS_D) p->d_over_l = p->d / p->l;
-  }
+  at_indices(w, idx, p);
 }
 
 void es_sweep_tile_range(const es_sweep *w, size_t t, size_t *first, size_t *n) {
@@ -270,10 +348,7 @@ static es_status point(es_sweep_worker *k, size_t i, double *v, es_err *err) {
   if (w->method != ES_SWEEP_DNS) return ES_OK;
   int agree = 0;
   for (int run = 0; run < w->nruns; run++) {
-    es_dns_config c = {.sys = {.pair = &g, .mu = k->lc.mu, .k = kk, .scale = p.coupling_scale,
-                       .geometry = p.geometry}, .method = ES_DNS_RK4, .dt = p.dt,
-                       .rtol = p.rtol > 1e-13 ? p.rtol : 1e-13, .tmax = p.tmax,
-                       .dphi0 = w->dphi0[run]};
+    es_dns_config c = es_stage_dns_config(&p, &g, &k->lc, ES_DNS_RK4, w->dphi0[run]);
     es_dns_result d = {0};
     double *pt = NULL, *pd = NULL;
     size_t np = 0;

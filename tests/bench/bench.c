@@ -682,7 +682,7 @@ static es_status per_cpu(const es_params *p, const es_limitcycle *lc, const es_p
  * would read them (-q). */
 static es_status bench_params(const char *params, const char *prc, es_params *p, es_err *err) {
   static const char *const opts[] = {"input", NULL};
-  static const es_stage st = {"bench", "benchmarks", opts, NULL, NULL, NULL};
+  static const es_stage st = {.prog = "bench", .purpose = "benchmarks", .options = opts};
   char *av[] = {"bench", "--params", (char *)params, "-i", (char *)prc, "-q", NULL};
   int done = 0;
   es_err_clear(err);

@@ -14,8 +14,9 @@
 static const char *const es_fuzz_all_opts[] = {
     "x1", "x2", "coupling-scale", "scene", "n", "cheb", "far-switch", "rtol", "dt", "tmax",
     "dphi0", "method", "n-theta1", "n-theta2", "d-min", "d-max", "n-d", "at", "input", NULL};
-static const es_stage es_fuzz_stage = {"fuzz", "fuzz target", es_fuzz_all_opts, "rk4",
-                                       "rk4|adaptive", NULL};
+static const es_stage es_fuzz_stage = {.prog = "fuzz", .purpose = "fuzz target",
+                                       .options = es_fuzz_all_opts, .default_method = "rk4",
+                                       .methods = "rk4|adaptive"};
 
 /* The temporary file the input is written to (one per process). */
 static char es_fuzz_params_tmp[80];
