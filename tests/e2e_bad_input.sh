@@ -344,6 +344,55 @@ if [ -x bin/sweep ] && ! nm "$BUILD/libelastosync-core.a" 2>/dev/null | grep -q 
   [ -e "$h/s.h5" ] && nok "sweep: an output was written on a refused sweep"
 else
   echo "ok - # SKIP sweep cases: bin/sweep is not built (make sweep) or this is the sanitizer build"
+# ---- issue 24: derived quantities, options with no effect, sweep points ------
+bin/noise -q -i "$p" --scene C --beat-cv 0.01 --n-d 3 -o "$g/noise.h5" > /dev/null &&
+  bin/energymu -q --n-mu 1 --n-theta1 2 --n-theta2 2 -o "$g/energymu.h5" > /dev/null ||
+  nok "the good noise and energymu outputs could not be made"
+# F3: a noise that underflows once converted (D = 0 passed the check on the value given)
+case_ "--beat-cv 1e-300 (D underflows to 0)" 2 "--beat-cv" "D = 0" "underflow" -- noise -i "$p" --scene C --beat-cv 1e-300
+# F6: an option the run does not use is refused, not recorded
+case_ "--mu (energymu sweeps mu)" 2 "--mu" "no effect" -- energymu --mu 3 --mu-min 1 --mu-max 2
+case_ "--mu-max with --n-mu 1" 2 "--mu-max" "no effect" "--n-mu 1" -- energymu --n-mu 1 --mu-max 2
+case_ "--tmax with the phase model" 2 "--tmax" "no effect" "--method phase" -- noise -i "$p" --beat-cv 0.01 --tmax 500
+case_ "--tolerance without --model auto" 2 "--tolerance" "no effect" -- gamma -i "$p" --tolerance 1e-3
+# F10: a premise that fails on the first grid is refused before the grid search
+SECONDS=0
+case_ "--mu 1000: refused before the grid search" 2 "x_max" "cell length" -- gamma --mu 1000
+[ "$SECONDS" -le 20 ] && ok "gamma --mu 1000 refused in ${SECONDS} s (at most 20)" ||
+  nok "gamma --mu 1000 took ${SECONDS} s to be refused"
+# F13: a bad colour-scale top is refused, not replaced by the file's maximum
+for v in 0 nan -1; do
+  why=""
+  bin/h5cols --statemap-rgb --dgamma-max "$v" "$g/statemap.h5" > "$tmp/out" 2> "$tmp/err"
+  rc=$?
+  judge "$rc" 2 "--dgamma-max"
+  report h5cols "--dgamma-max $v" "$rc"
+done
+# F12: a path longer than 1024 bytes (the old limit) works; PATH_MAX is named above
+deep=$tmp
+while [ ${#deep} -lt 1200 ]; do deep=$deep/$(printf 'd%.0s' $(seq 1 200)); done
+mkdir -p "$deep" && bin/compliance -q -o "$deep/out.h5" > /dev/null && [ -f "$deep/out.h5" ] &&
+  ok "-o a path of $((${#deep} + 7)) bytes is written" || nok "-o a path of ${#deep}+ bytes failed"
+rm -rf "${deep:0:$((${#tmp} + 202))}"
+# provenance: gamma records the parameters it used, not the whole key table
+h5dump -A "$g/gamma.h5" > "$tmp/attrs" 2>&1 && grep -q 'ATTRIBUTE "sigma"' "$tmp/attrs" &&
+  ! grep -qE 'ATTRIBUTE "(D|beat_cv|seed|realisations|tmax|n_theta1|at_x|mu_max)"' "$tmp/attrs" &&
+  ok "gamma -o: /parameters holds what gamma used (sigma ...), none of D, beat_cv, seed, tmax, at_x ..." ||
+  nok "gamma -o records parameters it does not use: $(grep -oE 'ATTRIBUTE "(D|beat_cv|seed|realisations|tmax|n_theta1|at_x|mu_max)"' "$tmp/attrs" | tr '\n' ' ')"
+# F4, F11, F13: sweep axes and lists (bin/sweep is built by make sweep)
+if [ -x bin/sweep ]; then
+  bin/sweep -q --axis theta1=0:1:2 -o "$g/sweep.h5" > /dev/null || nok "the good sweep output could not be made"
+  case_ "--axis d=-40:40:2 (a point the stage refuses)" 2 "--axis d" "-40" "positive" -- sweep --axis d=-40:40:2
+  case_ "--axis nu=0.4:0.6:3" 2 "--axis nu" "0.6" "--nu" -- sweep --axis nu=0.4:0.6:3
+  case_ "--axis coupling-scale=-1:0:2" 2 "--axis coupling-scale" "-1" -- sweep --axis coupling-scale=-1:0:2
+  case_ "--axis theta1=0:1:1" 2 "--axis theta1" "START = STOP" -- sweep --axis theta1=0:1:1
+  case_ "--axis mu=0:1:3" 2 "--axis mu" "the value 0" -- sweep --axis mu=0:1:3
+  case_ "--axis theta1 with --theta1" 2 "--theta1" "no effect" "--axis theta1" -- sweep --axis theta1=0:1:2 --theta1 0.5
+  case_ "--dphi0-list 1,,2" 2 "--dphi0-list" "empty" -- sweep --method dns --axis theta1=0:1:2 --dphi0-list 1,,2
+  case_ "--axis theta1=0:nan:2 (one dash pair)" 2 "--axis theta1: 'nan'" -- sweep --axis theta1=0:nan:2
+  grep -q -- '----axis' "$tmp/err" && nok "sweep: '----axis' in the message" || ok "sweep: the message says --axis once"
+else
+  ok "# SKIP sweep cases: bin/sweep is not built (make sweep)"
 fi
 
 # ---- a broken stdout: the results are lost, so the exit status says so ---------

@@ -51,21 +51,26 @@ int main(int argc, char **argv) {
   if (es_cli_guard_stdout(prog, &err) != ES_OK) return es_cli_fail(prog, &err);
   opterr = 0;
   while ((c = getopt_long(argc, argv, ":ho:", lo, NULL)) != -1) {
-    char *end = NULL;
+    double *num = NULL;
     switch (c) {
       case 's': schema = optarg; break;
       case 'o': outpath = optarg; break;
       case 'g': grid = 1; break;
       case 'a': attr = optarg; break;
       case 'r': rgb = 1; break;
-      case 'm': dg_max = strtod(optarg, &end); break;
-      case 'd': decades = strtod(optarg, &end); break;
+      case 'm': num = &dg_max; break;
+      case 'd': num = &decades; break;
       case 'h': usage(stdout); return 0;
       default: return es_cli_refuse_option(prog, 0, argv[optind - 1]);
     }
-    if (end && (*end || end == optarg)) {
-      es_err_set(&err, ES_EINVAL, prog, "--%s: '%s' is not a number",
-                 c == 'm' ? "dgamma-max" : "decades", optarg);
+    /* a number as the stages read one (finite, decimal), and positive: 0 or
+     * a negative top would silently mean the file's maximum */
+    const char *key = c == 'm' ? "dgamma-max" : "decades";
+    if (num && es_params_parse_double(key, optarg, 0, num, &err) != ES_OK)
+      return es_cli_fail(prog, &err);
+    if (num && !(*num > 0)) {
+      es_err_set(&err, ES_EINVAL, prog, "--%s: %g must be positive%s", key, *num,
+                 c == 'm' ? " (leave it out for the file's maximum)" : "");
       return es_cli_fail(prog, &err);
     }
   }

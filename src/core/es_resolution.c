@@ -66,12 +66,21 @@ static int next_factor(double est, double accuracy) {
 es_status es_resolution_choose_cycle(double mu, int n0, double rtol, double accuracy,
                                      int want_z, es_limitcycle *lc, es_prc *z, double *est,
                                      es_err *err) {
+  return es_resolution_choose_cycle_hooked(mu, n0, rtol, accuracy, want_z, NULL, lc, z, est, err);
+}
+
+es_status es_resolution_choose_cycle_hooked(double mu, int n0, double rtol, double accuracy,
+                                            int want_z, const es_resolution_hooks *hooks,
+                                            es_limitcycle *lc, es_prc *z, double *est,
+                                            es_err *err) {
   const char *fn = "es_resolution_choose_cycle";
   memset(lc, 0, sizeof *lc);
   if (z) memset(z, 0, sizeof *z);
   if (want_z && !z) return es_err_set(err, ES_EINVAL, fn, "no place for Z");
   for (int n = n0;; n *= next_factor(*est, accuracy)) {
     es_status s = es_limitcycle_compute(lc, mu, n, rtol, NULL, NULL, err);
+    /* the premise on the first grid, before the finer (costlier) ones */
+    if (s == ES_OK && n == n0 && hooks && hooks->check) s = hooks->check(hooks->ctx, lc, err);
     if (s == ES_OK && want_z) s = es_prc_adjoint(lc, rtol, z, err);
     if (s == ES_OK) s = es_resolution_cycle_error(lc, want_z ? z : NULL, est, err);
     if (s != ES_OK) {
@@ -81,6 +90,7 @@ es_status es_resolution_choose_cycle(double mu, int n0, double rtol, double accu
     }
     if (*est <= accuracy || 2 * n > ES_RESOLUTION_MAX_N) return ES_OK;
     while (n * next_factor(*est, accuracy) > ES_RESOLUTION_MAX_N) *est = sqrt(*est);
+    if (hooks && hooks->progress) hooks->progress(hooks->ctx, n, *est, n * next_factor(*est, accuracy));
     es_limitcycle_free(lc);
     if (want_z) es_prc_free(z);
   }

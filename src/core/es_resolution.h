@@ -41,4 +41,20 @@ es_status es_resolution_choose_cycle(double mu, int n0, double rtol, double accu
                                      int want_z, es_limitcycle *lc, es_prc *z, double *est,
                                      es_err *err);
 
+/* What a caller may add to the search: check (may be NULL) sees the cycle
+ * of the first grid before anything finer is computed (a premise that fails
+ * there is refused in a fraction of the search's time; its status ends the
+ * search); progress (may be NULL) hears of each grid found too coarse (n,
+ * its estimate and the next n). */
+typedef struct {
+  es_status (*check)(void *ctx, const es_limitcycle *lc, es_err *err);
+  void (*progress)(void *ctx, int n, double est, int next_n);
+  void *ctx;
+} es_resolution_hooks;
+/* es_resolution_choose_cycle with hooks (NULL: none). */
+es_status es_resolution_choose_cycle_hooked(double mu, int n0, double rtol, double accuracy,
+                                            int want_z, const es_resolution_hooks *hooks,
+                                            es_limitcycle *lc, es_prc *z, double *est,
+                                            es_err *err);
+
 #endif

@@ -191,6 +191,34 @@ static es_status adopt_input_cycle(es_stage_run *r) {
   return ES_OK;
 }
 
+/* Progress of a search that has run for a while: a few seconds of silence
+ * are fine, minutes are not. */
+#define ES_STAGE_QUIET_SECONDS 2.0
+static void search_progress(void *ctx, int n, double est, int next_n) {
+  const es_stage_run *r = ctx;
+  if (r->p.quiet || es_cli_clock() - r->t0 < ES_STAGE_QUIET_SECONDS) return;
+  fprintf(stderr, "%s: resolution: n = %d phase points estimated at %.2g > --accuracy %g after "
+          "%.0f s; computing n = %d (-n fixes the grid, a larger --accuracy ends sooner)\n",
+          r->stage->prog, n, est, r->p.accuracy, es_cli_clock() - r->t0, next_n);
+}
+
+/* The premise on the search's first grid (es_stage_run.premise): where the
+ * model is undefined (the poles of the dynamic geometry would cross) no
+ * finer grid helps, and a large mu makes each finer grid costly. */
+static es_status search_check(void *ctx, const es_limitcycle *lc, es_err *err) {
+  const es_stage_run *r = ctx;
+  if (!r->premise) return ES_OK;
+  es_weak_report rep;
+  es_err e;
+  es_err_clear(&e);
+  if (es_weak_check(r->premise, es_params_stiffness(&r->p), lc->x_max, lc->floquet,
+                    r->p.geometry, r->p.coupling_scale, &rep, &e) != ES_OK && rep.undefined) {
+    *err = e;
+    return err->status;
+  }
+  return ES_OK;
+}
+
 es_status es_stage_run_limitcycle(es_stage_run *r, int with_z) {
   const char *fn = "es_stage_run_limitcycle";
   es_params *p = &r->p;
@@ -204,8 +232,9 @@ es_status es_stage_run_limitcycle(es_stage_run *r, int with_z) {
     s = es_limitcycle_compute(&r->lc, p->mu, p->n, p->rtol, NULL, NULL, err);
   } else {
     es_prc z;
-    s = es_resolution_choose_cycle(p->mu, p->n, p->rtol, p->accuracy, with_z, &r->lc, &z,
-                                   &r->grid_error, err);
+    es_resolution_hooks h = {search_check, search_progress, r};
+    s = es_resolution_choose_cycle_hooked(p->mu, p->n, p->rtol, p->accuracy, with_z, &h, &r->lc,
+                                          &z, &r->grid_error, err);
     if (s == ES_OK) p->n = r->lc.n;
     if (s == ES_OK && with_z) es_prc_free(&z);
   }
@@ -243,8 +272,9 @@ es_status es_stage_run_cycle(es_stage_run *r) {
     s = es_stage_prepare_cycle(p, &r->lc, &r->z, err);
     snprintf(what, sizeof what, "-n %d", p->n);
   } else {
-    s = es_resolution_choose_cycle(p->mu, p->n, p->rtol, p->accuracy, 1, &r->lc, &r->z,
-                                   &r->grid_error, err);
+    es_resolution_hooks h = {search_check, search_progress, r};
+    s = es_resolution_choose_cycle_hooked(p->mu, p->n, p->rtol, p->accuracy, 1, &h, &r->lc,
+                                          &r->z, &r->grid_error, err);
     if (s == ES_OK) p->n = r->lc.n;
     snprintf(what, sizeof what, "the largest grid n = %d", p->n);
   }
@@ -301,6 +331,10 @@ es_status es_stage_run_cheb(es_stage_run *r, const es_pair *g, int npairs) {
       snprintf(what, sizeof what, "--cheb %d", p->cheb);
       return too_coarse(r, what, worst);
     }
+    if (!p->quiet && es_cli_clock() - r->t0 >= ES_STAGE_QUIET_SECONDS)
+      fprintf(stderr, "%s: resolution: Chebyshev degree %d estimated at %.2g > --accuracy %g "
+              "after %.0f s; computing degree %d (--cheb fixes it)\n", r->stage->prog, p->cheb,
+              worst, p->accuracy, es_cli_clock() - r->t0, hi);
     p->cheb = hi;
   }
   return ES_OK;
@@ -325,6 +359,7 @@ es_status es_stage_run_resolution(es_stage_run *r) {
 }
 
 es_status es_stage_run_prepare(es_stage_run *r, const es_pair *probe, int nprobe) {
+  if (nprobe > 0) r->premise = probe; /* checked on the search's first grid */
   es_status s = es_stage_run_cycle(r);
   if (s == ES_OK) s = es_stage_run_cheb(r, probe, nprobe);
   if (s == ES_OK) s = es_stage_run_output(r);

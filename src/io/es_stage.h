@@ -73,6 +73,10 @@ typedef struct {
   double T0_bare;   /* period of the bare cycle [1/ω] */
   double grid_error; /* estimated relative error from the phase grid (es_resolution) */
   double cheb_error; /* estimated relative error from the Chebyshev degree (0: frozen) */
+  /* where set (es_stage_run_prepare: its first probe), the grid search of
+   * es_stage_run_cycle refuses on its first grid a pair whose model is
+   * undefined there (es_weak_report.undefined) */
+  const es_pair *premise;
 } es_stage_run;
 
 /* Start-up of a stage: es_init, the command line, the clock. Returns -1 to
