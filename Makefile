@@ -4,27 +4,22 @@ SHELL := /bin/bash
 .DELETE_ON_ERROR:
 .SUFFIXES:
 
-# ---- dependencies: probe once per make run, install when missing ----------
-# One shell answers the probe and every pkg-config question (each $(shell) is
-# a process, and make check starts make 18 times): "@ok" and one word a
-# question, its blanks as ^ (es_pkg NAME reads one back); "@gold" where
-# binutils' gold linker is there.
+# ---- dependencies: probe, install when missing ----------------------------
+# Plain pkg-config calls: a make run that has nothing to do costs 27 ms of
+# CPU with them and 26 ms with the one-shell answer cache they replaced
+# (farm-bench --vs, 20 pairs), not worth a second parser.
 DEPS_PROBE := pkg-config --exists gsl hdf5 cairo cmocka && command -v gnuplot >/dev/null \
               && command -v h5dump >/dev/null && command -v cc >/dev/null \
               && command -v jq >/dev/null && command -v help2man >/dev/null \
-              && command -v groff >/dev/null
-ES_PKG_ASK := echo @ok; ! command -v ld.gold >/dev/null || echo @gold; for q in 'cflags gsl hdf5 cairo' 'libs gsl' 'libs hdf5' 'libs gsl cairo'; do \
-  a=$$(pkg-config --$$q) || exit 1; q=$${q// /_}; a="$$q $$a"; echo "$${a// /^}"; done
-ES_PKG := $(shell $(DEPS_PROBE) && { $(ES_PKG_ASK); })
-ifneq ($(firstword $(ES_PKG)),@ok)
+              && command -v groff >/dev/null && echo ok
+ifneq ($(shell $(DEPS_PROBE)),ok)
   ifneq ($(shell src/deps.sh >&2 && echo ok),ok)
     $(error missing Debian packages (see the message above))
   endif
-  ES_PKG := $(shell $(ES_PKG_ASK))
 endif
 es_empty :=
 es_blank := $(es_empty) $(es_empty)
-es_pkg = $(subst ^, ,$(patsubst $(subst $(es_blank),_,$(1))^%,%,$(filter $(subst $(es_blank),_,$(1))^%,$(ES_PKG))))
+es_pkg = $(shell pkg-config --$(1))
 
 CC      := gcc
 OPT     ?= -O2
@@ -53,7 +48,7 @@ endif
 LDLIBS  := -Wl,--as-needed $(call es_pkg,libs gsl cairo) $(ES_HDF5_LIBS) -lm
 # gold where binutils has it: it links a stage program in half the time of
 # ld.bfd (0.14 against 0.27 s; the tests link ~55 programs). Same code.
-ES_LD := $(if $(filter @gold,$(ES_PKG)),-fuse-ld=gold)
+ES_LD := $(if $(shell command -v ld.gold),-fuse-ld=gold)
 override LDFLAGS += -fopenmp $(ES_LD)
 BUILD   ?= build
 # Where the programs go (the -O0 and sanitizer builds put theirs elsewhere).

@@ -17,45 +17,30 @@ ES_BIN := $(or $(BINDIR),bin)
 # ---- parameter files -----------------------------------------------------------
 # paper.conf is in the stages' own `key = value` format and passed to every
 # stage with --params; cycle.conf, fig1.conf and fig4.conf go to their stages
-# as a second --params, so the stages' own parser reads them (n_d, "30 deg",
-# a repeated key: all as on the command line of the stage). Only the lists
-# make itself needs to know (dphi0 of fig2-*.conf, the panel distances and
-# grid of fig3.conf, dt/tmax of fig2, decades) are read here, with
-# $(call es_conf,FILE,KEY), which refuses a key given twice.
-es_hash := \#
-# Read by make itself ($(file <), no process: a make run reads a dozen keys,
-# and make check starts make 18 times). The file's lines become words (their
-# blanks turned into ^), a comment is cut at $(es_hash), and a line counts
-# when the part before its first '=' is the key, '-' and '_' alike, as the
-# stages match keys. A missing file reads as empty.
-# (es_empty and es_blank come from the top Makefile)
-es_tab := $(es_empty)	$(es_empty)
-define es_nl
-
-
-endef
-es_conf_lines = $(subst $(es_nl), ,$(subst $(es_blank),^,$(subst $(es_tab),^,$(file <$(PARAMS)/$(1).conf))))
-# es_conf_kv LINE: the line without its comment, as "KEY VALUE-WORDS"
-es_conf_kv = $(subst =, ,$(patsubst @%,%,$(firstword $(subst $(es_hash), ,@$(1)))))
-es_conf_keyof = $(subst _,-,$(subst ^,,$(firstword $(1))))
-# each occurrence of the key comes out as "@@value" (value blanks as ^), so
-# that make can count them; the result is kept in es_memo_<file>__<key> (a
-# recipe asks for the same key many times)
-es_conf_scan = $(foreach l,$(call es_conf_lines,$(1)),$(if $(filter $(subst _,-,$(2)),$(call \
-  es_conf_keyof,$(call es_conf_kv,$(l)))),@@$(subst $(es_blank),=,$(wordlist 2,999,$(call es_conf_kv,$(l))))))
-es_conf_load = $(eval es_conf_found := $$(call es_conf_scan,$(1),$(2)))$(if \
-  $(filter-out 0 1,$(words $(filter @@%,$(es_conf_found)))),$(error \
-  $(PARAMS)/$(1).conf: key '$(2)' given more than once))$(eval \
-  es_memo_$(1)__$(2) := $$(strip $$(subst ^, ,$$(patsubst @@%,%,$$(es_conf_found)))))
-es_conf = $(if $(filter undefined,$(origin es_memo_$(1)__$(2))),$(call \
-  es_conf_load,$(1),$(2)))$(or $(es_memo_$(1)__$(2)),$(error \
-  $(PARAMS)/$(1).conf: no value for '$(2)'))
+# as a second --params. The lists make itself needs to know (dphi0 of
+# fig2-*.conf, the panel distances and grid of fig3.conf, dt/tmax of fig2,
+# decades, Fig. 6's runs) are read with $(call es_conf,FILE,KEY) from
+# $(ES_CONF_MK): bin/confmk writes it from $(PARAMS)/*.conf with the stages'
+# own reader (comments, a key given twice refused), and make remakes it, and
+# starts again, when a file changes. One file per PARAMS directory (tests and
+# the hypothesis runs use their own).
+ES_CONF_FILES := $(wildcard $(PARAMS)/*.conf)
+ES_CONF_MK := $(BUILD)/conf/$(subst /,_,$(abspath $(PARAMS))).mk
+ifneq ($(filter-out clean distclean,$(or $(MAKECMDGOALS),all)),)
+  -include $(ES_CONF_MK)
+endif
+$(ES_CONF_MK): $(ES_CONF_FILES) | $(ES_BIN)/confmk
+	$(Q)mkdir -p $(@D) && $(ES_BIN)/confmk -o $@ $(ES_CONF_FILES)
+# (empty until $(ES_CONF_MK) is read: make reads this file once before it
+# remakes that one; es_conf_files is the list confmk read)
+es_conf = $(if $(es_conf_files),$(or $(es_conf_$(1)__$(subst _,-,$(2))),$(error \
+  $(PARAMS)/$(1).conf: no value for '$(2)')))
 # 1 2 ... N without a process (N up to 69: more runs of one scene than any
 # figure draws is refused)
 es_count := $(foreach a,0 1 2 3 4 5 6,$(foreach b,0 1 2 3 4 5 6 7 8 9,$(a)$(b)))
 es_count := $(patsubst 0%,%,$(filter-out 00,$(es_count)))
-es_seq = $(if $(word $(1),$(es_count)),$(wordlist 1,$(1),$(es_count)),$(error \
-  more than $(words $(es_count)) entries in a list of runs))
+es_seq = $(if $(filter-out 0,$(1)),$(if $(word $(1),$(es_count)),$(wordlist 1,$(1),$(es_count)),$(error \
+  more than $(words $(es_count)) entries in a list of runs)))
 PAPER := --params $(PARAMS)/paper.conf
 # The stages that read data/prc.h5 get cycle.conf too: they check the
 # input's mu, n and rtol against it and refuse a file made otherwise.

@@ -298,18 +298,16 @@ es_status es_params_set(es_params *p, const char *key, const char *value, es_err
 enum { LV_DEFAULT = 0, LV_FILE = 1, LV_CLI = 2 };
 
 
-static es_status read_file(es_params *p, const es_stage *st, const char *path,
-                           int *level, int *scene_level, int *plain, int *seen,
-                           const char **seen_in, es_err *err) {
+es_status es_params_read_lines(const char *path, es_params_line_fn f, void *ctx, es_err *err) {
   const char *fn = "es_params_read_file";
-  FILE *f; /* a regular file of at most 1 MiB (not a FIFO, not /dev/zero) */
-  if (es_atomic_input(path, "--params", 1 << 20, 0, &f, err) != ES_OK) return err->status;
-  char *line = NULL, unused[1024] = "";
+  FILE *in; /* a regular file of at most 1 MiB (not a FIFO, not /dev/zero) */
+  if (es_atomic_input(path, "--params", 1 << 20, 0, &in, err) != ES_OK) return err->status;
+  char *line = NULL;
   size_t cap = 0;
   ssize_t len;
   int lineno = 0;
   es_status s = ES_OK;
-  while (s == ES_OK && (len = getline(&line, &cap, f)) >= 0) {
+  while (s == ES_OK && (len = getline(&line, &cap, in)) >= 0) {
     lineno++;
     /* getline gives the length, so a NUL byte (a binary or UTF-16 file) is
      * told apart from a long line */
@@ -339,44 +337,65 @@ static es_status read_file(es_params *p, const es_stage *st, const char *path,
       break;
     }
     *eq = '\0';
-    char *key = es_text_trim(t), *val = es_text_trim(eq + 1);
-    int i = key_index(key);
-    if (i < 0 || keys[i].kind == K_ACTION || key_equal(key, "params")) {
-      s = es_err_set(err, ES_EINVAL, fn, "%s:%d: unknown key '%s'", path, lineno, key);
-      break;
-    }
-    if (seen[i]) {
-      if (seen_in[i] == path)
-        s = es_err_set(err, ES_EINVAL, fn, "%s:%d: key '%s' given twice (first on line %d)",
-                       path, lineno, key, seen[i]);
-      else
-        s = es_err_set(err, ES_EINVAL, fn, "%s:%d: key '%s' is also given in %s (line %d); "
-                       "give it in one file", path, lineno, key, seen_in[i], seen[i]);
-      break;
-    }
-    seen[i] = lineno;
-    seen_in[i] = path;
-    if ((s = set_index(p, i, val, err)) != ES_OK) {
-      char where[ES_PATH_LEN + 32];
-      snprintf(where, sizeof where, "%s:%d", path, lineno);
-      es_err_context(err, where);
-      break;
-    }
-    level[i] = LV_FILE;
-    plain[i] = !strstr(val, "deg");
-    if (keys[i].kind == K_SCENE) *scene_level = LV_FILE;
-    if (!stage_takes(st, keys[i].name) && !stage_ignores(st, keys[i].name) && strlen(unused) + strlen(key) + 3 < sizeof unused) {
-      if (*unused) strcat(unused, ", ");
-      strcat(unused, key);
-    }
+    s = f(ctx, es_text_trim(t), es_text_trim(eq + 1), lineno, err);
   }
-  if (s == ES_OK && ferror(f)) /* e.g. a directory, which fopen accepts */
+  if (s == ES_OK && ferror(in)) /* e.g. a directory, which fopen accepts */
     s = es_err_set(err, ES_EINVAL, fn, "--params: cannot read '%s': %s", path, strerror(errno));
   free(line);
-  fclose(f);
-  if (s == ES_OK && *unused && !p->quiet && st)
+  fclose(in);
+  return s;
+}
+
+/* What a stage's parameter file sets, line by line (es_params_read_lines). */
+typedef struct {
+  es_params *p;
+  const es_stage *st;
+  const char *path;
+  int *level, *scene_level, *plain, *seen;
+  const char **seen_in;
+  char unused[1024]; /* the keys the stage does not take, for the note */
+} file_ctx;
+
+static es_status file_line(void *vctx, const char *key, const char *val, int lineno,
+                           es_err *err) {
+  file_ctx *c = vctx;
+  const char *fn = "es_params_read_file", *path = c->path;
+  int i = key_index(key);
+  if (i < 0 || keys[i].kind == K_ACTION || key_equal(key, "params"))
+    return es_err_set(err, ES_EINVAL, fn, "%s:%d: unknown key '%s'", path, lineno, key);
+  if (c->seen[i]) {
+    if (c->seen_in[i] == path)
+      return es_err_set(err, ES_EINVAL, fn, "%s:%d: key '%s' given twice (first on line %d)",
+                        path, lineno, key, c->seen[i]);
+    return es_err_set(err, ES_EINVAL, fn, "%s:%d: key '%s' is also given in %s (line %d); "
+                      "give it in one file", path, lineno, key, c->seen_in[i], c->seen[i]);
+  }
+  c->seen[i] = lineno;
+  c->seen_in[i] = path;
+  if (set_index(c->p, i, val, err) != ES_OK) {
+    char where[ES_PATH_LEN + 32];
+    snprintf(where, sizeof where, "%s:%d", path, lineno);
+    return es_err_context(err, where);
+  }
+  c->level[i] = LV_FILE;
+  c->plain[i] = !strstr(val, "deg");
+  if (keys[i].kind == K_SCENE) *c->scene_level = LV_FILE;
+  if (!stage_takes(c->st, keys[i].name) && !stage_ignores(c->st, keys[i].name) &&
+      strlen(c->unused) + strlen(key) + 3 < sizeof c->unused) {
+    if (*c->unused) strcat(c->unused, ", ");
+    strcat(c->unused, key);
+  }
+  return ES_OK;
+}
+
+static es_status read_file(es_params *p, const es_stage *st, const char *path,
+                           int *level, int *scene_level, int *plain, int *seen,
+                           const char **seen_in, es_err *err) {
+  file_ctx c = {p, st, path, level, scene_level, plain, seen, seen_in, ""};
+  es_status s = es_params_read_lines(path, file_line, &c, err);
+  if (s == ES_OK && *c.unused && !p->quiet && st)
     fprintf(stderr, "%s: note: keys in %s not used by this program: %s\n", st->prog,
-            path, unused);
+            path, c.unused);
   return s;
 }
 

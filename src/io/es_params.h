@@ -212,6 +212,15 @@ void es_params_visit(const es_params *p, es_params_visitor f, void *ctx);
 /* The same over every parameter, used or not (a checkpoint's key). */
 void es_params_visit_all(const es_params *p, es_params_visitor f, void *ctx);
 
+/* Reads a file of 'key = value' lines ('#' starts a comment, blank lines
+ * skipped; a NUL byte, a line over 4095 bytes, a byte-order mark or a line
+ * without '=' refused naming FILE:LINE), calling f with each trimmed key and
+ * value; f's failure ends the reading. The one reader of parameter files:
+ * the stages' --params and the make variables (bin/confmk). */
+typedef es_status (*es_params_line_fn)(void *ctx, const char *key, const char *value,
+                                       int lineno, es_err *err);
+es_status es_params_read_lines(const char *path, es_params_line_fn f, void *ctx, es_err *err);
+
 /* Writes the resolved parameters as a parameter file. */
 void es_params_print(FILE *out, const es_params *p);
 
