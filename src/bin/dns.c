@@ -46,25 +46,13 @@ static const es_stage stage = {
 /* The methods of --method, in the order of stage.methods. */
 enum { METHOD_RK4, METHOD_ADAPTIVE };
 
-/* A value of the summary under its name: a root attribute of the output
- * (TO_FILE), a result line on stdout (TO_STDOUT) or both. */
-enum { TO_FILE = 1, TO_STDOUT = 2, TO_BOTH = 3 };
-typedef struct {
-  const char *name;
-  double value;
-  int to;
-} summary_value;
-
 static es_status write_output(es_h5 *h, const es_dns_result *r, const double *pt,
-                              const double *pd, size_t np, const summary_value *sv, size_t nsv,
-                              es_err *err) {
+                              const double *pd, size_t np, es_err *err) {
   size_t nb[1] = {r->nbeats}, npm[1] = {np};
   es_status s = es_h5_write_double(h, "/t", r->t, 1, nb, "1/omega", err);
   if (s == ES_OK) s = es_h5_write_double(h, "/dphi", r->dphi, 1, nb, "rad", err);
   if (s == ES_OK) s = es_h5_write_double(h, "/phase_model_t", pt, 1, npm, "1/omega", err);
   if (s == ES_OK) s = es_h5_write_double(h, "/phase_model_dphi", pd, 1, npm, "rad", err);
-  for (size_t i = 0; s == ES_OK && i < nsv; i++)
-    if (sv[i].to & TO_FILE) s = es_h5_attr_double(h, "/", sv[i].name, sv[i].value, err);
   return s;
 }
 
@@ -114,35 +102,34 @@ static es_status run_stage(es_stage_run *run) {
     s = es_selfcycle_exact_frequency(&g, k, p->geometry, lc->mu, lc->n, p->rtol, &om_exact, err);
   es_dns_summary m = {0};
   if (s == ES_OK) es_dns_summarize(&r, gr, pt, pd, np, run->T0_bare, om_exact, &m);
-  const summary_value sv[] = {
-      {"T_over_T0", m.T_over_T0, TO_BOTH},
-      {"final_dphi", m.final_dphi, TO_BOTH},
-      {"sync_time", m.sync_time, TO_BOTH},
-      {"phase_model_sync_time", m.phase_model_sync_time, TO_BOTH},
-      {"phase_model_final_dphi", m.phase_model_final_dphi, TO_STDOUT},
-      {"T_over_T0_phase_model", m.T_over_T0_phase_model, TO_BOTH},
-      {"steps", m.steps, TO_FILE},
-      {"T_over_T0_self_exact", m.T_over_T0_self_exact, TO_BOTH}};
-  size_t nsv = sizeof sv / sizeof sv[0];
-  if (s == ES_OK && run->out) s = write_output(run->out, &r, pt, pd, np, sv, nsv, err);
-  if (s == ES_OK && cheb && run->out) { /* what the interpolants cost in accuracy */
-    s = es_h5_attr_double(run->out, "/", "compliance_error", r.cheb_error, err);
-    if (s == ES_OK) s = es_h5_attr_int(run->out, "/", "compliance_degree_self", r.cheb_degree[0], err);
-    if (s == ES_OK) s = es_h5_attr_int(run->out, "/", "compliance_degree_cross", r.cheb_degree[1], err);
-    if (s == ES_OK)
-      s = es_h5_attr_int(run->out, "/", "compliance_fallbacks", (long)r.cheb_fallbacks, err);
-  }
+  /* the summary, and what the interpolants cost in accuracy */
+  const es_stage_value attrs[] = {
+      ES_STAGE_D("T_over_T0", m.T_over_T0), ES_STAGE_D("final_dphi", m.final_dphi),
+      ES_STAGE_D("sync_time", m.sync_time),
+      ES_STAGE_D("phase_model_sync_time", m.phase_model_sync_time),
+      ES_STAGE_D("T_over_T0_phase_model", m.T_over_T0_phase_model),
+      ES_STAGE_D("steps", m.steps), ES_STAGE_D("T_over_T0_self_exact", m.T_over_T0_self_exact),
+      ES_STAGE_D_IF(cheb, "compliance_error", r.cheb_error),
+      ES_STAGE_I_IF(cheb, "compliance_degree_self", r.cheb_degree[0]),
+      ES_STAGE_I_IF(cheb, "compliance_degree_cross", r.cheb_degree[1]),
+      ES_STAGE_I_IF(cheb, "compliance_fallbacks", r.cheb_fallbacks)};
+  const es_stage_value lines[] = {
+      ES_STAGE_D("T_over_T0", m.T_over_T0), ES_STAGE_D("final_dphi", m.final_dphi),
+      ES_STAGE_D("sync_time", m.sync_time),
+      ES_STAGE_D("phase_model_sync_time", m.phase_model_sync_time),
+      ES_STAGE_D("phase_model_final_dphi", m.phase_model_final_dphi),
+      ES_STAGE_D("T_over_T0_phase_model", m.T_over_T0_phase_model),
+      ES_STAGE_D("T_over_T0_self_exact", m.T_over_T0_self_exact),
+      ES_STAGE_I("beats", r.nbeats),
+      ES_STAGE_D_IF(cheb, "compliance_error", r.cheb_error),
+      ES_STAGE_I_IF(cheb, "compliance_degree_self", r.cheb_degree[0]),
+      ES_STAGE_I_IF(cheb, "compliance_degree_cross", r.cheb_degree[1]),
+      ES_STAGE_I_IF(cheb, "compliance_fallbacks", r.cheb_fallbacks)};
+  if (s == ES_OK && run->out) s = write_output(run->out, &r, pt, pd, np, err);
+  if (s == ES_OK && run->out) s = es_stage_write_values(run->out, ES_STAGE_VALUES(attrs), err);
   if (s == ES_OK) s = es_stage_run_commit(run);
   if (s == ES_OK) {
-    for (size_t i = 0; i < nsv; i++)
-      if (sv[i].to & TO_STDOUT) es_cli_print_double(sv[i].name, sv[i].value);
-    es_cli_print_int("beats", (long)r.nbeats);
-    if (cheb) {
-      es_cli_print_double("compliance_error", r.cheb_error);
-      es_cli_print_int("compliance_degree_self", r.cheb_degree[0]);
-      es_cli_print_int("compliance_degree_cross", r.cheb_degree[1]);
-      es_cli_print_int("compliance_fallbacks", (long)r.cheb_fallbacks);
-    }
+    es_stage_print_values(ES_STAGE_VALUES(lines));
     es_stage_run_print_resolution(run);
     char what[128];
     snprintf(what, sizeof what, "direct simulation, %zu steps, %zu beats", r.steps, r.nbeats);

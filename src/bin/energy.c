@@ -76,33 +76,30 @@ static es_status write_output(es_h5 *h, const es_params *p, const es_limitcycle 
   for (int w = 0; s == ES_OK && w < 4; w++)
     s = es_h5_write_double(h, pn[w], ph + (size_t)w * n, 1, d2, pu[w], err);
   free(buf);
-  const char *an[] = {"theta1", "theta2", "d",
-                      "HX_in_minus_anti", "HF_in_minus_anti", "HX_min_dphi", "HF_min_dphi",
-                      "HX_min", "HX_max", "HF_min", "HF_max", "HX_constant", "HF_constant",
-                      "dphi_star", "projection_coefficient", "projection_cosine",
-                      "gradient_share", "slope", "slope_grad", "slope_perp", "dGamma",
-                      "dGamma_grad_share", "dGamma_perp_share", "descent_HX", "descent_HF"};
-  double av[] = {p->theta1, p->theta2, p->d,
-                 en->in_minus_anti[0], en->in_minus_anti[1], en->min_dphi[0], en->min_dphi[1],
-                 en->min[0], en->max[0], en->min[1], en->max[1], en->constant[0], en->constant[1],
-                 sp->dphi_star, sp->c, sp->cosine,
-                 sp->gradient_share, sp->slope, sp->slope_grad, sp->slope_perp, sp->dGamma,
-                 sp->dGamma_grad / sp->dGamma, sp->dGamma_perp / sp->dGamma, sp->descent[0],
-                 sp->descent[1]};
-  for (size_t i = 0; s == ES_OK && i < sizeof av / sizeof av[0]; i++)
-    s = es_h5_attr_double(h, "/", an[i], av[i], err);
   const es_gamma_result *r = es_energy_split_gamma(sw, 0);
-  if (s == ES_OK) s = es_h5_attr_text(h, "/", "state_HX", es_gamma_state_name(en->state[0]), err);
-  if (s == ES_OK) s = es_h5_attr_text(h, "/", "state_HF", es_gamma_state_name(en->state[1]), err);
-  if (s == ES_OK) s = es_h5_attr_text(h, "/", "state_dynamical", es_gamma_state_name(r->state), err);
-  /* numeric codes too, for the ledger's comparisons (0 in-phase, 1 anti, 2 intermediate) */
-  if (s == ES_OK) s = es_h5_attr_int(h, "/", "code_HX", en->state[0], err);
-  if (s == ES_OK) s = es_h5_attr_int(h, "/", "code_HF", en->state[1], err);
-  if (s == ES_OK) s = es_h5_attr_int(h, "/", "code_dynamical", r->state, err);
-  if (s == ES_OK) s = es_h5_attr_text(h, "/", "gradient_flow", flow_name(sp->c), err);
-  if (s == ES_OK)
-    s = es_h5_attr_text(h, "/", "geometry",
-                        p->geometry == ES_GEOMETRY_FROZEN ? "frozen" : "dynamic", err);
+  const es_stage_value attrs[] = {
+      ES_STAGE_D("theta1", p->theta1), ES_STAGE_D("theta2", p->theta2), ES_STAGE_D("d", p->d),
+      ES_STAGE_D("HX_in_minus_anti", en->in_minus_anti[0]),
+      ES_STAGE_D("HF_in_minus_anti", en->in_minus_anti[1]),
+      ES_STAGE_D("HX_min_dphi", en->min_dphi[0]), ES_STAGE_D("HF_min_dphi", en->min_dphi[1]),
+      ES_STAGE_D("HX_min", en->min[0]), ES_STAGE_D("HX_max", en->max[0]),
+      ES_STAGE_D("HF_min", en->min[1]), ES_STAGE_D("HF_max", en->max[1]),
+      ES_STAGE_D("HX_constant", en->constant[0]), ES_STAGE_D("HF_constant", en->constant[1]),
+      ES_STAGE_D("dphi_star", sp->dphi_star), ES_STAGE_D("projection_coefficient", sp->c),
+      ES_STAGE_D("projection_cosine", sp->cosine), ES_STAGE_D("gradient_share", sp->gradient_share),
+      ES_STAGE_D("slope", sp->slope), ES_STAGE_D("slope_grad", sp->slope_grad),
+      ES_STAGE_D("slope_perp", sp->slope_perp), ES_STAGE_D("dGamma", sp->dGamma),
+      ES_STAGE_D("dGamma_grad_share", sp->dGamma_grad / sp->dGamma),
+      ES_STAGE_D("dGamma_perp_share", sp->dGamma_perp / sp->dGamma),
+      ES_STAGE_D("descent_HX", sp->descent[0]), ES_STAGE_D("descent_HF", sp->descent[1]),
+      ES_STAGE_T("state_HX", es_gamma_state_name(en->state[0])),
+      ES_STAGE_T("state_HF", es_gamma_state_name(en->state[1])),
+      ES_STAGE_T("state_dynamical", es_gamma_state_name(r->state)),
+      /* numeric codes too, for the ledger's comparisons (0 in-phase, 1 anti, 2 intermediate) */
+      ES_STAGE_I("code_HX", en->state[0]), ES_STAGE_I("code_HF", en->state[1]),
+      ES_STAGE_I("code_dynamical", r->state), ES_STAGE_T("gradient_flow", flow_name(sp->c)),
+      ES_STAGE_T("geometry", p->geometry == ES_GEOMETRY_FROZEN ? "frozen" : "dynamic")};
+  if (s == ES_OK) s = es_stage_write_values(h, ES_STAGE_VALUES(attrs), err);
   return s;
 }
 
@@ -131,23 +128,20 @@ static es_status run_stage(es_stage_run *run) {
   if (s == ES_OK) s = es_stage_run_commit(run);
   if (s == ES_OK) {
     const es_gamma_result *r = es_energy_split_gamma(sw, 0);
-    es_cli_print_double("HX_in_minus_anti", en->in_minus_anti[0]);
-    es_cli_print_double("HF_in_minus_anti", en->in_minus_anti[1]);
-    es_cli_print_double("HX_min_dphi", en->min_dphi[0]);
-    es_cli_print_double("HF_min_dphi", en->min_dphi[1]);
-    es_cli_print_text("state_HX", es_gamma_state_name(en->state[0]));
-    es_cli_print_text("state_HF", es_gamma_state_name(en->state[1]));
-    es_cli_print_text("state_dynamical", es_gamma_state_name(r->state));
-    es_cli_print_double("dphi_star", r->dphi_star);
-    es_cli_print_double("projection_coefficient", sp.c);
-    es_cli_print_double("projection_cosine", sp.cosine);
-    es_cli_print_double("gradient_share", sp.gradient_share);
-    es_cli_print_double("dGamma", sp.dGamma);
-    es_cli_print_double("dGamma_grad_share", sp.dGamma_grad / sp.dGamma);
-    es_cli_print_double("dGamma_perp_share", sp.dGamma_perp / sp.dGamma);
-    es_cli_print_double("descent_HX", sp.descent[0]);
-    es_cli_print_double("descent_HF", sp.descent[1]);
-    es_cli_print_text("gradient_flow", flow_name(sp.c));
+    const es_stage_value lines[] = {
+        ES_STAGE_D("HX_in_minus_anti", en->in_minus_anti[0]),
+        ES_STAGE_D("HF_in_minus_anti", en->in_minus_anti[1]),
+        ES_STAGE_D("HX_min_dphi", en->min_dphi[0]), ES_STAGE_D("HF_min_dphi", en->min_dphi[1]),
+        ES_STAGE_T("state_HX", es_gamma_state_name(en->state[0])),
+        ES_STAGE_T("state_HF", es_gamma_state_name(en->state[1])),
+        ES_STAGE_T("state_dynamical", es_gamma_state_name(r->state)),
+        ES_STAGE_D("dphi_star", r->dphi_star), ES_STAGE_D("projection_coefficient", sp.c),
+        ES_STAGE_D("projection_cosine", sp.cosine), ES_STAGE_D("gradient_share", sp.gradient_share),
+        ES_STAGE_D("dGamma", sp.dGamma), ES_STAGE_D("dGamma_grad_share", sp.dGamma_grad / sp.dGamma),
+        ES_STAGE_D("dGamma_perp_share", sp.dGamma_perp / sp.dGamma),
+        ES_STAGE_D("descent_HX", sp.descent[0]), ES_STAGE_D("descent_HF", sp.descent[1]),
+        ES_STAGE_T("gradient_flow", flow_name(sp.c))};
+    es_stage_print_values(ES_STAGE_VALUES(lines));
     es_stage_run_announce(run, "elastic energies");
   }
   es_energy_workspace_free(ew);

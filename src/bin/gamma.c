@@ -48,8 +48,8 @@ static const es_stage stage = {
     .options = opts, .default_method = "chebyshev", .methods = "chebyshev|nodal",
     .unused = unused};
 
-static es_status write_output(const es_params *p, const es_gamma_result *r, double om_exact,
-                              es_h5 *h, es_err *err) {
+/* The curves and roots (the values go by es_stage_write_values). */
+static es_status write_curves(const es_gamma_result *r, es_h5 *h, es_err *err) {
   int n = 2 * (r->nmodes - 1) + 1; /* plot grid: n+1 points on [-π, π] */
   size_t dims[1] = {(size_t)n};
   double *buf = malloc(sizeof(double) * 4 * (size_t)n);
@@ -74,16 +74,6 @@ static es_status write_output(const es_params *p, const es_gamma_result *r, doub
   if (s == ES_OK)
     s = es_h5_write_double(h, "/unstable_roots", r->nunstable ? r->unstable : &none, 1,
                            r->nunstable ? nu : (size_t[]){1}, "rad", err);
-  const char *names[] = {"theta1", "theta2", "d", "dGamma", "Gamma_max", "Gamma_min", "Omega",
-                         "dphi_star", "Omega_self_exact"};
-  double vals[] = {p->theta1, p->theta2, p->d, r->dGamma, r->Gamma_max, r->Gamma_min,
-                   r->Omega, r->dphi_star, om_exact};
-  for (int i = 0; s == ES_OK && i < 9; i++) s = es_h5_attr_double(h, "/", names[i], vals[i], err);
-  if (s == ES_OK) s = es_h5_attr_text(h, "/", "state", es_gamma_state_name(r->state), err);
-  if (s == ES_OK) s = es_h5_attr_int(h, "/", "n_stable", r->nstable, err);
-  if (s == ES_OK)
-    s = es_h5_attr_text(h, "/", "geometry",
-                        p->geometry == ES_GEOMETRY_FROZEN ? "frozen" : "dynamic", err);
   return s;
 }
 
@@ -121,22 +111,32 @@ static es_status run_stage(es_stage_run *run) {
     s = es_selfcycle_exact_frequency(&g, k, p->geometry, lc->mu, lc->n, p->rtol, &om_exact, err);
   const es_gamma_result *r = mw ? es_model_result(mw) : ws ? es_gamma_workspace_result(ws) : NULL;
   es_h5 *h = run->out;
-  if (s == ES_OK && h) s = write_output(p, r, om_exact, h, err);
-  if (s == ES_OK && h && mw) s = es_h5_attr_text(h, "/", "model_used", es_model_name(ch.used), err);
-  if (s == ES_OK && h && mw) s = es_h5_attr_double(h, "/", "model_error", ch.error_estimate, err);
+  if (s == ES_OK && h) s = write_curves(r, h, err);
+  if (s == ES_OK && h) {
+    const char *geometry = p->geometry == ES_GEOMETRY_FROZEN ? "frozen" : "dynamic";
+    const es_stage_value attrs[] = {
+        ES_STAGE_D("theta1", p->theta1), ES_STAGE_D("theta2", p->theta2), ES_STAGE_D("d", p->d),
+        ES_STAGE_D("dGamma", r->dGamma), ES_STAGE_D("Gamma_max", r->Gamma_max),
+        ES_STAGE_D("Gamma_min", r->Gamma_min), ES_STAGE_D("Omega", r->Omega),
+        ES_STAGE_D("dphi_star", r->dphi_star), ES_STAGE_D("Omega_self_exact", om_exact),
+        ES_STAGE_T("state", es_gamma_state_name(r->state)), ES_STAGE_I("n_stable", r->nstable),
+        ES_STAGE_T("geometry", geometry),
+        ES_STAGE_T_IF(mw, "model_used", es_model_name(ch.used)),
+        ES_STAGE_D_IF(mw, "model_error", ch.error_estimate)};
+    s = es_stage_write_values(h, ES_STAGE_VALUES(attrs), err);
+  }
   if (s == ES_OK) s = es_stage_run_commit(run);
   if (s == ES_OK) {
-    es_cli_print_double("dGamma", r->dGamma);
-    es_cli_print_int("n_stable", r->nstable);
-    es_cli_print_list("stable", r->stable, r->nstable);
-    es_cli_print_list("unstable", r->unstable, r->nunstable);
-    es_cli_print_text("state", es_gamma_state_name(r->state));
-    es_cli_print_double("dphi_star", r->dphi_star);
-    es_cli_print_double("Omega", r->Omega);
-    es_cli_print_double("Omega0", run->z.Omega0);
-    es_cli_print_double("Omega_self_exact", om_exact);
-    if (mw) es_cli_print_text("model_used", es_model_name(ch.used));
-    if (mw) es_cli_print_double("model_error_estimate", ch.error_estimate);
+    const es_stage_value lines[] = {
+        ES_STAGE_D("dGamma", r->dGamma), ES_STAGE_I("n_stable", r->nstable),
+        ES_STAGE_L("stable", r->stable, r->nstable),
+        ES_STAGE_L("unstable", r->unstable, r->nunstable),
+        ES_STAGE_T("state", es_gamma_state_name(r->state)), ES_STAGE_D("dphi_star", r->dphi_star),
+        ES_STAGE_D("Omega", r->Omega), ES_STAGE_D("Omega0", run->z.Omega0),
+        ES_STAGE_D("Omega_self_exact", om_exact),
+        ES_STAGE_T_IF(mw, "model_used", es_model_name(ch.used)),
+        ES_STAGE_D_IF(mw, "model_error_estimate", ch.error_estimate)};
+    es_stage_print_values(ES_STAGE_VALUES(lines));
     es_stage_run_print_resolution(run);
     es_stage_run_announce(run, "coupling function");
   }

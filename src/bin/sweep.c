@@ -303,15 +303,10 @@ int main(int argc, char **argv) {
     es_cli_print_int("tiles_from_checkpoint", tot_loaded);
     if (w.method == ES_SWEEP_DNS) {
       es_sweep_summary sm;
+      es_stage_value v[ES_SWEEP_SUMMARY_VALUES];
       es_sweep_summarize(&w, all, &sm);
-      es_cli_print_int("points_computed", (long)sm.computed);
-      es_cli_print_double("fraction_agree_all", sm.agree_all);
-      es_cli_print_double("mean_agreement", sm.agree_mean);
-      es_cli_print_double("fraction_multistable_dns", sm.multistable);
-      es_cli_print_double("fraction_intermediate_dns", sm.intermediate);
-      es_cli_print_double("fraction_not_locked", sm.not_locked);
-      es_cli_print_double("fraction_breakdown_dns", sm.broke_down);
-      es_cli_print_double("fraction_multistable_phase", sm.phase_multistable);
+      es_sweep_summary_values(&sm, 0, v);
+      es_stage_print_values(ES_STAGE_VALUES(v));
     }
     char what[160];
     snprintf(what, sizeof what, "sweep of %zu points (%s) on %d rank%s", w.npoints,

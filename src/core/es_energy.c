@@ -4,6 +4,7 @@
 #include <gsl/gsl_fft_halfcomplex.h>
 #include <gsl/gsl_fft_real.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #ifdef _OPENMP
@@ -11,8 +12,10 @@
 #endif
 
 #include "es_phase.h"
+#include "es_scene.h"
 #include "es_series.h"
 #include "es_statemap.h"
+#include "es_weak.h"
 
 struct es_energy_workspace {
   int n, nm, p, ns;
@@ -607,6 +610,98 @@ es_status es_energy_map_compute(const es_energy_map_config *cfg, const es_limitc
     *err = first;
     es_energy_map_free(m);
     return es_err_chain(err, fn);
+  }
+  return ES_OK;
+}
+
+/* ---- the selections across mu ------------------------------------------------------ */
+int es_energy_mu_points(double mu, int n_min) {
+  int n = 128;
+  if (mu > 4) n = 128 * (1 << (int)ceil(log2(mu / 4) - 1e-12));
+  if (n > 4096) n = 4096;
+  return n > n_min ? n : n_min;
+}
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* Median of the finite values (NAN if none or out of memory). */
+static double median(const double *v, long n) {
+  double *w = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
+  if (!w) return NAN;
+  long k = 0;
+  for (long i = 0; i < n; i++)
+    if (isfinite(v[i])) w[k++] = v[i];
+  double m = NAN;
+  if (k) {
+    qsort(w, (size_t)k, sizeof(double), cmp_double);
+    m = k % 2 ? w[k / 2] : 0.5 * (w[k / 2 - 1] + w[k / 2]);
+  }
+  free(w);
+  return m;
+}
+
+es_status es_energy_mu_compute(const es_energy_mu_config *c, double mu, es_energy_mu_row *row,
+                               es_err *err) {
+  const es_energy_map_config *cfg = &c->map;
+  es_limitcycle lc = {0};
+  es_prc z = {0};
+  es_energy_map m = {0};
+  es_energy_split_workspace *sw = NULL;
+  memset(row, 0, sizeof *row);
+  row->n = es_energy_mu_points(mu, c->n_min);
+  es_status s = es_limitcycle_compute(&lc, mu, row->n, c->rtol, NULL, NULL, err);
+  if (s == ES_OK) s = es_prc_adjoint(&lc, c->rtol, &z, err);
+  if (s == ES_OK)
+    s = es_energy_split_prc(&lc, &z, &row->projection_coefficient, &row->projection_cosine,
+                            NULL, NULL, err);
+  if (s == ES_OK) { /* the premise at the closest (collinear) pair of the map */
+    es_pair g = cfg->pair;
+    es_compliance_pair_set(&g, 0, 0, c->d);
+    es_weak_report rep;
+    es_err e;
+    es_err_clear(&e);
+    es_weak_check(&g, cfg->k, lc.x_max, lc.floquet, cfg->geometry, cfg->coupling_scale, &rep, &e);
+    row->weak_verdict = rep.verdict;
+  }
+  if (s == ES_OK) s = es_energy_map_compute(cfg, &lc, &z, c->d, c->n_theta1, c->n_theta2, &m, err);
+  if (s == ES_OK) {
+    long cells = (long)m.n1 * m.n2, cnt[3] = {0, 0, 0};
+    for (long i = 0; i < cells; i++) {
+      cnt[(int)m.state[i]]++;
+      row->multistable += m.multistable[i] != 0;
+      row->HX_in_phase += m.state_HX[i] == ES_STATE_IN_PHASE;
+      row->HF_in_phase += m.state_HF[i] == ES_STATE_IN_PHASE;
+    }
+    row->agree_HX = es_energy_agreement(m.state, m.state_HX, NULL, cells);
+    row->agree_HF = es_energy_agreement(m.state, m.state_HF, NULL, cells);
+    row->agree_HX_single = es_energy_agreement(m.state, m.state_HX, m.multistable, cells);
+    row->agree_HF_single = es_energy_agreement(m.state, m.state_HF, m.multistable, cells);
+    row->in_phase = cnt[0];
+    row->anti_phase = cnt[1];
+    row->intermediate = cnt[2];
+    row->gradient_share_median = median(m.gradient_share, cells);
+  }
+  if (s == ES_OK) s = es_energy_split_alloc(&sw, &lc, &z, cfg->cheb, err);
+  for (int i = 0; s == ES_OK && i < ES_SCENE_COUNT; i++) {
+    const es_scene *sc = es_scene_get(i);
+    es_pair g = cfg->pair;
+    es_compliance_pair_set(&g, sc->theta1, sc->theta2, sc->d_over_l * cfg->pair.l);
+    es_energy_split sp;
+    s = es_energy_split_compute(sw, &g, cfg->k, cfg->geometry, cfg->coupling_scale, NULL, &sp,
+                                err);
+    if (s == ES_OK) row->gradient_share_scene[i] = sp.gradient_share;
+  }
+  es_energy_split_free(sw);
+  es_energy_map_free(&m);
+  es_prc_free(&z);
+  es_limitcycle_free(&lc);
+  if (s != ES_OK) {
+    char ctx[64];
+    snprintf(ctx, sizeof ctx, "mu = %g", mu);
+    return es_err_context(err, ctx);
   }
   return ES_OK;
 }

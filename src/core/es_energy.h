@@ -36,6 +36,7 @@
 #include "es_gamma.h"
 #include "es_limitcycle.h"
 #include "es_prc.h"
+#include "es_scene.h"
 
 typedef struct es_energy_workspace es_energy_workspace;
 
@@ -151,5 +152,39 @@ void es_energy_map_free(es_energy_map *m);
  * with skip[i] != 0 are left out. NAN if no cell is counted. */
 double es_energy_agreement(const signed char *a, const signed char *b, const signed char *skip,
                            long n);
+
+/* ---- the selections across mu (bin/energymu) ------------------------------------- */
+/* The phase grid at mu: the relaxation cycle sharpens as mu grows,
+ * n(mu) = max(n_min, 128 2^ceil(log2(mu/4))), at most 4096. */
+int es_energy_mu_points(double mu, int n_min);
+
+/* One map at distance d of the map's pairs (c->map.pair's orientations are
+ * set cell by cell) on the cycle of each mu. */
+typedef struct {
+  es_energy_map_config map;
+  double d;             /* distance of the map [µm] */
+  int n_theta1, n_theta2;
+  int n_min;            /* the phase grid is at least this */
+  double rtol;          /* of the cycle and Z */
+} es_energy_mu_config;
+
+/* What one mu gives: the agreements of the energetic with the dynamical
+ * state over the map (all cells, and without the multistable ones), the
+ * cell counts, the projection of Zy on dX0/dpsi, the gradient share (map
+ * median, and the scenes A, B, C at their own distances) and the premise's
+ * verdict at the map's closest (collinear) pair. */
+typedef struct {
+  int n;                                  /* phase points used */
+  double projection_coefficient, projection_cosine;
+  double agree_HX, agree_HF, agree_HX_single, agree_HF_single;
+  long multistable, intermediate, in_phase, anti_phase, HX_in_phase, HF_in_phase;
+  double gradient_share_median, gradient_share_scene[ES_SCENE_COUNT];
+  int weak_verdict;                       /* es_weak_verdict */
+} es_energy_mu_row;
+
+/* The row of mu: the cycle and Z on es_energy_mu_points(mu, c->n_min)
+ * points, the energy map, the scenes' splits. Errors name mu. */
+es_status es_energy_mu_compute(const es_energy_mu_config *c, double mu, es_energy_mu_row *row,
+                               es_err *err);
 
 #endif

@@ -105,7 +105,7 @@ const char *es_stage_weak_verdict(const es_weak_report *rep) {
 es_status es_stage_write_values(es_h5 *h, const es_stage_value *v, size_t n, es_err *err) {
   es_status s = ES_OK;
   for (size_t i = 0; s == ES_OK && i < n; i++) {
-    if (v[i].off) continue;
+    if (v[i].off || v[i].kind == ES_STAGE_LIST) continue;
     switch (v[i].kind) {
       case ES_STAGE_INT: s = es_h5_attr_int(h, "/", v[i].name, (long)v[i].value, err); break;
       case ES_STAGE_TEXT: s = es_h5_attr_text(h, "/", v[i].name, v[i].text, err); break;
@@ -121,6 +121,7 @@ void es_stage_print_values(const es_stage_value *v, size_t n) {
     switch (v[i].kind) {
       case ES_STAGE_DOUBLE: es_cli_print_double(v[i].name, v[i].value); break;
       case ES_STAGE_TEXT: es_cli_print_text(v[i].name, v[i].text); break;
+      case ES_STAGE_LIST: es_cli_print_list(v[i].name, v[i].list, v[i].count); break;
       default: es_cli_print_int(v[i].name, (long)v[i].value); break;
     }
   }

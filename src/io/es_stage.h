@@ -140,24 +140,29 @@ typedef enum {
   ES_STAGE_DOUBLE, /* a double attribute, printed %.17g */
   ES_STAGE_INT,    /* an integer attribute, printed as an integer */
   ES_STAGE_COUNT,  /* a double attribute, printed as an integer (counts kept as doubles) */
-  ES_STAGE_TEXT    /* a text attribute */
+  ES_STAGE_TEXT,   /* a text attribute */
+  ES_STAGE_LIST    /* a list "a,b,c" on stdout only */
 } es_stage_kind;
 typedef struct {
   const char *name;
   es_stage_kind kind;
-  double value;     /* DOUBLE, INT, COUNT */
-  const char *text; /* TEXT */
-  int off;          /* nonzero: left out (a value of another method or case) */
+  double value;       /* DOUBLE, INT, COUNT */
+  const char *text;   /* TEXT */
+  int off;            /* nonzero: left out (a value of another method or case) */
+  const double *list; /* LIST, count values */
+  int count;
 } es_stage_value;
-#define ES_STAGE_D(name, v) {(name), ES_STAGE_DOUBLE, (v), NULL, 0}
-#define ES_STAGE_D_IF(on, name, v) {(name), ES_STAGE_DOUBLE, (v), NULL, !(on)}
-#define ES_STAGE_I(name, v) {(name), ES_STAGE_INT, (double)(v), NULL, 0}
-#define ES_STAGE_I_IF(on, name, v) {(name), ES_STAGE_INT, (double)(v), NULL, !(on)}
-#define ES_STAGE_C_IF(on, name, v) {(name), ES_STAGE_COUNT, (double)(v), NULL, !(on)}
-#define ES_STAGE_T(name, t) {(name), ES_STAGE_TEXT, 0, (t), 0}
-#define ES_STAGE_T_IF(on, name, t) {(name), ES_STAGE_TEXT, 0, (t), !(on)}
+#define ES_STAGE_D(name, v) {(name), ES_STAGE_DOUBLE, (v), NULL, 0, NULL, 0}
+#define ES_STAGE_D_IF(on, name, v) {(name), ES_STAGE_DOUBLE, (v), NULL, !(on), NULL, 0}
+#define ES_STAGE_I(name, v) {(name), ES_STAGE_INT, (double)(v), NULL, 0, NULL, 0}
+#define ES_STAGE_I_IF(on, name, v) {(name), ES_STAGE_INT, (double)(v), NULL, !(on), NULL, 0}
+#define ES_STAGE_C_IF(on, name, v) {(name), ES_STAGE_COUNT, (double)(v), NULL, !(on), NULL, 0}
+#define ES_STAGE_T(name, t) {(name), ES_STAGE_TEXT, 0, (t), 0, NULL, 0}
+#define ES_STAGE_T_IF(on, name, t) {(name), ES_STAGE_TEXT, 0, (t), !(on), NULL, 0}
+#define ES_STAGE_L(name, v, n) {(name), ES_STAGE_LIST, 0, NULL, 0, (v), (n)}
 #define ES_STAGE_VALUES(table) (table), sizeof(table) / sizeof((table)[0])
-/* Writes the n values (those not off) as root attributes of h, in order. */
+/* Writes the n values (those not off; lists are for stdout) as root
+ * attributes of h, in order. */
 es_status es_stage_write_values(es_h5 *h, const es_stage_value *v, size_t n, es_err *err);
 /* Prints them as key = value lines on stdout, in order. */
 void es_stage_print_values(const es_stage_value *v, size_t n);

@@ -487,6 +487,21 @@ void es_sweep_summarize(const es_sweep *w, const double *values, es_sweep_summar
   sm->phase_multistable = pmulti / n;
 }
 
+void es_sweep_summary_values(const es_sweep_summary *sm, int to_file, es_stage_value *v) {
+  /* the count is a double attribute, printed as an integer */
+  const es_stage_value t[ES_SWEEP_SUMMARY_VALUES] = {
+      {"points_computed", to_file ? ES_STAGE_DOUBLE : ES_STAGE_INT, (double)sm->computed, NULL, 0,
+       NULL, 0},
+      ES_STAGE_D("fraction_agree_all", sm->agree_all),
+      ES_STAGE_D("mean_agreement", sm->agree_mean),
+      ES_STAGE_D("fraction_multistable_dns", sm->multistable),
+      ES_STAGE_D("fraction_intermediate_dns", sm->intermediate),
+      ES_STAGE_D("fraction_not_locked", sm->not_locked),
+      ES_STAGE_D("fraction_breakdown_dns", sm->broke_down),
+      ES_STAGE_D("fraction_multistable_phase", sm->phase_multistable)};
+  memcpy(v, t, sizeof t);
+}
+
 /* ---- the result ---------------------------------------------------------------------- */
 static es_status column(es_h5 *h, const char *name, const double *values, size_t np, size_t vpp,
                         size_t off, size_t width, int as_int8, const char *units, es_err *err) {
@@ -560,14 +575,9 @@ es_status es_sweep_write(const es_sweep *w, const double *values, es_h5 *h, es_e
                  "fraction of runs ending within 0.1 rad of the phase model's end", err);
     es_sweep_summary sm;
     es_sweep_summarize(w, values, &sm);
-    const struct { const char *name; double v; } at[] = {
-        {"points_computed", (double)sm.computed}, {"fraction_agree_all", sm.agree_all},
-        {"mean_agreement", sm.agree_mean},         {"fraction_multistable_dns", sm.multistable},
-        {"fraction_intermediate_dns", sm.intermediate}, {"fraction_not_locked", sm.not_locked},
-        {"fraction_breakdown_dns", sm.broke_down},
-        {"fraction_multistable_phase", sm.phase_multistable}};
-    for (size_t i = 0; s == ES_OK && i < sizeof at / sizeof at[0]; i++)
-      s = es_h5_attr_double(h, "/", at[i].name, at[i].v, err);
+    es_stage_value at[ES_SWEEP_SUMMARY_VALUES];
+    es_sweep_summary_values(&sm, 1, at);
+    if (s == ES_OK) s = es_stage_write_values(h, ES_STAGE_VALUES(at), err);
   }
   return s == ES_OK ? ES_OK : es_err_chain(err, "es_sweep_write");
 }

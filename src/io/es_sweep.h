@@ -22,6 +22,7 @@
 #include "es_error.h"
 #include "es_h5.h"
 #include "es_params.h"
+#include "es_stage.h"
 
 #define ES_SWEEP_AXES 4
 #define ES_SWEEP_RUNS 16
@@ -106,6 +107,10 @@ typedef struct {
 
 /* Summary of a dns sweep's assembled values (zeros for a phase sweep). */
 void es_sweep_summarize(const es_sweep *w, const double *values, es_sweep_summary *s);
+/* The summary as named values, for the output's attributes (to_file) and
+ * the result lines (points_computed printed as an integer). */
+#define ES_SWEEP_SUMMARY_VALUES 8
+void es_sweep_summary_values(const es_sweep_summary *sm, int to_file, es_stage_value *v);
 
 /* Writes the assembled result (values of all points, in point order) to the
  * open output: /axes/<name> [unit], /grid_shape, and one dataset a result
