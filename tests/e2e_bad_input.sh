@@ -344,6 +344,8 @@ if [ -x bin/sweep ] && ! nm "$BUILD/libelastosync-core.a" 2>/dev/null | grep -q 
   [ -e "$h/s.h5" ] && nok "sweep: an output was written on a refused sweep"
 else
   echo "ok - # SKIP sweep cases: bin/sweep is not built (make sweep) or this is the sanitizer build"
+fi
+
 # ---- issue 24: derived quantities, options with no effect, sweep points ------
 bin/noise -q -i "$p" --scene C --beat-cv 0.01 --n-d 3 -o "$g/noise.h5" > /dev/null &&
   bin/energymu -q --n-mu 1 --n-theta1 2 --n-theta2 2 -o "$g/energymu.h5" > /dev/null ||

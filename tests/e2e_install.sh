@@ -53,10 +53,12 @@ bad="" mentions=""
 for s in $stages; do
   page=$root/share/man/man1/elastosync-$s.1
   # the page renders (groff: what man -l runs, without its start-up time),
-  # names the program as installed in NAME and its usage, and says nothing of bin/
+  # names the program as installed in NAME and its usage (or SYNOPSIS, from
+  # "Usage:"), and says nothing of bin/
   text=$(groff -man -Tascii -P-cbou "$page" 2>/dev/null)
   if [ ! -s "$page" ] || ! grep -A1 '^NAME' <<< "$text" | grep -qE "^ +elastosync-$s +- " ||
-     ! grep -qE "usage: +elastosync-$s( |$)" <<< "$text"; then
+     ! { grep -qE "usage: +elastosync-$s( |$)" <<< "$text" ||
+         grep -A1 '^SYNOPSIS' <<< "$text" | grep -qE "^ +elastosync-$s( |$)"; }; then
     bad="$bad $s"
   fi
   grep -q 'bin/' <<< "$text" && mentions="$mentions $s"
