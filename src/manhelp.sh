@@ -5,5 +5,5 @@
 # is called elastosync-PROG, as installed.
 me=${0##*/}
 stage=${me#elastosync-}
-"$ES_BIN" "$@" 2>&1 | sed -e "s#^\([Uu]sage: \|[[:space:]]\{1,\}\)$stage #\1$me #" \
+"$ES_BIN" "$@" 2>&1 | sed -e "s#^\([Uu]sage: \|  or: \|[[:space:]]\{1,\}\)$stage #\1$me #" \
   -e 's#\bbin/\([A-Za-z0-9_]\{1,\}\)#elastosync-\1#g'

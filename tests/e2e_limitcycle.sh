@@ -12,6 +12,9 @@ need "$prog"
 # --- a good run at the paper's mu = 1 --------------------------------------
 if "$prog" -q -o "$tmp/lc.h5" > "$tmp/out" 2> "$tmp/err"; then ok "runs with defaults"; else nok "runs with defaults: $(cat "$tmp/err")"; fi
 check_run "T0 matches the van der Pol period 6.66328685932313" near "$(val T0 "$tmp/out")" 6.6632868593231301897 1e-11
+# without -o (it wrote into a NULL file and crashed)
+"$prog" -q > "$tmp/out_no_o" 2> "$tmp/err_no_o"
+check_run "runs without -o: exit 0, the same results (got $?)" cmp -s "$tmp/out" "$tmp/out_no_o"
 check_run "x_max = 1.2544168353076" near "$(val x_max "$tmp/out")" 1.2544168353076 1e-10
 check_run "floquet_exponent = -1.059376994841855" near "$(val floquet_exponent "$tmp/out")" -1.059376994841855 1e-8
 check_run "stdout has exactly the five result lines (with n_used, resolution_error)" [ "$(grep -c ' = ' "$tmp/out")" -eq 5 ]

@@ -10,6 +10,9 @@ prog=bin/prc
 
 need "$prog" bin/limitcycle
 bin/limitcycle -q -o "$tmp/lc.h5" > "$tmp/lcout" 2>&1 || nok "bin/limitcycle failed"
+# without -o (it wrote into a NULL file and crashed)
+"$prog" -q --method direct > /dev/null 2> "$tmp/err_no_o" && ok "runs without -o" ||
+  nok "runs without -o: $(head -c 200 "$tmp/err_no_o")"
 xmax=$(val x_max "$tmp/lcout")
 
 # --- adjoint (default) --------------------------------------------------------

@@ -18,15 +18,36 @@ static const char prog[] = "claims";
 
 static void usage(FILE *f) {
   fprintf(f,
-          "usage: claims [--data DIR] [-o FILE.md] [--tex FILE.tex] [--tsv FILE] [--eval EXPR] LEDGER...\n"
-          "Evaluates the claims ledger(s) against the HDF5 outputs under DIR (default data).\n"
-          "  -o FILE.md      the verdict table (claim | paper | ours | verdict | reason)\n"
-          "  --tex FILE.tex  \\esdefval / \\esdefclaim macros for paper/reproduction.tex\n"
-          "  --tsv FILE      one line a claim: id, verdict, ours, reason (tab-separated)\n"
-          "  --eval EXPR     print the value of one expression (uses the ledgers' aliases)\n"
-          "  -q, --quiet     no summary on stderr\n"
-          "Without -o, --tex or --eval the table goes to stdout. A 'differs' verdict is a\n"
-          "finding, not an error. Exit status: 0 success, 2 bad input, 1 runtime failure.\n");
+          "Usage: claims [OPTION]... LEDGER...\n"
+          "Evaluates the claims ledger against the stages' HDF5 outputs\n"
+          "\n"
+          "Each claim of the LEDGER files (paper/claims.conf) is computed from the\n"
+          "outputs under --data DIR and judged by its criterion. The verdict table\n"
+          "(claim | paper | ours | verdict | reason) goes to stdout, or to -o; a\n"
+          "summary goes to stderr. A 'differs' verdict is a finding, not an error.\n"
+          "\n"
+          "Options:\n"
+          "      --data DIR            the stages' outputs (default: data)\n"
+          "  -o FILE.md                the verdict table, in Markdown\n"
+          "      --tex FILE.tex        \\esdefval / \\esdefclaim macros for\n"
+          "                            paper/reproduction.tex\n"
+          "      --tsv FILE            one line a claim: id, verdict, ours, reason\n"
+          "                            (tab-separated)\n"
+          "      --eval EXPR           print the value of one expression (with the\n"
+          "                            ledgers' aliases)\n"
+          "  -q, --quiet               no summary on stderr\n"
+          "  -h, --help                print this help\n"
+          "\n"
+          "Exit status:\n"
+          "  0   success (whatever the verdicts)\n"
+          "  1   runtime failure (I/O, memory)\n"
+          "  2   bad input: an option, a ledger or a data file (the message names it)\n"
+          "\n"
+          "Examples:\n"
+          "  claims --data data -o claims.md paper/claims.conf\n"
+          "      the verdicts of make claims' ledger\n"
+          "  claims --eval 'gA@dGamma' paper/claims.conf\n"
+          "      one value through the ledger's file aliases\n");
 }
 
 typedef es_status (*writer_fn)(const es_claims *, FILE *, es_err *);

@@ -37,7 +37,7 @@ static es_status run_stage(es_stage_run *run) {
   es_status s = es_stage_run_limitcycle(run, 0);
   if (s == ES_OK) s = es_stage_run_grid_check(run, NULL);
   if (s == ES_OK) s = es_stage_run_output(run);
-  if (s == ES_OK) s = es_store_write_cycle(run->out, &run->lc, &run->err);
+  if (s == ES_OK && run->out) s = es_store_write_cycle(run->out, &run->lc, &run->err);
   if (s == ES_OK && run->out)
     s = es_h5_attr_double(run->out, "/", "resolution_error", run->grid_error, &run->err);
   if (s == ES_OK) s = es_stage_run_commit(run);

@@ -12,9 +12,23 @@
 
 int main(int argc, char **argv) {
   if (argc < 2 || !strcmp(argv[1], "-h") || !strcmp(argv[1], "--help")) {
-    printf("usage: pdfdate FILE.pdf...\nSets the creation/modification dates of PDF files "
-           "in place to SOURCE_DATE_EPOCH (default 2026-01-01T00:00:00Z).\nExit status: 0 "
-           "success, 2 bad input, 1 runtime failure.\n");
+    printf("Usage: pdfdate FILE.pdf...\n"
+           "Makes PDF files that gnuplot's pdfcairo wrote reproducible\n"
+           "\n"
+           "Overwrites every /CreationDate and /ModDate of each FILE.pdf in place with\n"
+           "the SOURCE_DATE_EPOCH date (default 2026-01-01T00:00:00Z), keeping each\n"
+           "string's length so that the cross-reference offsets stay valid. Prints\n"
+           "nothing.\n"
+           "\n"
+           "Exit status:\n"
+           "  0   success\n"
+           "  1   runtime failure (I/O)\n"
+           "  2   bad input: no file, or a file that is not such a PDF (the message\n"
+           "      names it)\n"
+           "\n"
+           "Examples:\n"
+           "  pdfdate figures/fig2.pdf\n"
+           "      as the figure pipeline runs it after gnuplot\n");
     return argc < 2 ? 2 : 0;
   }
   es_err err;

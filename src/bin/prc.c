@@ -53,7 +53,7 @@ static es_status run_stage(es_stage_run *run) {
                                          : es_prc_adjoint(lc, p->rtol, &run->z, err);
   if (s == ES_OK) s = es_stage_run_grid_check(run, &run->z);
   if (s == ES_OK) s = es_stage_run_output(run);
-  if (s == ES_OK) s = es_store_write_prc(run->out, lc, &run->z, p->method, err);
+  if (s == ES_OK && run->out) s = es_store_write_prc(run->out, lc, &run->z, p->method, err);
   if (s == ES_OK && run->out)
     s = es_h5_attr_double(run->out, "/", "resolution_error", run->grid_error, err);
   if (s == ES_OK) s = es_stage_run_commit(run);

@@ -24,15 +24,31 @@ static const char prog[] = "zcompare";
 
 static void usage(FILE *f) {
   fprintf(f,
-          "usage: zcompare --record DIR [--data DIR] [-o REPORT.md] [--overlay DIR] MANIFEST\n"
-          "Compares each record dataset of MANIFEST with ours: identical, within tolerance\n"
-          "(|rec - ours| <= atol + rtol |ours|) or differs, with max abs/rel error and a\n"
-          "near-constant factor rec/ours where there is one.\n"
-          "  --record DIR   the record's files (zenodo/fetch); absent: every entry skipped\n"
-          "  --data DIR     our outputs (default data)\n"
-          "  -o FILE        a Markdown report besides the lines on stdout\n"
-          "  --overlay DIR  record values as text columns for the overlay figures\n"
-          "Exit status: 0 success (differences are findings), 2 bad input, 1 unreadable record.\n");
+          "Usage: zcompare --record DIR [OPTION]... MANIFEST\n"
+          "Compares a published record (Zenodo) with our outputs\n"
+          "\n"
+          "For each dataset MANIFEST lists: identical, within tolerance\n"
+          "(|rec - ours| <= atol + rtol |ours|) or differs, with the largest\n"
+          "absolute and relative error and a near-constant factor rec/ours where\n"
+          "there is one; one line a dataset on stdout.\n"
+          "\n"
+          "Options:\n"
+          "      --record DIR          the record's files (zenodo/fetch); absent:\n"
+          "                            every entry skipped\n"
+          "      --data DIR            our outputs (default: data)\n"
+          "  -o FILE                   a Markdown report besides the lines on stdout\n"
+          "      --overlay DIR         record values as text columns for the overlay\n"
+          "                            figures\n"
+          "  -h, --help                print this help\n"
+          "\n"
+          "Exit status:\n"
+          "  0   success (differences are findings)\n"
+          "  1   a record file that cannot be read, or a runtime failure\n"
+          "  2   bad input: an option or MANIFEST (the message names it)\n"
+          "\n"
+          "Examples:\n"
+          "  zcompare --record /tmp/record --data data zenodo/manifest.example\n"
+          "      a fetched record (zenodo/fetch -o /tmp/record ID) against make all's outputs\n");
 }
 
 static int is_dir(const char *p) {
