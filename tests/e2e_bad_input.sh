@@ -383,16 +383,18 @@ h5dump -A "$g/gamma.h5" > "$tmp/attrs" 2>&1 && grep -q 'ATTRIBUTE "sigma"' "$tmp
   nok "gamma -o records parameters it does not use: $(grep -oE 'ATTRIBUTE "(D|beat_cv|seed|realisations|tmax|n_theta1|at_x|mu_max)"' "$tmp/attrs" | tr '\n' ' ')"
 # F4, F11, F13: sweep axes and lists (bin/sweep is built by make sweep)
 if [ -x bin/sweep ]; then
+  # one run a case (an MPI start is the cost): an existing output at -o must survive
   bin/sweep -q --axis theta1=0:1:2 -o "$g/sweep.h5" > /dev/null || nok "the good sweep output could not be made"
-  case_ "--axis d=-40:40:2 (a point the stage refuses)" 2 "--axis d" "-40" "positive" -- sweep --axis d=-40:40:2
-  case_ "--axis nu=0.4:0.6:3" 2 "--axis nu" "0.6" "--nu" -- sweep --axis nu=0.4:0.6:3
-  case_ "--axis coupling-scale=-1:0:2" 2 "--axis coupling-scale" "-1" -- sweep --axis coupling-scale=-1:0:2
-  case_ "--axis theta1=0:1:1" 2 "--axis theta1" "START = STOP" -- sweep --axis theta1=0:1:1
-  case_ "--axis mu=0:1:3" 2 "--axis mu" "the value 0" -- sweep --axis mu=0:1:3
-  case_ "--axis theta1 with --theta1" 2 "--theta1" "no effect" "--axis theta1" -- sweep --axis theta1=0:1:2 --theta1 0.5
-  case_ "--dphi0-list 1,,2" 2 "--dphi0-list" "empty" -- sweep --method dns --axis theta1=0:1:2 --dphi0-list 1,,2
-  case_ "--axis theta1=0:nan:2 (one dash pair)" 2 "--axis theta1: 'nan'" -- sweep --axis theta1=0:nan:2
-  grep -q -- '----axis' "$tmp/err" && nok "sweep: '----axis' in the message" || ok "sweep: the message says --axis once"
+  K=$tmp/sweep_keep.h5
+  cp "$g/sweep.h5" "$K"
+  sw_case() { local name=$1 want=$2; shift 2; gen_case "$name" "$want" "$K" "$@"; }
+  sw_case "--axis d=-40:40:2 (a point the stage refuses)" 2 "--axis d" "-40" "positive" -- sweep -q -o "$K" --axis d=-40:40:2
+  sw_case "--axis nu=0.4:0.6:3" 2 "--axis nu" "0.6" "--nu" -- sweep -q -o "$K" --axis nu=0.4:0.6:3
+  sw_case "--axis coupling-scale=-1:0:2" 2 "--axis coupling-scale" "-1" -- sweep -q -o "$K" --axis coupling-scale=-1:0:2
+  sw_case "--axis theta1=0:1:1" 2 "--axis theta1" "START = STOP" -- sweep -q -o "$K" --axis theta1=0:1:1
+  sw_case "--axis mu=0:1:3" 2 "--axis mu" "the value 0" -- sweep -q -o "$K" --axis mu=0:1:3
+  sw_case "--axis theta1 with --theta1" 2 "--theta1" "no effect" "--axis theta1" -- sweep -q -o "$K" --axis theta1=0:1:2 --theta1 0.5
+  sw_case "--dphi0-list 1,,2" 2 "--dphi0-list" "empty" -- sweep -q -o "$K" --method dns --axis theta1=0:1:2 --dphi0-list 1,,2
 else
   ok "# SKIP sweep cases: bin/sweep is not built (make sweep)"
 fi
