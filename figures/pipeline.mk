@@ -29,8 +29,16 @@ ES_CONF_MK := $(BUILD)/conf/$(subst /,_,$(abspath $(PARAMS))).mk
 ifneq ($(filter-out clean distclean,$(or $(MAKECMDGOALS),all)),)
   -include $(ES_CONF_MK)
 endif
+# A dry run that makes everything (make -n -B, paper/figcmds.sh) would still
+# remake this file for real, and bin/confmk and the libraries with it: there
+# the file is kept as the last build wrote it.
+es_mflags := $(firstword -$(MAKEFLAGS))
+ifneq ($(and $(findstring n,$(es_mflags)),$(findstring B,$(es_mflags)),$(wildcard $(ES_CONF_MK))),)
+$(ES_CONF_MK): ;
+else
 $(ES_CONF_MK): $(ES_CONF_FILES) | $(ES_BIN)/confmk
 	$(Q)mkdir -p $(@D) && $(ES_BIN)/confmk -o $@ $(ES_CONF_FILES)
+endif
 # (empty until $(ES_CONF_MK) is read: make reads this file once before it
 # remakes that one; es_conf_files is the list confmk read)
 es_conf = $(if $(es_conf_files),$(or $(es_conf_$(1)__$(subst _,-,$(2))),$(error \
