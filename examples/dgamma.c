@@ -6,6 +6,7 @@
 #include "es_compliance.h"
 #include "es_defaults.h"
 #include "es_gamma.h"
+#include "es_greens.h"
 
 #define PI 3.14159265358979323846 /* M_PI is not ISO C */
 
@@ -14,8 +15,9 @@ int main(void) {
   es_limitcycle lc = {0};
   es_prc z = {0};
   es_gamma_workspace *ws = NULL;
-  /* the paper's values and the stages' numerical defaults (es_defaults.h) */
-  es_elastic medium = {ES_PAPER_SIGMA, ES_PAPER_NU, ES_PAPER_E};
+  /* the half-space with the paper's values and the stages' numerical defaults (es_defaults.h) */
+  es_substrate medium;
+  es_substrate_init(&medium, &es_greens_halfspace, ES_PAPER_SIGMA, ES_PAPER_NU, ES_PAPER_E);
   double l = ES_PAPER_L, k = es_compliance_stiffness(ES_PAPER_SIGMA, ES_PAPER_KPRIME);
   es_pair g;
   es_compliance_pair_init(&g, &medium, l, ES_DEFAULT_FAR_SWITCH, PI / 2, PI / 2, 2 * l);

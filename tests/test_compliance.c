@@ -51,7 +51,7 @@ static void test_quad_reference_sane(void **state) {
   double mag = 0;
   for (int s = -1; s <= 1; s += 2)
     for (int t = -1; t <= 1; t += 2)
-      mag += fabs(es_greens_kernel_project(&g.medium, -g.d + s * 10.25 * g.e1[0] - t * 9.5 * g.e2[0],
+      mag += fabs(es_substrate_project(&g.medium, -g.d + s * 10.25 * g.e1[0] - t * 9.5 * g.e2[0],
                                            s * 10.25 * g.e1[1] - t * 9.5 * g.e2[1], g.e1, g.e2));
   ES_ASSERT_ABS(es_compliance_cross_direct(&g, 0.5, -1.0) / mag, es_quad_cross(&g, 0.5, -1.0) / mag,
                 8 * ES_EPS);
@@ -74,7 +74,7 @@ static void test_reciprocity(void **state) {
       for (int t = -1; t <= 1; t += 2) {
         double x = g.d + s * a2 * g.e2[0] - t * a1 * g.e1[0];
         double y = s * a2 * g.e2[1] - t * a1 * g.e1[1];
-        double v = es_greens_kernel_project(&g.medium, x, y, g.e2, g.e1);
+        double v = es_substrate_project(&g.medium, x, y, g.e2, g.e1);
         m21 += s * t * v;
         mag += fabs(v);
       }
@@ -108,9 +108,9 @@ static void test_self_isotropy(void **state) {
   for (int k = 0; k < 16; k++) {
     double th = 0.41 * k, e[2] = {cos(th), sin(th)}, X = -6.0 + k;
     double L = g.l + X;
-    double def = 2 * es_greens_kernel_project(&g.medium, 0, 0, e, e) -
-                 es_greens_kernel_project(&g.medium, L * e[0], L * e[1], e, e) -
-                 es_greens_kernel_project(&g.medium, -L * e[0], -L * e[1], e, e);
+    double def = 2 * es_substrate_project(&g.medium, 0, 0, e, e) -
+                 es_substrate_project(&g.medium, L * e[0], L * e[1], e, e) -
+                 es_substrate_project(&g.medium, -L * e[0], -L * e[1], e, e);
     ES_ASSERT_REL(def, es_compliance_self(&g, X), 16 * ES_EPS);
     es_compliance_pair_set(&g, th, 2.0 - th, 2.0 * g.l);
     double M[4];
@@ -241,7 +241,7 @@ static void test_far_convergence(void **state) {
         /* sub-square centred at (s h/2, t h/2) in (u, v) */
         double cx = -g.d + s * 0.5 * h * g.e1[0] + t * 0.5 * h * g.e2[0];
         double cy = s * 0.5 * h * g.e1[1] + t * 0.5 * h * g.e2[1];
-        split += es_greens_mixed_difference(&g.medium, cx, cy, g.e1, 0.5 * h, g.e2, 0.5 * h);
+        split += es_substrate_mixed_difference(&g.medium, cx, cy, g.e1, 0.5 * h, g.e2, 0.5 * h);
       }
     /* cross_far = -mixed(+e2): the split uses +v, same sign convention */
     ES_LOG("GL 12 vs 2x2 x 12 nodes at d/l = 5, X = l/2: rel diff %.3g", es_test_relerr(-split, full));

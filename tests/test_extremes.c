@@ -85,7 +85,7 @@ static void test_sigma_range(void **state) {
     es_weak_report w;
     es_status s = es_weak_check(&g, k, LC.x_max, LC.floquet, ES_GEOMETRY_DYNAMIC, 1.0, &w, &err);
     kap[i] = w.kappa_self;
-    double K0 = es_greens_kernel_origin(&g.medium) * sig[i];
+    double K0 = es_substrate_origin(&g.medium) * sig[i];
     if (i == 0) K0s = K0;
     ES_ASSERT_REL(K0, K0s, 4 * ES_EPS);
     /* verdicts: κ >= 1 refused, 0.2 < κ < 1 warned, else accepted */
@@ -121,11 +121,11 @@ static void test_sigma_range(void **state) {
   /* σ comparable to d: closed form against quadrature at the partner's
    * distance (relative 1e-12: both are converged to ~1e-15), and refusal of
    * σ = 20 at d = 40 (2σ reaches the gap between the parallel cells) */
-  es_elastic m = {15.0, P.nu, P.E};
+  es_substrate m = {&es_greens_halfspace, 15.0, P.nu, P.E};
   double K[3], Q[3];
   es_err err;
-  es_greens_kernel(&m, 40.0, 7.0, K);
-  ok_or_fail(es_greens_quadrature(&m, 40.0, 7.0, 1e-12, Q, &err), &err);
+  es_substrate_kernel(&m, 40.0, 7.0, K);
+  ok_or_fail(es_substrate_reference(&m, 40.0, 7.0, 1e-12, Q, &err), &err);
   for (int c = 0; c < 3; c++) ES_ASSERT_REL(K[c], Q[c], 1e-12);
   es_params p = P;
   p.sigma = 20.0;
@@ -291,12 +291,12 @@ static void test_poisson_limits(void **state) {
     p.nu = nus[i];
     es_err err;
     ok_or_fail(es_params_validate(&p, &err), &err);
-    es_elastic m = {p.sigma, p.nu, p.E};
+    es_substrate m = {&es_greens_halfspace, p.sigma, p.nu, p.E};
     const double pts[4][2] = {{0, 0}, {3, 1}, {20, -7}, {60, 35}};
     for (int q = 0; q < 4; q++) {
       double K[3], Q[3];
-      es_greens_kernel(&m, pts[q][0], pts[q][1], K);
-      ok_or_fail(es_greens_quadrature(&m, pts[q][0], pts[q][1], 1e-12, Q, &err), &err);
+      es_substrate_kernel(&m, pts[q][0], pts[q][1], K);
+      ok_or_fail(es_substrate_reference(&m, pts[q][0], pts[q][1], 1e-12, Q, &err), &err);
       for (int c = 0; c < 3; c += 2) ES_ASSERT_REL(K[c], Q[c], 1e-12);
       ES_ASSERT_ABS(K[1], Q[1], 1e-12 * K[0]);
       if (nus[i] == 0) {

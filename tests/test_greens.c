@@ -9,7 +9,7 @@
 #include "es_test.h"
 #include "es_greens.h"
 
-static const es_elastic paper = {5.0, 0.49, 1.0};
+static const es_substrate paper = {&es_greens_halfspace, 5.0, 0.49, 1.0};
 
 static double tensor_norm(const double K[3]) {
   return fmax(fabs(K[0]), fabs(K[2])) + fabs(K[1]);
@@ -22,11 +22,11 @@ static double tensor_norm(const double K[3]) {
  * 1e-12 leaves a factor 10 for the closed form's few-ulp Bessel error. */
 static void test_quadrature(void **state) {
   (void)state;
-  const es_elastic media[2] = {{5.0, 0.49, 1.0}, {0.7, -0.3, 3.0}};
+  const es_substrate media[2] = {{&es_greens_halfspace, 5.0, 0.49, 1.0}, {&es_greens_halfspace, 0.7, -0.3, 3.0}};
   double worst = 0.0;
   int npts = 0;
   for (int mi = 0; mi < 2; mi++) {
-    const es_elastic *m = &media[mi];
+    const es_substrate *m = &media[mi];
     for (int k = 0; k < 12; k++) {
       double r = k == 0 ? 0.0 : 50.0 * m->sigma * pow((double)k / 11.0, 1.5);
       double ang = 0.0;
@@ -37,8 +37,8 @@ static void test_quadrature(void **state) {
         default: ang = 0.3 + 0.77 * k; break; /* generic */
       }
       double x = r * cos(ang), y = r * sin(ang), K[3], Q[3];
-      es_greens_kernel(m, x, y, K);
-      ES_ASSERT_OK(es_greens_quadrature(m, x, y, 1e-13, Q, NULL));
+      es_substrate_kernel(m, x, y, K);
+      ES_ASSERT_OK(es_substrate_reference(m, x, y, 1e-13, Q, NULL));
       double s = tensor_norm(K);
       for (int c = 0; c < 3; c++) {
         double e = fabs(Q[c] - K[c]) / s;
@@ -53,15 +53,15 @@ static void test_quadrature(void **state) {
 
 static void test_origin(void **state) {
   (void)state;
-  const es_elastic media[3] = {{5.0, 0.49, 1.0}, {1e-3, 0.0, 7.0}, {1e3, -0.9, 0.01}};
+  const es_substrate media[3] = {{&es_greens_halfspace, 5.0, 0.49, 1.0}, {&es_greens_halfspace, 1e-3, 0.0, 7.0}, {&es_greens_halfspace, 1e3, -0.9, 0.01}};
   for (int i = 0; i < 3; i++) {
-    const es_elastic *m = &media[i];
+    const es_substrate *m = &media[i];
     double want = (1 + m->nu) * (2 - m->nu) / (2 * sqrt(2 * M_PI) * m->E * m->sigma);
     double K[3], kpar, kperp;
-    es_greens_kernel(m, 0.0, 0.0, K);
-    es_greens_kernel_radial(m, 0.0, &kpar, &kperp);
+    es_substrate_kernel(m, 0.0, 0.0, K);
+    es_substrate_radial(m, 0.0, &kpar, &kperp);
     /* a handful of roundings in the prefactor: 4 ulps */
-    ES_ASSERT_REL(es_greens_kernel_origin(m), want, 4 * ES_EPS);
+    ES_ASSERT_REL(es_substrate_origin(m), want, 4 * ES_EPS);
     ES_ASSERT_REL(K[0], want, 4 * ES_EPS);
     ES_ASSERT_REL(K[2], want, 4 * ES_EPS);
     ES_ASSERT_ABS(K[1], 0.0, 0.0);
@@ -70,8 +70,8 @@ static void test_origin(void **state) {
     /* tiny r: continuous, no 0/0 (series branch of ĩ1/X) */
     double a[2] = {1, 0}, b[2] = {0, 1};
     double t = 1e-9 * m->sigma;
-    ES_ASSERT_REL(es_greens_kernel_project(m, t, t, a, a), want, 1e-15);
-    ES_ASSERT_ABS(es_greens_kernel_project(m, t, t, a, b) / want, 0.0, 1e-15);
+    ES_ASSERT_REL(es_substrate_project(m, t, t, a, a), want, 1e-15);
+    ES_ASSERT_ABS(es_substrate_project(m, t, t, a, b) / want, 0.0, 1e-15);
   }
 }
 
@@ -82,16 +82,16 @@ static void test_origin(void **state) {
  * itself falls like σ²/r² (factor ~100 per decade of r). */
 static void test_far_field(void **state) {
   (void)state;
-  const es_elastic media[2] = {{5.0, 0.49, 1.0}, {2.0, 0.2, 1.5}};
+  const es_substrate media[2] = {{&es_greens_halfspace, 5.0, 0.49, 1.0}, {&es_greens_halfspace, 2.0, 0.2, 1.5}};
   for (int i = 0; i < 2; i++) {
-    const es_elastic *m = &media[i];
+    const es_substrate *m = &media[i];
     double nu = m->nu;
     double cperp = (1 + nu) / (2 * (1 - nu)), cpar = (1 - 2 * nu) / 2;
     double prev_e = 0;
     for (int k = 0; k < 3; k++) {
       double r = m->sigma * 30.0 * pow(10.0, k), G[3], kpar, kperp;
-      es_greens_point(m, r, 0.0, G);
-      es_greens_kernel_radial(m, r, &kpar, &kperp);
+      es_substrate_point(m, r, 0.0, G);
+      es_substrate_radial(m, r, &kpar, &kperp);
       double s2 = m->sigma * m->sigma / (r * r);
       double dperp = (kperp / G[2] - 1) / s2, dpar = (kpar / G[0] - 1) / s2;
       ES_LOG("nu=%g r/sigma=%g: (Kperp/Gperp-1) r^2/s^2 = %.10f (-> %.10f), "
@@ -112,12 +112,12 @@ static void test_far_field(void **state) {
 static void test_extreme(void **state) {
   (void)state;
   for (double sigma = 1e-3; sigma <= 1e3 * 1.0001; sigma *= 10.0) {
-    es_elastic m = {sigma, 0.49, 1.0};
-    double k0 = es_greens_kernel_origin(&m);
+    es_substrate m = {&es_greens_halfspace, sigma, 0.49, 1.0};
+    double k0 = es_substrate_origin(&m);
     for (double r = 0.0; r <= 1e7 * 1.0001; r = r == 0 ? 1e-6 : r * 10.0) {
       double kpar, kperp, K[3];
-      es_greens_kernel_radial(&m, r, &kpar, &kperp);
-      es_greens_kernel(&m, r * 0.6, r * 0.8, K);
+      es_substrate_radial(&m, r, &kpar, &kperp);
+      es_substrate_kernel(&m, r * 0.6, r * 0.8, K);
       assert_true(isfinite(kpar) && isfinite(kperp) && kpar > 0 && kperp > 0);
       assert_true(kpar <= k0 * (1 + 4 * ES_EPS) && kperp <= k0 * (1 + 4 * ES_EPS));
       for (int c = 0; c < 3; c++) assert_true(isfinite(K[c]));
@@ -126,7 +126,7 @@ static void test_extreme(void **state) {
       for (int c = 0; c < 6; c++) assert_true(isfinite(f[c]) && f[c] >= 0);
       if (r > 1e3 * sigma) {
         double G[3];
-        es_greens_point(&m, r, 0.0, G);
+        es_substrate_point(&m, r, 0.0, G);
         double s2 = sigma * sigma / (r * r);
         ES_ASSERT_REL(kperp, G[2], 2 * s2 + 1e-15);
         ES_ASSERT_REL(kpar, G[0], 2 * s2 + 1e-15);
@@ -139,12 +139,12 @@ static void test_extreme(void **state) {
  * projection agrees with the tensor. */
 static void test_isotropy(void **state) {
   (void)state;
-  const es_elastic *m = &paper;
+  const es_substrate *m = &paper;
   double p[2] = {7.3, 2.9}, K[3];
-  es_greens_kernel(m, p[0], p[1], K);
+  es_substrate_kernel(m, p[0], p[1], K);
   for (int k = 1; k < 12; k++) {
     double al = 0.53 * k, c = cos(al), s = sin(al), Kr[3];
-    es_greens_kernel(m, c * p[0] - s * p[1], s * p[0] + c * p[1], Kr);
+    es_substrate_kernel(m, c * p[0] - s * p[1], s * p[0] + c * p[1], Kr);
     /* R K Rᵀ */
     double xx = c * c * K[0] - 2 * c * s * K[1] + s * s * K[2];
     double xy = c * s * (K[0] - K[2]) + (c * c - s * s) * K[1];
@@ -156,16 +156,16 @@ static void test_isotropy(void **state) {
     ES_ASSERT_ABS(Kr[2] / n, yy / n, 16 * ES_EPS);
     double a[2] = {cos(0.2 * k), sin(0.2 * k)}, b[2] = {cos(1 - 0.3 * k), sin(1 - 0.3 * k)};
     double want = a[0] * (Kr[0] * b[0] + Kr[1] * b[1]) + a[1] * (Kr[1] * b[0] + Kr[2] * b[1]);
-    ES_ASSERT_ABS(es_greens_kernel_project(m, c * p[0] - s * p[1], s * p[0] + c * p[1], a, b) / n,
+    ES_ASSERT_ABS(es_substrate_project(m, c * p[0] - s * p[1], s * p[0] + c * p[1], a, b) / n,
                   want / n, 8 * ES_EPS);
   }
   /* the radial split */
   double kpar, kperp, r = hypot(p[0], p[1]);
-  es_greens_kernel_radial(m, r, &kpar, &kperp);
+  es_substrate_radial(m, r, &kpar, &kperp);
   double rh[2] = {p[0] / r, p[1] / r}, t[2] = {-rh[1], rh[0]};
-  ES_ASSERT_REL(es_greens_kernel_project(m, p[0], p[1], rh, rh), kpar, 8 * ES_EPS);
-  ES_ASSERT_REL(es_greens_kernel_project(m, p[0], p[1], t, t), kperp, 8 * ES_EPS);
-  ES_ASSERT_ABS(es_greens_kernel_project(m, p[0], p[1], rh, t) / kpar, 0.0, 8 * ES_EPS);
+  ES_ASSERT_REL(es_substrate_project(m, p[0], p[1], rh, rh), kpar, 8 * ES_EPS);
+  ES_ASSERT_REL(es_substrate_project(m, p[0], p[1], t, t), kperp, 8 * ES_EPS);
+  ES_ASSERT_ABS(es_substrate_project(m, p[0], p[1], rh, t) / kpar, 0.0, 8 * ES_EPS);
 }
 
 /* The six Bessel functions: f0 and X f3 against GSL's ĩ0, ĩ1 (no
@@ -213,13 +213,13 @@ static void test_bessel_derivs(void **state) {
 }
 
 /* (a·∇)(b·∇)(a·K·b) closed form vs mixed central differences of
- * es_greens_kernel_project, Richardson-extrapolated. */
+ * es_substrate_project, Richardson-extrapolated. */
 static void test_kernel_dd(void **state) {
   (void)state;
-  const es_elastic media[3] = {{5.0, 0.49, 1.0}, {1.0, 0.1, 2.0}, {30.0, -0.5, 1.0}};
+  const es_substrate media[3] = {{&es_greens_halfspace, 5.0, 0.49, 1.0}, {&es_greens_halfspace, 1.0, 0.1, 2.0}, {&es_greens_halfspace, 30.0, -0.5, 1.0}};
   double worst = 0;
   for (int mi = 0; mi < 3; mi++) {
-    const es_elastic *m = &media[mi];
+    const es_substrate *m = &media[mi];
     for (int k = 0; k < 10; k++) {
       double r = m->sigma * (0.05 + 4.0 * k), ang = 0.4 + 1.3 * k;
       double x = r * cos(ang), y = r * sin(ang);
@@ -229,14 +229,14 @@ static void test_kernel_dd(void **state) {
         double v = 0;
         for (int s = -1; s <= 1; s += 2)
           for (int t = -1; t <= 1; t += 2)
-            v += s * t * es_greens_kernel_project(m, x + h * (s * a[0] + t * b[0]),
+            v += s * t * es_substrate_project(m, x + h * (s * a[0] + t * b[0]),
                                                   y + h * (s * a[1] + t * b[1]), a, b);
         d[lev] = v / (4 * h * h);
       }
       double fd = (4 * d[1] - d[0]) / 3;
-      double dd = es_greens_kernel_dd(m, x, y, a, b);
+      double dd = es_substrate_kernel_dd(m, x, y, a, b);
       /* scale of the second derivatives: K(0)/σ² */
-      double sc = es_greens_kernel_origin(m) / (m->sigma * m->sigma);
+      double sc = es_substrate_origin(m) / (m->sigma * m->sigma);
       double e = fabs(fd - dd) / sc;
       if (e > worst) worst = e;
       /* truncation (h/σ)⁴ ~ 1e-8, rounding ε/(h/σ)² ~ 1e-11 */
@@ -251,19 +251,19 @@ static void test_kernel_dd(void **state) {
  * where the latter is still accurate (|d| ~ 4 (ha + hb): loses ~2 digits). */
 static void test_mixed_difference(void **state) {
   (void)state;
-  const es_elastic *m = &paper;
+  const es_substrate *m = &paper;
   double a[2] = {cos(0.3), sin(0.3)}, b[2] = {cos(1.9), sin(1.9)};
   double ha = 10, hb = 11;
   for (int k = 0; k < 4; k++) {
     double dx = -84.0 - 10 * k, dy = 5.0 * k, direct = 0, mag = 0;
     for (int s = -1; s <= 1; s += 2)
       for (int t = -1; t <= 1; t += 2) {
-        double v = es_greens_kernel_project(m, dx + s * ha * a[0] + t * hb * b[0],
+        double v = es_substrate_project(m, dx + s * ha * a[0] + t * hb * b[0],
                                             dy + s * ha * a[1] + t * hb * b[1], a, b);
         direct += s * t * v;
         mag += fabs(v);
       }
-    double gl = es_greens_mixed_difference(m, dx, dy, a, ha, b, hb);
+    double gl = es_substrate_mixed_difference(m, dx, dy, a, ha, b, hb);
     /* the four-term sum is good to its rounding: ~1 ulp per term plus three
      * additions, bounded by 8ε Σ|terms| */
     ES_ASSERT_ABS(gl / mag, direct / mag, 8 * ES_EPS);
@@ -367,18 +367,18 @@ static void test_fast_bessel(void **state) {
  * measured ~3e-15). Without quad_rel the same table, no quadrature. */
 static void test_tabulate(void **state) {
   (void)state;
-  const es_elastic *m = &paper;
+  const es_substrate *m = &paper;
   enum { N = 31 };
   double r[N], kpar[N], kperp[N], gpar[N], gperp[N], q[N];
   double r2[N], kpar2[N], kperp2[N], gpar2[N], gperp2[N];
   double rmax = 100.0 * m->sigma;
-  ES_ASSERT_OK(es_greens_tabulate(m, N, rmax, 1e-12, r, kpar, kperp, gpar, gperp, q, NULL));
-  ES_ASSERT_OK(es_greens_tabulate(m, N, rmax, 1e-12, r2, kpar2, kperp2, gpar2, gperp2, NULL, NULL));
+  ES_ASSERT_OK(es_substrate_tabulate(m, N, rmax, 1e-12, r, kpar, kperp, gpar, gperp, q, NULL));
+  ES_ASSERT_OK(es_substrate_tabulate(m, N, rmax, 1e-12, r2, kpar2, kperp2, gpar2, gperp2, NULL, NULL));
   double worst = 0.0;
   for (int k = 0; k < N; k++) {
     double t = (double)k / (N - 1), K[3];
     ES_ASSERT_REL(r[k], rmax * t * t, 0);
-    es_greens_kernel(m, r[k], 0.0, K);
+    es_substrate_kernel(m, r[k], 0.0, K);
     /* the radial form sums the same terms in another order: a few ulps */
     ES_ASSERT_REL(kpar[k], K[0], 4 * ES_EPS);
     ES_ASSERT_REL(kperp[k], K[2], 4 * ES_EPS);
@@ -389,28 +389,28 @@ static void test_tabulate(void **state) {
   }
   ES_LOG("table of %d radii to 100 sigma: max |closed - quadrature| = %.3g", N, worst);
   es_err err;
-  assert_int_equal(es_greens_tabulate(m, 1, rmax, 1e-12, r, kpar, kperp, gpar, gperp, q, &err),
+  assert_int_equal(es_substrate_tabulate(m, 1, rmax, 1e-12, r, kpar, kperp, gpar, gperp, q, &err),
                    ES_EINVAL);
 }
 
 /* 2·10⁶ points along a line (X = r²/4σ² from 5.7 to 17.7, the Taylor
  * tables; test_speed_equiv covers the other branch): the scalar kernel and
- * the batched one (es_greens_kernel_project_n, what the state maps use)
+ * the batched one (es_substrate_project_n, what the state maps use)
  * give the same sum bit for bit. The time per scalar call is
  * logged for the report (paper/lognumbers.sh); make bench measures speed. */
 static void test_kernel_line_batch(void **state) {
   (void)state;
-  const es_elastic *m = &paper;
+  const es_substrate *m = &paper;
   double a[2] = {1, 0}, b[2] = {0.6, 0.8}, s = 0, sb = 0;
   enum { N = 2000000, CHUNK = 1000 };
   double t0 = es_test_now();
-  for (int i = 0; i < N; i++) s += es_greens_kernel_project(m, 20.0 + 1e-5 * i, 13.0, a, b);
+  for (int i = 0; i < N; i++) s += es_substrate_project(m, 20.0 + 1e-5 * i, 13.0, a, b);
   double t1 = es_test_now();
-  ES_LOG("es_greens_kernel_project: %.1f ns per call (checksum %.17g)", (t1 - t0) / N * 1e9, s);
+  ES_LOG("es_substrate_project: %.1f ns per call (checksum %.17g)", (t1 - t0) / N * 1e9, s);
   static double x[CHUNK], y[CHUNK], v[CHUNK];
   for (int c = 0; c < N; c += CHUNK) {
     for (int k = 0; k < CHUNK; k++) x[k] = 20.0 + 1e-5 * (c + k), y[k] = 13.0;
-    es_greens_kernel_project_n(m, CHUNK, x, y, a, b, v);
+    es_substrate_project_n(m, CHUNK, x, y, a, b, v);
     for (int k = 0; k < CHUNK; k++) sb += v[k];
   }
   assert_true(isfinite(s) && s != 0);

@@ -11,7 +11,7 @@
 #include "es_greens_fft.h"
 #include "es_params.h"
 
-static const es_elastic MED = {5.0, 0.49, 1.0};
+static const es_substrate MED = {&es_greens_halfspace, 5.0, 0.49, 1.0};
 
 static es_greens_grid *grid(double L, int N) {
   es_greens_grid *g = NULL;
@@ -46,7 +46,7 @@ static void test_offset(void **state) {
     es_greens_grid *g = grid(Ls[i], (int)(Ls[i] / 2));
     double K[3];
     es_greens_fft_node(g, 0, 0, K);
-    double K0 = es_greens_kernel_origin(&MED);
+    double K0 = es_substrate_origin(&MED);
     c[i] = (K[0] - K0) * Ls[i];
     ES_ASSERT_REL(K[2], K[0], 1e-12);
     ES_ASSERT_ABS(K[1], 0.0, 1e-14 * K0);
@@ -100,11 +100,11 @@ static void test_symmetry_and_h(void **state) {
     es_greens_grid *gr = grid(256, Ns[i]);
     double K0[3], K[3], Kc[3], worst = 0;
     es_greens_fft_node(gr, 0, 0, K0);
-    double off = K0[0] - es_greens_kernel_origin(&MED);
+    double off = K0[0] - es_substrate_origin(&MED);
     for (int q = 0; q < 20; q++) {
       double x = 0.37 + 0.91 * q, y = 0.13 * q;
       es_greens_fft_kernel(gr, x, y, K);
-      es_greens_kernel(&MED, x, y, Kc);
+      es_substrate_kernel(&MED, x, y, Kc);
       worst = fmax(worst, fabs(K[0] - off - Kc[0]) / Kc[0]);
     }
     err[i] = worst;
@@ -122,7 +122,7 @@ static void test_bad_grid(void **state) {
   assert_int_equal(es_greens_fft_alloc(&g, &MED, 256, 8, &err), ES_EINVAL);
   assert_null(g);
   assert_int_equal(es_greens_fft_alloc(&g, &MED, -1, 64, &err), ES_EINVAL);
-  es_elastic bad = {5.0, 0.6, 1.0};
+  es_substrate bad = {&es_greens_halfspace, 5.0, 0.6, 1.0};
   assert_int_equal(es_greens_fft_alloc(&g, &bad, 256, 64, &err), ES_EINVAL);
 }
 

@@ -5,6 +5,7 @@
  * untouched); a direct simulation with the interpolants against the kernels
  * (the paper's scene B: the same beats to rounding); bad arguments. */
 #include "es_test.h"
+#include "es_greens.h"
 
 #include <math.h>
 #include <string.h>
@@ -17,7 +18,7 @@
 #include "es_test_cycle.h"
 
 static es_pair scene_pair(int s) {
-  es_elastic m = {P.sigma, P.nu, P.E};
+  es_substrate m = {&es_greens_halfspace, P.sigma, P.nu, P.E};
   const es_scene *sc = es_scene_get(s);
   es_pair g;
   es_compliance_pair_init(&g, &m, P.l, P.far_switch, sc->theta1, sc->theta2, sc->d_over_l * P.l);

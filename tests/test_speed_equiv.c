@@ -1,6 +1,6 @@
 /* The fast state-map path against the reference computations it replaced:
- *  - the batched kernel (es_greens_kernel_project_n, es_compliance_cross_grid)
- *    gives the same bits as the scalar es_greens_kernel_project and
+ *  - the batched kernel (es_substrate_project_n, es_compliance_cross_grid)
+ *    gives the same bits as the scalar es_substrate_project and
  *    es_compliance_cross, on both branches of the Bessel tables;
  *  - es_gamma_compute (batched M12) gives the same bits as the same method
  *    fed by the scalar interaction coefficient through es_gamma_compute_custom;
@@ -28,7 +28,7 @@
 
 static void test_kernel_batch_bits(void **state) {
   (void)state;
-  es_elastic m = {P.sigma, P.nu, P.E};
+  es_substrate m = {&es_greens_halfspace, P.sigma, P.nu, P.E};
   enum { N = 301 };
   double x[N], y[N], v[N], a[2] = {cos(0.3), sin(0.3)}, b[2] = {cos(2.2), sin(2.2)};
   /* X = r²/4σ² from 0 to ~170: the table (X < 64) and the asymptotic series */
@@ -37,8 +37,8 @@ static void test_kernel_batch_bits(void **state) {
     x[i] = r * cos(phi);
     y[i] = r * sin(phi);
   }
-  es_greens_kernel_project_n(&m, N, x, y, a, b, v);
-  for (int i = 0; i < N; i++) assert_true(v[i] == es_greens_kernel_project(&m, x[i], y[i], a, b));
+  es_substrate_project_n(&m, N, x, y, a, b, v);
+  for (int i = 0; i < N; i++) assert_true(v[i] == es_substrate_project(&m, x[i], y[i], a, b));
   /* M12 at node pairs, direct (d/l < 8) and far-field path */
   es_pair g;
   es_params_pair(&g, &P);

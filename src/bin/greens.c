@@ -10,7 +10,7 @@
 #include <stdlib.h>
 
 #include "es_cli.h"
-#include "es_greens.h"
+#include "es_substrate.h"
 #include "es_h5.h"
 #include "es_stage.h"
 
@@ -38,13 +38,13 @@ static const es_stage stage = {
     .examples = examples,
     .options = opts, .ignores = ignores};
 
-static es_status write_table(es_h5 *h, const es_elastic *m, double rtol, int check,
+static es_status write_table(es_h5 *h, const es_substrate *m, double rtol, int check,
                              double *maxerr, es_err *err) {
   double *buf = malloc(6 * NTAB * sizeof *buf);
   if (!buf) return es_err_set(err, ES_ENOMEM, "greens", "out of memory");
   double *r = buf, *kpar = r + NTAB, *kperp = kpar + NTAB, *gpar = kperp + NTAB,
          *gperp = gpar + NTAB, *qe = gperp + NTAB;
-  es_status s = es_greens_tabulate(m, NTAB, 100.0 * m->sigma, rtol, r, kpar, kperp, gpar, gperp,
+  es_status s = es_substrate_tabulate(m, NTAB, 100.0 * m->sigma, rtol, r, kpar, kperp, gpar, gperp,
                                    check ? qe : NULL, err);
   size_t n = NTAB, n1 = NTAB - 1;
   *maxerr = 0;
@@ -57,7 +57,7 @@ static es_status write_table(es_h5 *h, const es_elastic *m, double rtol, int che
   if (s == ES_OK) s = es_h5_write_double(h, "/r_G", r + 1, 1, &n1, "um", err);
   if (s == ES_OK) s = es_h5_write_double(h, "/G_parallel", gpar + 1, 1, &n1, "um/nN", err);
   if (s == ES_OK) s = es_h5_write_double(h, "/G_perp", gperp + 1, 1, &n1, "um/nN", err);
-  if (s == ES_OK) s = es_h5_attr_double(h, "/", "K_origin", es_greens_kernel_origin(m), err);
+  if (s == ES_OK) s = es_h5_attr_double(h, "/", "K_origin", es_substrate_origin(m), err);
   if (check && s == ES_OK) s = es_h5_attr_double(h, "/", "quad_rtol", rtol, err);
   if (check && s == ES_OK) s = es_h5_attr_double(h, "/", "quad_max_rel_error", *maxerr, err);
   if (s == ES_OK)
@@ -73,7 +73,8 @@ static es_status write_table(es_h5 *h, const es_elastic *m, double rtol, int che
 static es_status run_stage(es_stage_run *run) {
   es_params *p = &run->p;
   es_err *err = &run->err;
-  es_elastic m = {p->sigma, p->nu, p->E};
+  es_substrate m;
+  es_params_substrate(&m, p);
   double maxerr = 0;
   if (p->output[0]) {
     es_status s = es_stage_run_output(run);
@@ -90,7 +91,7 @@ static es_status run_stage(es_stage_run *run) {
   }
   if (es_params_given(p, "at") > 0 || !p->output[0]) { /* without -o: K at --at (default: the origin) */
     double K[3];
-    es_greens_kernel(&m, p->at_x, p->at_y, K);
+    es_substrate_kernel(&m, p->at_x, p->at_y, K);
     es_cli_print_double("Kxx", K[0]);
     es_cli_print_double("Kxy", K[1]);
     es_cli_print_double("Kyy", K[2]);

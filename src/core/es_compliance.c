@@ -5,6 +5,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <string.h>
 
 void es_compliance_pair_set(es_pair *g, double theta1, double theta2, double d) {
   g->theta1 = theta1;
@@ -16,7 +17,7 @@ void es_compliance_pair_set(es_pair *g, double theta1, double theta2, double d) 
   g->e2[1] = sin(theta2);
 }
 
-void es_compliance_pair_init(es_pair *g, const es_elastic *medium, double l, double far_switch,
+void es_compliance_pair_init(es_pair *g, const es_substrate *medium, double l, double far_switch,
                              double theta1, double theta2, double d) {
   g->medium = *medium;
   g->l = l;
@@ -75,24 +76,45 @@ es_status es_compliance_check_separation(const es_pair *g, double theta1, double
 
 double es_compliance_self(const es_pair *g, double X) {
   double kpar, kperp;
-  es_greens_kernel_radial(&g->medium, 2.0 * es_compliance_half_span(g, X), &kpar, &kperp);
-  return 2.0 * (es_greens_kernel_origin(&g->medium) - kpar);
+  es_substrate_radial(&g->medium, 2.0 * es_compliance_half_span(g, X), &kpar, &kperp);
+  return 2.0 * (es_substrate_origin(&g->medium) - kpar);
+}
+
+/* r1^s - r2^t = -D + s a1 e1 - t a2 e2 for the pair k of the four-term sum;
+ * the terms are added in a fixed order (++, --, then the two mixed ones) so
+ * that pairs of similar size meet first. */
+static const int S[4] = {1, -1, 1, -1}, T[4] = {1, -1, -1, 1};
+
+static inline void pole_pair(const es_pair *g, double a1, double a2, int k, double *x,
+                             double *y) {
+  *x = -g->d + S[k] * a1 * g->e1[0] - T[k] * a2 * g->e2[0];
+  *y = S[k] * a1 * g->e1[1] - T[k] * a2 * g->e2[1];
+}
+
+void es_compliance_cross_points(const es_pair *g, double X1, double X2, double x[4], double y[4],
+                                double w[4]) {
+  double a1 = es_compliance_half_span(g, X1), a2 = es_compliance_half_span(g, X2);
+  for (int k = 0; k < 4; k++) {
+    pole_pair(g, a1, a2, k, &x[k], &y[k]);
+    w[k] = S[k] * T[k];
+  }
+}
+
+/* Σ_k s t v[k stride] in the order of the pairs. */
+static inline double four_term_sum(const double *v, int stride) {
+  double sum = 0.0;
+  for (int k = 0; k < 4; k++) sum += S[k] * T[k] * v[k * stride];
+  return sum;
 }
 
 double es_compliance_cross_direct(const es_pair *g, double X1, double X2) {
-  const double *e1 = g->e1, *e2 = g->e2;
-  double a1 = es_compliance_half_span(g, X1), a2 = es_compliance_half_span(g, X2);
-  double sum = 0.0;
-  /* r1^s - r2^t = -D + s a1 e1 - t a2 e2; the terms are added in a fixed
-   * order (++, --, then the two mixed ones) so that pairs of similar size
-   * meet first. */
-  static const int S[4] = {1, -1, 1, -1}, T[4] = {1, -1, -1, 1};
+  double a1 = es_compliance_half_span(g, X1), a2 = es_compliance_half_span(g, X2), v[4];
   for (int k = 0; k < 4; k++) {
-    double x = -g->d + S[k] * a1 * e1[0] - T[k] * a2 * e2[0];
-    double y = S[k] * a1 * e1[1] - T[k] * a2 * e2[1];
-    sum += S[k] * T[k] * es_greens_kernel_project(&g->medium, x, y, e1, e2);
+    double x, y;
+    pole_pair(g, a1, a2, k, &x, &y);
+    v[k] = es_substrate_project(&g->medium, x, y, g->e1, g->e2);
   }
-  return sum;
+  return four_term_sum(v, 1);
 }
 
 void es_compliance_cross_grid(const es_pair *g, int n1, const double *X1, int n2,
@@ -103,47 +125,42 @@ void es_compliance_cross_grid(const es_pair *g, int n1, const double *X1, int n2
     return;
   }
   /* the four pole pairs of every (X1, X2) as arrays, one batch kernel call
-   * per pair type: the same sums as es_compliance_cross_direct, in its order */
-  static const int S[4] = {1, -1, 1, -1}, T[4] = {1, -1, -1, 1};
-  const double *e1 = g->e1, *e2 = g->e2;
+   * for all four pair types (fewer partly filled lane blocks): the same sums
+   * as es_compliance_cross_direct */
   enum { CHUNK = 128 };
   double x[4 * CHUNK], y[4 * CHUNK], v[4 * CHUNK];
   int nn = n1 * n2;
   for (int c0 = 0; c0 < nn; c0 += CHUNK) {
     int nc = nn - c0 < CHUNK ? nn - c0 : CHUNK;
-    for (int k = 0; k < 4; k++)
-      for (int c = 0; c < nc; c++) {
-        int i = (c0 + c) / n2, j = (c0 + c) % n2;
-        double a1 = 0.5 * (g->l + X1[i]), a2 = 0.5 * (g->l + X2[j]);
-        x[k * nc + c] = -g->d + S[k] * a1 * e1[0] - T[k] * a2 * e2[0];
-        y[k * nc + c] = S[k] * a1 * e1[1] - T[k] * a2 * e2[1];
-      }
-    /* one batch for the four pole pairs: fewer partly filled lane blocks */
-    es_greens_kernel_project_n(&g->medium, 4 * nc, x, y, e1, e2, v);
     for (int c = 0; c < nc; c++) {
-      double sum = 0.0;
-      for (int k = 0; k < 4; k++) sum += S[k] * T[k] * v[k * nc + c];
-      M12[c0 + c] = sum;
+      int i = (c0 + c) / n2, j = (c0 + c) % n2;
+      double a1 = es_compliance_half_span(g, X1[i]), a2 = es_compliance_half_span(g, X2[j]);
+      for (int k = 0; k < 4; k++) pole_pair(g, a1, a2, k, &x[k * nc + c], &y[k * nc + c]);
     }
+    es_substrate_project_n(&g->medium, 4 * nc, x, y, g->e1, g->e2, v);
+    for (int c = 0; c < nc; c++) M12[c0 + c] = four_term_sum(v + c, nc);
   }
 }
 
 double es_compliance_cross_far(const es_pair *g, double X1, double X2) {
   /* Σ s t e1·K(-D + s a1 e1 - t a2 e2)·e2 = -Σ s t e1·K(-D + s a1 e1 + t a2 e2)·e2
-   * (t -> -t), which es_greens_mixed_difference integrates as ∫∫ ∂u∂v. */
+   * (t -> -t), which the type's mixed difference integrates as ∫∫ ∂u∂v. */
   double a1 = es_compliance_half_span(g, X1), a2 = es_compliance_half_span(g, X2);
-  return -es_greens_mixed_difference(&g->medium, -g->d, 0.0, g->e1, a1, g->e2, a2);
+  return -es_substrate_mixed_difference(&g->medium, -g->d, 0.0, g->e1, a1, g->e2, a2);
 }
 
 double es_compliance_cross_asymptotic(const es_pair *g, double X1, double X2) {
-  double nu = g->medium.nu, E = g->medium.E, d = g->d;
-  double t1 = g->theta1, t2 = g->theta2;
-  double br = 2.0 * (1.0 - nu) + 6.0 * (1.0 - nu) * (cos(2.0 * t1) + cos(2.0 * t2)) +
-              15.0 * nu * cos(2.0 * (t1 + t2)) + (2.0 - nu) * cos(2.0 * (t1 - t2));
-  return -(2.0 * es_compliance_half_span(g, X1)) * (2.0 * es_compliance_half_span(g, X2)) * (1.0 + nu) / (8.0 * M_PI * E * d * d * d) * br;
+  return es_substrate_dipole(&g->medium, g->d, g->theta1, g->theta2,
+                             2.0 * es_compliance_half_span(g, X1),
+                             2.0 * es_compliance_half_span(g, X2));
 }
 
 int es_compliance_uses_far(const es_pair *g) { return fabs(g->d) >= g->far_switch * g->l; }
+
+int es_compliance_same_cells(const es_pair *a, const es_pair *b) {
+  return es_substrate_equal(&a->medium, &b->medium) && memcmp(&a->l, &b->l, sizeof a->l) == 0 &&
+         memcmp(&a->span, &b->span, sizeof a->span) == 0;
+}
 
 double es_compliance_cross(const es_pair *g, double X1, double X2) {
   return es_compliance_uses_far(g) ? es_compliance_cross_far(g, X1, X2)
@@ -158,55 +175,29 @@ void es_compliance_matrix(const es_pair *g, double X1, double X2, double M[4]) {
   M[3] = es_compliance_self(g, X2);
 }
 
-/* The expressions below are those of es_greens_kernel_radial (self),
- * es_greens_kernel_project and es_compliance_cross_direct, operation for
- * operation; only the Bessel pairs of up to CB points (six a point) are
- * evaluated as one batch. */
+/* es_compliance_matrix at up to CB points with the kernel values of all of
+ * them (two self and, below the far switch, four cross terms a point) from
+ * one batch call each: the expressions of es_compliance_self and
+ * es_compliance_cross_direct with the type's batched functions. */
 #define CB 4
 static void matrix_chunk(const es_pair *g, int n, const double *X1, const double *X2,
                          double (*M)[4]) {
-  const es_elastic *m = &g->medium;
-  double nu = m->nu, C = (1.0 + m->nu) / (sqrt(2.0 * M_PI) * m->E * m->sigma);
-  double s4 = 4.0 * m->sigma * m->sigma, K0 = es_greens_kernel_origin(m);
-  int far = es_compliance_uses_far(g), per = far ? 2 : 6;
-  double Xb[6 * CB], i0[6 * CB], j[6 * CB], x[4 * CB], y[4 * CB];
-  const double *e1 = g->e1, *e2 = g->e2;
-  static const int S[4] = {1, -1, 1, -1}, T[4] = {1, -1, -1, 1};
+  const es_substrate *m = &g->medium;
+  int far = es_compliance_uses_far(g);
+  double r[2 * CB], kpar[2 * CB], kperp[2 * CB], x[4 * CB], y[4 * CB], v[4 * CB];
   for (int p = 0; p < n; p++) {
-    double *X = Xb + per * p, *xp = x + 4 * p, *yp = y + 4 * p;
-    double r1 = g->l + X1[p], r2 = g->l + X2[p];
-    X[0] = r1 * r1 / (4.0 * m->sigma * m->sigma);
-    X[1] = r2 * r2 / (4.0 * m->sigma * m->sigma);
-    double a1 = 0.5 * (g->l + X1[p]), a2 = 0.5 * (g->l + X2[p]);
-    for (int k = 0; k < 4 && !far; k++) {
-      xp[k] = -g->d + S[k] * a1 * e1[0] - T[k] * a2 * e2[0];
-      yp[k] = S[k] * a1 * e1[1] - T[k] * a2 * e2[1];
-      X[2 + k] = (xp[k] * xp[k] + yp[k] * yp[k]) / s4;
-    }
+    double a1 = es_compliance_half_span(g, X1[p]), a2 = es_compliance_half_span(g, X2[p]);
+    r[2 * p] = 2.0 * a1;
+    r[2 * p + 1] = 2.0 * a2;
+    for (int k = 0; k < 4 && !far; k++) pole_pair(g, a1, a2, k, &x[4 * p + k], &y[4 * p + k]);
   }
-  es_greens_bessel_i0_j_batch(per * n, Xb, i0, j);
-  double ab = e1[0] * e2[0] + e1[1] * e2[1];
+  es_substrate_radial_n(m, 2 * n, r, kpar, kperp);
+  if (!far) es_substrate_project_n(m, 4 * n, x, y, g->e1, g->e2, v);
+  double K0 = es_substrate_origin(m);
   for (int p = 0; p < n; p++) {
-    const double *X = Xb + per * p, *b0 = i0 + per * p, *bj = j + per * p;
-    const double *xp = x + 4 * p, *yp = y + 4 * p;
-    for (int q = 0; q < 2; q++) {
-      double i1 = X[q] * bj[q];
-      double kpar = C * ((1.0 - 0.5 * nu) * b0[q] + 0.5 * nu * i1);
-      M[p][3 * q] = 2.0 * (K0 - kpar);
-    }
-    if (far) {
-      M[p][1] = M[p][2] = es_compliance_cross_far(g, X1[p], X2[p]);
-      continue;
-    }
-    double sum = 0.0;
-    for (int k = 0; k < 4; k++) {
-      double ar = e1[0] * xp[k] + e1[1] * yp[k], br = e2[0] * xp[k] + e2[1] * yp[k];
-      double v = ((1.0 - 0.5 * nu) * b0[2 + k] - 0.5 * nu * X[2 + k] * bj[2 + k]) * ab +
-                 nu * bj[2 + k] / s4 * ar * br;
-      sum += S[k] * T[k] * (C * v);
-    }
-    M[p][1] = sum;
-    M[p][2] = sum; /* reciprocity */
+    M[p][0] = 2.0 * (K0 - kpar[2 * p]);
+    M[p][3] = 2.0 * (K0 - kpar[2 * p + 1]);
+    M[p][1] = M[p][2] = far ? es_compliance_cross_far(g, X1[p], X2[p]) : four_term_sum(v + 4 * p, 1);
   }
 }
 

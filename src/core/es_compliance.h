@@ -3,20 +3,22 @@
  * self and interaction parts (doc/model.md §4-§6). Poles
  * r_i^± = r_ic ± p ((l + X_i)/2) e_i, r_2c - r_1c = (d, 0), p the pole-span
  * factor (1: the paper's equation). Dynamic geometry: M = M(X1, X2); frozen:
- * X = 0. Units: lengths and extensions X in µm, compliances in µm/nN, k in
+ * X = 0. The kernel comes from the pair's substrate (es_substrate.h): every
+ * path below (scalar, batched, far field) evaluates it through the type's
+ * table, with the pole positions of es_compliance_half_span. Units: lengths and extensions X in µm, compliances in µm/nN, k in
  * nN/µm. The evaluations of M do no checks (see
  * es_compliance_check_separation) and propagate NaN. */
 #ifndef ES_COMPLIANCE_H
 #define ES_COMPLIANCE_H
 
 #include "es_error.h"
-#include "es_greens.h"
+#include "es_substrate.h"
 
 /* Dynamic: the poles move with the extensions X; frozen: M at X = 0. */
 typedef enum { ES_GEOMETRY_DYNAMIC = 0, ES_GEOMETRY_FROZEN = 1 } es_geometry;
 
 typedef struct {
-  es_elastic medium;
+  es_substrate medium; /* the substrate and the pole width σ */
   double l;          /* resting cell length [µm] */
   double theta1, theta2;
   double d;          /* centre distance [µm] */
@@ -25,16 +27,24 @@ typedef struct {
   double e1[2], e2[2];
 } es_pair;
 
-/* Fills a pair: medium (σ [µm], ν, E [kPa]), resting cell length l [µm],
+/* Fills a pair: substrate (type, σ [µm], ν, E [kPa]), resting cell length l [µm],
  * far_switch (d/l of the far-field path), orientations θ1, θ2 [rad] and
  * centre distance d [µm]; pole-span factor 1. No checks: see
  * es_compliance_check_separation. */
-void es_compliance_pair_init(es_pair *g, const es_elastic *medium, double l, double far_switch,
+void es_compliance_pair_init(es_pair *g, const es_substrate *medium, double l, double far_switch,
                              double theta1, double theta2, double d);
 /* Half the pole separation of a cell at extension X [µm]: p (l + X)/2.
  * A span p = 2 reads the paper's "cell length" as the half-distance of the
  * poles (poles at ±(l + X)); the extension X itself is unchanged. */
 double es_compliance_half_span(const es_pair *g, double X);
+/* 1 if a and b have the same substrate, l and pole span, so that their
+ * self-compliances M11(X) are the same function (a cache key), else 0. */
+int es_compliance_same_cells(const es_pair *a, const es_pair *b);
+/* The four pole-pair separations r1^s - r2^t of the four-term sum at
+ * extensions X1, X2 [µm] into (x[k], y[k]) [µm], with the signs s t into
+ * w[k] (±1): M12 = Σ_k w[k] e1·K(x[k], y[k])·e2, added in k order. */
+void es_compliance_cross_points(const es_pair *g, double X1, double X2, double x[4], double y[4],
+                                double w[4]);
 /* Cell stiffness k = 2πσ²k' [nN/µm] from σ [µm] and k' [nN/µm³]. */
 double es_compliance_stiffness(double sigma, double kprime);
 /* The cells of g placed at θ1, θ2 [rad] and distance d [µm] must not
@@ -72,7 +82,7 @@ double es_compliance_cross_asymptotic(const es_pair *g, double X1, double X2);
 void es_compliance_matrix(const es_pair *g, double X1, double X2, double M[4]);
 /* M(X1[p], X2[p]) for n points p (extensions [µm]) as M[p][0..3], the
  * kernel evaluations of all of them (two self and four cross terms a point)
- * computed as one batch (es_greens_bessel_i0_j_batch) so that they overlap:
+ * computed as batches (the type's radial_n and project_n) so that they overlap:
  * bit for bit equal to n calls of es_compliance_matrix. The far-field path
  * (es_compliance_uses_far) is taken as there. */
 void es_compliance_matrix_batch(const es_pair *g, int n, const double *X1, const double *X2,

@@ -26,7 +26,7 @@ struct es_energy_workspace {
   double *Tn;             /* T_a at the Chebyshev nodes, (p+1) x (p+1) */
   double *M11;            /* M11 at the nodes, cached per medium */
   double *Xn, *M12;       /* the node extensions [µm] (p+1); M12 at the node pairs (p+1)² */
-  double ms_key[4];
+  es_pair ms_pair;        /* M11's cells (es_compliance_same_cells) */
   int ms_valid;
   double sx, sf;          /* ⟨X̂0²/M11(X̂0)⟩, ⟨M11(X̂0) X̂0²⟩, cached with M11 */
   double *FX, *FF, *D, *CX, *CF; /* scratch (p+1)² */
@@ -292,8 +292,7 @@ es_status es_energy_compute(es_energy_workspace *ws, const es_pair *g, double k,
       ws->CF[idx[t]] = mF * basis[t];
     }
   } else {
-    double key[4] = {g->medium.sigma, g->medium.nu, g->medium.E, g->l};
-    if (!ws->ms_valid || memcmp(key, ws->ms_key, sizeof key)) {
+    if (!ws->ms_valid || !es_compliance_same_cells(&ws->ms_pair, g)) {
       for (int i = 0; i < q; i++) ws->M11[i] = es_compliance_self(g, ws->c + ws->h * ws->Tn[q + i]);
       /* Δφ-independent parts ⟨½X²/M11(X)⟩, ⟨½k²M11(X)X²⟩ (one cell each):
        * like M11, they depend on the medium only */
@@ -308,7 +307,7 @@ es_status es_energy_compute(es_energy_workspace *ws, const es_pair *g, double k,
       }
       ws->sx = sx / n;
       ws->sf = sf / n;
-      memcpy(ws->ms_key, key, sizeof key);
+      ws->ms_pair = *g;
       ws->ms_valid = 1;
     }
     r->constant[ES_ENERGY_HX] = ws->sx; /* ½ + ½ for the two cells */

@@ -36,13 +36,14 @@ struct es_gamma_workspace {
   es_gamma_result res;
   /* Ω depends only on the medium, l and k: cached across configurations */
   int omega_valid;
-  double om_key[7];
+  es_pair om_pair;       /* ... for these cells (es_compliance_same_cells) */
+  double om_key[2];      /* ... and k, geometry */
   int cycle_has_self;    /* the cycle already includes the self-response */
   int halfwave;          /* X0(ψ+π) = -X0(ψ), Zy(ψ+π) = -Zy(ψ): half the spectra vanish */
   double *Mself;         /* M11 at the Chebyshev nodes, cached for one medium */
   double *roots, *slopes;/* scratch ns: roots of Γ and Γ' there */
   int mself_valid;
-  double ms_key[5];
+  es_pair ms_pair;       /* Mself's cells (es_compliance_same_cells) */
 };
 
 
@@ -286,8 +287,10 @@ static es_status interaction_coefficient(const es_pair *g, double X1, double X2,
 /* Ω = Ω0 + ⟨Zy (-X0/(M11(X0) k))⟩: the single-cell self-response. */
 static es_status self_frequency(es_gamma_workspace *ws, const es_pair *g, double k,
                                 es_geometry geometry, es_err *err) {
-  double key[7] = {g->medium.sigma, g->medium.nu, g->medium.E, g->l, g->span, k, (double)geometry};
-  if (ws->omega_valid && !memcmp(key, ws->om_key, sizeof key)) return ES_OK;
+  double key[2] = {k, (double)geometry};
+  if (ws->omega_valid && es_compliance_same_cells(&ws->om_pair, g) &&
+      !memcmp(key, ws->om_key, sizeof key))
+    return ES_OK;
   if (ws->cycle_has_self) {
     ws->res.Omega = ws->Omega0;
     return ES_OK;
@@ -301,6 +304,7 @@ static es_status self_frequency(es_gamma_workspace *ws, const es_pair *g, double
     sum += ws->zy[j] * (-ws->x0[j] / (M11 * k));
   }
   ws->res.Omega = ws->Omega0 + sum / ws->n;
+  ws->om_pair = *g;
   memcpy(ws->om_key, key, sizeof key);
   ws->omega_valid = 1;
   return ES_OK;
@@ -652,10 +656,9 @@ es_status es_gamma_compute_custom(es_gamma_workspace *ws, const es_pair *g,
     ws->Cg[1 * q] = m * ws->h;   /* T_1(ξ1) T_0(ξ2) */
   } else if (coef == full_coefficient) {
     /* the full model: M11 at the nodes depends on the medium only */
-    double key[5] = {g->medium.sigma, g->medium.nu, g->medium.E, g->l, g->span};
-    if (!ws->mself_valid || memcmp(key, ws->ms_key, sizeof key)) {
+    if (!ws->mself_valid || !es_compliance_same_cells(&ws->ms_pair, g)) {
       for (int i = 0; i < q; i++) ws->Mself[i] = es_compliance_self(g, ws->c + ws->h * ws->Tn[q + i]);
-      memcpy(ws->ms_key, key, sizeof key);
+      ws->ms_pair = *g;
       ws->mself_valid = 1;
     }
     es_compliance_cross_grid(g, q, ws->Xn, q, ws->Xn, ws->M12);

@@ -1,6 +1,8 @@
-/* es_greens: surface Green tensor G, its Gaussian smoothing K = G*S in closed
- * form, the second directional derivatives of K (for the far-field
- * compliance path) and an independent quadrature of G*S.
+/* es_greens: the half-space substrate type. The surface Green tensor G, its
+ * Gaussian smoothing K = G*S in closed form (scalar and batched: one formula
+ * each, shared by both paths), the second directional derivatives of K (for
+ * the far-field compliance path), the Fourier compliances, the point-dipole
+ * far field and an independent quadrature of G*S; at the end, the table.
  *
  * Closed form (doc/model.md §3): with X = r²/(4σ²), C = (1+ν)/(√(2π) E σ),
  *   K = C [ A(X) δ + ν j(X)/(4σ²) r r ],  A = (1-ν/2) ĩ0 - (ν/2) ĩ1,
@@ -17,7 +19,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
 
-static double prefactor(const es_elastic *m) {
+static double prefactor(const es_substrate *m) {
   return (1.0 + m->nu) / (sqrt(2.0 * M_PI) * m->E * m->sigma);
 }
 
@@ -106,15 +108,18 @@ static inline void bessel_i0_j(double X, double *i0, double *j) {
 void es_greens_bessel_i0_j(double X, double *i0, double *j) { bessel_i0_j(X, i0, j); }
 
 /* ---- batched ĩ0, j ---------------------------------------------------------
- * One right-hand side of the dynamic DNS needs six independent pairs. One by
- * one, each Horner chain waits on its own multiply-add latency, pair after
- * pair; here the chains of up to BATCH values advance together, ĩ0 and j of
- * one value side by side in a two-lane vector, so the latencies overlap.
- * Per value the operations and their order are those of bessel_i0_j
- * (a = a s + c_k, k descending; the same s, the same asymptotic series): the
- * results are bit for bit the same. ft_cj holds ft_c0/ft_c1 interleaved, so
- * one 16-byte load fetches both coefficients. */
-#define BATCH 6
+ * The compliance sums need many independent pairs at once (a state-map cell
+ * ~10^3, one right-hand side of the dynamic DNS six). One by one, each
+ * Horner chain waits on its own multiply-add latency (~42 ns a pair); here
+ * the chains of BESSEL_LANES values advance together, ĩ0 and j of one value
+ * side by side in a two-lane vector, so the latencies overlap. Per value the
+ * operations and their order are those of bessel_i0_j (a = a s + c_k, k
+ * descending; the same s, the same asymptotic series): the results are bit
+ * for bit the same. ft_cj holds ft_c0/ft_c1 interleaved, so one 16-byte load
+ * fetches both coefficients. Arguments below FT_XMAX and beyond it (or NaN)
+ * are gathered into separate lists so that each block takes one branch. */
+#define BESSEL_LANES 8
+#define BESSEL_CHUNK 512 /* values gathered at a time */
 #if defined(__GNUC__)
 #define ES_ALIGN16 __attribute__((aligned(16)))
 #else
@@ -132,112 +137,6 @@ static void ft_cj_init(void) {
     }
 }
 
-#if defined(__GNUC__)
-typedef double es_v2d __attribute__((vector_size(16)));
-#endif
-
-/* n <= BATCH values; lanes at X >= FT_XMAX (or NaN) take the series. */
-static void bessel_i0_j_chunk(int n, const double *X, double *i0, double *j) {
-  int iv[BATCH], far[BATCH];
-  double s[BATCH];
-  for (int q = 0; q < BATCH; q++) {
-    double x = q < n ? X[q] : 0.0;
-    far[q] = !(x < FT_XMAX);
-    iv[q] = far[q] ? 0 : (int)(2.0 * x);
-    s[q] = far[q] ? 0.0 : x - (0.5 * iv[q] + 0.25);
-  }
-#if defined(__GNUC__)
-  es_v2d acc[BATCH], sv[BATCH];
-  for (int q = 0; q < BATCH; q++) {
-    sv[q] = (es_v2d){s[q], s[q]};
-    acc[q] = *(const es_v2d *)ft_cj[iv[q]][FT_K - 1];
-  }
-  for (int k = FT_K - 2; k >= 0; k--) {
-#pragma GCC unroll 6
-    for (int q = 0; q < BATCH; q++) acc[q] = acc[q] * sv[q] + *(const es_v2d *)ft_cj[iv[q]][k];
-  }
-  for (int q = 0; q < n; q++) {
-    i0[q] = acc[q][0];
-    j[q] = acc[q][1];
-  }
-#else
-  double a[BATCH], b[BATCH];
-  for (int q = 0; q < BATCH; q++) {
-    a[q] = ft_cj[iv[q]][FT_K - 1][0];
-    b[q] = ft_cj[iv[q]][FT_K - 1][1];
-  }
-  for (int k = FT_K - 2; k >= 0; k--)
-    for (int q = 0; q < BATCH; q++) {
-      a[q] = a[q] * s[q] + ft_cj[iv[q]][k][0];
-      b[q] = b[q] * s[q] + ft_cj[iv[q]][k][1];
-    }
-  for (int q = 0; q < n; q++) {
-    i0[q] = a[q];
-    j[q] = b[q];
-  }
-#endif
-  for (int q = 0; q < n; q++)
-    if (far[q]) bessel_i0_j(X[q], &i0[q], &j[q]);
-}
-
-void es_greens_bessel_i0_j_batch(int n, const double *X, double *i0, double *j) {
-  pthread_once(&ft_cj_once, ft_cj_init);
-  for (int q = 0; q < n; q += BATCH) {
-    int m = n - q < BATCH ? n - q : BATCH;
-    bessel_i0_j_chunk(m, X + q, i0 + q, j + q);
-  }
-}
-
-void es_greens_point(const es_elastic *m, double x, double y, double G[3]) {
-  double r2 = x * x + y * y, r = sqrt(r2);
-  double c = (1.0 + m->nu) / (2.0 * M_PI * m->E);
-  double iso = c * 2.0 * (1.0 - m->nu) / r, ani = c * 2.0 * m->nu / (r2 * r);
-  G[0] = iso + ani * x * x;
-  G[1] = ani * x * y;
-  G[2] = iso + ani * y * y;
-}
-
-void es_greens_kernel_radial(const es_elastic *m, double r, double *kpar, double *kperp) {
-  double X = r * r / (4.0 * m->sigma * m->sigma), i0, j;
-  bessel_i0_j(X, &i0, &j);
-  double C = prefactor(m), nu = m->nu, i1 = X * j;
-  *kperp = C * ((1.0 - 0.5 * nu) * i0 - 0.5 * nu * i1);
-  *kpar = C * ((1.0 - 0.5 * nu) * i0 + 0.5 * nu * i1);
-}
-
-void es_greens_kernel(const es_elastic *m, double x, double y, double K[3]) {
-  double s4 = 4.0 * m->sigma * m->sigma;
-  double X = (x * x + y * y) / s4, i0, j;
-  bessel_i0_j(X, &i0, &j);
-  double C = prefactor(m), nu = m->nu;
-  double iso = C * ((1.0 - 0.5 * nu) * i0 - 0.5 * nu * X * j);
-  double ani = C * nu * j / s4; /* ν ĩ1/r² */
-  K[0] = iso + ani * x * x;
-  K[1] = ani * x * y;
-  K[2] = iso + ani * y * y;
-}
-
-double es_greens_kernel_project(const es_elastic *m, double x, double y, const double a[2],
-                                const double b[2]) {
-  /* a·K·b = Kperp (a·b) + (Kpar - Kperp)(a·r̂)(b·r̂), with
-   * (Kpar - Kperp)/r² = C ν j/(4σ²): no square root, no 0/0 at r = 0. */
-  double s4 = 4.0 * m->sigma * m->sigma;
-  double X = (x * x + y * y) / s4, i0, j;
-  bessel_i0_j(X, &i0, &j);
-  double nu = m->nu;
-  double ab = a[0] * b[0] + a[1] * b[1];
-  double ar = a[0] * x + a[1] * y, br = b[0] * x + b[1] * y;
-  double v = ((1.0 - 0.5 * nu) * i0 - 0.5 * nu * X * j) * ab + nu * j / s4 * ar * br;
-  return prefactor(m) * v;
-}
-
-/* The batch form of es_greens_kernel_project: the same operations in the
- * same order for each point (so the same bits), but the Horner chains of
- * ES_GREENS_LANES points run side by side. One scalar chain is bound by the
- * latency of 14 dependent multiply-adds; independent lanes fill the
- * pipeline and let the compiler use SIMD. Points below FT_XMAX and beyond it
- * are gathered into separate lists so that each block takes one branch. */
-#define ES_GREENS_LANES 8
 /* GCC's generic vectors: two doubles, SSE2 on x86-64 (no -march needed);
  * element-wise IEEE operations, so each lane rounds as the scalar code. */
 typedef double es_v2d __attribute__((vector_size(16)));
@@ -260,9 +159,9 @@ static inline es_v2d es_v2d_sqrt(es_v2d v) {
 
 static void bessel_block_table(int nb, const double *X, double *i0, double *j) {
   /* lane l carries the pair (ĩ0, j) of point l: a = a s + c with s = (s_l, s_l) */
-  const double(*p[ES_GREENS_LANES])[2];
-  es_v2d sv[ES_GREENS_LANES];
-  for (int l = 0; l < ES_GREENS_LANES; l++) {
+  const double(*p[BESSEL_LANES])[2];
+  es_v2d sv[BESSEL_LANES];
+  for (int l = 0; l < BESSEL_LANES; l++) {
     double x = l < nb ? X[l] : 0.0;
     int iv = (int)(2.0 * x);
     double s = x - (0.5 * iv + 0.25);
@@ -327,17 +226,126 @@ static void bessel_block_asymptotic(int nb, const double *X, double *i0, double 
   }
 }
 
-void es_greens_kernel_project_n(const es_elastic *m, int n, const double *x, const double *y,
-                                const double a[2], const double b[2], double *v) {
+/* ĩ0, j of np <= BESSEL_CHUNK values X[0..np-1] by blocks of BESSEL_LANES
+ * lanes (bit for bit bessel_i0_j of each). */
+static inline void bessel_pairs(int np, const double *X, double *i0, double *jj) {
   pthread_once(&ft_cj_once, ft_cj_init);
+  int nt = 0;
+  for (int p = 0; p < np; p++) nt += X[p] < FT_XMAX;
+  if (nt == np || nt == 0) { /* one branch for all: no gathering */
+    void (*blk)(int, const double *, double *, double *) =
+        nt ? bessel_block_table : bessel_block_asymptotic;
+    for (int q = 0; q < np; q += BESSEL_LANES)
+      blk(np - q < BESSEL_LANES ? np - q : BESSEL_LANES, X + q, i0 + q, jj + q);
+    return;
+  }
+  /* table points first, then the asymptotic ones */
+  double Xs[BESSEL_CHUNK], ti0[BESSEL_CHUNK], tj[BESSEL_CHUNK];
+  int is[BESSEL_CHUNK], t = 0, na = nt;
+  for (int p = 0; p < np; p++)
+    if (X[p] < FT_XMAX) is[t] = p, Xs[t++] = X[p];
+    else is[na] = p, Xs[na++] = X[p];
+  for (int q = 0; q < nt; q += BESSEL_LANES)
+    bessel_block_table(nt - q < BESSEL_LANES ? nt - q : BESSEL_LANES, Xs + q, ti0 + q, tj + q);
+  for (int q = nt; q < np; q += BESSEL_LANES)
+    bessel_block_asymptotic(np - q < BESSEL_LANES ? np - q : BESSEL_LANES, Xs + q, ti0 + q,
+                            tj + q);
+  for (int q = 0; q < np; q++) i0[is[q]] = ti0[q], jj[is[q]] = tj[q];
+}
+
+void es_greens_bessel_i0_j_batch(int n, const double *X, double *i0, double *j) {
+  for (int q = 0; q < n; q += BESSEL_CHUNK) {
+    int m = n - q < BESSEL_CHUNK ? n - q : BESSEL_CHUNK;
+    bessel_pairs(m, X + q, i0 + q, j + q);
+  }
+}
+
+/* ---- the closed form ---------------------------------------------------------
+ * One expression per quantity, shared by the scalar and the batched paths
+ * (HS_PROJECT also by the two-lane vectors: GCC's vector operations round
+ * each lane as the scalar code). */
+
+/* Kpar, Kperp from ĩ0(X), j(X). */
+static inline void radial_from(double C, double nu, double X, double i0, double j, double *kpar,
+                               double *kperp) {
+  double i1 = X * j;
+  *kperp = C * ((1.0 - 0.5 * nu) * i0 - 0.5 * nu * i1);
+  *kpar = C * ((1.0 - 0.5 * nu) * i0 + 0.5 * nu * i1);
+}
+
+/* a·K·b / C = Kperp (a·b) + (Kpar - Kperp)(a·r̂)(b·r̂) over C, with
+ * (Kpar - Kperp)/r² = C ν j/(4σ²): no square root, no 0/0 at r = 0.
+ * H = 1 - ν/2, HN = ν/2, AB = a·b, AR = a·r, BR = b·r, S4 = 4σ². */
+#define HS_PROJECT(H, HN, NU, S4, I0, X, J, AB, AR, BR) \
+  (((H) * (I0) - (HN) * (X) * (J)) * (AB) + (NU) * (J) / (S4) * (AR) * (BR))
+
+static double hs_origin(const es_substrate *m) {
+  return (1.0 + m->nu) * (2.0 - m->nu) / (2.0 * sqrt(2.0 * M_PI) * m->E * m->sigma);
+}
+
+static void hs_point(const es_substrate *m, double x, double y, double G[3]) {
+  double r2 = x * x + y * y, r = sqrt(r2);
+  double c = (1.0 + m->nu) / (2.0 * M_PI * m->E);
+  double iso = c * 2.0 * (1.0 - m->nu) / r, ani = c * 2.0 * m->nu / (r2 * r);
+  G[0] = iso + ani * x * x;
+  G[1] = ani * x * y;
+  G[2] = iso + ani * y * y;
+}
+
+static void hs_radial(const es_substrate *m, double r, double *kpar, double *kperp) {
+  double X = r * r / (4.0 * m->sigma * m->sigma), i0, j;
+  bessel_i0_j(X, &i0, &j);
+  radial_from(prefactor(m), m->nu, X, i0, j, kpar, kperp);
+}
+
+static void hs_radial_n(const es_substrate *m, int n, const double *r, double *kpar,
+                        double *kperp) {
+  double C = prefactor(m), nu = m->nu;
+  for (int p0 = 0; p0 < n; p0 += BESSEL_CHUNK) {
+    int np = n - p0 < BESSEL_CHUNK ? n - p0 : BESSEL_CHUNK;
+    double X[BESSEL_CHUNK], i0[BESSEL_CHUNK], jj[BESSEL_CHUNK];
+    for (int p = 0; p < np; p++) X[p] = r[p0 + p] * r[p0 + p] / (4.0 * m->sigma * m->sigma);
+    bessel_pairs(np, X, i0, jj);
+    for (int p = 0; p < np; p++) radial_from(C, nu, X[p], i0[p], jj[p], &kpar[p0 + p], &kperp[p0 + p]);
+  }
+}
+
+static void hs_kernel(const es_substrate *m, double x, double y, double K[3]) {
+  double s4 = 4.0 * m->sigma * m->sigma;
+  double X = (x * x + y * y) / s4, i0, j;
+  bessel_i0_j(X, &i0, &j);
+  double C = prefactor(m), nu = m->nu;
+  double iso = C * ((1.0 - 0.5 * nu) * i0 - 0.5 * nu * X * j);
+  double ani = C * nu * j / s4; /* ν ĩ1/r² */
+  K[0] = iso + ani * x * x;
+  K[1] = ani * x * y;
+  K[2] = iso + ani * y * y;
+}
+
+static double hs_project(const es_substrate *m, double x, double y, const double a[2],
+                         const double b[2]) {
+  double s4 = 4.0 * m->sigma * m->sigma;
+  double X = (x * x + y * y) / s4, i0, j;
+  bessel_i0_j(X, &i0, &j);
+  double nu = m->nu;
+  double ab = a[0] * b[0] + a[1] * b[1];
+  double ar = a[0] * x + a[1] * y, br = b[0] * x + b[1] * y;
+  return prefactor(m) * HS_PROJECT(1.0 - 0.5 * nu, 0.5 * nu, nu, s4, i0, X, j, ab, ar, br);
+}
+
+/* The batch form of hs_project: the same operations in the same order for
+ * each point (so the same bits), two points a step in the vector lanes. */
+static void hs_project_n(const es_substrate *m, int n, const double *x, const double *y,
+                         const double a[2], const double b[2], double *v) {
   double s4 = 4.0 * m->sigma * m->sigma, nu = m->nu, C = prefactor(m);
   double ab = a[0] * b[0] + a[1] * b[1];
-  enum { CH = 512 };
-  for (int p0 = 0; p0 < n; p0 += CH) {
-    int np = n - p0 < CH ? n - p0 : CH;
-    double X[CH], i0[CH], jj[CH], Xs[CH], ti0[CH], tj[CH];
-    int is[CH], nt = 0, na = 0, p;
-    es_v2d S4 = {s4, s4};
+  es_v2d S4 = {s4, s4}, A0 = {a[0], a[0]}, A1 = {a[1], a[1]}, B0 = {b[0], b[0]},
+         B1 = {b[1], b[1]};
+  es_v2d H = {1.0 - 0.5 * nu, 1.0 - 0.5 * nu}, Hn = {0.5 * nu, 0.5 * nu}, NU = {nu, nu};
+  es_v2d AB = {ab, ab}, CC = {C, C};
+  for (int p0 = 0; p0 < n; p0 += BESSEL_CHUNK) {
+    int np = n - p0 < BESSEL_CHUNK ? n - p0 : BESSEL_CHUNK, p;
+    double X[BESSEL_CHUNK], i0[BESSEL_CHUNK], jj[BESSEL_CHUNK];
     for (p = 0; p + 1 < np; p += 2) { /* two points a step: divpd */
       es_v2d xx = {x[p0 + p], x[p0 + p + 1]}, yy = {y[p0 + p], y[p0 + p + 1]};
       es_v2d r = (xx * xx + yy * yy) / S4;
@@ -345,49 +353,29 @@ void es_greens_kernel_project_n(const es_elastic *m, int n, const double *x, con
       X[p + 1] = r[1];
     }
     for (; p < np; p++) X[p] = (x[p0 + p] * x[p0 + p] + y[p0 + p] * y[p0 + p]) / s4;
-    for (p = 0; p < np; p++) nt += X[p] < FT_XMAX;
-    if (nt == np || nt == 0) { /* one branch for all: no gathering */
-      void (*blk)(int, const double *, double *, double *) =
-          nt ? bessel_block_table : bessel_block_asymptotic;
-      for (int q = 0; q < np; q += ES_GREENS_LANES)
-        blk(np - q < ES_GREENS_LANES ? np - q : ES_GREENS_LANES, X + q, i0 + q, jj + q);
-    } else {
-      /* table points first, then the asymptotic ones */
-      int t = 0;
-      na = nt;
-      for (int p = 0; p < np; p++)
-        if (X[p] < FT_XMAX) is[t] = p, Xs[t++] = X[p];
-        else is[na] = p, Xs[na++] = X[p];
-      for (int q = 0; q < nt; q += ES_GREENS_LANES)
-        bessel_block_table(nt - q < ES_GREENS_LANES ? nt - q : ES_GREENS_LANES, Xs + q, ti0 + q, tj + q);
-      for (int q = nt; q < np; q += ES_GREENS_LANES)
-        bessel_block_asymptotic(np - q < ES_GREENS_LANES ? np - q : ES_GREENS_LANES, Xs + q, ti0 + q,
-                                tj + q);
-      for (int q = 0; q < np; q++) i0[is[q]] = ti0[q], jj[is[q]] = tj[q];
-    }
-    es_v2d A0 = {a[0], a[0]}, A1 = {a[1], a[1]}, B0 = {b[0], b[0]}, B1 = {b[1], b[1]};
-    es_v2d H = {1.0 - 0.5 * nu, 1.0 - 0.5 * nu}, Hn = {0.5 * nu, 0.5 * nu}, NU = {nu, nu};
-    es_v2d AB = {ab, ab}, CC = {C, C};
+    bessel_pairs(np, X, i0, jj);
     for (p = 0; p + 1 < np; p += 2) {
       es_v2d xx = {x[p0 + p], x[p0 + p + 1]}, yy = {y[p0 + p], y[p0 + p + 1]};
       es_v2d I0 = {i0[p], i0[p + 1]}, J = {jj[p], jj[p + 1]}, XX = {X[p], X[p + 1]};
       es_v2d ar = A0 * xx + A1 * yy, br = B0 * xx + B1 * yy;
-      es_v2d vv = (H * I0 - Hn * XX * J) * AB + NU * J / S4 * ar * br;
-      vv = CC * vv;
+      es_v2d vv = CC * HS_PROJECT(H, Hn, NU, S4, I0, XX, J, AB, ar, br);
       v[p0 + p] = vv[0];
       v[p0 + p + 1] = vv[1];
     }
     for (; p < np; p++) {
       double xx = x[p0 + p], yy = y[p0 + p];
       double ar = a[0] * xx + a[1] * yy, br = b[0] * xx + b[1] * yy;
-      double vv = ((1.0 - 0.5 * nu) * i0[p] - 0.5 * nu * X[p] * jj[p]) * ab + nu * jj[p] / s4 * ar * br;
-      v[p0 + p] = C * vv;
+      v[p0 + p] = C * HS_PROJECT(1.0 - 0.5 * nu, 0.5 * nu, nu, s4, i0[p], X[p], jj[p], ab, ar, br);
     }
   }
 }
 
-double es_greens_kernel_origin(const es_elastic *m) {
-  return (1.0 + m->nu) * (2.0 - m->nu) / (2.0 * sqrt(2.0 * M_PI) * m->E * m->sigma);
+/* g_L = (1-ν)/(μ q), g_T = 1/(μ q), μ = E/(2(1+ν)): the Boussinesq-Cerruti
+ * surface compliance in Fourier space. */
+static void hs_fourier(const es_substrate *m, double q, double *gL, double *gT) {
+  double t = 2.0 * (1.0 + m->nu) / (m->E * q);
+  *gT = t;
+  *gL = (1.0 - m->nu) * t;
 }
 
 /* ---- derivatives of the scaled Bessel functions ------------------------
@@ -489,12 +477,15 @@ static inline double kernel_dd(double C, double nu, double sigma, double x, doub
   return C * (c * dA + nu * dT);
 }
 
-double es_greens_kernel_dd(const es_elastic *m, double x, double y, const double a[2],
+static double hs_kernel_dd(const es_substrate *m, double x, double y, const double a[2],
                            const double b[2]) {
   return kernel_dd(prefactor(m), m->nu, m->sigma, x, y, a, b);
 }
 
-double es_greens_mixed_difference(const es_elastic *m, double dx, double dy, const double a[2],
+/* Σ s t a·K(d + s ha a + t hb b)·b as ∫∫ (a·∇)(b·∇)(a·K·b) du dv over
+ * [-ha, ha] x [-hb, hb] by fixed 12x12-point Gauss-Legendre (smooth on the
+ * square for |d| >~ 5 (ha + hb)); NaN if GSL could not build the table. */
+static double hs_mixed_difference(const es_substrate *m, double dx, double dy, const double a[2],
                                   double ha, const double b[2], double hb) {
   pthread_once(&tables_once, tables_init);
   if (!tables_ok) return NAN;
@@ -509,6 +500,41 @@ double es_greens_mixed_difference(const es_elastic *m, double dx, double dy, con
     sum += gl_w[i] * row;
   }
   return ha * hb * sum;
+}
+
+
+/* dKpar/dr from the cancellation-free Bessel derivatives:
+ * Kpar = C[(1 - ν/2) ĩ0(X) + (ν/2) X j(X)], X = r²/(4σ²), j = ĩ1/X. */
+static double hs_radial_slope(const es_substrate *m, double r) {
+  double s = m->sigma, nu = m->nu, X = r * r / (4 * s * s), f[6];
+  es_greens_bessel_derivs(X, f);
+  double C = (1 + nu) / (sqrt(2 * M_PI) * m->E * s);
+  double dX = -(1 - nu / 2) * f[1] + (nu / 2) * (f[3] - X * f[4]);
+  return C * dX * r / (2 * s * s);
+}
+
+/* Point dipoles of lengths L1, L2, doc/model.md (5.1): exactly ∝ d⁻³. */
+static double hs_dipole(const es_substrate *m, double d, double t1, double t2, double L1,
+                        double L2) {
+  double nu = m->nu, E = m->E;
+  double br = 2.0 * (1.0 - nu) + 6.0 * (1.0 - nu) * (cos(2.0 * t1) + cos(2.0 * t2)) +
+              15.0 * nu * cos(2.0 * (t1 + t2)) + (2.0 - nu) * cos(2.0 * (t1 - t2));
+  return -(L1) * (L2) * (1.0 + nu) / (8.0 * M_PI * E * d * d * d) * br;
+}
+
+/* The next multipole and smoothing terms are of relative order
+ * (L² + 4σ²)/d² times the largest angular factor over the actual one (the
+ * leading factor may vanish while the next does not). The coefficient 5
+ * covers the measured ratios (at most ~0.7 after normalising by the angular
+ * factor). */
+static double hs_dipole_error(const es_substrate *m, double d, double t1, double t2, double L0,
+                              double L) {
+  double nu = m->nu, s = m->sigma;
+  double bmax = 2 * fabs(1 - nu) + 12 * fabs(1 - nu) + 15 * fabs(nu) + fabs(2 - nu);
+  double lead = fabs(hs_dipole(m, d, t1, t2, L0, L0)) * 8 * M_PI * m->E * d * d * d /
+                (L0 * L0 * (1 + nu));
+  if (!(lead > 0)) return INFINITY;
+  return 5 * (L * L + 4 * s * s) / (d * d) * (bmax / lead);
 }
 
 /* ---- independent quadrature ------------------------------------------
@@ -564,12 +590,26 @@ static double outer_f(double rho, void *vp) {
   return g * (w1 + w2);
 }
 
-es_status es_greens_quadrature(const es_elastic *m, double x, double y, double rtol, double K[3],
+static es_status hs_check(const es_substrate *m, es_err *err) {
+  const char *fn = "es_greens_check";
+  if (!(m->sigma > 0) || !isfinite(m->sigma))
+    return es_err_set(err, ES_EINVAL, fn, "sigma = %g um must be positive and finite", m->sigma);
+  if (!(m->E > 0) || !isfinite(m->E))
+    return es_err_set(err, ES_EINVAL, fn, "E = %g kPa must be positive and finite", m->E);
+  if (!(m->nu > -1 && m->nu <= 0.5))
+    return es_err_set(err, ES_EINVAL, fn, "nu = %g must lie in (-1, 0.5]", m->nu);
+  return ES_OK;
+}
+
+/* K by adaptive 2-D quadrature of G*S (GSL QAG in polar coordinates around
+ * the singularity; split finite ranges up to r + 40σ, where the Gaussian
+ * underflows); rtol in [1e-14, 1e-2]. */
+static es_status hs_quadrature(const es_substrate *m, double x, double y, double rtol, double K[3],
                                es_err *err) {
   const char *fn = "es_greens_quadrature";
-  if (!(m->sigma > 0) || !(m->E > 0) || !(m->nu > -1 && m->nu <= 0.5) || !isfinite(x) ||
-      !isfinite(y))
-    return es_err_set(err, ES_EINVAL, fn, "bad medium or point");
+  if (hs_check(m, err) != ES_OK) return es_err_chain(err, fn);
+  if (!isfinite(x) || !isfinite(y))
+    return es_err_set(err, ES_EINVAL, fn, "point (%g, %g) um is not finite", x, y);
   if (!(rtol >= 1e-14 && rtol <= 1e-2))
     return es_err_set(err, ES_EINVAL, fn, "rtol: %g must lie in [1e-14, 1e-2]", rtol);
   quad_ctx c = {0};
@@ -619,23 +659,22 @@ es_status es_greens_quadrature(const es_elastic *m, double x, double y, double r
   return ES_OK;
 }
 
-es_status es_greens_tabulate(const es_elastic *m, int n, double rmax, double rtol, double *r,
-                             double *kpar, double *kperp, double *gpar, double *gperp,
-                             double *quad_rel, es_err *err) {
-  const char *fn = "es_greens_tabulate";
-  if (n < 2 || !(rmax > 0)) return es_err_set(err, ES_EINVAL, fn, "bad table size");
-  for (int k = 0; k < n; k++) {
-    double t = (double)k / (n - 1), Q[3], G[3];
-    r[k] = rmax * t * t;
-    es_greens_kernel_radial(m, r[k], &kpar[k], &kperp[k]);
-    if (k > 0) {
-      es_greens_point(m, r[k], 0.0, G);
-      gpar[k] = G[0];
-      gperp[k] = G[2];
-    }
-    if (!quad_rel) continue; /* the check is optional: it costs 10^4 kernel calls a point */
-    if (es_greens_quadrature(m, r[k], 0.0, rtol, Q, err) != ES_OK) return es_err_chain(err, fn);
-    quad_rel[k] = fmax(fabs(Q[0] - kpar[k]) / kpar[k], fabs(Q[2] - kperp[k]) / kperp[k]);
-  }
-  return ES_OK;
-}
+const es_substrate_type es_greens_halfspace = {
+    .name = "half-space",
+    .check = hs_check,
+    .origin = hs_origin,
+    .radial = hs_radial,
+    .radial_n = hs_radial_n,
+    .radial_slope = hs_radial_slope,
+    .kernel = hs_kernel,
+    .project = hs_project,
+    .project_n = hs_project_n,
+    .point = hs_point,
+    .fourier = hs_fourier,
+    .kernel_dd = hs_kernel_dd,
+    .mixed_difference = hs_mixed_difference,
+    .dipole = hs_dipole,
+    .dipole_error = hs_dipole_error,
+    .reference = hs_quadrature,
+    .response = es_substrate_response_elastic,
+};

@@ -8,7 +8,6 @@
 #include <stdlib.h>
 
 struct es_greens_grid {
-  es_elastic m;
   double L, h;
   int N;
   double *kxx, *kxy, *kyy; /* node (i, j) at x = j h, y = i h: index i N + j */
@@ -37,16 +36,14 @@ static int fft2_backward(double *z, int N, gsl_fft_complex_wavetable *wt,
   return GSL_SUCCESS;
 }
 
-es_status es_greens_fft_alloc(es_greens_grid **out, const es_elastic *m, double L, int N,
+es_status es_greens_fft_alloc(es_greens_grid **out, const es_substrate *m, double L, int N,
                               es_err *err) {
   const char *fn = "es_greens_fft_alloc";
   *out = NULL;
   if (!(L > 0) || !isfinite(L) || N < 16 || N > 4096)
     return es_err_set(err, ES_EINVAL, fn, "box L = %g um, N = %d: need L > 0, 16 <= N <= 4096",
                       L, N);
-  if (!(m->sigma > 0) || !(m->E > 0) || !(m->nu > -1 && m->nu <= 0.5))
-    return es_err_set(err, ES_EINVAL, fn, "bad medium (sigma %g, E %g, nu %g)", m->sigma, m->E,
-                      m->nu);
+  if (es_substrate_check(m, err) != ES_OK) return es_err_chain(err, fn);
   size_t nn = (size_t)N * (size_t)N;
   es_greens_grid *g = calloc(1, sizeof *g);
   double *z = malloc(sizeof(double) * 2 * nn);
@@ -61,12 +58,10 @@ es_status es_greens_fft_alloc(es_greens_grid **out, const es_elastic *m, double 
   if (!g || !z || !wt || !ws || !g->kxx || !g->kxy || !g->kyy)
     s = es_err_set(err, ES_ENOMEM, fn, "out of memory for a %d x %d grid", N, N);
   if (s == ES_OK) {
-    g->m = *m;
     g->L = L;
     g->N = N;
     g->h = L / N;
-    const double nu = m->nu, s2 = m->sigma * m->sigma, dk = 2 * M_PI / L;
-    const double c0 = 2 * (1 + nu) / m->E, norm = 1 / (L * L);
+    const double s2 = m->sigma * m->sigma, dk = 2 * M_PI / L, norm = 1 / (L * L);
     /* K̃ is real and even, so every component transforms to a real field:
      * two of them share one complex transform (xx real, xy imaginary). */
     for (int pass = 0; pass < 2 && s == ES_OK; pass++) {
@@ -79,12 +74,14 @@ es_status es_greens_fft_alloc(es_greens_grid **out, const es_elastic *m, double 
             c[0] = c[1] = 0;
             continue;
           }
-          double k = sqrt(k2), pre = norm * c0 / k * exp(-0.5 * s2 * k2);
+          double gL, gT, pre = norm * exp(-0.5 * s2 * k2);
+          es_substrate_fourier(m, sqrt(k2), &gL, &gT);
+          /* g_L k̂k̂ + g_T (1 - k̂k̂) = g_T - (g_T - g_L) k̂k̂ */
           if (pass == 0) {
-            c[0] = pre * (1 - nu * kx * kx / k2);
-            c[1] = -pre * nu * kx * ky / k2;
+            c[0] = pre * (gT - (gT - gL) * kx * kx / k2);
+            c[1] = -pre * (gT - gL) * kx * ky / k2;
           } else {
-            c[0] = pre * (1 - nu * ky * ky / k2);
+            c[0] = pre * (gT - (gT - gL) * ky * ky / k2);
             c[1] = 0;
           }
         }

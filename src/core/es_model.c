@@ -76,18 +76,11 @@ static es_status far_coefficient(void *ctx, double X1, double X2, double *m, es_
   return ES_OK;
 }
 
-/* A priori bound on the relative error of the point-dipole M12: the next
- * multipole and smoothing terms are of relative order ((l+2x)² + 4σ²)/d²
- * times the largest angular factor over the actual one (the leading factor
- * may vanish while the next does not). The coefficient 5 covers the measured
- * ratios (at most ~0.7 after normalising by the angular factor). */
+/* A priori bound on the relative error of the point-dipole M12 (the
+ * substrate's dipole_error) for extensions up to x_max. */
 static double far_field_bound(const es_pair *g, double x_max) {
-  double nu = g->medium.nu, L = g->span * (g->l + 2 * x_max), s = g->medium.sigma, d = g->d;
-  double bmax = 2 * fabs(1 - nu) + 12 * fabs(1 - nu) + 15 * fabs(nu) + fabs(2 - nu);
-  double lead = fabs(es_compliance_cross_asymptotic(g, 0, 0)) * 8 * M_PI * g->medium.E * d * d *
-                d / (g->span * g->l * g->span * g->l * (1 + nu));
-  if (!(lead > 0)) return INFINITY;
-  return 5 * (L * L + 4 * s * s) / (d * d) * (bmax / lead);
+  return es_substrate_dipole_error(&g->medium, g->d, g->theta1, g->theta2, g->span * g->l,
+                                   g->span * (g->l + 2 * x_max));
 }
 
 /* Dynamic correction of the frozen tier: the full model at degree 2 against

@@ -14,22 +14,13 @@ static double self_force(double x, void *vctx) {
   return x / (M11 * c->k);
 }
 
-/* dKpar/dr from the cancellation-free Bessel derivatives:
- * Kpar = C[(1 - ν/2) ĩ0(X) + (ν/2) X j(X)], X = r²/(4σ²), j = ĩ1/X. */
-static double kpar_derivative(const es_elastic *m, double r) {
-  double s = m->sigma, nu = m->nu, X = r * r / (4 * s * s), f[6];
-  es_greens_bessel_derivs(X, f);
-  double C = (1 + nu) / (sqrt(2 * M_PI) * m->E * s);
-  double dX = -(1 - nu / 2) * f[1] + (nu / 2) * (f[3] - X * f[4]);
-  return C * dX * r / (2 * s * s);
-}
-
 static double self_force_derivative(double x, void *vctx) {
   const es_selfcycle *c = vctx;
   if (c->geometry == ES_GEOMETRY_FROZEN) return 1 / (c->M0 * c->k);
   double M11 = es_compliance_self(&c->g, x);
   /* d/dx of the pole separation p(l + x) is p */
-  double dM11 = -2 * c->g.span * kpar_derivative(&c->g.medium, 2.0 * es_compliance_half_span(&c->g, x));
+  double dM11 = -2 * c->g.span *
+                es_substrate_radial_slope(&c->g.medium, 2.0 * es_compliance_half_span(&c->g, x));
   return (1 - x * dM11 / M11) / (M11 * c->k);
 }
 

@@ -12,6 +12,7 @@
 #include <strings.h>
 #include <sys/stat.h>
 
+#include "es_greens.h"
 #include "es_scene.h"
 #include "es_text.h"
 
@@ -778,8 +779,14 @@ es_status es_params_check_separation(const es_params *p, double theta1, double t
   return ES_OK;
 }
 
+void es_params_substrate(es_substrate *s, const es_params *p) {
+  /* the half-space: the one type the options can choose today */
+  es_substrate_init(s, &es_greens_halfspace, p->sigma, p->nu, p->E);
+}
+
 void es_params_pair(es_pair *g, const es_params *p) {
-  es_elastic m = {p->sigma, p->nu, p->E};
+  es_substrate m;
+  es_params_substrate(&m, p);
   es_compliance_pair_init(g, &m, p->l, p->far_switch, p->theta1, p->theta2, p->d);
   g->span = p->pole_span;
 }

@@ -197,8 +197,10 @@ es_status es_params_check_separation(const es_params *p, double theta1,
                                      double theta2, double d, es_err *err);
 /* k = 2πσ²k' [nN/µm]. */
 double es_params_stiffness(const es_params *p);
-/* The core's view of the parameters: the pair (medium, l, far switch,
- * θ1, θ2, d) and the coupling (k, geometry, coupling scale, degree). */
+/* The core's view of the parameters: the substrate (type, σ, ν, E), the
+ * pair (substrate, l, far switch, θ1, θ2, d, pole span) and the coupling
+ * (k, geometry, coupling scale, degree). */
+void es_params_substrate(es_substrate *s, const es_params *p);
 void es_params_pair(es_pair *g, const es_params *p);
 es_gamma_config es_params_gamma_config(const es_params *p);
 

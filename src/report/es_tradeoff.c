@@ -14,7 +14,6 @@
 #include "es_compliance.h"
 #include "es_dns.h"
 #include "es_gamma.h"
-#include "es_greens.h"
 #include "es_quad.h"
 #include "es_greens_fft.h"
 #include "es_limitcycle.h"
@@ -225,11 +224,11 @@ static es_status kernel_project(const kernel_ctx *c, double x, double y, const d
     return ES_OK;
   }
   if (c->kind == KER_CLOSED) {
-    *v = es_greens_kernel_project(&c->g->medium, x, y, a, b);
+    *v = es_substrate_project(&c->g->medium, x, y, a, b);
     return ES_OK;
   }
   double K[3];
-  es_status s = es_greens_quadrature(&c->g->medium, x, y, c->rtol, K, err);
+  es_status s = es_substrate_reference(&c->g->medium, x, y, c->rtol, K, err);
   if (s != ES_OK) return s;
   *v = a[0] * (K[0] * b[0] + K[1] * b[1]) + a[1] * (K[1] * b[0] + K[2] * b[1]);
   return ES_OK;
@@ -242,7 +241,7 @@ static es_status kernel_self(kernel_ctx *c, int cell, double X, double *M, es_er
       return ES_OK;
     }
   const double *e = cell == 0 ? c->g->e1 : c->g->e2;
-  double L = c->g->l + X, k0, kl;
+  double L = 2.0 * es_compliance_half_span(c->g, X), k0, kl;
   es_status s = kernel_project(c, 0, 0, e, e, &k0, err);
   if (s == ES_OK) s = kernel_project(c, L * e[0], L * e[1], e, e, &kl, err);
   if (s != ES_OK) return s;
@@ -260,13 +259,12 @@ static es_status kernel_coefficient(void *vc, double X1, double X2, double *m, e
   double M11, M22, M12 = 0;
   es_status s = kernel_self(c, 0, X1, &M11, err);
   if (s == ES_OK) s = kernel_self(c, 1, X2, &M22, err);
-  static const int S[4] = {1, -1, 1, -1}, T[4] = {1, -1, -1, 1};
-  double a1 = 0.5 * (g->l + X1), a2 = 0.5 * (g->l + X2);
+  double x[4], y[4], w[4];
+  es_compliance_cross_points(g, X1, X2, x, y, w);
   for (int q = 0; q < 4 && s == ES_OK; q++) {
-    double x = -g->d + S[q] * a1 * g->e1[0] - T[q] * a2 * g->e2[0];
-    double y = S[q] * a1 * g->e1[1] - T[q] * a2 * g->e2[1], v;
-    s = kernel_project(c, x, y, g->e1, g->e2, &v, err);
-    M12 += S[q] * T[q] * v;
+    double v;
+    s = kernel_project(c, x[q], y[q], g->e1, g->e2, &v, err);
+    M12 += w[q] * v;
   }
   if (s != ES_OK) return s;
   double det = M11 * M22 - M12 * M12;
