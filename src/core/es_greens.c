@@ -157,39 +157,38 @@ static inline es_v2d es_v2d_sqrt(es_v2d v) {
 #endif
 }
 
-static void bessel_block_table(int nb, const double *X, double *i0, double *j) {
+/* The table branch on W <= BESSEL_LANES lanes; W is a constant where this
+ * is inlined, so the unrolled loops keep the lanes in registers. */
+static inline __attribute__((always_inline)) void bessel_table_lanes(const int W, int nb,
+                                                                     const double *X, double *i0,
+                                                                     double *j) {
   /* lane l carries the pair (ĩ0, j) of point l: a = a s + c with s = (s_l, s_l) */
   const double(*p[BESSEL_LANES])[2];
-  es_v2d sv[BESSEL_LANES];
-  for (int l = 0; l < BESSEL_LANES; l++) {
+  es_v2d sv[BESSEL_LANES], a[BESSEL_LANES];
+#pragma GCC unroll 8
+  for (int l = 0; l < W; l++) {
     double x = l < nb ? X[l] : 0.0;
     int iv = (int)(2.0 * x);
     double s = x - (0.5 * iv + 0.25);
     sv[l] = (es_v2d){s, s};
     p[l] = ft_cj[iv]; /* {ĩ0, j} interleaved: one load for both chains */
+    a[l] = es_v2d_load(p[l][FT_K - 1]);
   }
-#define ES_C(l, k) es_v2d_load(p[l][k])
-  es_v2d s0 = sv[0], s1 = sv[1], s2 = sv[2], s3 = sv[3], s4 = sv[4], s5 = sv[5], s6 = sv[6],
-         s7 = sv[7];
-  es_v2d a0 = ES_C(0, FT_K - 1), a1 = ES_C(1, FT_K - 1), a2 = ES_C(2, FT_K - 1),
-         a3 = ES_C(3, FT_K - 1), a4 = ES_C(4, FT_K - 1), a5 = ES_C(5, FT_K - 1),
-         a6 = ES_C(6, FT_K - 1), a7 = ES_C(7, FT_K - 1);
   for (int k = FT_K - 2; k >= 0; k--) {
-    a0 = a0 * s0 + ES_C(0, k);
-    a1 = a1 * s1 + ES_C(1, k);
-    a2 = a2 * s2 + ES_C(2, k);
-    a3 = a3 * s3 + ES_C(3, k);
-    a4 = a4 * s4 + ES_C(4, k);
-    a5 = a5 * s5 + ES_C(5, k);
-    a6 = a6 * s6 + ES_C(6, k);
-    a7 = a7 * s7 + ES_C(7, k);
+#pragma GCC unroll 8
+    for (int l = 0; l < W; l++) a[l] = a[l] * sv[l] + es_v2d_load(p[l][k]);
   }
-#undef ES_C
-  es_v2d r[8] = {a0, a1, a2, a3, a4, a5, a6, a7};
   for (int l = 0; l < nb; l++) {
-    i0[l] = r[l][0];
-    j[l] = r[l][1];
+    i0[l] = a[l][0];
+    j[l] = a[l][1];
   }
+}
+
+/* nb <= BESSEL_LANES values: half the lanes where half suffice (the DNS
+ * asks for a few values at a time). */
+static void bessel_block_table(int nb, const double *X, double *i0, double *j) {
+  if (nb <= BESSEL_LANES / 2) bessel_table_lanes(BESSEL_LANES / 2, nb, X, i0, j);
+  else bessel_table_lanes(BESSEL_LANES, nb, X, i0, j);
 }
 
 static void bessel_block_asymptotic(int nb, const double *X, double *i0, double *j) {
