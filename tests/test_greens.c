@@ -1,8 +1,12 @@
-/* Tests of es_greens: closed-form K = G*S against an independent adaptive
+/* Tests of es_greens, the half-space substrate type: its table is complete,
+ * its Fourier compliances give the closed form through the Hankel integral
+ * of doc/substrate.md, closed-form K = G*S against an independent adaptive
  * quadrature, the origin value, the far field K -> G with its σ²/r²
  * correction, extreme arguments, isotropy, the fast ĩ0, ĩ1/X against GSL,
  * and the Bessel derivatives and second directional derivatives used by the
  * far-field compliance path. */
+#include <string.h>
+
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_sf_bessel.h>
 
@@ -417,6 +421,111 @@ static void test_kernel_line_batch(void **state) {
   assert_true(sb == s);
 }
 
-ES_TEST_MAIN(es_test_setup_init, NULL, test_quadrature, test_origin, test_far_field, test_extreme,
+/* Every entry of the table is filled; the elastic response is 1; the check
+ * names the parameter; es_substrate_equal sees every parameter. */
+static void test_type_table(void **state) {
+  (void)state;
+  const es_substrate_type *t = &es_greens_halfspace;
+  assert_string_equal(t->name, "half-space");
+  void (*const fn[])(void) = {
+      (void (*)(void))t->check,       (void (*)(void))t->origin,    (void (*)(void))t->radial,
+      (void (*)(void))t->radial_n,    (void (*)(void))t->radial_slope,
+      (void (*)(void))t->kernel,      (void (*)(void))t->project,   (void (*)(void))t->project_n,
+      (void (*)(void))t->point,       (void (*)(void))t->fourier,   (void (*)(void))t->kernel_dd,
+      (void (*)(void))t->mixed_difference, (void (*)(void))t->dipole,
+      (void (*)(void))t->dipole_error, (void (*)(void))t->reference, (void (*)(void))t->response};
+  for (size_t i = 0; i < sizeof fn / sizeof fn[0]; i++) assert_non_null(fn[i]);
+  double ratio[2] = {NAN, NAN};
+  for (double w = 0; w < 100; w = 3 * w + 0.1) {
+    es_substrate_response(&paper, w, ratio);
+    assert_true(ratio[0] == 1.0 && ratio[1] == 0.0);
+  }
+  es_err err;
+  ES_ASSERT_OK(es_substrate_check(&paper, &err));
+  es_substrate bad = paper;
+  bad.nu = 0.6;
+  assert_int_equal(es_substrate_check(&bad, &err), ES_EINVAL);
+  assert_non_null(strstr(err.msg, "nu = 0.6"));
+  bad = paper;
+  bad.sigma = 0;
+  assert_int_equal(es_substrate_check(&bad, &err), ES_EINVAL);
+  assert_non_null(strstr(err.msg, "sigma"));
+  bad = paper;
+  bad.E = -1;
+  assert_int_equal(es_substrate_check(&bad, &err), ES_EINVAL);
+  assert_non_null(strstr(err.msg, "E = -1"));
+  bad.type = NULL;
+  assert_int_equal(es_substrate_check(&bad, &err), ES_EINVAL);
+  es_substrate a;
+  es_substrate_init(&a, &es_greens_halfspace, 5.0, 0.49, 1.0);
+  assert_true(es_substrate_equal(&a, &paper));
+  double *field[3] = {&a.sigma, &a.nu, &a.E};
+  for (int k = 0; k < 3; k++) {
+    es_substrate b = a;
+    *(field[k] - &a.sigma + &b.sigma) = nextafter(*field[k], 1e9);
+    assert_false(es_substrate_equal(&a, &b));
+  }
+}
+
+/* The Fourier convention of doc/substrate.md: K's radial parts from g_L,
+ * g_T by the Hankel integrals equal the closed form. The quadrature (GSL
+ * QAG, rtol 1e-12 of K(0)) resolves the J0, J2 oscillations up to where the
+ * Gaussian is 1e-20; the bound 1e-10 relative to K(r) (r <= 40σ, where K
+ * has fallen to ~K(0)/20) leaves a factor of ~10 over the quadrature's
+ * own error estimate there. g_L, g_T themselves: the Boussinesq-Cerruti
+ * values 2(1+ν)(1-ν)/(E q), 2(1+ν)/(E q). */
+static void test_fourier(void **state) {
+  (void)state;
+  const es_substrate media[3] = {{&es_greens_halfspace, 5.0, 0.49, 1.0},
+                                 {&es_greens_halfspace, 0.7, -0.3, 3.0},
+                                 {&es_greens_halfspace, 30.0, 0.0, 0.2}};
+  double worst = 0;
+  int n = 0;
+  for (int mi = 0; mi < 3; mi++) {
+    const es_substrate *m = &media[mi];
+    for (double q = 1e-3; q < 1e3; q *= 7.3) {
+      double gL, gT;
+      es_substrate_fourier(m, q, &gL, &gT);
+      ES_ASSERT_REL(gT, 2 * (1 + m->nu) / (m->E * q), 2 * ES_EPS);
+      ES_ASSERT_REL(gL, (1 - m->nu) * 2 * (1 + m->nu) / (m->E * q), 4 * ES_EPS);
+    }
+    for (int k = 0; k <= 12; k++) {
+      double r = m->sigma * (k < 4 ? 0.25 * k : 40.0 * (k - 3) / 9), kp, kt, qp, qt, ae;
+      es_substrate_radial(m, r, &kp, &kt);
+      ES_ASSERT_OK(es_substrate_hankel(m, r, 1e-12, &qp, &qt, &ae, NULL));
+      double e = fmax(fabs(qp - kp) / fabs(kp), fabs(qt - kt) / fabs(kt));
+      assert_true(e <= 1e-10);
+      assert_true(ae <= 1e-11 * es_substrate_origin(m));
+      worst = fmax(worst, e);
+      n++;
+    }
+  }
+  es_err err;
+  double a, b;
+  assert_int_equal(es_substrate_hankel(&paper, -1, 1e-10, &a, &b, NULL, &err), ES_EINVAL);
+  assert_int_equal(es_substrate_hankel(&paper, 1, 1e-15, &a, &b, NULL, &err), ES_EINVAL);
+  ES_LOG("%d radii, 3 media: Hankel integral of g_L, g_T vs closed-form K, max rel diff %.2g", n,
+         worst);
+}
+
+/* radial_n gives the bits of radial (both branches of the Bessel tables and
+ * the gathered mixture), for block lengths 1..20 (4- and 8-lane blocks). */
+static void test_radial_batch_bits(void **state) {
+  (void)state;
+  enum { N = 211 };
+  double r[N], kp[N], kt[N];
+  for (int i = 0; i < N; i++) r[i] = 130.0 * ((i * 37) % N) / (N - 1);
+  for (int len = 1; len <= 20; len++)
+    for (int i0 = 0; i0 + len <= N; i0 += len) {
+      es_substrate_radial_n(&paper, len, r + i0, kp + i0, kt + i0);
+      for (int i = i0; i < i0 + len; i++) {
+        double a, b;
+        es_substrate_radial(&paper, r[i], &a, &b);
+        assert_true(a == kp[i] && b == kt[i]);
+      }
+    }
+}
+
+ES_TEST_MAIN(es_test_setup_init, NULL, test_type_table, test_fourier, test_radial_batch_bits, test_quadrature, test_origin, test_far_field, test_extreme,
              test_isotropy, test_bessel_derivs, test_kernel_dd, test_mixed_difference,
              test_fast_bessel, test_bessel_batch_bitwise, test_kernel_line_batch, test_tabulate)

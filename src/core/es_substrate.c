@@ -75,7 +75,7 @@ es_status es_substrate_hankel(const es_substrate *s, double r, double rtol, doub
   hankel_ctx c = {s, 0.0, -1};
   gsl_function F = {hankel_f, &c};
   double scale, e0, v[2], e[2] = {0, 0};
-  int st = gsl_integration_qag(&F, 0.0, qmax, 0.0, 1e-14, limit, GSL_INTEG_GAUSS61, w, &scale, &e0);
+  int st = gsl_integration_qag(&F, 0.0, qmax, 0.0, 1e-10, limit, GSL_INTEG_GAUSS61, w, &scale, &e0);
   c.r = r;
   for (int k = 0; k < 2 && st == GSL_SUCCESS; k++) {
     c.sign = k == 0 ? -1 : 1;
