@@ -397,7 +397,16 @@ static void hs_fourier(const es_substrate *m, double q, double *gL, double *gT) 
 #define XSPLIT 25.0
 #define NGL 12 /* Gauss-Legendre nodes per dimension of the far-field path */
 
+#define AS_TERMS 80 /* at most, in the asymptotic series */
 static double trap_c[NTRAP], trap_s[NTRAP], trap_w[NTRAP];
+/* (a, b) pairs of the six functions, Γ(b)/Γ(a) times the factor in front
+ * of F, and the ratios (b-a+k)(1-a+k)/(k+1) of consecutive series terms
+ * (tabulated: the same values the loop would compute, without its
+ * division) */
+static const double AS_A[6] = {0.5, 0.5, 0.5, 1.5, 1.5, 1.5};
+static const double AS_B[6] = {1.0, 2.0, 3.0, 3.0, 4.0, 5.0};
+static const double AS_P[6] = {1.0, 1.0, 1.5 * 2.0, 0.5 * 4.0, 0.5 * 12.0, 0.625 * 48.0};
+static double as_ratio[6][AS_TERMS];
 static double gl_x[NGL], gl_w[NGL];
 static int tables_ok;
 static pthread_once_t tables_once = PTHREAD_ONCE_INIT;
@@ -408,6 +417,10 @@ static void tables_init(void) {
     trap_c[m] = 2.0 * h * h; /* 1 - cos t without cancellation */
     trap_s[m] = sin(t) * sin(t);
     trap_w[m] = (m == 0 || m == NTRAP - 1 ? 0.5 : 1.0) / (NTRAP - 1);
+  }
+  for (int q = 0; q < 6; q++) {
+    double ba = AS_B[q] - AS_A[q], oa = 1.0 - AS_A[q];
+    for (int k = 0; k < AS_TERMS; k++) as_ratio[q][k] = (ba + k) * (oa + k) / (k + 1.0);
   }
   gsl_integration_glfixed_table *t = gsl_integration_glfixed_table_alloc(NGL);
   tables_ok = t != NULL;
@@ -433,24 +446,20 @@ void es_greens_bessel_derivs(double X, double f[6]) {
     f[0] = s0; f[1] = s1; f[2] = s2; f[3] = s3; f[4] = s4; f[5] = s5;
     return;
   }
-  /* (a, b) pairs and Γ(b)/Γ(a) times the factor in front of F. */
-  static const double A[6] = {0.5, 0.5, 0.5, 1.5, 1.5, 1.5};
-  static const double B[6] = {1.0, 2.0, 3.0, 3.0, 4.0, 5.0};
-  static const double P[6] = {1.0, 1.0, 1.5 * 2.0, 0.5 * 4.0, 0.5 * 12.0, 0.625 * 48.0};
   double z = 2.0 * X, iz = 1.0 / z, sqpi = sqrt(M_PI);
   double zh = sqrt(z);
   for (int q = 0; q < 6; q++) {
-    double ba = B[q] - A[q], oa = 1.0 - A[q];
+    const double *ratio = as_ratio[q];
     double term = 1.0, sum = 1.0;
-    for (int k = 0; k < 80; k++) {
-      term *= (ba + k) * (oa + k) / (k + 1.0) * iz;
+    for (int k = 0; k < AS_TERMS; k++) {
+      term *= ratio[k] * iz;
       sum += term;
       if (fabs(term) < 1e-17 * fabs(sum)) break;
     }
     /* z^{a-b} with a - b in {-1/2, -3/2, -5/2, -3/2, -5/2, -7/2} */
     double zp = 1.0 / zh;
-    for (double e = A[q] - B[q]; e < -0.75; e += 1.0) zp *= iz;
-    f[q] = P[q] / sqpi * zp * sum;
+    for (double e = AS_A[q] - AS_B[q]; e < -0.75; e += 1.0) zp *= iz;
+    f[q] = AS_P[q] / sqpi * zp * sum;
   }
 }
 
