@@ -11,6 +11,7 @@
 
 #include "es_test.h"
 #include "es_compliance.h"
+#include "es_greens.h"
 #include "es_quad.h"
 #include "es_params.h"
 
@@ -388,7 +389,8 @@ static void test_pole_span(void **state) {
       es_pair g2 = paper_pair(0.3 * a + 0.2, 1.1 * b, dl[b]), gl = g2;
       g2.span = 2.0;
       gl.l = 2.0 * g2.l;
-      gl.far_switch = g2.far_switch / 2.0; /* the same path at the same d */
+      /* the switch is in units of the pole separation p l, equal for both:
+       * the same path at the same d */
       double M2[4], Ml[4];
       es_compliance_matrix(&g2, X[a][0], X[a][1], M2);
       es_compliance_matrix(&gl, 2 * X[a][0], 2 * X[a][1], Ml);

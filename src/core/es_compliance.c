@@ -117,6 +117,17 @@ double es_compliance_cross_direct(const es_pair *g, double X1, double X2) {
   return four_term_sum(v, 1);
 }
 
+double es_compliance_cross_rounding(const es_pair *g, double X1, double X2) {
+  if (es_compliance_uses_far(g)) return 64 * DBL_EPSILON * fabs(es_compliance_cross_far(g, X1, X2));
+  double a1 = es_compliance_half_span(g, X1), a2 = es_compliance_half_span(g, X2), sum = 0.0;
+  for (int k = 0; k < 4; k++) {
+    double x, y;
+    pole_pair(g, a1, a2, k, &x, &y);
+    sum += fabs(es_substrate_project(&g->medium, x, y, g->e1, g->e2));
+  }
+  return 64 * DBL_EPSILON * sum;
+}
+
 void es_compliance_cross_grid(const es_pair *g, int n1, const double *X1, int n2,
                               const double *X2, double *M12) {
   if (es_compliance_uses_far(g)) {
@@ -155,7 +166,11 @@ double es_compliance_cross_asymptotic(const es_pair *g, double X1, double X2) {
                              2.0 * es_compliance_half_span(g, X2));
 }
 
-int es_compliance_uses_far(const es_pair *g) { return fabs(g->d) >= g->far_switch * g->l; }
+int es_compliance_uses_far(const es_pair *g) {
+  /* in units of the resting pole separation p l (= l at the paper's p = 1):
+   * the far path's quadrature needs d >~ 2 (a1 + a2), whatever the span */
+  return fabs(g->d) >= g->far_switch * (g->span * g->l);
+}
 
 int es_compliance_same_cells(const es_pair *a, const es_pair *b) {
   return es_substrate_equal(&a->medium, &b->medium) && memcmp(&a->l, &b->l, sizeof a->l) == 0 &&

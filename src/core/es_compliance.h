@@ -22,13 +22,13 @@ typedef struct {
   double l;          /* resting cell length [µm] */
   double theta1, theta2;
   double d;          /* centre distance [µm] */
-  double far_switch; /* d/l at and beyond which M12 uses the far-field path */
+  double far_switch; /* d/(p l) at and beyond which M12 uses the far-field path */
   double span;       /* pole-span factor p: poles at ±p(l+X)/2 (1: the paper's) */
   double e1[2], e2[2];
 } es_pair;
 
 /* Fills a pair: substrate (type, σ [µm], ν, E [kPa]), resting cell length l [µm],
- * far_switch (d/l of the far-field path), orientations θ1, θ2 [rad] and
+ * far_switch (d/(p l) of the far-field path), orientations θ1, θ2 [rad] and
  * centre distance d [µm]; pole-span factor 1. No checks: see
  * es_compliance_check_separation. */
 void es_compliance_pair_init(es_pair *g, const es_substrate *medium, double l, double far_switch,
@@ -60,12 +60,18 @@ void es_compliance_pair_set(es_pair *g, double theta1, double theta2, double d);
  * X [µm] of cell i: depends on X only (doc/model.md §4). */
 double es_compliance_self(const es_pair *g, double X);
 /* M12 = M21 [µm/nN] at extensions X1, X2 [µm]: the four-term sum below
- * d = far_switch l, the far-field path at and beyond (the two agree to
+ * d = far_switch p l, the far-field path at and beyond (the two agree to
  * rounding at the switch). */
 double es_compliance_cross(const es_pair *g, double X1, double X2);
 /* The four-term sum Σ s t e1·K(r1^s - r2^t)·e2 [µm/nN] (loses about
  * 2 log10(d/l) digits to cancellation for d >> l, doc/model.md §5). */
 double es_compliance_cross_direct(const es_pair *g, double X1, double X2);
+/* A bound [µm/nN] on the rounding error of es_compliance_cross at X1, X2
+ * [µm]: 64 ε Σ|terms| on the four-term sum (each term carries some 10-30
+ * ulps: the pole positions at d >> l, X = r²/4σ², the Bessel series; at
+ * d >> l or where the angular factor of M12 nearly vanishes Σ|terms| >>
+ * |M12|), 64 ε |M12| on the far-field path (no cancellation). */
+double es_compliance_cross_rounding(const es_pair *g, double X1, double X2);
 /* M12 at every pair (X1[i], X2[j]), i < n1, j < n2, into M12[i n2 + j]: the
  * same values as es_compliance_cross, with the kernel evaluated in batches. */
 void es_compliance_cross_grid(const es_pair *g, int n1, const double *X1, int n2,
@@ -100,7 +106,8 @@ es_status es_compliance_inverse(const double M[4], double Minv[4], es_err *err);
 es_status es_compliance_force(const es_pair *g, double k, double X1, double X2,
                               double self[2], double inter[2], es_err *err);
 
-/* 1 when es_compliance_cross takes the far-field path (|d| >= far_switch l),
+/* 1 when es_compliance_cross takes the far-field path, |d| >= far_switch p l
+ * (in units of the resting pole separation: the paper's p = 1 makes it d/l),
  * else 0. */
 int es_compliance_uses_far(const es_pair *g);
 /* es_compliance_force for a given matrix M [µm/nN] (e.g. the frozen M(0, 0),

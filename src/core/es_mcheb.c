@@ -115,17 +115,26 @@ es_status es_mcheb_fit(es_mcheb *f, const es_pair *g, double R, double tol, es_e
     es_mcheb_free(f);
     return es_err_set(err, ES_ENOMEM, fn, "out of memory");
   }
-  double es = INFINITY, ec = INFINITY;
+  /* the accuracy the exact M12 has: asking more of the interpolant fits noise */
+  double noise = 0, big = 0;
+  static const double corner[5][2] = {{-1, -1}, {-1, 1}, {1, -1}, {1, 1}, {0, 0}};
+  for (int k = 0; k < 5; k++) {
+    double X1 = R * corner[k][0], X2 = R * corner[k][1];
+    noise = fmax(noise, es_compliance_cross_rounding(g, X1, X2));
+    big = fmax(big, fabs(es_compliance_cross(g, X1, X2)));
+  }
+  f->floor = big > 0 ? noise / big : 0;
+  double es = INFINITY, ec = INFINITY, tc = fmax(tol, f->floor);
   for (f->ps = 4; f->ps <= PMAX && !((es = fit_self(g, R, f->ps, f->cs)) <= tol); f->ps *= 2) {}
-  for (f->pc = 4; f->pc <= PMAX && !((ec = fit_cross(g, R, f->pc, f->cc, buf)) <= tol); f->pc *= 2) {}
+  for (f->pc = 4; f->pc <= PMAX && !((ec = fit_cross(g, R, f->pc, f->cc, buf)) <= tc); f->pc *= 2) {}
   free(buf);
-  if (!(es <= tol) || !(ec <= tol)) {
+  if (!(es <= tol) || !(ec <= tc)) {
     int self = !(es <= tol);
     es_mcheb_free(f);
     return es_err_set(err, ES_EFAIL, fn,
                       "the Chebyshev interpolant of %s reaches only %.2g (tolerance %g) at "
                       "degree %d on |X| <= %g um",
-                      self ? "M11" : "M12", self ? es : ec, tol, PMAX, R);
+                      self ? "M11" : "M12", self ? es : ec, self ? tol : tc, PMAX, R);
   }
   f->error = fmax(es, ec);
   return ES_OK;

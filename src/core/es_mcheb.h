@@ -5,7 +5,10 @@
  * series). Each is interpolated at Chebyshev points on [-R, R] (in each
  * variable) at the lowest degree 2^k (4 <= 2^k <= 64) whose error, measured
  * on a check grid between the nodes against the exact evaluation, is at most
- * tol times the largest modulus of that entry on the box. */
+ * tol times the largest modulus of that entry on the box, or the rounding
+ * error of the exact M12 itself where that is larger (floor below: at
+ * d >> l or near a zero of M12's angular factor the four-term sum cancels,
+ * and no interpolant can be closer to it than its own noise). */
 #ifndef ES_MCHEB_H
 #define ES_MCHEB_H
 
@@ -18,6 +21,8 @@ typedef struct {
   double *cs;      /* ps+1 coefficients of M11 in T_i(X/R) [µm/nN] */
   double *cc;      /* (pc+1)² coefficients of M12 in T_i(X1/R) T_j(X2/R), cc[i(pc+1)+j] */
   double error;    /* the larger measured relative error of the two series */
+  double floor;    /* es_compliance_cross_rounding relative to the largest |M12|, at the
+                    * box's corners and centre: the accuracy M12 reaches at most */
 } es_mcheb;
 
 /* Fits f for pair g on [-R, R]² (R > 0 [µm]) to relative error tol
