@@ -185,8 +185,8 @@ static double ref_integrand(double q, void *p) {
 static void reference_kernel(const es_layer_medium *m, double r, double *kpar, double *kperp) {
   gsl_integration_workspace *ws = gsl_integration_workspace_alloc(4000);
   double v[2], e;
-  es_elastic hm = {m->sigma, m->nu, m->E};
-  double k0 = es_greens_kernel_origin(&hm);
+  es_substrate hm = {.type = &es_greens_halfspace, .sigma = m->sigma, .nu = m->nu, .E = m->E};
+  double k0 = es_substrate_origin(&hm);
   for (int part = 0; part < 2; part++) {
     ref_ctx c = {m, r, part};
     gsl_function F = {ref_integrand, &c};
@@ -211,8 +211,8 @@ static void test_exact_reference(void **state) {
   for (int b = 0; b < 2; b++)
     for (int i = 0; i < 3; i++) {
       es_layer_medium m = {5.0, nus[i], 1.3, hs[i], (es_layer_base)b};
-      es_elastic hm = {m.sigma, m.nu, m.E};
-      double k0 = es_greens_kernel_origin(&hm);
+      es_substrate hm = {.type = &es_greens_halfspace, .sigma = m.sigma, .nu = m.nu, .E = m.E};
+      double k0 = es_substrate_origin(&hm);
       for (int j = 0; j < 3; j++) {
         double kp, kq, est, rp, rq;
         ES_ASSERT_OK(es_layer_kernel_exact(&m, rs[j], 1e-13, &kp, &kq, &est, NULL));
@@ -262,8 +262,8 @@ static void test_point_reference(void **state) {
                                              GSL_INTEG_GAUSS61, ws, &v[part], &e),
                          GSL_SUCCESS);
       }
-      es_elastic hm = {m.sigma, m.nu, m.E};
-      es_greens_point(&hm, r, 0.0, G);
+      es_substrate hm = {.type = &es_greens_halfspace, .sigma = m.sigma, .nu = m.nu, .E = m.E};
+      es_substrate_point(&hm, r, 0.0, G);
       double s = fabs(G[0]) + 1.0 / (shear(&m) * m.h); /* G and the excess scale */
       ES_ASSERT_ABS((gp - G[0] - (v[0] - v[1])) / s, 0.0, 1e-12);
       ES_ASSERT_ABS((gq - G[2] - (v[0] + v[1])) / s, 0.0, 1e-12);
@@ -305,7 +305,7 @@ static void layer_radial(const void *ctx, double r, double *kp, double *kq) {
   if (es_layer_kernel_exact(ctx, r, 1e-14, kp, kq, NULL, &e) != ES_OK) *kp = *kq = NAN;
 }
 static void half_radial(const void *ctx, double r, double *kp, double *kq) {
-  es_greens_kernel_radial(ctx, r, kp, kq);
+  es_substrate_radial(ctx, r, kp, kq);
 }
 
 /* a(ν) = −∫₀^∞ μq (Δg_L + Δg_T) dH (the offset law c ≈ −a/(4πμh)) by QAGIU. */
@@ -324,8 +324,8 @@ static double offset_integrand(double H, void *p) {
 static void test_halfspace_limit(void **state) {
   (void)state;
   const double l = 20.0;
-  es_elastic hm = {5.0, 0.49, 1.0};
-  double k0 = es_greens_kernel_origin(&hm);
+  es_substrate hm = {.type = &es_greens_halfspace, .sigma = 5.0, .nu = 0.49, .E = 1.0};
+  double k0 = es_substrate_origin(&hm);
   /* a(ν) */
   es_layer_medium m = {5.0, 0.49, 1.0, 1.0, ES_LAYER_NO_SLIP};
   gsl_integration_workspace *ws = gsl_integration_workspace_alloc(1000);
@@ -350,7 +350,7 @@ static void test_halfspace_limit(void **state) {
       for (double r = 0.0; r <= 100.0; r += 10.0) {
         double kp, kq, hp, hq;
         ES_ASSERT_OK(es_layer_kernel_exact(&m, r, 1e-14, &kp, &kq, NULL, NULL));
-        es_greens_kernel_radial(&hm, r, &hp, &hq);
+        es_substrate_radial(&hm, r, &hp, &hq);
         dev = fmax(dev, fmax(fabs(kp - c - hp), fabs(kq - c - hq)) / k0);
       }
       if (prev > 0) slope = log10(dev / prev);
@@ -530,13 +530,13 @@ static void test_table_threads(void **state) {
 static void test_halfspace_type(void **state) {
   (void)state;
   es_layer_medium m = {5.0, 0.49, 1.0, INFINITY, ES_LAYER_NO_SLIP};
-  es_elastic hm = {5.0, 0.49, 1.0};
+  es_substrate hm = {.type = &es_greens_halfspace, .sigma = 5.0, .nu = 0.49, .E = 1.0};
   es_layer_table *t;
   ES_ASSERT_OK(es_layer_table_build(&t, &m, 100.0, 1e-12, NULL));
   for (double r = 0.0; r < 300.0; r += 17.0) {
     double kp, kq, hp, hq, tp, tq, est;
     ES_ASSERT_OK(es_layer_kernel_exact(&m, r, 1e-12, &kp, &kq, &est, NULL));
-    es_greens_kernel_radial(&hm, r, &hp, &hq);
+    es_substrate_radial(&hm, r, &hp, &hq);
     es_layer_table_radial(t, r, &tp, &tq);
     assert_true(kp == hp && kq == hq && tp == hp && tq == hq);
   }
@@ -556,7 +556,7 @@ static void test_halfspace_type(void **state) {
 static void test_merkel(void **state) {
   (void)state;
   es_layer_medium m = {1.0, 0.5, 1.0, 10.0, ES_LAYER_NO_SLIP};
-  es_elastic hm = {1.0, 0.5, 1.0};
+  es_substrate hm = {.type = &es_greens_halfspace, .sigma = 1.0, .nu = 0.5, .E = 1.0};
   const double s[] = {0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0, 5.0, 7.0, 10.0};
   ES_LOG("Merkel 2007 fit vs exact no-slip layer, nu = 0.5 (point kernel, units of G_half,par(r)):");
   ES_LOG("| r/h | exact G∥/G½∥ | fit G∥/G½∥ | exact G⊥/G½∥ | fit G⊥/G½∥ | err G∥ | err G⊥ | rel err G∥ |");
@@ -566,7 +566,7 @@ static void test_merkel(void **state) {
     double r = s[i] * m.h, gp, gq, fp, fq, G[3];
     ES_ASSERT_OK(es_layer_point_exact(&m, r, 1e-13, &gp, &gq, NULL, NULL));
     es_layer_merkel_point(m.E, m.h, r, &fp, &fq);
-    es_greens_point(&hm, r, 0.0, G);
+    es_substrate_point(&hm, r, 0.0, G);
     double n = G[0];
     ES_LOG("| %.1f | %.5f | %.5f | %.5f | %.5f | %+.2e | %+.2e | %+.2e |", s[i], gp / n, fp / n,
            gq / n, fq / n, (fp - gp) / n, (fq - gq) / n, (fp - gp) / gp);
@@ -577,7 +577,7 @@ static void test_merkel(void **state) {
   double r = 1e-6 * m.h, gp, gq, fp, fq, G[3];
   ES_ASSERT_OK(es_layer_point_exact(&m, r, 1e-13, &gp, &gq, NULL, NULL));
   es_layer_merkel_point(m.E, m.h, r, &fp, &fq);
-  es_greens_point(&hm, r, 0.0, G);
+  es_substrate_point(&hm, r, 0.0, G);
   ES_ASSERT_REL(fp, G[0], 1e-5);
   ES_ASSERT_REL(fq, G[2], 1e-5);
   ES_ASSERT_REL(gp, G[0], 1e-5);

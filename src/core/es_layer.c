@@ -52,8 +52,10 @@ es_status es_layer_base_parse(const char *s, es_layer_base *b, es_err *err) {
   return ES_OK;
 }
 
-static es_elastic half_medium(const es_layer_medium *m) {
-  es_elastic e = {m->sigma, m->nu, m->E};
+/* The half-space of the layer's material: its kernels through the table. */
+static es_substrate half_medium(const es_layer_medium *m) {
+  es_substrate e;
+  es_substrate_init(&e, &es_greens_halfspace, m->sigma, m->nu, m->E);
   return e;
 }
 
@@ -243,14 +245,14 @@ static es_status check_args(const es_layer_medium *m, double r, double rtol, con
 /* K (smooth) or G at r with the excess to atol + rtol·scale. */
 static es_status kernel_at(const es_layer_medium *m, double r, int smooth, double rtol,
                            double atol, double *kpar, double *kperp, double *errest, es_err *err) {
-  es_elastic e = half_medium(m);
+  es_substrate e = half_medium(m);
   double hp, hq, s0;
   if (smooth) {
-    es_greens_kernel_radial(&e, r, &hp, &hq);
-    s0 = es_greens_kernel_origin(&e);
+    es_substrate_radial(&e, r, &hp, &hq);
+    s0 = es_substrate_origin(&e);
   } else {
     double G[3];
-    es_greens_point(&e, r, 0.0, G);
+    es_substrate_point(&e, r, 0.0, G);
     hp = G[0];
     hq = G[2];
     s0 = fabs(hp) + fabs(hq);
@@ -298,8 +300,8 @@ es_status es_layer_offset(const es_layer_medium *m, double rtol, double *c, doub
   double kp, kq, e;
   if (kernel_at(m, 0.0, 1, rtol / 4.0, 0.0, &kp, &kq, &e, err) != ES_OK)
     return es_err_chain(err, fn);
-  es_elastic h = half_medium(m);
-  *c = kp - es_greens_kernel_origin(&h);
+  es_substrate h = half_medium(m);
+  *c = kp - es_substrate_origin(&h);
   if (errest) *errest = e;
   return ES_OK;
 }
@@ -460,10 +462,10 @@ es_status es_layer_table_build(es_layer_table **tp, const es_layer_medium *m, do
   t->m = *m;
   t->rmax = rmax;
   t->tol = tol;
-  es_elastic e = half_medium(m);
+  es_substrate e = half_medium(m);
   if (isinf(m->h)) {
     t->halfspace = 1;
-    t->k0 = es_greens_kernel_origin(&e);
+    t->k0 = es_substrate_origin(&e);
     t->scale = t->k0;
     *tp = t;
     return ES_OK;
@@ -541,8 +543,8 @@ double es_layer_table_origin(const es_layer_table *t) { return t->k0; }
 /* K∥, K⊥ at u = r². */
 static void table_u(const es_layer_table *t, double u, double *kpar, double *kperp) {
   if (t->halfspace) {
-    es_elastic e = half_medium(&t->m);
-    es_greens_kernel_radial(&e, sqrt(u), kpar, kperp);
+    es_substrate e = half_medium(&t->m);
+    es_substrate_radial(&e, sqrt(u), kpar, kperp);
     return;
   }
   if (u > t->ub[t->npan]) {
