@@ -121,7 +121,7 @@ static void test_sigma_range(void **state) {
   /* σ comparable to d: closed form against quadrature at the partner's
    * distance (relative 1e-12: both are converged to ~1e-15), and refusal of
    * σ = 20 at d = 40 (2σ reaches the gap between the parallel cells) */
-  es_substrate m = {&es_greens_halfspace, 15.0, P.nu, P.E};
+  es_substrate m = {.type = &es_greens_halfspace, .sigma = 15.0, .nu = P.nu, .E = P.E};
   double K[3], Q[3];
   es_err err;
   es_substrate_kernel(&m, 40.0, 7.0, K);
@@ -291,7 +291,7 @@ static void test_poisson_limits(void **state) {
     p.nu = nus[i];
     es_err err;
     ok_or_fail(es_params_validate(&p, &err), &err);
-    es_substrate m = {&es_greens_halfspace, p.sigma, p.nu, p.E};
+    es_substrate m = {.type = &es_greens_halfspace, .sigma = p.sigma, .nu = p.nu, .E = p.E};
     const double pts[4][2] = {{0, 0}, {3, 1}, {20, -7}, {60, 35}};
     for (int q = 0; q < 4; q++) {
       double K[3], Q[3];

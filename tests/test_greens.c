@@ -13,7 +13,7 @@
 #include "es_test.h"
 #include "es_greens.h"
 
-static const es_substrate paper = {&es_greens_halfspace, 5.0, 0.49, 1.0};
+static const es_substrate paper = {.type = &es_greens_halfspace, .sigma = 5.0, .nu = 0.49, .E = 1.0};
 
 static double tensor_norm(const double K[3]) {
   return fmax(fabs(K[0]), fabs(K[2])) + fabs(K[1]);
@@ -26,7 +26,8 @@ static double tensor_norm(const double K[3]) {
  * 1e-12 leaves a factor 10 for the closed form's few-ulp Bessel error. */
 static void test_quadrature(void **state) {
   (void)state;
-  const es_substrate media[2] = {{&es_greens_halfspace, 5.0, 0.49, 1.0}, {&es_greens_halfspace, 0.7, -0.3, 3.0}};
+  const es_substrate media[2] = {{.type = &es_greens_halfspace, .sigma = 5.0, .nu = 0.49, .E = 1.0},
+                                 {.type = &es_greens_halfspace, .sigma = 0.7, .nu = -0.3, .E = 3.0}};
   double worst = 0.0;
   int npts = 0;
   for (int mi = 0; mi < 2; mi++) {
@@ -57,7 +58,9 @@ static void test_quadrature(void **state) {
 
 static void test_origin(void **state) {
   (void)state;
-  const es_substrate media[3] = {{&es_greens_halfspace, 5.0, 0.49, 1.0}, {&es_greens_halfspace, 1e-3, 0.0, 7.0}, {&es_greens_halfspace, 1e3, -0.9, 0.01}};
+  const es_substrate media[3] = {{.type = &es_greens_halfspace, .sigma = 5.0, .nu = 0.49, .E = 1.0},
+                                 {.type = &es_greens_halfspace, .sigma = 1e-3, .nu = 0.0, .E = 7.0},
+                                 {.type = &es_greens_halfspace, .sigma = 1e3, .nu = -0.9, .E = 0.01}};
   for (int i = 0; i < 3; i++) {
     const es_substrate *m = &media[i];
     double want = (1 + m->nu) * (2 - m->nu) / (2 * sqrt(2 * M_PI) * m->E * m->sigma);
@@ -86,7 +89,8 @@ static void test_origin(void **state) {
  * itself falls like σ²/r² (factor ~100 per decade of r). */
 static void test_far_field(void **state) {
   (void)state;
-  const es_substrate media[2] = {{&es_greens_halfspace, 5.0, 0.49, 1.0}, {&es_greens_halfspace, 2.0, 0.2, 1.5}};
+  const es_substrate media[2] = {{.type = &es_greens_halfspace, .sigma = 5.0, .nu = 0.49, .E = 1.0},
+                                 {.type = &es_greens_halfspace, .sigma = 2.0, .nu = 0.2, .E = 1.5}};
   for (int i = 0; i < 2; i++) {
     const es_substrate *m = &media[i];
     double nu = m->nu;
@@ -116,7 +120,7 @@ static void test_far_field(void **state) {
 static void test_extreme(void **state) {
   (void)state;
   for (double sigma = 1e-3; sigma <= 1e3 * 1.0001; sigma *= 10.0) {
-    es_substrate m = {&es_greens_halfspace, sigma, 0.49, 1.0};
+    es_substrate m = {.type = &es_greens_halfspace, .sigma = sigma, .nu = 0.49, .E = 1.0};
     double k0 = es_substrate_origin(&m);
     for (double r = 0.0; r <= 1e7 * 1.0001; r = r == 0 ? 1e-6 : r * 10.0) {
       double kpar, kperp, K[3];
@@ -220,7 +224,9 @@ static void test_bessel_derivs(void **state) {
  * es_substrate_project, Richardson-extrapolated. */
 static void test_kernel_dd(void **state) {
   (void)state;
-  const es_substrate media[3] = {{&es_greens_halfspace, 5.0, 0.49, 1.0}, {&es_greens_halfspace, 1.0, 0.1, 2.0}, {&es_greens_halfspace, 30.0, -0.5, 1.0}};
+  const es_substrate media[3] = {{.type = &es_greens_halfspace, .sigma = 5.0, .nu = 0.49, .E = 1.0},
+                                 {.type = &es_greens_halfspace, .sigma = 1.0, .nu = 0.1, .E = 2.0},
+                                 {.type = &es_greens_halfspace, .sigma = 30.0, .nu = -0.5, .E = 1.0}};
   double worst = 0;
   for (int mi = 0; mi < 3; mi++) {
     const es_substrate *m = &media[mi];
@@ -459,10 +465,12 @@ static void test_type_table(void **state) {
   es_substrate a;
   es_substrate_init(&a, &es_greens_halfspace, 5.0, 0.49, 1.0);
   assert_true(es_substrate_equal(&a, &paper));
-  double *field[3] = {&a.sigma, &a.nu, &a.E};
-  for (int k = 0; k < 3; k++) {
+  for (int k = 0; k < 4; k++) {
     es_substrate b = a;
-    *(field[k] - &a.sigma + &b.sigma) = nextafter(*field[k], 1e9);
+    if (k == 0) b.sigma = nextafter(b.sigma, 1e9);
+    if (k == 1) b.nu = nextafter(b.nu, 1e9);
+    if (k == 2) b.E = nextafter(b.E, 1e9);
+    if (k == 3) b.state = &a;
     assert_false(es_substrate_equal(&a, &b));
   }
 }
@@ -476,9 +484,9 @@ static void test_type_table(void **state) {
  * values 2(1+ν)(1-ν)/(E q), 2(1+ν)/(E q). */
 static void test_fourier(void **state) {
   (void)state;
-  const es_substrate media[3] = {{&es_greens_halfspace, 5.0, 0.49, 1.0},
-                                 {&es_greens_halfspace, 0.7, -0.3, 3.0},
-                                 {&es_greens_halfspace, 30.0, 0.0, 0.2}};
+  const es_substrate media[3] = {{.type = &es_greens_halfspace, .sigma = 5.0, .nu = 0.49, .E = 1.0},
+                                 {.type = &es_greens_halfspace, .sigma = 0.7, .nu = -0.3, .E = 3.0},
+                                 {.type = &es_greens_halfspace, .sigma = 30.0, .nu = 0.0, .E = 0.2}};
   double worst = 0;
   int n = 0;
   for (int mi = 0; mi < 3; mi++) {

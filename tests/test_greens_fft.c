@@ -11,7 +11,7 @@
 #include "es_greens_fft.h"
 #include "es_params.h"
 
-static const es_substrate MED = {&es_greens_halfspace, 5.0, 0.49, 1.0};
+static const es_substrate MED = {.type = &es_greens_halfspace, .sigma = 5.0, .nu = 0.49, .E = 1.0};
 
 static es_greens_grid *grid(double L, int N) {
   es_greens_grid *g = NULL;
@@ -122,7 +122,7 @@ static void test_bad_grid(void **state) {
   assert_int_equal(es_greens_fft_alloc(&g, &MED, 256, 8, &err), ES_EINVAL);
   assert_null(g);
   assert_int_equal(es_greens_fft_alloc(&g, &MED, -1, 64, &err), ES_EINVAL);
-  es_substrate bad = {&es_greens_halfspace, 5.0, 0.6, 1.0};
+  es_substrate bad = {.type = &es_greens_halfspace, .sigma = 5.0, .nu = 0.6, .E = 1.0};
   assert_int_equal(es_greens_fft_alloc(&g, &bad, 256, 64, &err), ES_EINVAL);
 }
 

@@ -18,7 +18,7 @@
 #include "es_test_cycle.h"
 
 static es_pair scene_pair(int s) {
-  es_substrate m = {&es_greens_halfspace, P.sigma, P.nu, P.E};
+  es_substrate m = {.type = &es_greens_halfspace, .sigma = P.sigma, .nu = P.nu, .E = P.E};
   const es_scene *sc = es_scene_get(s);
   es_pair g;
   es_compliance_pair_init(&g, &m, P.l, P.far_switch, sc->theta1, sc->theta2, sc->d_over_l * P.l);

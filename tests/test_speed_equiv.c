@@ -28,7 +28,7 @@
 
 static void test_kernel_batch_bits(void **state) {
   (void)state;
-  es_substrate m = {&es_greens_halfspace, P.sigma, P.nu, P.E};
+  es_substrate m = {.type = &es_greens_halfspace, .sigma = P.sigma, .nu = P.nu, .E = P.E};
   enum { N = 301 };
   double x[N], y[N], v[N], a[2] = {cos(0.3), sin(0.3)}, b[2] = {cos(2.2), sin(2.2)};
   /* X = r²/4σ² from 0 to ~170: the table (X < 64) and the asymptotic series */

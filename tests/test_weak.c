@@ -26,7 +26,7 @@ static double K;
 
 static int setup(void **state) {
   if (es_test_cycle_setup(state) != 0) return -1;
-  es_substrate m = {&es_greens_halfspace, P.sigma, P.nu, P.E};
+  es_substrate m = {.type = &es_greens_halfspace, .sigma = P.sigma, .nu = P.nu, .E = P.E};
   es_compliance_pair_init(&G, &m, P.l, P.far_switch, P.theta1, P.theta2, P.d);
   K = es_compliance_stiffness(P.sigma, P.kprime);
   return 0;

@@ -21,7 +21,8 @@ void es_substrate_init(es_substrate *s, const es_substrate_type *t, double sigma
 static int same(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
 
 int es_substrate_equal(const es_substrate *a, const es_substrate *b) {
-  return a->type == b->type && same(a->sigma, b->sigma) && same(a->nu, b->nu) && same(a->E, b->E);
+  return a->type == b->type && same(a->sigma, b->sigma) && same(a->nu, b->nu) &&
+         same(a->E, b->E) && a->state == b->state;
 }
 
 es_status es_substrate_check(const es_substrate *s, es_err *err) {

@@ -14,13 +14,17 @@
 
 typedef struct es_substrate_type es_substrate_type;
 
-/* A substrate: its type and its parameters. A later type adds its own
- * fields here (and to es_substrate_equal). */
+/* A substrate: its type and its parameters, a plain value (copied into
+ * pairs and caches). A later type adds its parameters here (and to
+ * es_substrate_equal). */
 typedef struct {
   const es_substrate_type *type;
   double sigma; /* Gaussian width of a pole [µm]: the smoothing of K */
   double nu;    /* Poisson ratio, -1 < ν <= 0.5 */
   double E;     /* Young's modulus [kPa = nN/µm²]: the static (relaxed) one */
+  const void *state; /* the type's precomputed, read-only data for these parameters
+                      * (e.g. a tabulated kernel), owned by whoever built it and
+                      * outliving every copy; NULL for the half-space */
 } es_substrate;
 
 struct es_substrate_type {
