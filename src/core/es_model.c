@@ -6,7 +6,7 @@
 
 struct es_model_workspace {
   es_gamma_workspace *full; /* degree p: the result handed out */
-  es_gamma_workspace *low;  /* degree 2: estimates of the dynamic correction */
+  es_gamma_workspace *low;  /* degree ES_MODEL_LOW_DEGREE: estimates of the dynamic correction */
   double x_max;
 };
 
@@ -37,7 +37,7 @@ es_status es_model_workspace_alloc(es_model_workspace **out, const es_limitcycle
   if (!mw) return es_err_set(err, ES_ENOMEM, "es_model_workspace_alloc", "out of memory");
   mw->x_max = lc->x_max;
   es_status s = es_gamma_workspace_alloc(&mw->full, lc, z, cheb, err);
-  if (s == ES_OK) s = es_gamma_workspace_alloc(&mw->low, lc, z, 2, err);
+  if (s == ES_OK) s = es_gamma_workspace_alloc(&mw->low, lc, z, ES_MODEL_LOW_DEGREE, err);
   if (s != ES_OK) {
     es_model_workspace_free(mw);
     return es_err_chain(err, "es_model_workspace_alloc");
@@ -83,8 +83,11 @@ static double far_field_bound(const es_pair *g, double x_max) {
                                    g->span * (g->l + 2 * x_max));
 }
 
-/* Dynamic correction of the frozen tier: the full model at degree 2 against
- * the frozen result, relative to the frozen ΔΓ, doubled. */
+/* Dynamic correction of the frozen tier: the full model at degree 3 against
+ * the frozen result, relative to the frozen ΔΓ, doubled. Degree 2 is not
+ * enough: the cycle's half-wave symmetry carries the leading dynamic part of
+ * Γ in the cubic terms of m X (seed 7, draw 1441 of test_property: frozen
+ * error 3.0e-3 of ΔΓ, degree 2 saw 4.7e-4, degree 3 all of it). */
 static es_status dynamic_estimate(es_model_workspace *mw, const es_pair *g, double k,
                                   double scale, const es_gamma_result *frozen, double *eps,
                                   es_err *err) {
@@ -118,7 +121,7 @@ es_status es_model_compute(es_model_workspace *mw, const es_pair *g, double k, e
     double eps_dyn = 0;
     if (s == ES_OK) s = dynamic_estimate(mw, g, k, scale, full, &eps_dyn, err);
     if (s != ES_OK) return es_err_chain(err, fn);
-    ch->m_evaluations += 1 + 9;
+    ch->m_evaluations += 1 + (ES_MODEL_LOW_DEGREE + 1) * (ES_MODEL_LOW_DEGREE + 1);
     ch->error_estimate = eps_dyn;
     ch->used = ES_MODEL_FROZEN;
     if (model == ES_MODEL_FROZEN || eps_dyn <= tolerance) return ES_OK;

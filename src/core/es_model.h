@@ -7,14 +7,18 @@
  *              ~((l + 2x_max)² + 4σ²)/d²);
  *   frozen:    M at X = 0 (1 evaluation of M);
  *   dynamic:   the full model, M(X1, X2) (Chebyshev degree p: (p+1)² of M).
- * The dynamic correction of a cheaper tier is estimated with a degree-2
- * expansion (9 evaluations of M), doubled for safety. */
+ * The dynamic correction of a cheaper tier is estimated with a degree-3
+ * expansion (16 evaluations of M), doubled for safety (degree 2 misses the
+ * cubic terms that carry it, see es_model.c). */
 #ifndef ES_MODEL_H
 #define ES_MODEL_H
 
 #include "es_compliance.h"
 #include "es_error.h"
 #include "es_gamma.h"
+
+/* Chebyshev degree of the dynamic estimate of the frozen tier. */
+#define ES_MODEL_LOW_DEGREE 3
 
 typedef enum {
   ES_MODEL_DYNAMIC = 0,
@@ -36,7 +40,7 @@ es_status es_model_parse(const char *name, es_model *out, es_err *err);
 const char *es_model_name(es_model m);
 
 typedef struct es_model_workspace es_model_workspace;
-/* Two Γ workspaces (degree cheb for the result, degree 2 for the dynamic
+/* Two Γ workspaces (degree cheb for the result, ES_MODEL_LOW_DEGREE for the dynamic
  * estimate) for lc and z; errors of es_gamma_workspace_alloc, ES_ENOMEM. */
 es_status es_model_workspace_alloc(es_model_workspace **mw, const es_limitcycle *lc,
                                    const es_prc *z, int cheb, es_err *err);
