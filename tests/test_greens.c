@@ -5,6 +5,7 @@
  * correction, extreme arguments, isotropy, the fast ĩ0, ĩ1/X against GSL,
  * and the Bessel derivatives and second directional derivatives used by the
  * far-field compliance path. */
+#include <complex.h>
 #include <string.h>
 
 #include <gsl/gsl_errno.h>
@@ -441,10 +442,9 @@ static void test_type_table(void **state) {
       (void (*)(void))t->mixed_difference, (void (*)(void))t->dipole,
       (void (*)(void))t->dipole_error, (void (*)(void))t->reference, (void (*)(void))t->response};
   for (size_t i = 0; i < sizeof fn / sizeof fn[0]; i++) assert_non_null(fn[i]);
-  double ratio[2] = {NAN, NAN};
   for (double w = 0; w < 100; w = 3 * w + 0.1) {
-    es_substrate_response(&paper, w, ratio);
-    assert_true(ratio[0] == 1.0 && ratio[1] == 0.0);
+    double complex r = es_substrate_response(&paper, w);
+    assert_true(creal(r) == 1.0 && cimag(r) == 0.0);
   }
   es_err err;
   ES_ASSERT_OK(es_substrate_check(&paper, &err));

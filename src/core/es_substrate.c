@@ -30,11 +30,10 @@ es_status es_substrate_check(const es_substrate *s, es_err *err) {
   return s->type->check(s, err);
 }
 
-void es_substrate_response_elastic(const es_substrate *s, double omega, double ratio[2]) {
+double _Complex es_substrate_response_elastic(const es_substrate *s, double omega) {
   (void)s;
   (void)omega;
-  ratio[0] = 1.0;
-  ratio[1] = 0.0;
+  return 1.0;
 }
 
 /* ---- K from the Fourier compliances ---------------------------------------------

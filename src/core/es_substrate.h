@@ -85,11 +85,15 @@ struct es_substrate_type {
   es_status (*reference)(const es_substrate *s, double x, double y, double rtol, double K[3],
                          es_err *err);
 
-  /* ---- frequency response: the complex modulus ratio E*(ω)/E (ratio[0]
-   * real, ratio[1] imaginary part) at angular frequency ω [1/time unit of
-   * the oscillator] >= 0; the compliance at ω is the static one divided by
-   * it. An elastic substrate answers 1 (es_substrate_response_elastic). */
-  void (*response)(const es_substrate *s, double omega, double ratio[2]);
+  /* ---- frequency response: the complex modulus ratio E*(ω)/E (E the
+   * static modulus above) at angular frequency ω [1/time unit of the
+   * oscillator] (time dependence e^{+iωt}); by the correspondence principle
+   * every compliance at ω is the static one divided by it (all kernels are
+   * ∝ 1/E at fixed ν). An elastic substrate answers 1
+   * (es_substrate_response_elastic); a standard linear solid would answer
+   * es_rheology_stiffening. (_Complex, not <complex.h>'s complex: this
+   * header is included everywhere and must not define I.) */
+  double _Complex (*response)(const es_substrate *s, double omega);
 };
 
 /* Fills s with type t and the parameters shared by every type today. */
@@ -100,8 +104,8 @@ void es_substrate_init(es_substrate *s, const es_substrate_type *t, double sigma
 int es_substrate_equal(const es_substrate *a, const es_substrate *b);
 /* The type's check; ES_EINVAL also for a missing type. */
 es_status es_substrate_check(const es_substrate *s, es_err *err);
-/* The response of a purely elastic substrate: ratio = 1 at every ω. */
-void es_substrate_response_elastic(const es_substrate *s, double omega, double ratio[2]);
+/* The response of a purely elastic substrate: 1 at every ω. */
+double _Complex es_substrate_response_elastic(const es_substrate *s, double omega);
 
 /* The calls through the table (inline: no cost over a direct call). */
 static inline double es_substrate_origin(const es_substrate *s) { return s->type->origin(s); }
@@ -156,8 +160,8 @@ static inline es_status es_substrate_reference(const es_substrate *s, double x, 
                                                double rtol, double K[3], es_err *err) {
   return s->type->reference(s, x, y, rtol, K, err);
 }
-static inline void es_substrate_response(const es_substrate *s, double omega, double ratio[2]) {
-  s->type->response(s, omega, ratio);
+static inline double _Complex es_substrate_response(const es_substrate *s, double omega) {
+  return s->type->response(s, omega);
 }
 
 /* ---- built on the table, for every type ---- */
