@@ -436,8 +436,8 @@ static void test_type_table(void **state) {
   assert_string_equal(t->name, "half-space");
   void (*const fn[])(void) = {
       (void (*)(void))t->check,       (void (*)(void))t->origin,    (void (*)(void))t->radial,
-      (void (*)(void))t->radial_n,    (void (*)(void))t->radial_slope,
-      (void (*)(void))t->kernel,      (void (*)(void))t->project,   (void (*)(void))t->project_n,
+      (void (*)(void))t->batch,       (void (*)(void))t->radial_slope,
+      (void (*)(void))t->kernel,      (void (*)(void))t->project,
       (void (*)(void))t->point,       (void (*)(void))t->fourier,   (void (*)(void))t->kernel_dd,
       (void (*)(void))t->mixed_difference, (void (*)(void))t->dipole,
       (void (*)(void))t->dipole_error, (void (*)(void))t->reference, (void (*)(void))t->response};
@@ -516,22 +516,41 @@ static void test_fourier(void **state) {
          worst);
 }
 
-/* radial_n gives the bits of radial (both branches of the Bessel tables and
- * the gathered mixture), for block lengths 1..20 (4- and 8-lane blocks). */
+/* The batch gives the bits of radial and project: radial values alone for
+ * block lengths 1..20 (4- and 8-lane blocks; both branches of the Bessel
+ * tables and the gathered mixture), and mixed batches whose 512-value
+ * chunks split the radial or the projected part. */
 static void test_radial_batch_bits(void **state) {
   (void)state;
-  enum { N = 211 };
-  double r[N], kp[N], kt[N];
-  for (int i = 0; i < N; i++) r[i] = 130.0 * ((i * 37) % N) / (N - 1);
+  enum { N = 700 };
+  static double r[N], kp[N], kt[N], x[N], y[N], v[N];
+  double a[2] = {cos(0.4), sin(0.4)}, b[2] = {cos(2.1), sin(2.1)};
+  for (int i = 0; i < N; i++) {
+    r[i] = 130.0 * ((i * 37) % N) / (N - 1);
+    x[i] = r[i] * cos(0.71 * i);
+    y[i] = r[i] * sin(0.71 * i);
+  }
   for (int len = 1; len <= 20; len++)
-    for (int i0 = 0; i0 + len <= N; i0 += len) {
+    for (int i0 = 0; i0 + len <= 211; i0 += len) {
       es_substrate_radial_n(&paper, len, r + i0, kp + i0, kt + i0);
       for (int i = i0; i < i0 + len; i++) {
-        double a, b;
-        es_substrate_radial(&paper, r[i], &a, &b);
-        assert_true(a == kp[i] && b == kt[i]);
+        double p, q;
+        es_substrate_radial(&paper, r[i], &p, &q);
+        assert_true(p == kp[i] && q == kt[i]);
       }
     }
+  int split[3][2] = {{300, 400}, {600, 100}, {2, 5}};
+  for (int c = 0; c < 3; c++) {
+    int nr = split[c][0], np = split[c][1];
+    es_substrate_batch(&paper, nr, r, kp, kt, np, x + nr, y + nr, a, b, v);
+    for (int i = 0; i < nr; i++) {
+      double p, q;
+      es_substrate_radial(&paper, r[i], &p, &q);
+      assert_true(p == kp[i] && q == kt[i]);
+    }
+    for (int i = 0; i < np; i++)
+      assert_true(v[i] == es_substrate_project(&paper, x[nr + i], y[nr + i], a, b));
+  }
 }
 
 ES_TEST_MAIN(es_test_setup_init, NULL, test_type_table, test_fourier, test_radial_batch_bits, test_quadrature, test_origin, test_far_field, test_extreme,

@@ -6,7 +6,7 @@
  *   frozen, dynamic) with its --tolerance, --mu, --nu, --sigma, --l, --E,
  *   --kprime, --theta1, --theta2, --d;
  *   checks: (1) batched against scalar kernels and compliances, bit for bit
- *   (the substrate's radial_n/project_n, es_compliance_cross_grid,
+ *   (the substrate's batch, es_compliance_cross_grid,
  *   es_compliance_matrix_batch); (2) the far-field path of M12 against the
  *   exact four-term sum (quadruple precision, es_quad_cross; and the double
  *   sum within its cancellation bound); (3) Chebyshev against nodal Γ

@@ -192,8 +192,8 @@ void es_compliance_matrix(const es_pair *g, double X1, double X2, double M[4]) {
 
 /* es_compliance_matrix at up to CB points with the kernel values of all of
  * them (two self and, below the far switch, four cross terms a point) from
- * one batch call each: the expressions of es_compliance_self and
- * es_compliance_cross_direct with the type's batched functions. */
+ * one call of the type's batch: the expressions of es_compliance_self and
+ * es_compliance_cross_direct. */
 #define CB 4
 static void matrix_chunk(const es_pair *g, int n, const double *X1, const double *X2,
                          double (*M)[4]) {
@@ -206,8 +206,7 @@ static void matrix_chunk(const es_pair *g, int n, const double *X1, const double
     r[2 * p + 1] = 2.0 * a2;
     for (int k = 0; k < 4 && !far; k++) pole_pair(g, a1, a2, k, &x[4 * p + k], &y[4 * p + k]);
   }
-  es_substrate_radial_n(m, 2 * n, r, kpar, kperp);
-  if (!far) es_substrate_project_n(m, 4 * n, x, y, g->e1, g->e2, v);
+  es_substrate_batch(m, 2 * n, r, kpar, kperp, far ? 0 : 4 * n, x, y, g->e1, g->e2, v);
   double K0 = es_substrate_origin(m);
   for (int p = 0; p < n; p++) {
     M[p][0] = 2.0 * (K0 - kpar[2 * p]);

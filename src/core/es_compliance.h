@@ -88,7 +88,7 @@ double es_compliance_cross_asymptotic(const es_pair *g, double X1, double X2);
 void es_compliance_matrix(const es_pair *g, double X1, double X2, double M[4]);
 /* M(X1[p], X2[p]) for n points p (extensions [µm]) as M[p][0..3], the
  * kernel evaluations of all of them (two self and four cross terms a point)
- * computed as batches (the type's radial_n and project_n) so that they overlap:
+ * computed as one batch (the substrate type's batch) so that they overlap:
  * bit for bit equal to n calls of es_compliance_matrix. The far-field path
  * (es_compliance_uses_far) is taken as there. */
 void es_compliance_matrix_batch(const es_pair *g, int n, const double *X1, const double *X2,

@@ -184,10 +184,11 @@ static inline __attribute__((always_inline)) void bessel_table_lanes(const int W
   }
 }
 
-/* nb <= BESSEL_LANES values: half the lanes where half suffice (the DNS
- * asks for a few values at a time). */
+/* nb <= BESSEL_LANES values on 4, 6 or 8 lanes, the fewest that serve (a
+ * DNS step asks for 6 values a point: 2 self, 4 cross). */
 static void bessel_block_table(int nb, const double *X, double *i0, double *j) {
-  if (nb <= BESSEL_LANES / 2) bessel_table_lanes(BESSEL_LANES / 2, nb, X, i0, j);
+  if (nb <= 4) bessel_table_lanes(4, nb, X, i0, j);
+  else if (nb <= 6) bessel_table_lanes(6, nb, X, i0, j);
   else bessel_table_lanes(BESSEL_LANES, nb, X, i0, j);
 }
 
@@ -297,18 +298,6 @@ static void hs_radial(const es_substrate *m, double r, double *kpar, double *kpe
   radial_from(prefactor(m), m->nu, X, i0, j, kpar, kperp);
 }
 
-static void hs_radial_n(const es_substrate *m, int n, const double *r, double *kpar,
-                        double *kperp) {
-  double C = prefactor(m), nu = m->nu;
-  for (int p0 = 0; p0 < n; p0 += BESSEL_CHUNK) {
-    int np = n - p0 < BESSEL_CHUNK ? n - p0 : BESSEL_CHUNK;
-    double X[BESSEL_CHUNK], i0[BESSEL_CHUNK], jj[BESSEL_CHUNK];
-    for (int p = 0; p < np; p++) X[p] = r[p0 + p] * r[p0 + p] / (4.0 * m->sigma * m->sigma);
-    bessel_pairs(np, X, i0, jj);
-    for (int p = 0; p < np; p++) radial_from(C, nu, X[p], i0[p], jj[p], &kpar[p0 + p], &kperp[p0 + p]);
-  }
-}
-
 static void hs_kernel(const es_substrate *m, double x, double y, double K[3]) {
   double s4 = 4.0 * m->sigma * m->sigma;
   double X = (x * x + y * y) / s4, i0, j;
@@ -332,39 +321,54 @@ static double hs_project(const es_substrate *m, double x, double y, const double
   return prefactor(m) * HS_PROJECT(1.0 - 0.5 * nu, 0.5 * nu, nu, s4, i0, X, j, ab, ar, br);
 }
 
-/* The batch form of hs_project: the same operations in the same order for
- * each point (so the same bits), two points a step in the vector lanes. */
-static void hs_project_n(const es_substrate *m, int n, const double *x, const double *y,
-                         const double a[2], const double b[2], double *v) {
+/* The batch form of hs_radial (nr distances) and hs_project (np points):
+ * one list of Bessel arguments, radial ones first; per value the operations
+ * and their order are those of the scalar functions (so the same bits), the
+ * projections two points a step in the vector lanes. */
+static void hs_batch(const es_substrate *m, int nr, const double *r, double *kpar, double *kperp,
+                     int np, const double *x, const double *y, const double a[2],
+                     const double b[2], double *v) {
   double s4 = 4.0 * m->sigma * m->sigma, nu = m->nu, C = prefactor(m);
-  double ab = a[0] * b[0] + a[1] * b[1];
-  es_v2d S4 = {s4, s4}, A0 = {a[0], a[0]}, A1 = {a[1], a[1]}, B0 = {b[0], b[0]},
-         B1 = {b[1], b[1]};
+  double ab = np > 0 ? a[0] * b[0] + a[1] * b[1] : 0.0;
+  es_v2d S4 = {s4, s4}, A0 = {0, 0}, A1 = {0, 0}, B0 = {0, 0}, B1 = {0, 0};
+  if (np > 0) {
+    A0 = (es_v2d){a[0], a[0]}, A1 = (es_v2d){a[1], a[1]};
+    B0 = (es_v2d){b[0], b[0]}, B1 = (es_v2d){b[1], b[1]};
+  }
   es_v2d H = {1.0 - 0.5 * nu, 1.0 - 0.5 * nu}, Hn = {0.5 * nu, 0.5 * nu}, NU = {nu, nu};
   es_v2d AB = {ab, ab}, CC = {C, C};
-  for (int p0 = 0; p0 < n; p0 += BESSEL_CHUNK) {
-    int np = n - p0 < BESSEL_CHUNK ? n - p0 : BESSEL_CHUNK, p;
-    double X[BESSEL_CHUNK], i0[BESSEL_CHUNK], jj[BESSEL_CHUNK];
-    for (p = 0; p + 1 < np; p += 2) { /* two points a step: divpd */
-      es_v2d xx = {x[p0 + p], x[p0 + p + 1]}, yy = {y[p0 + p], y[p0 + p + 1]};
-      es_v2d r = (xx * xx + yy * yy) / S4;
-      X[p] = r[0];
-      X[p + 1] = r[1];
+  int n = nr + np;
+  for (int c0 = 0; c0 < n; c0 += BESSEL_CHUNK) {
+    int nc = n - c0 < BESSEL_CHUNK ? n - c0 : BESSEL_CHUNK;
+    /* this chunk: radial values r0..r1-1, then projections q0..q1-1 */
+    int r0 = c0 < nr ? c0 : nr, r1 = c0 + nc < nr ? c0 + nc : nr;
+    int q0 = c0 > nr ? c0 - nr : 0, q1 = c0 + nc - nr > 0 ? c0 + nc - nr : 0;
+    int k0 = r1 - r0, nq = q1 - q0, p;
+    double X[BESSEL_CHUNK], i0[BESSEL_CHUNK], jj[BESSEL_CHUNK], *XQ = X + k0;
+    for (int i = 0; i < k0; i++) X[i] = r[r0 + i] * r[r0 + i] / (4.0 * m->sigma * m->sigma);
+    const double *xq = nq ? x + q0 : x, *yq = nq ? y + q0 : y;
+    for (p = 0; p + 1 < nq; p += 2) { /* two points a step: divpd */
+      es_v2d xx = {xq[p], xq[p + 1]}, yy = {yq[p], yq[p + 1]};
+      es_v2d rr = (xx * xx + yy * yy) / S4;
+      XQ[p] = rr[0];
+      XQ[p + 1] = rr[1];
     }
-    for (; p < np; p++) X[p] = (x[p0 + p] * x[p0 + p] + y[p0 + p] * y[p0 + p]) / s4;
-    bessel_pairs(np, X, i0, jj);
-    for (p = 0; p + 1 < np; p += 2) {
-      es_v2d xx = {x[p0 + p], x[p0 + p + 1]}, yy = {y[p0 + p], y[p0 + p + 1]};
-      es_v2d I0 = {i0[p], i0[p + 1]}, J = {jj[p], jj[p + 1]}, XX = {X[p], X[p + 1]};
+    for (; p < nq; p++) XQ[p] = (xq[p] * xq[p] + yq[p] * yq[p]) / s4;
+    bessel_pairs(nc, X, i0, jj);
+    for (int i = 0; i < k0; i++) radial_from(C, nu, X[i], i0[i], jj[i], &kpar[r0 + i], &kperp[r0 + i]);
+    const double *I0 = i0 + k0, *JJ = jj + k0;
+    double *vq = nq ? v + q0 : v;
+    for (p = 0; p + 1 < nq; p += 2) {
+      es_v2d xx = {xq[p], xq[p + 1]}, yy = {yq[p], yq[p + 1]};
+      es_v2d II = {I0[p], I0[p + 1]}, J = {JJ[p], JJ[p + 1]}, XX = {XQ[p], XQ[p + 1]};
       es_v2d ar = A0 * xx + A1 * yy, br = B0 * xx + B1 * yy;
-      es_v2d vv = CC * HS_PROJECT(H, Hn, NU, S4, I0, XX, J, AB, ar, br);
-      v[p0 + p] = vv[0];
-      v[p0 + p + 1] = vv[1];
+      es_v2d vv = CC * HS_PROJECT(H, Hn, NU, S4, II, XX, J, AB, ar, br);
+      vq[p] = vv[0];
+      vq[p + 1] = vv[1];
     }
-    for (; p < np; p++) {
-      double xx = x[p0 + p], yy = y[p0 + p];
-      double ar = a[0] * xx + a[1] * yy, br = b[0] * xx + b[1] * yy;
-      v[p0 + p] = C * HS_PROJECT(1.0 - 0.5 * nu, 0.5 * nu, nu, s4, i0[p], X[p], jj[p], ab, ar, br);
+    for (; p < nq; p++) {
+      double ar = a[0] * xq[p] + a[1] * yq[p], br = b[0] * xq[p] + b[1] * yq[p];
+      vq[p] = C * HS_PROJECT(1.0 - 0.5 * nu, 0.5 * nu, nu, s4, I0[p], XQ[p], JJ[p], ab, ar, br);
     }
   }
 }
@@ -672,11 +676,10 @@ const es_substrate_type es_greens_halfspace = {
     .check = hs_check,
     .origin = hs_origin,
     .radial = hs_radial,
-    .radial_n = hs_radial_n,
     .radial_slope = hs_radial_slope,
     .kernel = hs_kernel,
     .project = hs_project,
-    .project_n = hs_project_n,
+    .batch = hs_batch,
     .point = hs_point,
     .fourier = hs_fourier,
     .kernel_dd = hs_kernel_dd,

@@ -39,9 +39,6 @@ struct es_substrate_type {
   double (*origin)(const es_substrate *s);
   /* Radial parts K = Kpar r̂r̂ + Kperp (1 - r̂r̂) at distance r >= 0. */
   void (*radial)(const es_substrate *s, double r, double *kpar, double *kperp);
-  /* radial at n distances r[i] into kpar[i], kperp[i]: bit for bit the
-   * values of n calls of radial (the batch only overlaps latencies). */
-  void (*radial_n)(const es_substrate *s, int n, const double *r, double *kpar, double *kperp);
   /* dKpar/dr [µm/nN per µm] at r >= 0. */
   double (*radial_slope)(const es_substrate *s, double r);
   /* The tensor K at (x, y), any point including 0. */
@@ -49,10 +46,14 @@ struct es_substrate_type {
   /* a·K(x, y)·b for unit vectors a, b: what the compliance sums use. */
   double (*project)(const es_substrate *s, double x, double y, const double a[2],
                     const double b[2]);
-  /* project at n points (x[i], y[i]) into v[i]: bit for bit the values of
-   * n calls of project. */
-  void (*project_n)(const es_substrate *s, int n, const double *x, const double *y,
-                    const double a[2], const double b[2], double *v);
+  /* The batched kernel: radial at nr distances r[i] into kpar[i], kperp[i]
+   * and project at np points (x[i], y[i]) into v[i], as one batch (a
+   * compliance matrix needs both: its latencies overlap). Bit for bit the
+   * values of nr calls of radial and np calls of project; nr or np may be 0
+   * (then their arrays are not read). */
+  void (*batch)(const es_substrate *s, int nr, const double *r, double *kpar, double *kperp,
+                int np, const double *x, const double *y, const double a[2], const double b[2],
+                double *v);
 
   /* ---- the point kernel G [µm/nN] at (x, y) != 0 (unsmoothed). */
   void (*point)(const es_substrate *s, double x, double y, double G[3]);
@@ -113,9 +114,16 @@ static inline void es_substrate_radial(const es_substrate *s, double r, double *
                                        double *kperp) {
   s->type->radial(s, r, kpar, kperp);
 }
+static inline void es_substrate_batch(const es_substrate *s, int nr, const double *r,
+                                      double *kpar, double *kperp, int np, const double *x,
+                                      const double *y, const double a[2], const double b[2],
+                                      double *v) {
+  s->type->batch(s, nr, r, kpar, kperp, np, x, y, a, b, v);
+}
+/* The batch of radial parts alone, and of projections alone. */
 static inline void es_substrate_radial_n(const es_substrate *s, int n, const double *r,
                                          double *kpar, double *kperp) {
-  s->type->radial_n(s, n, r, kpar, kperp);
+  s->type->batch(s, n, r, kpar, kperp, 0, NULL, NULL, NULL, NULL, NULL);
 }
 static inline double es_substrate_radial_slope(const es_substrate *s, double r) {
   return s->type->radial_slope(s, r);
@@ -130,7 +138,7 @@ static inline double es_substrate_project(const es_substrate *s, double x, doubl
 static inline void es_substrate_project_n(const es_substrate *s, int n, const double *x,
                                           const double *y, const double a[2],
                                           const double b[2], double *v) {
-  s->type->project_n(s, n, x, y, a, b, v);
+  s->type->batch(s, 0, NULL, NULL, NULL, n, x, y, a, b, v);
 }
 static inline void es_substrate_point(const es_substrate *s, double x, double y, double G[3]) {
   s->type->point(s, x, y, G);
