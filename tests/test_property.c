@@ -169,14 +169,13 @@ static void check_batches(const es_pair *g, double xmax, unsigned long long *s, 
     y[i] = rr * sin(phi);
     r[i] = rr;
   }
-  es_substrate_project_n(m, NP, x, y, g->e1, g->e2, v);
-  es_substrate_radial_n(m, NP, r, kp, kt);
+  es_substrate_batch(m, NP, r, kp, kt, NP, x, y, g->e1, g->e2, v); /* mixed, as for M */
   for (int i = 0; i < NP; i++) {
     double a, b;
     es_substrate_radial(m, r[i], &a, &b);
     PCHECK(v[i] == es_substrate_project(m, x[i], y[i], g->e1, g->e2),
-           "project_n != project at (%.17g, %.17g)", x[i], y[i]);
-    PCHECK(kp[i] == a && kt[i] == b, "radial_n != radial at r = %.17g", r[i]);
+           "batch != project at (%.17g, %.17g)", x[i], y[i]);
+    PCHECK(kp[i] == a && kt[i] == b, "batch != radial at r = %.17g", r[i]);
   }
   double X1[N1], X2[N2], M12[N1 * N2];
   for (int i = 0; i < N1; i++) X1[i] = uniform(s, -xmax, xmax);
