@@ -110,7 +110,7 @@ void es_greens_bessel_i0_j(double X, double *i0, double *j) { bessel_i0_j(X, i0,
 /* ---- batched ĩ0, j ---------------------------------------------------------
  * The compliance sums need many independent pairs at once (a state-map cell
  * ~10^3, one right-hand side of the dynamic DNS six). One by one, each
- * Horner chain waits on its own multiply-add latency (~42 ns a pair); here
+ * Horner chain waits on its own multiply-add latency, pair after pair; here
  * the chains of BESSEL_LANES values advance together, ĩ0 and j of one value
  * side by side in a two-lane vector, so the latencies overlap. Per value the
  * operations and their order are those of bessel_i0_j (a = a s + c_k, k
