@@ -199,18 +199,16 @@ static void check_batches(const es_pair *g, double xmax, unsigned long long *s, 
 
 /* (2) Where M12 takes the far-field path: against the exact four-term sum
  * (quadruple precision), and the double four-term sum against it within its
- * cancellation bound 64 ε Σ|terms| (each term carries some 10-30 ulps: the
- * rounding of the pole positions at d >> l, of X = r²/4σ² and of the Bessel
- * series; measured at most ~20 ε Σ|terms|). */
+ * cancellation bound es_compliance_direct_rounding (16 ε times the sizes of
+ * the parts of the four terms; the tally reports the largest multiple of ε
+ * of those sizes reached). */
 static void check_far(const es_pair *g, double xmax, unsigned long long *s, tally *t) {
   if (!es_compliance_uses_far(g)) return;
   for (int q = 0; q < 3; q++) {
     double X1 = uniform(s, -xmax, xmax), X2 = uniform(s, -xmax, xmax);
     double far = es_compliance_cross(g, X1, X2), exact = es_quad_cross(g, X1, X2);
-    double direct = es_compliance_cross_direct(g, X1, X2), x[4], y[4], w[4], sum = 0;
-    es_compliance_cross_points(g, X1, X2, x, y, w);
-    for (int k = 0; k < 4; k++) sum += fabs(es_substrate_project(&g->medium, x[k], y[k], g->e1, g->e2));
-    double ef = fabs(far - exact) / fabs(exact), bound = 64 * ES_EPS * sum;
+    double direct = es_compliance_cross_direct(g, X1, X2);
+    double ef = fabs(far - exact) / fabs(exact), bound = es_compliance_direct_rounding(g, X1, X2);
     PCHECK(ef <= 1e-12, "far path %.17g vs exact %.17g: rel. error %.3g at X = (%g, %g)", far,
            exact, ef, X1, X2);
     PCHECK(fabs(direct - exact) <= bound, "four-term sum %.17g vs exact %.17g beyond its bound %.3g",
@@ -219,7 +217,7 @@ static void check_far(const es_pair *g, double xmax, unsigned long long *s, tall
            "far path %.17g vs four-term sum %.17g beyond the sum's bound %.3g", far, direct, bound);
     t->far_err = fmax(t->far_err, ef);
     t->direct_err = fmax(t->direct_err, fabs(direct - exact) / fabs(exact));
-    t->direct_ulps = fmax(t->direct_ulps, fabs(direct - exact) / (ES_EPS * sum));
+    t->direct_ulps = fmax(t->direct_ulps, 16 * fabs(direct - exact) / bound);
     t->far_points++;
   }
 }
@@ -449,7 +447,7 @@ static void test_properties(void **state) {
          seed, from, from + n - 1, es_test_now() - t0, t.checked, t.refused_overlap,
          t.refused_weak, t.refused_cycle);
   ES_LOG("batched == scalar: %ld values bitwise; far path: %ld points, max rel. error %.2g "
-         "(four-term sum %.2g, %.1f eps of the sum of |terms|)",
+         "(four-term sum %.2g, %.1f eps of its parts' sizes)",
          t.bits, t.far_points, t.far_err, t.direct_err, t.direct_ulps);
   ES_LOG("Chebyshev vs nodal: %ld, max rel. dGamma %.2g, roots %.2g rad; tiers: %ld (dynamic %d, "
          "frozen %d, far-field %d), max measured/estimate %.2g (%d estimates >= 50%%: no claim)",

@@ -117,15 +117,26 @@ double es_compliance_cross_direct(const es_pair *g, double X1, double X2) {
   return four_term_sum(v, 1);
 }
 
+double es_compliance_direct_rounding(const es_pair *g, double X1, double X2) {
+  /* each term a·K·b = Kperp (a·b) + (Kpar - Kperp)(a·r̂)(b·r̂) is itself a
+   * sum of two parts that may cancel: their magnitudes set its rounding */
+  double a1 = es_compliance_half_span(g, X1), a2 = es_compliance_half_span(g, X2), sum = 0.0;
+  double ab = g->e1[0] * g->e2[0] + g->e1[1] * g->e2[1];
+  for (int k = 0; k < 4; k++) {
+    double x, y, kpar, kperp, r;
+    pole_pair(g, a1, a2, k, &x, &y);
+    r = hypot(x, y);
+    es_substrate_radial(&g->medium, r, &kpar, &kperp);
+    double ar = r > 0 ? (g->e1[0] * x + g->e1[1] * y) / r : 0.0;
+    double br = r > 0 ? (g->e2[0] * x + g->e2[1] * y) / r : 0.0;
+    sum += fabs(kperp * ab) + fabs((kpar - kperp) * ar * br);
+  }
+  return 16 * DBL_EPSILON * sum;
+}
+
 double es_compliance_cross_rounding(const es_pair *g, double X1, double X2) {
   if (es_compliance_uses_far(g)) return 64 * DBL_EPSILON * fabs(es_compliance_cross_far(g, X1, X2));
-  double a1 = es_compliance_half_span(g, X1), a2 = es_compliance_half_span(g, X2), sum = 0.0;
-  for (int k = 0; k < 4; k++) {
-    double x, y;
-    pole_pair(g, a1, a2, k, &x, &y);
-    sum += fabs(es_substrate_project(&g->medium, x, y, g->e1, g->e2));
-  }
-  return 64 * DBL_EPSILON * sum;
+  return es_compliance_direct_rounding(g, X1, X2);
 }
 
 void es_compliance_cross_grid(const es_pair *g, int n1, const double *X1, int n2,

@@ -66,11 +66,17 @@ double es_compliance_cross(const es_pair *g, double X1, double X2);
 /* The four-term sum Σ s t e1·K(r1^s - r2^t)·e2 [µm/nN] (loses about
  * 2 log10(d/l) digits to cancellation for d >> l, doc/model.md §5). */
 double es_compliance_cross_direct(const es_pair *g, double X1, double X2);
-/* A bound [µm/nN] on the rounding error of es_compliance_cross at X1, X2
- * [µm]: 64 ε Σ|terms| on the four-term sum (each term carries some 10-30
- * ulps: the pole positions at d >> l, X = r²/4σ², the Bessel series; at
- * d >> l or where the angular factor of M12 nearly vanishes Σ|terms| >>
- * |M12|), 64 ε |M12| on the far-field path (no cancellation). */
+/* A bound [µm/nN] on the rounding error of the four-term sum at X1, X2
+ * [µm] (es_compliance_cross_direct): 16 ε Σ_k (|Kperp (e1·e2)| +
+ * |(Kpar - Kperp)(e1·r̂)(e2·r̂)|) over the four pole pairs, the two parts of
+ * each term (they may cancel within a term, and the terms cancel in the sum:
+ * at d >> l or near a zero of M12's angular factor the bound is >> |M12|);
+ * each part carries a few ulps from the pole positions at d >> l,
+ * X = r²/4σ² and the Bessel series (test_property measures at most ~1 ε of
+ * these sizes over thousands of draws). */
+double es_compliance_direct_rounding(const es_pair *g, double X1, double X2);
+/* The same for es_compliance_cross: es_compliance_direct_rounding on the
+ * four-term sum, 64 ε |M12| on the far-field path (no cancellation). */
 double es_compliance_cross_rounding(const es_pair *g, double X1, double X2);
 /* M12 at every pair (X1[i], X2[j]), i < n1, j < n2, into M12[i n2 + j]: the
  * same values as es_compliance_cross, with the kernel evaluated in batches. */
