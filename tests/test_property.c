@@ -68,23 +68,23 @@ static const char *const MODELS[4] = {"auto", "far-field", "frozen", "dynamic"};
 typedef struct {
   unsigned long long seed;
   int index;
-  double mu, nu, sigma, l, E, kprime, span, scale, far_switch, theta1, theta2, d, tolerance;
-  int frozen, self, model;
+  es_params p; /* the drawn options, as the command line would set them */
 } draw;
 
 static char where[768]; /* the draw being checked, for failure messages */
 
 static void describe(const draw *w) {
+  const es_params *p = &w->p;
   snprintf(where, sizeof where,
            "seed %llu draw %d (replay: ES_PROPERTY_SEED=%llu ES_PROPERTY_FROM=%d "
            "ES_PROPERTY_DRAWS=1): --mu %.17g --nu %.17g --sigma %.17g --l %.17g --E %.17g "
            "--kprime %.17g --pole-span %.17g --coupling-scale %.17g --far-switch %.17g "
            "--theta1 %.17g --theta2 %.17g --d %.17g --geometry %s --cycle %s --model %s "
            "--tolerance %.17g",
-           w->seed, w->index, w->seed, w->index, w->mu, w->nu, w->sigma, w->l, w->E, w->kprime,
-           w->span, w->scale, w->far_switch, w->theta1, w->theta2, w->d,
-           w->frozen ? "frozen" : "dynamic", w->self ? "self" : "bare", MODELS[w->model],
-           w->tolerance);
+           w->seed, w->index, w->seed, w->index, p->mu, p->nu, p->sigma, p->l, p->E, p->kprime,
+           p->pole_span, p->coupling_scale, p->far_switch, p->theta1, p->theta2, p->d,
+           p->geometry == ES_GEOMETRY_FROZEN ? "frozen" : "dynamic", p->cycle, p->model,
+           p->tolerance);
 }
 
 #define PCHECK(cond, ...)                                                     \
@@ -102,48 +102,30 @@ static void make_draw(unsigned long long seed, int index, draw *w) {
   mix(&s);
   w->seed = seed;
   w->index = index;
-  w->mu = loguniform(&s, 0.2, 4.0);
-  w->nu = uniform(&s, -0.9, 0.5);
-  w->sigma = loguniform(&s, 1.0, 12.0);
-  w->l = loguniform(&s, 8.0, 40.0);
-  w->E = loguniform(&s, 0.1, 10.0);
-  w->kprime = loguniform(&s, 0.3, 3.0);
+  es_params *p = &w->p;
+  es_params_default(p);
+  p->mu = loguniform(&s, 0.2, 4.0);
+  p->nu = uniform(&s, -0.9, 0.5);
+  p->sigma = loguniform(&s, 1.0, 12.0);
+  p->l = loguniform(&s, 8.0, 40.0);
+  p->E = loguniform(&s, 0.1, 10.0);
+  p->kprime = loguniform(&s, 0.3, 3.0);
   /* the paper's span, the "half-distance" reading, or any in (0.5, 3) */
   double u = uniform(&s, 0, 1);
-  w->span = u < 0.3 ? 1.0 : u < 0.5 ? 2.0 : uniform(&s, 0.5, 3.0);
-  w->scale = loguniform(&s, 0.1, 10.0);
-  w->far_switch = loguniform(&s, 2.0, 40.0);
-  w->theta1 = uniform(&s, 0, M_PI);
-  w->theta2 = uniform(&s, 0, M_PI);
+  p->pole_span = u < 0.3 ? 1.0 : u < 0.5 ? 2.0 : uniform(&s, 0.5, 3.0);
+  p->coupling_scale = loguniform(&s, 0.1, 10.0);
+  p->far_switch = loguniform(&s, 2.0, 40.0);
+  p->theta1 = uniform(&s, 0, M_PI);
+  p->theta2 = uniform(&s, 0, M_PI);
   /* in units of the resting pole separation p l: from touching cells to far */
-  w->d = loguniform(&s, 0.8, 16.0) * w->span * w->l;
-  w->tolerance = loguniform(&s, 1e-8, 1e-2);
-  w->frozen = uniform(&s, 0, 1) < 0.35;
-  w->self = uniform(&s, 0, 1) < 0.35;
-  w->model = (int)uniform(&s, 0, 4);
-  describe(w);
-}
-
-static void draw_params(const draw *w, es_params *p) {
-  es_params_default(p);
-  p->mu = w->mu;
-  p->nu = w->nu;
-  p->sigma = w->sigma;
-  p->l = w->l;
-  p->E = w->E;
-  p->kprime = w->kprime;
-  p->pole_span = w->span;
-  p->coupling_scale = w->scale;
-  p->far_switch = w->far_switch;
-  p->theta1 = w->theta1;
-  p->theta2 = w->theta2;
-  p->d = w->d;
-  p->geometry = w->frozen ? ES_GEOMETRY_FROZEN : ES_GEOMETRY_DYNAMIC;
-  snprintf(p->cycle, sizeof p->cycle, "%s", w->self ? "self" : "bare");
-  snprintf(p->model, sizeof p->model, "%s", MODELS[w->model]);
-  p->tolerance = w->tolerance;
+  p->d = loguniform(&s, 0.8, 16.0) * p->pole_span * p->l;
+  p->tolerance = loguniform(&s, 1e-8, 1e-2);
+  p->geometry = uniform(&s, 0, 1) < 0.35 ? ES_GEOMETRY_FROZEN : ES_GEOMETRY_DYNAMIC;
+  snprintf(p->cycle, sizeof p->cycle, "%s", uniform(&s, 0, 1) < 0.35 ? "self" : "bare");
+  snprintf(p->model, sizeof p->model, "%s", MODELS[(int)uniform(&s, 0, 4)]);
   p->n = NGRID;
   p->cheb = CHEB;
+  describe(w);
 }
 
 /* ---- the checks ------------------------------------------------------------------------ */
@@ -365,15 +347,14 @@ static void check_mcheb(const es_pair *g, double xmax, unsigned long long *s, ta
 
 /* ---- one draw ------------------------------------------------------------------------ */
 static void run_draw(const draw *w, tally *t) {
-  es_params p;
+  es_params p = w->p;
   es_err err;
-  draw_params(w, &p);
   PCHECK(es_params_validate(&p, &err) == ES_OK, "the draw is not a valid parameter set: %s",
          err.msg);
   es_pair g;
   es_params_pair(&g, &p);
   t->draws++;
-  if (es_compliance_check_separation(&g, w->theta1, w->theta2, w->d, &err) != ES_OK) {
+  if (es_compliance_check_separation(&g, p.theta1, p.theta2, p.d, &err) != ES_OK) {
     PCHECK(err.status == ES_EINVAL && strstr(err.msg, "overlap"), "overlap refused as: %s",
            err.msg);
     t->refused_overlap++;
@@ -385,7 +366,8 @@ static void run_draw(const draw *w, tally *t) {
   es_status s = es_stage_prepare_gamma(&p, &sc, &lc, &z, NULL, &err);
   if (s != ES_OK) {
     /* only the self cycle may fail to exist (too strong a self-response) */
-    PCHECK(w->self && s == ES_EFAIL && err.msg[0], "the cycle failed: %s", err.msg);
+    PCHECK(!strcmp(p.cycle, "self") && s == ES_EFAIL && err.msg[0], "the cycle failed: %s",
+           err.msg);
     t->refused_cycle++;
     return;
   }
