@@ -10,7 +10,7 @@
  *   es_compliance_matrix_batch); (2) the far-field path of M12 against the
  *   exact four-term sum (quadruple precision, es_quad_cross; and the double
  *   sum within its cancellation bound); (3) Chebyshev against nodal Γ
- *   (ΔΓ to 1e-10 relative, the same stable roots and state); (4) the model
+ *   (ΔΓ to 1e-10 relative, the same stable roots and state; degree 24); (4) the model
  *   tier's Γ against the full dynamic Γ, within the tier's own error
  *   estimate; (5) a small state map with mirror cells copied against the
  *   map computed cell by cell; (6) the Chebyshev-interpolated compliance
@@ -45,8 +45,9 @@
 #define DEFAULT_SEED 20260523ULL
 #define DEFAULT_DRAWS 300
 #define NGRID 16 /* phase grid: both sides of every comparison use the same one */
-#define CHEB 16  /* Chebyshev degree of the Γ checks: converged to ~1e-13 of ΔΓ in the
-                  * region drawn */
+#define CHEB 24  /* Chebyshev degree of the Γ checks: its truncation is below the rounding
+                  * of ΔΓ in the region drawn (3000 draws of seed 11: at most 2.5e-11
+                  * relative, 6e-11 at degree 16) */
 
 /* ---- random numbers: splitmix64, one independent stream per draw ---------------- */
 static unsigned long long mix(unsigned long long *s) {
