@@ -2,38 +2,33 @@
 # hyprun.sh OUT PROGRAM ARGS...: runs one stage of a hypothesis run (the
 # ES_RUN prefix of the pipeline rules, set by paper/paper.mk for the runs in
 # data/claims/<hypothesis>/). A stage that refuses the configuration on a
-# premise of the model (exit 2 with the weak-coupling, overlap or pole-crossing
-# message) leaves a refusal record at OUT instead of failing the build:
-#   # elastosync refusal record / program = ... / message = ... / command = ...
-# written to a temporary file and renamed, like every output. bin/claims
-# shows the claims that read it as "refused (premise)". Any other failure,
-# and bad input, fails as before. The stage's warnings are kept in OUT.log.
+# premise of the model exits with status 3 (doc/exit-status.md) and, with
+# ES_REFUSAL_FILE set, writes its refusal record itself (program, premise,
+# message, command; atomically). That record is moved to OUT, where the
+# stage's HDF5 output would be, instead of failing the build: bin/claims
+# shows the claims that read it as "refused (premise)". Any other status
+# (bad input 2, runtime failure 1) fails as before. Nothing here reads the
+# stage's messages: the status and the record decide. The stage's warnings
+# are kept in OUT.log.
 set -u
 out=$1
 shift
 err=$(mktemp "${TMPDIR:-/tmp}/hyprun.XXXXXX")
-trap 'rm -f "$err" "$out.refusal.$$"' EXIT
-"$@" 2> "$err"
+rec=$out.refusal.$$
+trap 'rm -f "$err" "$rec"' EXIT
+ES_REFUSAL_FILE=$rec "$@" 2> "$err"
 rc=$?
-premise='weak-coupling premise fails|cells overlap|the poles of a cell would cross|singular compliance matrix'
-if [ $rc -eq 0 ]; then
-  if [ -s "$err" ]; then cp "$err" "$out.log"; else rm -f "$out.log"; fi
-  exit 0
-fi
-# a run that diverges (exit 1, state not finite) after its own warning that the
-# premise fails (bin/dns only warns) is recorded the same way, saying so
-diverged=
-if [ $rc -eq 1 ] && grep -q "state is not finite" "$err" && grep -Eq "$premise" "$err"; then diverged=1; fi
-if { [ $rc -eq 2 ] || [ -n "$diverged" ]; } && grep -Eq "$premise" "$err"; then
-  prog=$(basename "$1")
-  msg=$(grep -E "$premise" "$err" | head -1 | sed -e "s/^$prog: error: //" -e "s/^$prog: warning: //")
-  [ -z "$diverged" ] || msg="the run diverged ($(grep "state is not finite" "$err" | head -1 | sed "s/^$prog: error: //")) where $msg"
-  { echo "# elastosync refusal record"
-    echo "program = $prog"
-    echo "message = $msg"
-    echo "command = $*"; } > "$out.refusal.$$" && mv "$out.refusal.$$" "$out" || exit 1
-  echo "[refused] $out: $prog: $msg" >&2
-  exit 0
-fi
+case $rc in
+  0)
+    if [ -s "$err" ]; then cp "$err" "$out.log"; else rm -f "$out.log"; fi
+    exit 0 ;;
+  3)
+    [ -s "$rec" ] || { cat "$err" >&2; echo "hyprun.sh: $1 exited 3 without a refusal record" >&2; exit 1; }
+    cp "$err" "$out.log"
+    mv "$rec" "$out" || exit 1
+    prog=$(sed -n 's/^program = //p' "$out") premise=$(sed -n 's/^premise = //p' "$out")
+    echo "[refused] $out: $prog ($premise)" >&2
+    exit 0 ;;
+esac
 cat "$err" >&2
 exit $rc

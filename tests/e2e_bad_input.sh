@@ -187,12 +187,12 @@ case_ "--d 1e155" 2 "--d" "computable range" -- compliance --d 1e155
 case_ "--d-over-l 1e60" 2 "--d" "computable range" -- gamma -i "$p" --d-over-l 1e60
 case_ "--d-max 1e155" 2 "--d-max" "computable range" -- decay -i "$p" --d-max 1e155
 # ---- overlapping cells ------------------------------------------------------------
-case_ "overlapping cells, --d 10" 2 "--d" "overlap" -- compliance --d 10
-case_ "overlapping cells, --d-over-l 0.5" 2 "overlap" "2 sigma" -- gamma -i "$p" --d-over-l 0.5
-case_ "overlapping cells, scene B at --d 25" 2 "--d" "overlap" -- dns -i "$p" --scene B --d 25
-case_ "overlapping at theta = 0, --d 20" 2 "overlap" -- statemap -i "$p" --d 20
+case_ "overlapping cells, --d 10" 3 "--d" "overlap" -- compliance --d 10
+case_ "overlapping cells, --d-over-l 0.5" 3 "overlap" "2 sigma" -- gamma -i "$p" --d-over-l 0.5
+case_ "overlapping cells, scene B at --d 25" 3 "--d" "overlap" -- dns -i "$p" --scene B --d 25
+case_ "overlapping at theta = 0, --d 20" 3 "overlap" -- statemap -i "$p" --d 20
 # (the message says --d: the range was --d-min; es_decay names the wrong option)
-case_ "overlapping cells in scene B at --d-min 25" 2 "overlap" "d = 25" -- decay -i "$p" --d-min 25 --d-max 60 --n-d 3
+case_ "overlapping cells in scene B at --d-min 25" 3 "overlap" "d = 25" -- decay -i "$p" --d-min 25 --d-max 60 --n-d 3
 # ---- huge grids: refused before allocating, with the size needed -------------
 case_ "10^10-cell state map" 2 "--n-theta1 x --n-theta2" "MB" -- statemap -i "$p" --n-theta1 100000 --n-theta2 100000
 case_ "-n 2^30 phase points" 2 "-n/--n" "1048576" "MB" -- limitcycle -n 1073741824

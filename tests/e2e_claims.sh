@@ -208,8 +208,15 @@ paper/hypparams.sh params "$hc" scan-03 "$tmp/src" "$tmp/ps"
 check 'grep -q "^tmax = 10 " "$tmp/ps/fig2-A.conf" && grep -qx "coupling-scale = 100" "$tmp/ps/paper.conf"' "a scan point sets f and runs the simulations tmax/f"
 # a premise refusal becomes a record, a bad option stays a failure
 paper/hyprun.sh "$d/gr.h5" bin/gamma -q -i "$d/prc.h5" --scene B --coupling-scale 1000 -o "$d/gr.h5" 2> "$tmp/hr.err"
-check '[ $? -eq 0 ] && head -1 "$d/gr.h5" | grep -qx "# elastosync refusal record" && grep -q "weak-coupling premise fails" "$d/gr.h5"' \
-  "hyprun.sh: a premise refusal of bin/gamma leaves a refusal record and exits 0"
+check '[ $? -eq 0 ] && head -1 "$d/gr.h5" | grep -qx "# elastosync refusal record" && grep -qx "premise = weak-coupling" "$d/gr.h5" && grep -qx "status = 3" "$d/gr.h5" && grep -q "^message = weak-coupling premise fails" "$d/gr.h5"' \
+  "hyprun.sh: a premise refusal of bin/gamma (exit 3) leaves the stage's refusal record and exits 0"
+# a simulation that breaks down on the way (exit 3, premise = breakdown) is recorded the same way
+paper/hyprun.sh "$d/dr.h5" bin/dns -q -i "$d/prc.h5" --scene B --coupling-scale 1e4 --tmax 50 -o "$d/dr.h5" 2> /dev/null
+check '[ $? -eq 0 ] && grep -qx "premise = breakdown" "$d/dr.h5" && grep -qx "program = dns" "$d/dr.h5"' \
+  "hyprun.sh: a dns run that breaks down leaves a refusal record (premise = breakdown)"
+# a runtime failure (exit 1: an unreadable input) still fails, whatever its message says
+paper/hyprun.sh "$d/g1.h5" bin/gamma -q -i "$tmp/no-such.h5" -o "$d/g1.h5" 2> /dev/null
+check '[ $? -ne 0 ] && [ ! -e "$d/g1.h5" ]' "hyprun.sh: any other failure fails (nothing written)"
 paper/hyprun.sh "$d/gx.h5" bin/gamma -q --frobnicate -o "$d/gx.h5" 2> /dev/null
 check '[ $? -eq 2 ] && [ ! -e "$d/gx.h5" ]' "hyprun.sh: bad input still fails (exit 2, nothing written)"
 cat "$tmp/base.conf" - > "$tmp/ref.conf" <<'EOF2'

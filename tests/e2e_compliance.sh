@@ -54,8 +54,9 @@ cp "$tmp/m.h5" "$tmp/first.h5"
 check 'cmp -s "$tmp/m.h5" "$tmp/first.h5"' "the output is byte-identical on a second run"
 
 # bad input
-bad_option --d --d 10
-bad_option --d --theta1 0 --theta2 0 --d 25
+# overlapping cells: a premise of the model, exit 3
+WANT_RC=3 bad_option --d --d 10
+WANT_RC=3 bad_option --d --theta1 0 --theta2 0 --d 25
 bad_shared_options
 bad_option --x1 --x1 25
 bad_option --far-switch --far-switch 1

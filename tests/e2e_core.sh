@@ -73,7 +73,7 @@ bad --cycle bin/gamma -q --cycle wobbly
 bad -n bin/gamma -q -n 4
 bad --mu bin/gamma -q --mu 0
 bad --cheb bin/gamma -q --cheb 0
-bad --d bin/gamma -q --scene B --d 25
+WANT_RC=3 bad --d bin/gamma -q --scene B --d 25 # overlap: a premise, exit 3
 bad --input bin/gamma -q -i "$tmp/missing.h5"
 bad bin/prc bin/gamma -q -i "$tmp/lc.h5"
 bad --input bin/dns -q -i "$tmp/err.txt"

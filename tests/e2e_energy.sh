@@ -73,6 +73,6 @@ done
 
 # --- bad input --------------------------------------------------------------------------
 bad_input "--cheb 0" "--cheb" "$tmp/eA.h5" "$prog" -q -i "$tmp/prc.h5" --cheb 0
-bad_input "overlapping cells" "--d" "$tmp/eA.h5" "$prog" -q -i "$tmp/prc.h5" --theta1 0 --theta2 0 --d 15
+WANT_RC=3 bad_input "overlapping cells (a premise: exit 3)" "--d" "$tmp/eA.h5" "$prog" -q -i "$tmp/prc.h5" --theta1 0 --theta2 0 --d 15
 bad_input "energymu --mu-max below --mu-min" "--mu-max" "$tmp/mu.h5" bin/energymu -q --mu-min 2 --mu-max 1
 bad_input "energymu --n-mu 0" "--n-mu" "$tmp/mu.h5" bin/energymu -q --n-mu 0

@@ -91,8 +91,8 @@ check '[ $? -eq 2 ] && grep -q -- "-o/--output" "$tmp/f.err" && [ ! -e "$tmp/a.s
   "fig1 -o x.svg: exit 2, names -o, nothing written"
 cp "$tmp/a.pdf" "$tmp/keep.pdf"
 bin/fig1 -q --d-over-l 0.5 -o "$tmp/a.pdf" 2> "$tmp/f.err"
-check '[ $? -eq 2 ] && cmp -s "$tmp/a.pdf" "$tmp/keep.pdf"' \
-  "fig1 with overlapping cells: exit 2, existing output unchanged"
+check '[ $? -eq 3 ] && cmp -s "$tmp/a.pdf" "$tmp/keep.pdf"' \
+  "fig1 with overlapping cells: exit 3 (a premise), existing output unchanged"
 
 # ---- reduced pipeline ----------------------------------------------------------------
 # A copy of the small parameters (so that touching them leaves the tree

@@ -69,14 +69,14 @@ fi
 bin/limitcycle -q -o "$tmp/lc.h5" > /dev/null && bin/prc -q -i "$tmp/lc.h5" -o "$tmp/prc.h5" > /dev/null
 bin/limitcycle -q --mu 2 -o "$tmp/lc2.h5" > /dev/null
 bin/limitcycle -q -n 64 -o "$tmp/lc64.h5" > /dev/null
-refuse() { # words... -- command
-  local words=()
+refuse() { # words... -- command (exit 2; WANT_RC=3 for a premise)
+  local words=() want=${WANT_RC:-2}
   while [ "$1" != -- ]; do words+=("$1"); shift; done
   shift
   "$@" > "$tmp/p.out" 2> "$tmp/p.err"
   local rc=$? miss=""
   for w in "${words[@]}"; do grep -qF -- "$w" "$tmp/p.err" || miss="$miss '$w'"; done
-  if [ $rc = 2 ] && [ -z "$miss" ] && [ ! -s "$tmp/p.out" ]; then ok "exit 2: ${*:1:6}"
+  if [ $rc = "$want" ] && [ -z "$miss" ] && [ ! -s "$tmp/p.out" ]; then ok "exit $want: ${*:1:6}"
   else nok "${*:1:6}: rc $rc, missing$miss: $(head -c 300 "$tmp/p.err")"; fi
 }
 refuse "--mu = 3" "mu = 1" "$tmp/prc.h5" -- bin/gamma -i "$tmp/prc.h5" --mu 3
@@ -88,7 +88,20 @@ refuse "--mu = 3" "mu = 1" "$tmp/prc.h5" -- bin/noise -i "$tmp/prc.h5" --D 1e-4 
 refuse "-n/--n = 64" "n = 128" -- bin/noise -i "$tmp/prc.h5" --D 1e-4 -n 64
 refuse "--mu = 3" "mu = 1" "$tmp/prc.h5" -- bin/energy -i "$tmp/prc.h5" --mu 3
 # the premise looks at mu through the cycle's relaxation (Floquet exponent)
-refuse "relaxation" "Floquet exponent -0.03" -- bin/gamma --mu 0.03 --scene B
+WANT_RC=3 refuse "relaxation" "Floquet exponent -0.03" -- bin/gamma --mu 0.03 --scene B
+# the same refusal as a record (ES_REFUSAL_FILE): what other programs read instead of the message
+rm -f "$tmp/ref.txt"
+ES_REFUSAL_FILE=$tmp/ref.txt bin/gamma -q --mu 0.03 --scene B -o "$tmp/ref.h5" > /dev/null 2>&1; rc=$?
+[ $rc = 3 ] && [ "$(head -1 "$tmp/ref.txt")" = "# elastosync refusal record" ] &&
+  grep -qx 'program = gamma' "$tmp/ref.txt" && grep -qx 'status = 3' "$tmp/ref.txt" &&
+  grep -qx 'premise = weak-coupling' "$tmp/ref.txt" && grep -q '^message = weak-coupling premise fails' "$tmp/ref.txt" &&
+  grep -q '^command = bin/gamma -q --mu 0.03 --scene B' "$tmp/ref.txt" && [ ! -e "$tmp/ref.h5" ] &&
+  ok "ES_REFUSAL_FILE: exit 3 and a refusal record (program, status, premise = weak-coupling, message, command), no output" ||
+  nok "ES_REFUSAL_FILE: rc $rc, record: $(head -c 400 "$tmp/ref.txt" 2>/dev/null)"
+rm -f "$tmp/ref2.txt"
+ES_REFUSAL_FILE=$tmp/ref2.txt bin/gamma -q --mu 0 > /dev/null 2>&1; rc=$?
+[ $rc = 2 ] && [ ! -e "$tmp/ref2.txt" ] && ok "bad input exits 2 and writes no refusal record" ||
+  nok "bad input with ES_REFUSAL_FILE: rc $rc"
 bin/gamma -q --mu 0.3 --scene B > /dev/null 2> "$tmp/w.err" && [ ! -s "$tmp/w.err" ] &&
   bin/gamma --mu 0.1 --scene B 2>&1 > /dev/null | grep -q "marginal: coupling against the cycle's relaxation" &&
   ok "gamma scene B: mu = 0.3 accepted silently, mu = 0.1 warned (relaxation), mu = 0.03 refused" ||
@@ -141,23 +154,25 @@ attr=$(h5dump -a /compliance_error "$tmp/dc.h5" 2>/dev/null | sed -n 's/^ *(0): 
 # ---- where the model itself breaks down, the simulations refuse too -------------------
 # (the weak-coupling premise only warns for dns and noise, which run the full
 # model; poles that would cross, x_max >= l in the dynamic geometry, leave no
-# model to run: exit 2 before any work, no output)
+# model to run: exit 3 (a premise) before any work, no output)
 for cmd in "bin/dns -q --l 1 --tmax 500" "bin/noise -q --l 1 --beat-cv 0.01 --method langevin --realisations 2 --tmax 400"; do
-  rm -f "$tmp/xl.h5"
-  $cmd -o "$tmp/xl.h5" > /dev/null 2> "$tmp/xl.err"
+  rm -f "$tmp/xl.h5" "$tmp/xl.rec"
+  ES_REFUSAL_FILE=$tmp/xl.rec $cmd -o "$tmp/xl.h5" > /dev/null 2> "$tmp/xl.err"
   rc=$?
-  [ $rc = 2 ] && grep -q "reaches the cell length" "$tmp/xl.err" && [ ! -e "$tmp/xl.h5" ] &&
-    ok "${cmd%% *} with x_max >= l (dynamic geometry): refused, exit 2, no output" ||
+  [ $rc = 3 ] && grep -q "reaches the cell length" "$tmp/xl.err" && [ ! -e "$tmp/xl.h5" ] &&
+    grep -qx 'premise = poles-cross' "$tmp/xl.rec" &&
+    ok "${cmd%% *} with x_max >= l (dynamic geometry): refused, exit 3, premise = poles-cross, no output" ||
     nok "${cmd%% *} with x_max >= l: rc $rc, $(head -c 200 "$tmp/xl.err")"
 done
 # a run that breaks down on the way (coupling x1e4 drives a cell's poles
-# together) stops at once with exit 1 and says so (it used to creep on for
-# hours with the adaptive integrator)
+# together) stops at once with exit 3 (the model broke down) and says so (it
+# used to creep on for hours with the adaptive integrator)
 for m in rk4 adaptive; do
-  rm -f "$tmp/xr.h5"
-  timeout 60 bin/dns -q --scene B --coupling-scale 1e4 --tmax 50 --method $m -o "$tmp/xr.h5" > /dev/null 2> "$tmp/xr.err"
+  rm -f "$tmp/xr.h5" "$tmp/xr.rec"
+  ES_REFUSAL_FILE=$tmp/xr.rec timeout 60 bin/dns -q --scene B --coupling-scale 1e4 --tmax 50 --method $m -o "$tmp/xr.h5" > /dev/null 2> "$tmp/xr.err"
   rc=$?
-  [ $rc = 1 ] && grep -Eq "reached -l|ran away" "$tmp/xr.err" && [ ! -e "$tmp/xr.h5" ] &&
-    ok "dns --method $m, coupling x1e4: stops, exit 1, names the breakdown, no output" ||
+  [ $rc = 3 ] && grep -Eq "reached -l|ran away" "$tmp/xr.err" && [ ! -e "$tmp/xr.h5" ] &&
+    grep -qx 'premise = breakdown' "$tmp/xr.rec" &&
+    ok "dns --method $m, coupling x1e4: stops, exit 3, premise = breakdown, names it, no output" ||
     nok "dns --method $m, coupling x1e4: rc $rc, $(head -c 200 "$tmp/xr.err")"
 done

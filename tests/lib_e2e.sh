@@ -23,7 +23,7 @@ near() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d
 le() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a != "" && b != "" && a + 0 <= b + 0) }'; }
 
 # bad_input NAME WORD REFERENCE PROGRAM ARGS...: PROGRAM ARGS must exit 2
-# with a message containing WORD, print nothing on stdout, create no output
+# (WANT_RC=3: a premise of the model refused, doc/exit-status.md) with a message containing WORD, print nothing on stdout, create no output
 # file and no temporary file, and leave an existing output (a copy of
 # REFERENCE) byte-identical.
 bad_input() {
@@ -32,8 +32,8 @@ bad_input() {
   # (bash builtins where they serve: the stage tests run this ~80 times)
   [ ! -e "$tmp/new.h5" ] || rm -f "$tmp/new.h5"
   "$prog" "$@" -o "$tmp/new.h5" > "$tmp/bout" 2> "$tmp/berr"
-  local rc=$?
-  if [ "$rc" -eq 2 ]; then ok "$name: exit status 2"; else nok "$name: exit status 2 (got $rc)"; fi
+  local rc=$? want=${WANT_RC:-2}
+  if [ "$rc" -eq "$want" ]; then ok "$name: exit status $want"; else nok "$name: exit status $want (got $rc)"; fi
   IFS= read -r -d '' err < "$tmp/berr"
   if [[ $err == *"$word"* ]]; then ok "$name: message names $word"
   else nok "$name: message names $word (got: ${err:0:300})"; fi

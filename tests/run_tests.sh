@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
 # Runs every unit test binary (cmocka), every end-to-end script (lines
-# "ok - ..." / "not ok - ...") and the layer/symbol checks; keeps the logs in
-# $BUILD/test-logs and ends with one "N passed, N failed" line.
+# "ok - ..." / "not ok - ...", a skip marked "# SKIP reason" in its ok-line)
+# and the layer/symbol checks; keeps the logs in $BUILD/test-logs and ends
+# with the skipped checks and why, then one "N passed, N failed, N skipped"
+# line. A skip is not a pass: it is counted apart. With CI=true a skip in a
+# test CI is meant to run in full (CI_FULL below: the paper, the sweep, the
+# batch script, the install, the ledger) counts as a failure.
 # The tests are independent (each works in its own scratch directory) and run
 # TEST_JOBS at a time (default: the number of cores), the slowest first. The
 # summary lines come in a fixed order whatever order the tests finish in: a
@@ -34,6 +38,10 @@ for t in tests/e2e_*.sh tests/check_*.sh; do
   names+=("$n"); path[$n]=$t
 done
 count=${#names[@]}
+# Tests CI must run in full (a skip in them fails under CI=true).
+CI_FULL=" e2e_paper e2e_sweep e2e_slurm e2e_install e2e_claims "
+ci=
+[ "${CI:-}" = true ] && ci=1
 
 # Tests that must not run beside each other run one after the other:
 # e2e_sweep, e2e_slurm and e2e_readme run `make sweep` in this tree (two
@@ -59,58 +67,82 @@ since() { # START_US: seconds since, one decimal
   local d=$(( $(now_us) - $1 ))
   printf '%d.%d' $((d / 1000000)) $((d % 1000000 / 100000))
 }
-# count_log LOG sh|cmocka: "passed failed" of an "ok"/"not ok" log or of
-# cmocka's [  PASSED  ] N / [  FAILED  ] N lines
+# count_log LOG sh|cmocka SKIPS: "passed failed skipped" of an "ok"/"not ok"
+# log (an ok-line with "# SKIP" is a skip) or of cmocka's [  PASSED  ] N /
+# [  FAILED  ] N / [  SKIPPED ] N lines; the skipped checks, one a line with
+# their reason, go to the file SKIPS
 count_log() {
-  local p=0 f=0 line
+  local p=0 f=0 k=0 line why desc
+  : > "$3"
   while IFS= read -r line || [ -n "$line" ]; do
     if [ "$2" = sh ]; then
-      case $line in "ok "*) p=$((p + 1)) ;; "not ok "*) f=$((f + 1)) ;; esac
+      case $line in
+        "ok "*"# SKIP"*)
+          k=$((k + 1)); why=${line#*"# SKIP"}; why=${why# }
+          desc=${line#ok }; desc=${desc#- }; desc=${desc%%"# SKIP"*}; desc=${desc%" "}
+          if [ -n "$desc" ] && [ -n "$why" ]; then why="$desc: $why"; elif [ -z "$why" ]; then why=$desc; fi
+          echo "$why" >> "$3" ;;
+        "ok "*) p=$((p + 1)) ;;
+        "not ok "*) f=$((f + 1)) ;;
+      esac
     else
       case $line in
         "[  PASSED  ] "[0-9]*) line=${line#"[  PASSED  ] "}; p=$((p + ${line%%[!0-9]*})) ;;
         "[  FAILED  ] "[0-9]*) line=${line#"[  FAILED  ] "}; f=$((f + ${line%%[!0-9]*})) ;;
+        "[  SKIPPED ] "[0-9]*) line=${line#"[  SKIPPED ] "}; k=$((k + ${line%%[!0-9]*})) ;;
+        "[  SKIPPED ] "*) echo "${line#"[  SKIPPED ] "}" >> "$3" ;;
       esac
     fi
   done < "$1"
-  echo "$p $f"
+  echo "$p $f $k"
 }
 run_one() {
-  local name=$1 t=${path[$1]} log=$logs/$1.log start rc p f
+  local name=$1 t=${path[$1]} log=$logs/$1.log start rc p f k
   start=$(now_us)
   if [[ $t == *.sh ]]; then
     BUILD=$BUILD "${dflt[@]}" bash "$t" > "$log" 2>&1 < /dev/null
     rc=$?
-    read -r p f < <(count_log "$log" sh)
+    read -r p f k < <(count_log "$log" sh "$res/$name.skips")
   elif [ ! -x "$t" ]; then
     echo "$t is not built" > "$log"
-    rc=1 p=0 f=1
+    : > "$res/$name.skips"
+    rc=1 p=0 f=1 k=0
   else
     "${dflt[@]}" "$t" > "$log" 2>&1 < /dev/null
     rc=$?
-    read -r p f < <(count_log "$log" cmocka)
+    read -r p f k < <(count_log "$log" cmocka "$res/$name.skips")
   fi
   if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then f=1; fi
-  echo "$p $f $(since "$start")" > "$res/$name.tmp" && mv "$res/$name.tmp" "$res/$name"
+  # under CI a skip of a test CI must run in full is a failure
+  if [ -n "$ci" ] && [ "$k" -gt 0 ] && [[ $CI_FULL == *" $name "* ]]; then
+    f=$((f + k))
+    sed -i 's/^/(a failure under CI=true) /' "$res/$name.skips"
+  fi
+  echo "$p $f $k $(since "$start")" > "$res/$name.tmp" && mv "$res/$name.tmp" "$res/$name"
 }
 
-pass=0 fail=0 failed_names=() next=0
+pass=0 fail=0 skip=0 failed_names=() skipped=() next=0
 # print_ready [all]: the summary lines of the finished prefix of the list
 # (all: every test, a missing result counted as a failure)
 print_ready() {
   while [ "$next" -lt "$count" ]; do
-    local name=${names[$next]} t p f secs
+    local name=${names[$next]} t p f k secs ks why
     t=${path[$name]}
     if [ ! -f "$res/$name" ]; then
       [ "${1:-}" = all ] || return 0
-      echo "0 1 0" > "$res/$name" # its runner died: no result
+      echo "0 1 0 0" > "$res/$name" # its runner died: no result
     fi
-    read -r p f secs < "$res/$name"
-    pass=$((pass + p)); fail=$((fail + f))
+    read -r p f k secs < "$res/$name"
+    pass=$((pass + p)); fail=$((fail + f)); skip=$((skip + k))
+    ks=
+    [ "$k" -gt 0 ] && ks=", $k skipped"
+    if [ -s "$res/$name.skips" ]; then
+      while IFS= read -r why; do skipped+=("$name: $why"); done < "$res/$name.skips"
+    fi
     if [ "$f" -eq 0 ]; then
-      printf '%-28s %4d passed  (%ss)\n' "$name" "$p" "$secs"
+      printf '%-28s %4d passed%s  (%ss)\n' "$name" "$p" "$ks" "$secs"
     else
-      printf '%-28s %4d passed, %d FAILED (%ss, log: %s)\n' "$name" "$p" "$f" "$secs" "$logs/$name.log"
+      printf '%-28s %4d passed%s, %d FAILED (%ss, log: %s)\n' "$name" "$p" "$ks" "$f" "$secs" "$logs/$name.log"
       failed_names+=("$name")
       if [[ $t == *.sh ]]; then
         grep -E '^not ok' "$logs/$name.log" | head -20 | sed 's/^/    /'
@@ -177,6 +209,10 @@ wait
 print_ready all
 secs=$(since "$start")
 echo "# $count tests, $jobs at a time, ${secs} s"
+if [ ${#skipped[@]} -gt 0 ]; then
+  echo "skipped (${#skipped[@]}):"
+  printf '    %s\n' "${skipped[@]}"
+fi
 [ ${#failed_names[@]} -gt 0 ] && echo "failing: ${failed_names[*]}"
-echo "$pass passed, $fail failed"
+echo "$pass passed, $fail failed, $skip skipped"
 [ "$fail" -eq 0 ]

@@ -254,20 +254,22 @@ static void test_pole_crossing(void **state) {
   double l = g.l;
   assert_int_equal(es_dns_check_extensions(&sys, 1.2, -1.2, &err), ES_OK);
   assert_int_equal(es_dns_check_extensions(&sys, 3 * l, -0.998 * l, &err), ES_OK);
-  assert_int_equal(es_dns_check_extensions(&sys, 0.0, -0.9995 * l, &err), ES_EFAIL);
+  assert_int_equal(es_dns_check_extensions(&sys, 0.0, -0.9995 * l, &err), ES_EPREMISE);
+  assert_int_equal(err.premise, ES_PREMISE_BREAKDOWN);
   assert_non_null(strstr(err.msg, "reached -l"));
-  assert_int_equal(es_dns_check_extensions(&sys, -1.5 * l, 0.0, &err), ES_EFAIL);
+  assert_int_equal(es_dns_check_extensions(&sys, -1.5 * l, 0.0, &err), ES_EPREMISE);
   assert_non_null(strstr(err.msg, "reached -l"));
-  assert_int_equal(es_dns_check_extensions(&sys, -3 * l, 0.0, &err), ES_EFAIL);
+  assert_int_equal(es_dns_check_extensions(&sys, -3 * l, 0.0, &err), ES_EPREMISE);
   assert_non_null(strstr(err.msg, "ran away"));
-  assert_int_equal(es_dns_check_extensions(&sys, NAN, -0.5 * l, &err), ES_EFAIL);
+  assert_int_equal(es_dns_check_extensions(&sys, NAN, -0.5 * l, &err), ES_EPREMISE);
   assert_non_null(strstr(err.msg, "ran away"));
   const es_dns_method methods[2] = {ES_DNS_ADAPTIVE, ES_DNS_RK4};
   for (int m = 0; m < 2; m++) {
     es_dns_config c = {.sys = sys, .method = methods[m], .dt = P.dt, .rtol = 1e-11, .tmax = 50,
                        .dphi0 = 0.5};
     es_dns_result r;
-    assert_int_equal(es_dns_run(&c, &LC, &r, &err), ES_EFAIL);
+    assert_int_equal(es_dns_run(&c, &LC, &r, &err), ES_EPREMISE); /* broke down: exit 3 */
+    assert_int_equal(err.premise, ES_PREMISE_BREAKDOWN);
     ES_LOG("coupling x1e4, %s: %s", m ? "RK4" : "adaptive", err.msg);
     assert_true(strstr(err.msg, "reached -l") || strstr(err.msg, "ran away") ||
                 strstr(err.msg, "not finite"));

@@ -90,7 +90,7 @@ static void test_sigma_range(void **state) {
     ES_ASSERT_REL(K0, K0s, 4 * ES_EPS);
     /* verdicts: κ >= 1 refused, 0.2 < κ < 1 warned, else accepted */
     if (w.kappa_self >= ES_WEAK_SELF_FAIL) {
-      assert_int_equal(s, ES_EINVAL);
+      assert_int_equal(s, ES_EPREMISE);
       assert_int_equal(w.verdict, ES_WEAK_FAIL);
       assert_non_null(strstr(err.msg, "weak-coupling premise fails"));
       ES_ASSERT_REL(w.excess, w.kappa_self / ES_WEAK_SELF_FAIL, 0);
@@ -129,7 +129,7 @@ static void test_sigma_range(void **state) {
   for (int c = 0; c < 3; c++) ES_ASSERT_REL(K[c], Q[c], 1e-12);
   es_params p = P;
   p.sigma = 20.0;
-  assert_int_equal(es_params_check_separation(&p, M_PI / 2, M_PI / 2, 40.0, &err), ES_EINVAL);
+  assert_int_equal(es_params_check_separation(&p, M_PI / 2, M_PI / 2, 40.0, &err), ES_EPREMISE); /* overlap: a premise, exit 3 */
   assert_non_null(strstr(err.msg, "--d"));
   ES_LOG("sigma = 20 at d = 40: %s", err.msg);
   es_gamma_workspace_free(ws);
@@ -261,7 +261,8 @@ static void test_mu_large(void **state) {
   es_pair g = pair_of(&P, 0, 0, 2.5 * P.l);
   es_weak_report w;
   assert_int_equal(es_weak_check(&g, es_params_stiffness(&P), lc.x_max, lc.floquet, ES_GEOMETRY_DYNAMIC, 1,
-                                 &w, &err), ES_EINVAL);
+                                 &w, &err), ES_EPREMISE);
+  assert_int_equal(err.premise, ES_PREMISE_POLES_CROSS);
   assert_non_null(strstr(err.msg, "poles of a cell would cross"));
   ES_ASSERT_REL(w.stretch, lc.x_max / P.l, 0);
   assert_int_equal(es_weak_check(&g, es_params_stiffness(&P), lc.x_max, lc.floquet, ES_GEOMETRY_FROZEN, 1,
@@ -445,7 +446,7 @@ static void test_dns_unstable_root(void **state) {
   /* ten times more (κ_inter = 0.15) is refused: there the direct
    * simulation's rates near the roots differ from Γ' by a factor ~3 */
   assert_int_equal(es_weak_check(&g, k, LC.x_max, LC.floquet, ES_GEOMETRY_DYNAMIC, 10 * scale, &w, &err),
-                   ES_EINVAL);
+                   ES_EPREMISE);
   assert_non_null(strstr(err.msg, "interaction"));
   ES_LOG("coupling scale 100: %s", err.msg);
   es_gamma_workspace *ws = workspace(&LC, &Z);

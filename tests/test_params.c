@@ -272,12 +272,14 @@ static void test_separation(void **state) {
   es_err err;
   /* collinear cells: closest approach d - l must exceed 2σ = 10 µm */
   assert_int_equal(es_params_check_separation(&p, 0, 0, 30.5, &err), ES_OK);
-  assert_int_equal(es_params_check_separation(&p, 0, 0, 29.5, &err), ES_EINVAL);
+  assert_int_equal(es_params_check_separation(&p, 0, 0, 29.5, &err), ES_EPREMISE);
+  assert_int_equal(err.premise, ES_PREMISE_OVERLAP); /* exit status 3 */
+  assert_int_equal(es_err_exit_code(err.status), 3);
   assert_non_null(strstr(err.msg, "--d"));
   /* side by side they may come closer */
   assert_int_equal(es_params_check_separation(&p, M_PI / 2, M_PI / 2, 10.5, &err), ES_OK);
   /* crossing cells */
-  assert_int_equal(es_params_check_separation(&p, M_PI / 4, -M_PI / 4, 5, &err), ES_EINVAL);
+  assert_int_equal(es_params_check_separation(&p, M_PI / 4, -M_PI / 4, 5, &err), ES_EPREMISE);
 }
 
 /* Parameters recorded in an HDF5 file read back to the same values. */

@@ -123,8 +123,9 @@ static es_status check_at(double ks_target, double ki_target, es_weak_report *w,
 /* Expected: a threshold is crossed at 10% either side of it (far above the
  * rounding of the targets): κ_self 0.18 OK, 0.22 WARN, 0.9 WARN, 1.1 FAIL;
  * κ_inter 0.0225 OK, 0.0275 WARN, 0.09 WARN, 0.11 FAIL. WARN is ES_OK with a
- * message naming the coefficient; FAIL is ES_EINVAL with the message in
- * both the report and err, and excess = κ / limit. */
+ * message naming the coefficient; FAIL is ES_EPREMISE (the premise
+ * ES_PREMISE_WEAK_COUPLING: exit status 3) with the message in both the
+ * report and err, and excess = κ / limit. */
 static void test_thresholds(void **state) {
   (void)state;
   es_weak_report w;
@@ -138,7 +139,8 @@ static void test_thresholds(void **state) {
   assert_non_null(strstr(w.message, "warning: weak coupling is marginal: self-response"));
   assert_int_equal(check_at(lo * ES_WEAK_SELF_FAIL, tiny, &w, &err), ES_OK);
   assert_int_equal(w.verdict, ES_WEAK_WARN);
-  assert_int_equal(check_at(hi * ES_WEAK_SELF_FAIL, tiny, &w, &err), ES_EINVAL);
+  assert_int_equal(check_at(hi * ES_WEAK_SELF_FAIL, tiny, &w, &err), ES_EPREMISE);
+  assert_int_equal(err.premise, ES_PREMISE_WEAK_COUPLING);
   assert_int_equal(w.verdict, ES_WEAK_FAIL);
   assert_int_equal(w.undefined, 0); /* the full model still runs */
   assert_non_null(strstr(w.message, "weak-coupling premise fails: self-response"));
@@ -152,16 +154,16 @@ static void test_thresholds(void **state) {
   assert_non_null(strstr(w.message, "marginal: interaction s|(M^-1)_12|/k"));
   assert_int_equal(check_at(tiny, lo * ES_WEAK_INTER_FAIL, &w, &err), ES_OK);
   assert_int_equal(w.verdict, ES_WEAK_WARN);
-  assert_int_equal(check_at(tiny, hi * ES_WEAK_INTER_FAIL, &w, &err), ES_EINVAL);
+  assert_int_equal(check_at(tiny, hi * ES_WEAK_INTER_FAIL, &w, &err), ES_EPREMISE);
   assert_int_equal(w.verdict, ES_WEAK_FAIL);
   assert_int_equal(w.undefined, 0); /* the full model still runs */
   assert_non_null(strstr(w.message, "premise fails: interaction"));
   ES_ASSERT_REL(w.excess, hi, 8 * ES_EPS);
   /* both over: the message names the worse one relative to its limit */
-  assert_int_equal(check_at(2 * ES_WEAK_SELF_FAIL, 3 * ES_WEAK_INTER_FAIL, &w, &err), ES_EINVAL);
+  assert_int_equal(check_at(2 * ES_WEAK_SELF_FAIL, 3 * ES_WEAK_INTER_FAIL, &w, &err), ES_EPREMISE);
   assert_non_null(strstr(w.message, "interaction"));
   ES_ASSERT_REL(w.excess, 3, 8 * ES_EPS);
-  assert_int_equal(check_at(3 * ES_WEAK_SELF_FAIL, 2 * ES_WEAK_INTER_FAIL, &w, &err), ES_EINVAL);
+  assert_int_equal(check_at(3 * ES_WEAK_SELF_FAIL, 2 * ES_WEAK_INTER_FAIL, &w, &err), ES_EPREMISE);
   assert_non_null(strstr(w.message, "self-response"));
   /* the warning's error estimate is 0.55 κ_self + 4 κ_inter (in %) */
   assert_int_equal(check_at(0.5, 0.05, &w, &err), ES_OK);
@@ -178,7 +180,8 @@ static void test_stretch(void **state) {
   const double xs[] = {P.l, 1.94 * P.l};
   for (int i = 0; i < 2; i++) {
     es_err_clear(&err);
-    assert_int_equal(es_weak_check(&G, K, xs[i], LC.floquet, ES_GEOMETRY_DYNAMIC, 1.0, &w, &err), ES_EINVAL);
+    assert_int_equal(es_weak_check(&G, K, xs[i], LC.floquet, ES_GEOMETRY_DYNAMIC, 1.0, &w, &err), ES_EPREMISE);
+    assert_int_equal(err.premise, ES_PREMISE_POLES_CROSS);
     assert_int_equal(w.verdict, ES_WEAK_FAIL);
     assert_int_equal(w.undefined, 1); /* no simulation either */
     assert_true(w.stretch == xs[i] / P.l && w.excess == w.stretch);
@@ -232,7 +235,7 @@ static void test_relaxation(void **state) {
   es_pair b = G;
   es_compliance_pair_set(&b, 0, 0, 2.5 * P.l);
   const struct { double mu; es_status st; es_weak_verdict v; } c[] = {
-      {0.03, ES_EINVAL, ES_WEAK_FAIL}, {0.1, ES_OK, ES_WEAK_WARN}, {0.3, ES_OK, ES_WEAK_OK},
+      {0.03, ES_EPREMISE, ES_WEAK_FAIL}, {0.1, ES_OK, ES_WEAK_WARN}, {0.3, ES_OK, ES_WEAK_OK},
       {1, ES_OK, ES_WEAK_OK}};
   for (size_t i = 0; i < sizeof c / sizeof c[0]; i++) {
     es_limitcycle lc = {0};
@@ -262,7 +265,7 @@ static void test_relaxation(void **state) {
     es_err err;
     es_status st = check_at_floquet(ks, ki, -sqrt(ks * ki / t[i]), &w, &err);
     assert_int_equal(w.verdict, v[i]);
-    assert_int_equal(st, v[i] == ES_WEAK_FAIL ? ES_EINVAL : ES_OK);
+    assert_int_equal(st, v[i] == ES_WEAK_FAIL ? ES_EPREMISE : ES_OK);
     ES_ASSERT_REL(w.relax, t[i], 8 * ES_EPS);
     if (v[i] == ES_WEAK_FAIL) ES_ASSERT_REL(w.excess, 1.1, 8 * ES_EPS);
   }

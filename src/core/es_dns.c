@@ -31,13 +31,13 @@ es_status es_dns_check_extensions(const es_dns_system *c, double X1, double X2, 
   double l = c->pair->l;
   if (l + X1 > 1e-3 * l && l + X2 > 1e-3 * l) return ES_OK;
   if (isfinite(X1) && isfinite(X2) && X1 > -2 * l && X2 > -2 * l)
-    return es_err_set(err, ES_EFAIL, "es_dns_check_extensions",
-                      "the extensions X = (%.4g, %.4g) um reached -l = %.4g um: the poles of a "
+    return es_err_premise(err, ES_PREMISE_BREAKDOWN, "es_dns_check_extensions",
+                          "the extensions X = (%.4g, %.4g) um reached -l = %.4g um: the poles of a "
                       "cell cross and the dynamic geometry breaks down (the oscillation or the "
                       "coupling, coupling-scale = %g, is too large for cells of this length; the "
                       "frozen geometry has no such limit)", X1, X2, -l, c->scale);
-  return es_err_set(err, ES_EFAIL, "es_dns_check_extensions",
-                    "the simulation ran away (X = (%.4g, %.4g) um): the time step is too large "
+  return es_err_premise(err, ES_PREMISE_BREAKDOWN, "es_dns_check_extensions",
+                        "the simulation ran away (X = (%.4g, %.4g) um): the time step is too large "
                     "for the substrate's stiffness here, or the pair is unstable (coupling-scale "
                     "= %g)", X1, X2, c->scale);
 }
@@ -55,7 +55,7 @@ static int minv(rhs_ctx *x, int n, const double *const qs[], double Mi[][4]) {
     X1[p] = qs[p][0];
     X2[p] = qs[p][2];
     if (es_dns_check_extensions(c, X1[p], X2[p], x->err) != ES_OK) {
-      x->status = ES_EFAIL;
+      x->status = ES_EPREMISE;
       return 1;
     }
   }
@@ -70,7 +70,8 @@ static int minv(rhs_ctx *x, int n, const double *const qs[], double Mi[][4]) {
   }
   for (int p = 0; p < n; p++)
     if (es_compliance_inverse(M[p], Mi[p], x->err) != ES_OK) {
-      x->status = ES_EFAIL;
+      /* M singular on the way: the run broke down */
+      x->status = es_err_as_premise(x->err, ES_PREMISE_BREAKDOWN);
       return 1;
     }
   return 0;
@@ -228,8 +229,8 @@ static es_status integrate(const es_dns_config *c, const es_limitcycle *lc, rhs_
       r->steps++;
       for (int i = 0; i < 4; i++)
         if (!isfinite(q[i])) {
-          s = es_err_set(err, ES_EFAIL, fn,
-                         "state is not finite at t = %g: dt = %g is too large for the "
+          s = es_err_premise(err, ES_PREMISE_BREAKDOWN, fn,
+                             "state is not finite at t = %g: dt = %g is too large for the "
                          "substrate's stiffness here, or the pair is unstable (coupling-scale = "
                          "%g)", t, c->dt, c->sys.scale);
           break;

@@ -64,7 +64,7 @@ void es_dns_force(const es_dns_system *c, const double q[4], const double Mi[4],
 /* ES_OK if at the extensions (X1, X2) [µm] both cells keep a length
  * l + X > 10⁻³ l: their poles, at ±p(l + X)/2, meet at X = -l, where M is
  * singular (and an adaptive integrator creeps towards it with ever smaller
- * steps). Otherwise ES_EFAIL, the message naming the extensions, or saying
+ * steps). Otherwise ES_EPREMISE (ES_PREMISE_BREAKDOWN), the message naming the extensions, or saying
  * that the run went away where they are far beyond -l or not finite.
  * Only the dynamic geometry needs it. */
 es_status es_dns_check_extensions(const es_dns_system *c, double X1, double X2, es_err *err);
@@ -73,9 +73,10 @@ es_status es_dns_check_extensions(const es_dns_system *c, double X1, double X2, 
  * cycle lc (used for the initial state and T0 only) up to c->tmax, and reads
  * Δφ at every beat of cell 1. Fills r (free with es_dns_result_free).
  * ES_EINVAL if tmax <= 0, an RK4 dt is outside (0, T0/4], the frozen M is
- * singular, or the run gives fewer than 4 beats; ES_EFAIL if the state
- * stops being finite, M becomes singular during the run or the adaptive
- * integration fails; ES_ENOMEM. r holds no arrays on error. */
+ * singular, or the run gives fewer than 4 beats; ES_EPREMISE
+ * (ES_PREMISE_BREAKDOWN) if the run breaks down: the state stops being
+ * finite, a cell's poles meet or M becomes singular on the way; ES_EFAIL if
+ * the adaptive integration fails; ES_ENOMEM. r holds no arrays on error. */
 es_status es_dns_run(const es_dns_config *c, const es_limitcycle *lc, es_dns_result *r,
                      es_err *err);
 /* Frees the beat arrays of r (counts reset; the scalars are kept). */

@@ -9,12 +9,39 @@ es_status es_err_set(es_err *err, es_status status, const char *func,
                      const char *fmt, ...) {
   if (!err) return status;
   err->status = status;
+  err->premise = ES_PREMISE_NONE;
   snprintf(err->trace, sizeof err->trace, "%s", func);
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(err->msg, sizeof err->msg, fmt, ap);
   va_end(ap);
   return status;
+}
+
+es_status es_err_premise(es_err *err, es_premise premise, const char *func, const char *fmt,
+                         ...) {
+  if (!err) return ES_EPREMISE;
+  err->status = ES_EPREMISE;
+  err->premise = premise;
+  snprintf(err->trace, sizeof err->trace, "%s", func);
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(err->msg, sizeof err->msg, fmt, ap);
+  va_end(ap);
+  return ES_EPREMISE;
+}
+
+es_status es_err_as_premise(es_err *err, es_premise premise) {
+  if (!err) return ES_EFAIL;
+  err->status = ES_EPREMISE;
+  err->premise = premise;
+  return ES_EPREMISE;
+}
+
+const char *es_err_premise_name(es_premise premise) {
+  static const char *const name[ES_PREMISE_COUNT] = {
+      "none", "weak-coupling", "overlap", "poles-cross", "singular-M", "breakdown"};
+  return premise >= 0 && premise < ES_PREMISE_COUNT ? name[premise] : "unknown";
 }
 
 /* buf = head + sep + buf, truncated to size (the tail is what is lost). */
@@ -48,6 +75,7 @@ void es_err_keep_first(es_status status, const es_err *e, es_status *shared, es_
 void es_err_clear(es_err *err) {
   if (!err) return;
   err->status = ES_OK;
+  err->premise = ES_PREMISE_NONE;
   err->msg[0] = '\0';
   err->trace[0] = '\0';
 }
@@ -59,8 +87,9 @@ es_status es_err_status(const es_err *err) {
 int es_err_exit_code(es_status status) {
   switch (status) {
     case ES_OK: return 0;
-    case ES_EINVAL: return 2;
-    default: return 1;
+    case ES_EINVAL: return ES_EXIT_INPUT;
+    case ES_EPREMISE: return ES_EXIT_PREMISE;
+    default: return ES_EXIT_RUNTIME;
   }
 }
 

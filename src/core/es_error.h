@@ -15,8 +15,28 @@ typedef enum {
   ES_OK = 0,
   ES_EINVAL = 2,   /* bad input from the user: exit status 2 */
   ES_EFAIL = 1,    /* runtime failure (I/O, numerics): exit status 1 */
-  ES_ENOMEM = 3    /* allocation failure: exit status 1 */
+  ES_ENOMEM = 3,   /* allocation failure: exit status 1 */
+  ES_EPREMISE = 4  /* a premise of the model fails, or the model breaks down in a
+                    * run (es_premise says which): exit status 3 */
 } es_status;
+
+/* Which premise failed (ES_EPREMISE). The names (es_err_premise_name) are
+ * the "premise = " field of a refusal record: data for other programs, not
+ * prose. */
+typedef enum {
+  ES_PREMISE_NONE = 0,
+  ES_PREMISE_WEAK_COUPLING, /* the first-order phase reduction's coupling limits */
+  ES_PREMISE_OVERLAP,       /* the cells (poles ± 2σ) overlap */
+  ES_PREMISE_POLES_CROSS,   /* dynamic geometry: a cell's poles would cross (x_max >= l) */
+  ES_PREMISE_SINGULAR_M,    /* the compliance matrix is singular or not positive definite */
+  ES_PREMISE_BREAKDOWN      /* a simulation broke down on the way (poles met, ran away) */
+} es_premise;
+#define ES_PREMISE_COUNT 6
+
+/* Exit statuses of every program (es_err_exit_code; doc/exit-status.md). */
+#define ES_EXIT_RUNTIME 1
+#define ES_EXIT_INPUT 2
+#define ES_EXIT_PREMISE 3
 
 #define ES_ERR_LEN 2048
 
@@ -24,6 +44,7 @@ typedef enum {
 
 typedef struct {
   es_status status;
+  es_premise premise;       /* which premise, when status is ES_EPREMISE */
   char msg[ES_ERR_LEN];     /* for the user */
   char trace[ES_TRACE_LEN]; /* functions, outermost first */
 } es_err;
@@ -35,6 +56,16 @@ typedef struct {
 es_status es_err_set(es_err *err, es_status status, const char *func,
                      const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
+/* es_err_set with status ES_EPREMISE and the premise that failed. */
+es_status es_err_premise(es_err *err, es_premise premise, const char *func, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+/* Marks the failure already recorded in err as the failed premise `premise`
+ * (for a check whose own function reports it as bad input). Returns
+ * ES_EPREMISE (ES_EFAIL if err is NULL). */
+es_status es_err_as_premise(es_err *err, es_premise premise);
+/* "weak-coupling", "overlap", "poles-cross", "singular-M", "breakdown"
+ * ("none" for ES_PREMISE_NONE, "unknown" out of range). */
+const char *es_err_premise_name(es_premise premise);
 /* Adds func to the front of the trace ("func < ..."); the message is left
  * alone. Returns err->status, or ES_EFAIL if err is NULL. */
 es_status es_err_chain(es_err *err, const char *func);
@@ -51,8 +82,9 @@ void es_err_clear(es_err *err);
 /* The status recorded in err, ES_EFAIL when none was (a failure must not
  * read as success). */
 es_status es_err_status(const es_err *err);
-/* Exit code for a status: 0 (ES_OK), 2 (ES_EINVAL: usage/input) or 1
- * (ES_EFAIL, ES_ENOMEM: runtime). */
+/* Exit code for a status: 0 (ES_OK), 2 (ES_EINVAL: usage/input), 3
+ * (ES_EPREMISE: a premise of the model fails) or 1 (ES_EFAIL, ES_ENOMEM:
+ * runtime). */
 int es_err_exit_code(es_status status);
 
 /* Process-wide set-up every program calls first: switches GSL's aborting

@@ -369,7 +369,10 @@ static int pair_field(void *vctx, const double *q, double *f) {
     double M[4];
     if (es_dns_check_extensions(&c->sys, q[0], q[2], x->err) != ES_OK) return 1;
     es_compliance_matrix(c->sys.pair, q[0], q[2], M);
-    if (es_compliance_inverse(M, Mi, x->err) != ES_OK) return 1;
+    if (es_compliance_inverse(M, Mi, x->err) != ES_OK) { /* singular on the way: broke down */
+      es_err_as_premise(x->err, ES_PREMISE_BREAKDOWN);
+      return 1;
+    }
   }
   es_dns_force(&c->sys, q, Mi, f);
   return 0;
@@ -442,18 +445,18 @@ static void one_realisation(const es_noise_langevin_config *c, const es_noise_re
   size_t every = (size_t)fmax(1, floor(1 / c->dt + 0.5));
   double lift = 0, prev = 0, ref = 0;
   int started = 0;
-  if (pair_field(&x, q, f0)) o->status = ES_EFAIL;
+  if (pair_field(&x, q, f0)) o->status = es_err_status(&o->err);
   for (size_t i = 0; o->status == ES_OK && i < nsteps; i++) {
     if (es_noise_heun_step(pair_field, &x, 4, amp, q, f0, c->dt, r, work)) {
-      o->status = ES_EFAIL;
+      o->status = es_err_status(&o->err); /* (the field's: a breakdown is ES_EPREMISE) */
       break;
     }
     if (i + 1 <= burn || (i + 1 - burn) % every) continue;
     if (!isfinite(q[0] + q[1] + q[2] + q[3])) {
-      o->status = es_err_set(&o->err, ES_EFAIL, "es_noise_langevin_run",
-                             "state is not finite at t = %g: dt = %g is too large for the substrate's "
-                             "stiffness here, or the pair is unstable (coupling-scale = %g)",
-                             (double)(i + 1) * c->dt, c->dt, c->sys.scale);
+      o->status = es_err_premise(&o->err, ES_PREMISE_BREAKDOWN, "es_noise_langevin_run",
+                                 "state is not finite at t = %g: dt = %g is too large for the substrate's "
+                                 "stiffness here, or the pair is unstable (coupling-scale = %g)",
+                                 (double)(i + 1) * c->dt, c->dt, c->sys.scale);
       break;
     }
     double dphi = es_phase_wrap(es_noise_readout_phase(ro, q + 2) - es_noise_readout_phase(ro, q));

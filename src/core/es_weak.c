@@ -27,7 +27,7 @@ es_status es_weak_check(const es_pair *g, double k, double x_max, double floquet
              "l = %.3g um (%.3gx): the poles of a cell would cross (l + X <= 0); use "
              "the frozen geometry or a smaller mu",
              x_max, g->l, rep->stretch);
-    return es_err_set(err, ES_EINVAL, fn, "%s", rep->message);
+    return es_err_premise(err, ES_PREMISE_POLES_CROSS, fn, "%s", rep->message);
   }
   int ng = dynamic ? NGRID : 1;
   double ks = 0, ki = 0;
@@ -46,7 +46,7 @@ es_status es_weak_check(const es_pair *g, double k, double x_max, double floquet
                  "compliance matrix singular or not positive definite at X = (%.3g, %.3g) um "
                  "(cells too close, or sigma = %.3g um too large for l = %.3g um?)",
                  X1, X2, g->medium.sigma, g->l);
-        return es_err_set(err, ES_EINVAL, fn, "%s", rep->message);
+        return es_err_premise(err, ES_PREMISE_SINGULAR_M, fn, "%s", rep->message);
       }
       ks = fmax(ks, fmax(Mi[0], Mi[3]) / k);
       ki = fmax(ki, scale * fmax(fabs(Mi[1]), fabs(Mi[2])) / k);
@@ -80,7 +80,7 @@ es_status es_weak_check(const es_pair *g, double k, double x_max, double floquet
              "coupling scale %g%s); the first-order phase model is invalid here",
              name[wf], val[wf], rep->excess, fail[wf], g->medium.sigma, scale,
              wf == 2 ? lam : "");
-    return es_err_set(err, ES_EINVAL, fn, "%s", rep->message);
+    return es_err_premise(err, ES_PREMISE_WEAK_COUPLING, fn, "%s", rep->message);
   }
   if (val[ww] > warn[ww]) {
     rep->verdict = ES_WEAK_WARN;

@@ -60,9 +60,10 @@ typedef struct {
  * oscillator's time unit: es_limitcycle.floquet), geometry and coupling
  * scale. In the dynamic geometry
  * the coefficients are sampled on a 9 x 9 grid of (X1, X2) over
- * [-x_max, x_max]²; frozen: X = 0. Returns ES_EINVAL with the report's
+ * [-x_max, x_max]²; frozen: X = 0. Returns ES_EPREMISE with the report's
  * message when the verdict is ES_WEAK_FAIL (so a stage can stop with exit
- * status 2), ES_OK otherwise (a stage prints the message when it is
+ * status 3; err->premise says which: weak coupling, poles crossing, singular
+ * M), ES_EINVAL for bad arguments, ES_OK otherwise (a stage prints the message when it is
  * ES_WEAK_WARN). */
 es_status es_weak_check(const es_pair *g, double k, double x_max, double floquet,
                         es_geometry geometry, double scale, es_weak_report *rep, es_err *err);

@@ -1,6 +1,7 @@
 #include "es_cli.h"
 
 #include "es_atomic.h"
+#include "es_params.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -52,7 +53,13 @@ es_status es_cli_setup(const char *prog, es_err *err) {
   return s == ES_OK ? es_init(err) : s;
 }
 
+/* The command line, for the refusal record */
+static int cli_argc;
+static char **cli_argv;
+
 int es_cli_start(es_params *p, const es_stage *st, int argc, char **argv) {
+  cli_argc = argc;
+  cli_argv = argv;
   es_err err;
   es_err_clear(&err);
   if (es_cli_setup(st->prog, &err) != ES_OK) return es_cli_fail(st->prog, &err);
@@ -60,6 +67,42 @@ int es_cli_start(es_params *p, const es_stage *st, int argc, char **argv) {
   if (es_params_parse_cli(p, st, argc, argv, &done, &err) != ES_OK)
     return es_cli_fail(st->prog, &err);
   return done ? 0 : -1;
+}
+
+/* One line of text as a record value: line breaks become blanks. */
+static void put_value(FILE *f, const char *key, const char *v) {
+  fprintf(f, "%s = ", key);
+  for (; *v; v++) fputc(*v == '\n' || *v == '\r' ? ' ' : *v, f);
+  fputc('\n', f);
+}
+
+es_status es_cli_write_refusal(const char *path, const char *prog, const es_err *err,
+                               const char *msg, es_err *werr) {
+  es_atomic a;
+  FILE *f;
+  if (es_atomic_begin_stream(&a, path, "ES_REFUSAL_FILE", NULL, &f, werr) != ES_OK)
+    return werr->status;
+  fprintf(f, "%s\n", ES_CLI_REFUSAL_MAGIC);
+  put_value(f, "program", prog);
+  fprintf(f, "status = %d\n", es_err_exit_code(err->status));
+  put_value(f, "premise", es_err_premise_name(err->premise));
+  put_value(f, "message", msg);
+  put_value(f, "version", es_version);
+  put_value(f, "revision", es_git_revision);
+  if (cli_argv) {
+    fprintf(f, "command =");
+    for (int i = 0; i < cli_argc; i++) {
+      fputc(' ', f);
+      for (const char *c = cli_argv[i]; *c; c++) fputc(*c == '\n' ? ' ' : *c, f);
+    }
+    fputc('\n', f);
+  }
+  if (ferror(f)) {
+    es_status s = es_atomic_write_error(&a, 0, werr);
+    es_atomic_abort(&a);
+    return s;
+  }
+  return es_atomic_commit(&a, werr);
 }
 
 int es_cli_fail(const char *prog, const es_err *err) {
@@ -71,6 +114,16 @@ int es_cli_fail(const char *prog, const es_err *err) {
   if (dbg && *dbg && *dbg != '0' && err->trace[0])
     fprintf(stderr, "%s: trace: %s\n", prog, err->trace);
   int code = es_err_exit_code(err->status);
+  /* a refusal on a premise: the record other programs read instead of the message */
+  const char *rec = getenv("ES_REFUSAL_FILE");
+  if (err->status == ES_EPREMISE && rec && *rec) {
+    es_err werr;
+    es_err_clear(&werr);
+    if (es_cli_write_refusal(rec, prog, err, msg, &werr) != ES_OK) {
+      fprintf(stderr, "%s: error: the refusal record: %s\n", prog, werr.msg);
+      return ES_EXIT_RUNTIME;
+    }
+  }
   return code ? code : 1;
 }
 

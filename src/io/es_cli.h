@@ -15,8 +15,19 @@ int es_cli_start(es_params *p, const es_stage *st, int argc, char **argv);
  * failed write or flush of stdout into "prog: error: ..." and exit status 1.
  * es_cli_start calls it; programs with their own main may too. */
 es_status es_cli_guard_stdout(const char *prog, es_err *err);
-/* Prints "prog: error: message" on stderr and returns the exit code for err. */
+/* Prints "prog: error: message" on stderr and returns the exit code for err
+ * (es_err_exit_code: 1 runtime, 2 bad input, 3 a premise fails). On a
+ * premise (ES_EPREMISE) with ES_REFUSAL_FILE=PATH in the environment it
+ * writes the refusal record to PATH first (es_cli_write_refusal; exit 1 if
+ * that fails). */
 int es_cli_fail(const char *prog, const es_err *err);
+/* The first line of a refusal record. The record (doc/exit-status.md) is
+ * "key = value" lines: program, status (3), premise (es_err_premise_name),
+ * message (as printed), version, revision, command (the arguments). */
+#define ES_CLI_REFUSAL_MAGIC "# elastosync refusal record"
+/* Writes the refusal record of err (message msg, as printed) to path, atomically. */
+es_status es_cli_write_refusal(const char *path, const char *prog, const es_err *err,
+                               const char *msg, es_err *werr);
 /* For the programs with their own getopt_long loop (opterr = 0): the exit
  * code (2) after "prog: error: option 'ARG' needs a value" (missing_value
  * != 0) or "prog: error: bad option 'ARG' (see --help)" on stderr, where

@@ -408,8 +408,9 @@ static const struct {
     {0, "success"},
     {1, "runtime failure (I/O, numerics, memory)"},
     {2, "bad input: an option, a parameter file or an input file (the message names it)"},
-    /* >>> engineer h1: the premise-refusal status (the model's own premise fails)
-     * goes here, as {N, "..."}, once it is defined in es_error.h <<< */
+    {ES_EXIT_PREMISE, "refused: a premise of the model fails (weak coupling, overlapping cells,\n"
+                      "      poles crossing, singular M) or a simulation breaks down; with\n"
+                      "      ES_REFUSAL_FILE=PATH a refusal record is written there (doc/exit-status.md)"},
 };
 
 static const char *option_help(const es_stage *st, const key_def *k) {
@@ -774,8 +775,10 @@ es_status es_params_check_separation(const es_params *p, double theta1, double t
                                      double d, es_err *err) {
   es_pair g;
   es_params_pair(&g, p);
-  if (es_compliance_check_separation(&g, theta1, theta2, d, err) != ES_OK)
+  if (es_compliance_check_separation(&g, theta1, theta2, d, err) != ES_OK) {
+    es_err_as_premise(err, ES_PREMISE_OVERLAP); /* separate cells: a premise (exit 3) */
     return es_err_context(err, "--d");
+  }
   return ES_OK;
 }
 

@@ -353,7 +353,7 @@ static es_status point(es_sweep_worker *k, size_t i, double *v, es_err *err) {
     double *pt = NULL, *pd = NULL;
     size_t np = 0;
     s = es_dns_run(&c, &k->lc, &d, err);
-    if (s == ES_EFAIL) { /* the model broke down on the way: this run is marked, the sweep goes on */
+    if (s == ES_EPREMISE) { /* the model broke down on the way: this run is marked, the sweep goes on */
       double *b = v + V_PHASE + 3 * run;
       b[0] = b[1] = NAN;
       b[2] = -2.0;

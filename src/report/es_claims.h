@@ -33,6 +33,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "es_cli.h"
 #include "es_error.h"
 
 typedef enum {
@@ -47,8 +48,9 @@ typedef enum {
 #define ES_VERDICT_COUNT 4
 
 /* First line of a refusal record: a text file standing where a stage's HDF5
- * output would be, with "program = ..." and "message = ..." lines. */
-#define ES_CLAIMS_REFUSAL_MAGIC "# elastosync refusal record"
+ * output would be, with "program = ...", "premise = ..." and "message = ..."
+ * lines (written by the stage itself, es_cli_write_refusal). */
+#define ES_CLAIMS_REFUSAL_MAGIC ES_CLI_REFUSAL_MAGIC
 
 typedef struct es_claims es_claims;
 
