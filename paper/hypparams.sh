@@ -5,9 +5,11 @@
 #   hypparams.sh scan CONF             "id f" for each scan point
 #   hypparams.sh params CONF ID SRC OUT
 #       OUT/*.conf: the files of SRC (data/params) with paper.conf's keys that
-#       hypothesis ID sets replaced (a scan point also divides the direct
-#       simulations' tmax of fig2-*.conf by f). A file is rewritten only when
-#       its content changes, so make reruns only what a change touches.
+#       hypothesis ID sets replaced (a scan point sets its factor f; its direct
+#       simulations keep the literal tmax: shortened to tmax/f, runs started
+#       near an unstable root had not locked by their end, and the scan read
+#       that as a verdict). A file is rewritten only when its content changes,
+#       so make reruns only what a change touches.
 set -euo pipefail
 mode=$1 conf=$2
 # "id key value" for every set line; the scan section's keys as "scan key value"
@@ -38,7 +40,7 @@ case $mode in
   params)
     id=$3 src=$4 out=$5
     mkdir -p "$out"
-    f=1 keys= vals=()
+    keys= vals=()
     if [[ $id == scan-* ]]; then
       key=$(sets | awk '$1 == "scan" && $2 == "key" { print $3 }')
       f=$(scanpts | awk -v id="$id" '$1 == id { print $2 }')
@@ -62,10 +64,6 @@ case $mode in
         i=0
         echo "# hypothesis $id (paper/hypotheses.conf)" >> "$t"
         for k in $keys; do echo "$k = ${vals[$i]}" >> "$t"; i=$((i + 1)); done
-      elif [[ $b == fig2-*.conf && $f != 1 ]]; then
-        awk -v f="$f" '{ line = $0; k = $0; sub(/[[:space:]]*#.*/, "", k)
-          if (k ~ /^[[:space:]]*tmax[[:space:]]*=/) { v = k; sub(/^[^=]*=[[:space:]]*/, "", v)
-            printf "tmax = %.17g  # %s / f (scan point f = %s)\n", v / f, v, f } else print line }' "$p" > "$t"
       else
         cp "$p" "$t"
       fi

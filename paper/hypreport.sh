@@ -1,40 +1,58 @@
 #!/usr/bin/env bash
-# paper/claims.md from the verdicts of the literal model and of the declared
-# hypotheses (see paper/paper.mk):
+# paper/claims.md, the report's generated texts and README's summary from the
+# verdicts of the literal model and of the declared hypotheses (see
+# paper/paper.mk). Every number and verdict they state comes from the
+# verdict files; the prose around them is paper/findings.conf's templates.
 #   hypreport.sh scan CONF LEDGER CDIR     the factor scan as text columns
 #   hypreport.sh md CONF LEDGER CDIR       paper/claims.md on stdout
-#   hypreport.sh readme CLAIMS_MD README   copies the paragraph "why it
-#       differs" between README's why-it-differs markers (rewritten only if
-#       it changed)
+#   hypreport.sh tex CONF LEDGER CDIR      the same findings, hypotheses, scan and
+#       paragraph "why it differs" as NAME<TAB>TEXT lines (NAME+ a table row, its
+#       cells TAB-separated) for bin/claims --tex-text (paper/numbers.tex)
+#   hypreport.sh readme-block CLAIMS_MD    README's summary block from paper/claims.md
+#   hypreport.sh readme CLAIMS_MD README   writes that block between README's
+#       <!-- ledger:begin --> and <!-- ledger:end --> markers (rewritten only if it changed)
 # CDIR holds literal.md and literal.tsv (bin/claims on data/), <id>/claims.tsv
 # for every hypothesis and scan point, and scan.txt. CONF is
 # paper/hypotheses.conf, LEDGER paper/claims.conf; notes and the paragraph
-# come from paper/findings.conf (beside CONF).
+# come from paper/findings.conf (beside CONF). Verdict files: id, verdict,
+# ours, reason, kind (paper or own: an own check is not counted).
 set -euo pipefail
 mode=$1
 here=$(dirname "$0")
-if [ "$mode" = readme ]; then
-  md=$2 readme=$3
-  t=$readme.tmp.$$
-  awk -v md="$md" 'BEGIN { while ((getline l < md) > 0) { if (l ~ /^## Why it differs/) on = 1
-                             else if (on && l ~ /^## /) on = 0
-                             else if (on && l != "") para = para l "\n" } }
-    /<!-- why-it-differs -->/ { print; printf "%s", para; skip = 1; next }
-    /<!-- \/why-it-differs -->/ { skip = 0 }
-    !skip { print }' "$readme" > "$t"
-  if cmp -s "$t" "$readme"; then rm -f "$t"; else mv "$t" "$readme"; fi
-  exit 0
-fi
+# the summary block: the headline count, the findings that differ, the paragraph
+readme_block() {
+  awk '/^[0-9]+ claims: / { print; print "" }
+    /^Under H0, [0-9]+ of [0-9]+ findings differ/ { print; print "" }
+    /^\| multistable-onset-frozen \|/ { n = split($0, c, / \| /); b = c[5]; sub(/, /, " and ", b)
+      onset = "Beyond the paper (an own check, `paper/onset.conf`): in the frozen geometry multistability starts between μ = " b " (bisection of a 10° map at d/l = 2.5)." }
+    /^## Why it differs/ { on = 1; next } on && /^## / { on = 0 } on && $0 != "" { print }
+    END { if (onset != "") { print ""; print onset } }' "$1"
+}
+case $mode in
+  readme-block) readme_block "$2"; exit 0 ;;
+  readme)
+    md=$2 readme=$3
+    t=$readme.tmp.$$
+    grep -q '^<!-- ledger:begin -->$' "$readme" && grep -q '^<!-- ledger:end -->$' "$readme" ||
+      { echo "hypreport.sh: $readme has no <!-- ledger:begin --> / <!-- ledger:end --> markers" >&2; exit 2; }
+    readme_block "$md" > "$t.block"
+    awk -v blk="$t.block" '/^<!-- ledger:begin -->$/ { print; while ((getline l < blk) > 0) print l; skip = 1; next }
+      /^<!-- ledger:end -->$/ { skip = 0 }
+      !skip { print }' "$readme" > "$t"
+    rm -f "$t.block"
+    if cmp -s "$t" "$readme"; then rm -f "$t"; else mv "$t" "$readme"; fi
+    exit 0 ;;
+esac
 conf=$2 ledger=$3 cdir=$4
 findings=$(dirname "$conf")/findings.conf
 ids=$("$here/hypparams.sh" ids "$conf")
 scan=$("$here/hypparams.sh" scan "$conf")
-# every verdict file as "hyp<TAB>id<TAB>verdict<TAB>ours<TAB>reason"
+# every verdict file as "hyp<TAB>id<TAB>verdict<TAB>ours<TAB>reason<TAB>kind"
 all() {
-  awk -F'\t' -v OFS='\t' '{ print "literal", $0 }' "$cdir/literal.tsv"
+  awk -F'\t' -v OFS='\t' '{ print "literal", $1, $2, $3, $4, ($5 == "" ? "paper" : $5) }' "$cdir/literal.tsv"
   for h in $ids; do
     [ -f "$cdir/$h/claims.tsv" ] || { echo "hypreport.sh: $cdir/$h/claims.tsv is missing" >&2; exit 2; }
-    awk -F'\t' -v OFS='\t' -v h="$h" '{ print h, $0 }' "$cdir/$h/claims.tsv"
+    awk -F'\t' -v OFS='\t' -v h="$h" '{ print h, $1, $2, $3, $4, ($5 == "" ? "paper" : $5) }' "$cdir/$h/claims.tsv"
   done
 }
 AWK_COMMON='
@@ -48,11 +66,15 @@ function load_conf(f,   l, k, v, id) {
     if (id == "scan") S[k] = v
     else if (k == "set") SET[id] = SET[id] (SET[id] != "" ? ", " : "") "`" v "`"
     else CF[id, k] = v
-  } }'
+  } }
+# counts of hypothesis h over the statements of the paper (own checks apart)
+function count4(h,   k, v) { cr = cd = cx = cn = 0
+  for (k = 1; k <= ni; k++) { if (KIND[ID[k]] == "own") continue; v = V[h, ID[k]]
+    if (v == "reproduced") cr++; else if (v == "differs") cd++; else if (v ~ /^refused/) cx++; else cn++ } }'
 case $mode in
 scan)
   all | awk -F'\t' -v conf="$conf" -v scan="$scan" "$AWK_COMMON"'
-    { V[$1, $2] = $3; if ($1 == "literal") ID[++ni] = $2 }
+    { V[$1, $2] = $3; if ($1 == "literal") { ID[++ni] = $2; KIND[$2] = $6 } }
     END {
       load_conf(conf); ns = split(S["show"], show, " ")
       printf "# factor scan: f on the interaction (%s); claims reproduced, differ, refused (premise), not checkable\n", S["key"]
@@ -62,32 +84,44 @@ scan)
       printf "\n# mark %s %s\n", S["mark"], S["mark-label"]
       n = split(scan, sp, "\n")
       for (i = 1; i <= n; i++) {
-        split(sp[i], a, " "); h = a[1]; c[1] = c[0] = c[-1] = c["nan"] = 0
-        for (k = 1; k <= ni; k++) c[code(V[h, ID[k]])]++
-        printf "%s %d %d %d %d", a[2], c[1], c[0], c[-1], c["nan"]
+        split(sp[i], a, " "); h = a[1]; count4(h)
+        printf "%s %d %d %d %d", a[2], cr, cd, cx, cn
         for (j = 1; j <= ns; j++) printf " %s", code(V[h, show[j]])
         printf "\n"
       } }' ;;
-md)
-  all | awk -F'\t' -v conf="$conf" -v ledger="$ledger" -v findings="$findings" -v lit="$cdir/literal.md" \
-      -v scan="$scan" -v scantxt="$cdir/scan.txt" "$AWK_COMMON"'
-    function short(v) { return v == "reproduced" ? "reproduced" : v == "differs" ? "**differs**" : v }
-    function esc(s) { gsub(/\|/, "\\|", s); return s }
-    function cell(h, id,   v) { v = V[h, id]
+md|tex)
+  all | awk -F'\t' -v mode="$mode" -v conf="$conf" -v ledger="$ledger" -v findings="$findings" \
+      -v lit="$cdir/literal.md" -v scan="$scan" "$AWK_COMMON"'
+    function short(v) { return v == "reproduced" ? "reproduced" : v == "differs" ? (mode == "md" ? "**differs**" : "differs") : v }
+    function esc(s) { if (mode == "md") gsub(/\|/, "\\|", s); return s }
+    function cell(h, id,   v) { if (!((h, id) in V)) return "—"  # (a literal-only row)
+      v = V[h, id]
       if (v == V["literal", id]) return short(v)
       if (v ~ /^refused/) return "refused (premise)"
       return short(v) ": " esc(O[h, id]) }
-    function scanf(id,   i, n, a, out, f, lo, hi, prev) {  # f ranges where id is reproduced
+    # the scan factors (as ranges) at which claim id has a verdict matching re
+    function ranges(id, re,   i, n, a, out, f, lo, hi) {
       n = split(scan, sp, "\n"); out = ""; lo = ""
       for (i = 1; i <= n + 1; i++) {
         if (i <= n) { split(sp[i], a, " "); f = a[2] }
-        if (i <= n && V[a[1], id] == "reproduced") { if (lo == "") lo = f; hi = f }
+        if (i <= n && V[a[1], id] ~ re) { if (lo == "") lo = f; hi = f }
         else if (lo != "") { out = out (out != "" ? ", " : "") (lo == hi ? lo : lo "–" hi); lo = "" }
       }
       return out == "" ? "none of the scanned factors" : out }
+    # what the simulations of Fig. 2 did under hypothesis h (claim dns-run-states:
+    # counts of runs in the paper state, in another, not locked)
+    function runs(h,   a, n) {
+      if (V[h, "dns-run-states"] ~ /^refused/) return "refused (a run broke down or the configuration was refused)"
+      n = split(O[h, "dns-run-states"], a, /, */)
+      if (n != 3) return "—"
+      return a[1] + 0 " in the paper'"'"'s state, " a[2] + 0 " in another, " a[3] + 0 " not locked" }
+    function runcells(h,   a, n) {
+      if (V[h, "dns-run-states"] ~ /^refused/) return "refused (premise)"
+      n = split(O[h, "dns-run-states"], a, /, */)
+      return n == 3 ? a[1] + 0 " / " a[2] + 0 " / " a[3] + 0 : "—" }
     function fill(t,   out, m, key, id, h, p) {
       out = ""
-      while (match(t, /\{[a-z]+:?[^}]*\}/)) {
+      while (match(t, /\{[a-z-]+:?[^}]*\}/)) {
         m = substr(t, RSTART + 1, RLENGTH - 2); out = out substr(t, 1, RSTART - 1); t = substr(t, RSTART + RLENGTH)
         key = m; sub(/:.*/, "", key); id = m; sub(/^[^:]*:?/, "", id); h = "literal"
         if ((p = index(id, "@")) > 0) { h = substr(id, p + 1); id = substr(id, 1, p - 1) }
@@ -95,12 +129,17 @@ md)
         else if (key == "verdict") out = out V[h, id]
         else if (key == "reason") out = out RZ[h, id]
         else if (key == "title") out = out CF[id, "title"]
-        else if (key == "scanf") out = out scanf(id)
+        else if (key == "scanf") out = out ranges(id, "^reproduced$")
+        else if (key == "scanrefused") out = out ranges(id, "^refused")
+        else if (key == "runs") out = out runs(id == "" ? "literal" : id)
         else if (key == "mark") out = out sprintf("%.4g", S["mark"])
+        else if (key == "findings") out = out nf
+        else if (key == "findings-differ") out = out nfd
+        else if (key == "findings-differ-list") out = out FDL
         else out = out "{" m "}"
       }
       return out t }
-    { V[$1, $2] = $3; O[$1, $2] = $4; RZ[$1, $2] = $5; if ($1 == "literal") ID[++ni] = $2 }
+    { V[$1, $2] = $3; O[$1, $2] = $4; RZ[$1, $2] = $5; if ($1 == "literal") { ID[++ni] = $2; KIND[$2] = $6 } }
     END {
       load_conf(conf)
       while ((getline l < ledger) > 0) {
@@ -114,6 +153,21 @@ md)
           sub(/^[^|]*\|[[:space:]]*/, "", l); NOTE[k] = l }
         else if (l ~ /^why[[:space:]]*=/) { sub(/^[^=]*=[[:space:]]*/, "", l); WHY = WHY (WHY != "" ? " " : "") l }
       }
+      # ---- the findings: per hypothesis the counts of its rows; a finding differs under
+      # H0 when one of its rows does
+      nfd = 0; FDL = ""; FRL = ""
+      for (q = 1; q <= nf; q++) { f = FL[q]; delete GS; nr = 0; var = ""
+        for (j = 1; j <= nh; j++) { count4x = ""; cr = cd = cx = cn = 0
+          for (k = 1; k <= ni; k++) if (FD[ID[k]] == f) { v = V[H[j], ID[k]]
+            if (v == "reproduced") cr++; else if (v == "differs") cd++; else if (v ~ /^refused/) cx++; else cn++ }
+          FC[q, j] = cr " / " cd " / " cx " / " cn
+          if (j == 1 && cd) { nfd++; FDL = FDL (FDL != "" ? "; " : "") f }
+          if (j == 1 && !cd && cr) FRL = FRL (FRL != "" ? "; " : "") f }
+        for (k = 1; k <= ni; k++) if (FD[ID[k]] == f) { nr++; g = GEO[ID[k]]; if (!(g in GS)) { GS[g] = 1; var = var (var != "" ? "; " : "") g } }
+        FN[q] = nr; FV[q] = var }
+      for (q = 1; q <= nf; q++) FNOTE[q] = fill(NOTE[FL[q]])
+      WHYF = fill(WHY)
+      if (mode == "tex") { tex_out(); exit }
       # the literal table: header and summary as bin/claims wrote them, the hypothesis columns added
       while ((getline l < lit) > 0) {
         if (l ~ /^\| id \| claim/) {
@@ -132,57 +186,71 @@ md)
           print head tail; continue }
         if (intable && l !~ /^\| /) { intable = 0; saved = l
           print ""
-          print "Columns H1–H3: the same ledger under the declared hypotheses of `paper/hypotheses.conf` (rerun data in `data/claims/<hypothesis>/`); a cell shows the verdict, and the value where the verdict is not the literal one. The headline count above is the literal model (H0)."
+          print "Columns H1–H3: the same ledger under the declared hypotheses of `paper/hypotheses.conf` (rerun data in `data/claims/<hypothesis>/`); a cell shows the verdict, and the value where the verdict is not the literal one. The headline count above is the literal model (H0); rows marked *(own check)* are not in any count."
           # ---- the hypotheses
           print "\n## Hypotheses\n"
-          print "Declared before comparison (rule in `paper/hypotheses.conf`: one set of parameter changes a hypothesis, the same for every claim; no criterion changed). *Fixes*: claims that differ under H0 and are reproduced under the hypothesis; *breaks*: claims reproduced under H0 that are not under it.\n"
-          print "| hypothesis | reason | changes | reproduced | differ | refused (premise) | not checkable | fixes | breaks |"
-          print "|---|---|---|---|---|---|---|---|---|"
-          for (j = 1; j <= nh; j++) { h = H[j]; cr = cd = cx = cn = 0; fx = br = ""
-            for (k = 1; k <= ni; k++) { v = V[h, ID[k]]; lv = V["literal", ID[k]]
-              if (v == "reproduced") cr++; else if (v == "differs") cd++; else if (v ~ /^refused/) cx++; else cn++
+          print "Declared before comparison (rule in `paper/hypotheses.conf`: one set of parameter changes a hypothesis, the same for every claim; no criterion changed). *Fixes*: claims that differ under H0 and are reproduced under the hypothesis; *breaks*: claims reproduced under H0 that are not under it. *Runs*: what the twelve direct simulations of Fig. 2 did (locked into the state the paper reports / locked into another / not locked by their end).\n"
+          print "| hypothesis | reason | changes | reproduced | differ | refused (premise) | not checkable | runs | fixes | breaks |"
+          print "|---|---|---|---|---|---|---|---|---|---|"
+          for (j = 1; j <= nh; j++) { h = H[j]; fx = br = ""; count4(h)
+            for (k = 1; k <= ni; k++) { if (KIND[ID[k]] == "own") continue; v = V[h, ID[k]]; lv = V["literal", ID[k]]
               if (lv == "differs" && v == "reproduced") fx = fx (fx != "" ? ", " : "") ID[k]
               if (lv == "reproduced" && v != "reproduced") br = br (br != "" ? ", " : "") ID[k] (v ~ /^refused/ ? " (refused)" : "") }
-            printf "| %s | %s | %s | %d | %d | %d | %d | %s | %s |\n", CF[h, "title"], esc(CF[h, "reason"]),
-              SET[h] != "" ? SET[h] : "none", cr, cd, cx, cn, fx != "" ? fx : "—", br != "" ? br : "—" }
+            printf "| %s | %s | %s | %d | %d | %d | %d | %s | %s | %s |\n", CF[h, "title"], esc(CF[h, "reason"]),
+              SET[h] != "" ? SET[h] : "none", cr, cd, cx, cn, runcells(h), fx != "" ? fx : "—", br != "" ? br : "—" }
           # ---- findings
           print "\n## Findings\n"
           print "Rows of the table that test one statement of the paper in several variants (geometries, simulation against phase reduction, cycle) are one finding. Counts per finding: reproduced / differ / refused (premise) / not checkable.\n"
           l = "| finding | rows | variants | H0 literal |"; s = "|---|---|---|---|"
           for (j = 2; j <= nh; j++) { l = l " " CF[H[j], "title"] " |"; s = s "---|" }
           print l " note |"; print s "---|"
-          nfd = 0
-          for (q = 1; q <= nf; q++) { f = FL[q]; rows = ""; nr = 0; delete GS
-            for (j = 1; j <= nh; j++) cnt4[j] = ""
-            for (j = 1; j <= nh; j++) { cr = cd = cx = cn = 0
-              for (k = 1; k <= ni; k++) if (FD[ID[k]] == f) { v = V[H[j], ID[k]]
-                if (v == "reproduced") cr++; else if (v == "differs") cd++; else if (v ~ /^refused/) cx++; else cn++ }
-              cnt4[j] = cr " / " cd " / " cx " / " cn; if (j == 1 && cd) nfd++ }
-            var = ""
-            for (k = 1; k <= ni; k++) if (FD[ID[k]] == f) { nr++; g = GEO[ID[k]]; if (!(g in GS)) { GS[g] = 1; var = var (var != "" ? "; " : "") g } }
-            l = "| " esc(f) " | " nr " | " esc(var) " |"
-            for (j = 1; j <= nh; j++) l = l " " cnt4[j] " |"
-            print l " " esc(fill(NOTE[f])) " |" }
-          printf "\nUnder H0, %d of %d findings differ; the %d *differs* rows of the headline count belong to them.\n", nfd, nf, 0 + CNTD()
+          for (q = 1; q <= nf; q++) {
+            l = "| " esc(FL[q]) " | " FN[q] " | " esc(FV[q]) " |"
+            for (j = 1; j <= nh; j++) l = l " " FC[q, j] " |"
+            print l " " esc(FNOTE[q]) " |" }
+          printf "\nUnder H0, %d of %d findings differ: %s. The %d *differs* rows of the headline count belong to them.\n", nfd, nf, FDL, 0 + CNTD()
           # ---- the factor scan
           print "\n## Factor scan\n"
-          printf "The interaction alone multiplied by f (`%s`, the self-response as written) on a log grid from %s to %s; each f is one more hypothesis (`data/claims/scan-NN/`; its simulations run tmax/f, as their times scale as 1/f). The marked factor is %s = %.4g. Drawn in [figures/claims-scan.png](../figures/claims-scan.png).\n\n", S["key"], S["from"], S["to"], S["mark-label"], S["mark"]
+          printf "The interaction alone multiplied by f (`%s`, the self-response as written) on a log grid from %s to %s; each f is one more hypothesis (`data/claims/scan-NN/`, its simulations as long as the literal ones). The marked factor is %s = %.4g. *Runs*: what the twelve simulations of Fig. 2 did (in the paper'"'"'s state / in another / not locked). Drawn in [figures/claims-scan.png](../figures/claims-scan.png).\n\n", S["key"], S["from"], S["to"], S["mark-label"], S["mark"]
           ns = split(S["show"], show, " ")
-          l = "| f | reproduced | differ | refused (premise) | not checkable |"; s = "|---|---|---|---|---|"
+          l = "| f | reproduced | differ | refused (premise) | not checkable | runs |"; s = "|---|---|---|---|---|---|"
           for (j = 1; j <= ns; j++) { l = l " " show[j] " |"; s = s "---|" }
           print l; print s
           n = split(scan, sp, "\n")
-          for (i = 1; i <= n; i++) { split(sp[i], a, " "); h = a[1]; cr = cd = cx = cn = 0
-            for (k = 1; k <= ni; k++) { v = V[h, ID[k]]; if (v == "reproduced") cr++; else if (v == "differs") cd++; else if (v ~ /^refused/) cx++; else cn++ }
-            l = "| " a[2] (a[2] + 0 > S["mark"] / 1.4 && a[2] + 0 < S["mark"] * 1.4 ? " (≈ " S["mark-label"] ")" : "") " | " cr " | " cd " | " cx " | " cn " |"
+          for (i = 1; i <= n; i++) { split(sp[i], a, " "); h = a[1]; count4(h)
+            l = "| " a[2] (a[2] + 0 > S["mark"] / 1.4 && a[2] + 0 < S["mark"] * 1.4 ? " (≈ " S["mark-label"] ")" : "") " | " cr " | " cd " | " cx " | " cn " | " runcells(h) " |"
             for (j = 1; j <= ns; j++) l = l " " short(V[h, show[j]]) " |"
             print l }
           # ---- why it differs
           print "\n## Why it differs\n"
-          print fill(WHY)
+          print WHYF
           print ""; l = saved }
         if (!intable) print l
       } }
-    function CNTD(   k, c) { c = 0; for (k = 1; k <= ni; k++) if (V["literal", ID[k]] == "differs") c++; return c }' ;;
-*) echo "usage: hypreport.sh scan|md|readme ..." >&2; exit 2 ;;
+    # the texts of the report, as NAME<TAB>TEXT (NAME+: a table row, cells TAB-separated)
+    function tex_out(   j, q, i, n, a, h, l, ns) {
+      printf "why\t%s\n", WHYF
+      printf "findings-n\t%d\nfindings-differ-n\t%d\n", nf, nfd
+      printf "findings-differ-list\t%s\nfindings-reproduced-list\t%s\n", FDL, FRL
+      l = "findings-head+\tfinding\trows"
+      for (j = 1; j <= nh; j++) l = l "\t" CF[H[j], "title"]
+      print l
+      for (q = 1; q <= nf; q++) { l = "findings-rows+\t" FL[q] "\t" FN[q]
+        for (j = 1; j <= nh; j++) l = l "\t" FC[q, j]
+        print l }
+      for (j = 1; j <= nh; j++) { h = H[j]; count4(h); st = SET[h] != "" ? SET[h] : "none"; gsub(/`/, "", st)
+        printf "hyp-rows+\t%s\t%s\t%d / %d / %d / %d\t%s\n", CF[h, "title"], st, cr, cd, cx, cn, runcells(h) }
+      ns = split(S["show"], show, " ")
+      l = "scan-head+\tf\tclaims\truns"
+      for (j = 1; j <= ns; j++) l = l "\t" show[j]
+      print l
+      n = split(scan, sp, "\n")
+      for (i = 1; i <= n; i++) { split(sp[i], a, " "); h = a[1]; count4(h)
+        l = "scan-rows+\t" a[2] "\t" cr " / " cd " / " cx " / " cn "\t" runcells(h)
+        for (j = 1; j <= ns; j++) l = l "\t" short(V[h, show[j]])
+        print l }
+      printf "scan-ncols\t%d\n", ns + 3
+    }
+    function CNTD(   k, c) { c = 0; for (k = 1; k <= ni; k++) if (KIND[ID[k]] != "own" && V["literal", ID[k]] == "differs") c++; return c }' ;;
+*) echo "usage: hypreport.sh scan|md|tex|readme|readme-block ..." >&2; exit 2 ;;
 esac

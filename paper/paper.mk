@@ -35,6 +35,13 @@ $(CLAIMS_DATA)/statemap_%_frozen.h5: $(ES_BIN)/statemap $(DATA)/prc.h5 $(PARAMS)
 	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_RUN)$(ES_BIN)/statemap $(PAPER_CYCLE) -i $(DATA)/prc.h5 --d-over-l $* \
 	  --n-theta1 $(call es_conf,fig3,n-theta1) --n-theta2 $(call es_conf,fig3,n-theta2) \
 	  --geometry frozen -o $@ >/dev/null
+# The maps of Fig. 3 with every cell computed (--every-cell: no mirror cell
+# copied), for the exchange-symmetry claim: it compares cells computed apart.
+$(CLAIMS_DATA)/statemap_%_every.h5: $(ES_BIN)/statemap $(DATA)/prc.h5 $(PARAMS)/paper.conf \
+                                    $(PARAMS)/fig3.conf
+	$(Q)mkdir -p $(CLAIMS_DATA) && $(ES_RUN)$(ES_BIN)/statemap $(PAPER_CYCLE) -i $(DATA)/prc.h5 --d-over-l $* \
+	  --n-theta1 $(call es_conf,fig3,n-theta1) --n-theta2 $(call es_conf,fig3,n-theta2) \
+	  --every-cell -o $@ >/dev/null
 # Fig. 4's sweep in the frozen geometry, and a sweep far beyond it.
 $(CLAIMS_DATA)/decay_frozen.h5: $(ES_BIN)/decay $(DATA)/prc.h5 $(PARAMS)/paper.conf \
                                 $(PARAMS)/fig4.conf
@@ -67,8 +74,18 @@ CLAIMS_H5 := $(foreach s,$(SCENES),$(CLAIMS_DATA)/noise_lit_$(s).h5 $(CLAIMS_DAT
              $(foreach s,$(SCENES),$(foreach v,frozen self,$(CLAIMS_DATA)/gamma_$(s)_$(v).h5 \
                $(CLAIMS_DATA)/dns_$(s)_$(v).h5)) \
              $(foreach s,$(SCENES),$(foreach v,frozen mu10,$(CLAIMS_DATA)/energy_$(s)_$(v).h5)) \
-             $(foreach x,$(MAP_DS),$(CLAIMS_DATA)/statemap_$(x)_frozen.h5) \
+             $(foreach x,$(MAP_DS),$(CLAIMS_DATA)/statemap_$(x)_frozen.h5 $(CLAIMS_DATA)/statemap_$(x)_every.h5) \
              $(CLAIMS_DATA)/decay_frozen.h5 $(CLAIMS_DATA)/decay_far.h5
+
+# Own checks of the literal model only (paper/onset.conf; not rerun under the
+# hypotheses): the onset of multistability in μ in the frozen geometry, by
+# bisection on a 10° map at d/l = 2.5 (paper/onset.sh, ~15 maps).
+CLAIMS_OWN_LEDGER := paper/onset.conf
+CLAIMS_OWN_H5 := $(CLAIMS_DATA)/onset-frozen.lo.h5 $(CLAIMS_DATA)/onset-frozen.hi.h5
+$(CLAIMS_DATA)/onset-%.lo.h5 $(CLAIMS_DATA)/onset-%.hi.h5: paper/onset.sh $(ES_BIN)/statemap $(PARAMS)/paper.conf
+	$(Q)mkdir -p $(CLAIMS_DATA) && paper/onset.sh 1 10 0.001 $(CLAIMS_DATA)/onset-$*.lo.h5 \
+	  $(CLAIMS_DATA)/onset-$*.hi.h5 $(ES_BIN)/statemap -q --params $(PARAMS)/paper.conf --geometry $* \
+	  --d-over-l 2.5 --n-theta1 10 --n-theta2 19
 
 # ---- declared hypotheses (paper/hypotheses.conf) -------------------------------------
 # Each hypothesis, and each point of the factor scan, is the whole ledger's
@@ -99,8 +116,10 @@ $(CLAIMS_DATA)/%/claims.tsv: es-hyp-% $(ES_BIN)/claims $(CLAIMS_LEDGER)
 .PHONY: claims claims-data paper
 claims-data: $(DATA_H5) $(CLAIMS_H5)
 CLAIMS_LIT := $(CLAIMS_DATA)/literal.md $(CLAIMS_DATA)/literal.tsv
-$(CLAIMS_DATA)/literal.md: $(ES_BIN)/claims $(CLAIMS_LEDGER) $(DATA_H5) $(CLAIMS_H5)
-	$(Q)$(ES_BIN)/claims --data $(DATA) -o $@ --tsv $(CLAIMS_DATA)/literal.tsv $(CLAIMS_LEDGER)
+$(CLAIMS_DATA)/literal.md: $(ES_BIN)/claims $(CLAIMS_LEDGER) $(CLAIMS_OWN_LEDGER) $(DATA_H5) \
+                           $(CLAIMS_H5) $(CLAIMS_OWN_H5)
+	$(Q)$(ES_BIN)/claims --data $(DATA) -o $@ --tsv $(CLAIMS_DATA)/literal.tsv $(CLAIMS_LEDGER) \
+	  $(CLAIMS_OWN_LEDGER)
 $(CLAIMS_DATA)/literal.tsv: $(CLAIMS_DATA)/literal.md
 $(CLAIMS_DATA)/scan.txt: paper/hypreport.sh $(HYP_CONF) $(HYP_TSV) | $(CLAIMS_DATA)/literal.md
 	$(Q)paper/hypreport.sh scan $(HYP_CONF) $(CLAIMS_LEDGER) $(CLAIMS_DATA) > $@.tmp.$$$$ && \
@@ -126,10 +145,10 @@ TRADEOFF_MD   := paper/tradeoff-table.md
 PAPER_BUILD   := $(BUILD)/paper
 # Fixed dates in the PDF (pdfTeX honours SOURCE_DATE_EPOCH with FORCE_SOURCE_DATE).
 PAPER_EPOCH   ?= 1767225600
-paper/numbers.tex: $(ES_BIN)/claims $(CLAIMS_LEDGER) paper/numbers.conf paper/lognumbers.sh \
-                   paper/mdtable.sh $(DATA_H5) $(CLAIMS_H5) $(wildcard $(TEST_LOGS)/*.log) \
-                   $(wildcard $(TRADEOFF_MD))
-	$(Q){ $(ES_BIN)/claims -q --data $(DATA) --tex - $(CLAIMS_LEDGER) paper/numbers.conf && \
+paper/numbers.tex: $(ES_BIN)/claims $(CLAIMS_LEDGER) $(CLAIMS_OWN_LEDGER) paper/numbers.conf \
+                   paper/lognumbers.sh paper/mdtable.sh $(DATA_H5) $(CLAIMS_H5) $(CLAIMS_OWN_H5) \
+                   $(wildcard $(TEST_LOGS)/*.log) $(wildcard $(TRADEOFF_MD))
+	$(Q){ $(ES_BIN)/claims -q --data $(DATA) --tex - $(CLAIMS_LEDGER) $(CLAIMS_OWN_LEDGER) paper/numbers.conf && \
 	  paper/lognumbers.sh $(TEST_LOGS) && paper/mdtable.sh $(TRADEOFF_MD) && \
 	  echo '\esdefval{revision}{$(GIT_REV)}' && echo '\def\escmddir{$(PAPER_BUILD)}'; } \
 	  > $@.tmp.$$$$ && mv $@.tmp.$$$$ $@ || { rm -f $@.tmp.$$$$; false; }

@@ -128,6 +128,46 @@ for want in pass-approx:reproduced fail-approx:**differs** pass-decades:reproduc
   check '[ "$(verdict "$id")" = "$v" ]' "criterion of [$id] gives '$v'"
 done
 check 'grep -q "^| pipe-text | text with \\\\| a pipe |" "$tmp/crit.md"' "a '|' in a cell is escaped for Markdown"
+# require: a condition every element of which must hold for "reproduced";
+# kind = own: marked, and kept out of the count
+cat "$tmp/base.conf" - > "$tmp/req.conf" <<'EOF2'
+[req-ok]
+claim = holds, its requirement too
+paper = yes
+criterion = gt 0
+value = cat(1, 2)
+require = cat(1, 1)
+require-note = both runs in the paper's state
+[req-fail]
+claim = holds, its requirement not
+paper = yes
+criterion = gt 0
+value = cat(1, 2, 3)
+require = cat(1, 0, 1)
+require-note = every run in the paper's state
+[own-row]
+claim = a check of our own
+paper = no statement
+criterion = gt 0
+value = 1
+kind = own
+EOF2
+$C -q --data "$d" -o "$tmp/req.md" --tsv "$tmp/req.tsv" "$tmp/req.conf" 2> "$tmp/req.err"
+check '[ $? -eq 0 ] && grep -q "^req-ok	reproduced	" "$tmp/req.tsv"' "a met requirement leaves the verdict"
+check 'grep -q "^req-fail	differs	.*	requirement not met for 1 of 3 (#2): every run in the paper.s state" "$tmp/req.tsv"' \
+  "a requirement one element fails turns 'reproduced' into 'differs', naming the element"
+check 'grep -q "^own-row	reproduced	1		own$" "$tmp/req.tsv" && grep -q "^| own-row | (own check) a check of our own |" "$tmp/req.md"' \
+  "an own check is marked in the table and in the verdict file"
+check 'grep -q "^2 claims: 1 reproduced, 1 differ, 0 not checkable. .* Not counted: 1 rows marked" "$tmp/req.md"' \
+  "own checks are kept out of the headline count"
+printf 'require = 1\n' >> "$tmp/req.conf"
+$C -q --data "$d" -o "$tmp/req2.md" "$tmp/req.conf" 2> "$tmp/req.err"
+check '[ $? -eq 2 ] && grep -q "go together" "$tmp/req.err"' "require without require-note is refused"
+# --tex-text: generated texts as TeX macros, table rows joined by & and \\
+printf 'why\tx_1 & 5 %%\nrows+\ta\tb_c\nrows+\td\te\n' > "$tmp/tt.txt"
+$C --tex-text "$tmp/tt.txt" > "$tmp/tt.tex"
+check '[ $? -eq 0 ] && grep -qxF "\\esdefval{why}{x\\_1 \\& 5 \\%}" "$tmp/tt.tex" && grep -qF "\\esdefval{rows}{a & b\\_c\\\\" "$tmp/tt.tex"' \
+  "--tex-text escapes texts as the ledger's and joins table rows"
 check 'grep -q "ours spans 100 to 1.5e+05: 1 of 2 values outside" "$tmp/crit.md"' "the decades reason says how far off"
 check 'grep -q "9 claims: 5 reproduced, 2 differ, 2 not checkable" "$tmp/crit.md"' "the summary line counts the verdicts"
 check 'grep -q "^- \*\*phase\*\* (.*crit.conf:[0-9]*): criterion .inphase.; value .g@dphi_star.; from g.h5 (gamma)" "$tmp/crit.md"' \
@@ -205,7 +245,8 @@ touch -d '2000-01-01' "$tmp/pd/paper.conf"
 paper/hypparams.sh params "$hc" double "$tmp/src" "$tmp/pd"
 check '[ "$(stat -c %Y "$tmp/pd/paper.conf")" = "$(date -d 2000-01-01 +%s)" ]' "an unchanged parameter file keeps its time stamp (make reruns nothing)"
 paper/hypparams.sh params "$hc" scan-03 "$tmp/src" "$tmp/ps"
-check 'grep -q "^tmax = 10 " "$tmp/ps/fig2-A.conf" && grep -qx "coupling-scale = 100" "$tmp/ps/paper.conf"' "a scan point sets f and runs the simulations tmax/f"
+check 'cmp -s "$tmp/src/fig2-A.conf" "$tmp/ps/fig2-A.conf" && grep -qx "coupling-scale = 100" "$tmp/ps/paper.conf"' \
+  "a scan point sets f and keeps the simulations' tmax (cut to tmax/f, runs near an unstable root had not locked)"
 # a premise refusal becomes a record, a bad option stays a failure
 paper/hyprun.sh "$d/gr.h5" bin/gamma -q -i "$d/prc.h5" --scene B --coupling-scale 1000 -o "$d/gr.h5" 2> "$tmp/hr.err"
 check '[ $? -eq 0 ] && head -1 "$d/gr.h5" | grep -qx "# elastosync refusal record" && grep -qx "premise = weak-coupling" "$d/gr.h5" && grep -qx "status = 3" "$d/gr.h5" && grep -q "^message = weak-coupling premise fails" "$d/gr.h5"' \
@@ -254,15 +295,20 @@ check 'grep -q "^| H1 double | a test reading | .coupling-scale = 2., .kprime = 
   "the hypotheses table names the changes, what each fixes and what it breaks"
 check 'grep -q "^9 claims: 5 reproduced, 2 differ, 2 not checkable" "$tmp/hyp.md"' "the headline stays the literal model's count"
 check 'grep -q "^H1 is H1 double; pass-approx holds at f = 1; ours 1.0605.$" "$tmp/hyp.md"' "the paragraph 'why it differs' is filled from the verdicts"
-printf 'x\n<!-- why-it-differs -->\nold\n<!-- /why-it-differs -->\ny\n' > "$tmp/README.md"
+printf 'x\n<!-- ledger:begin -->\nold\n<!-- ledger:end -->\ny\n' > "$tmp/README.md"
 paper/hypreport.sh readme "$tmp/hyp.md" "$tmp/README.md"
-check '[ "$(sed -n 3p "$tmp/README.md")" = "H1 is H1 double; pass-approx holds at f = 1; ours 1.0605." ] && [ "$(wc -l < "$tmp/README.md")" = 5 ]' \
-  "the paragraph is quoted into README between its markers"
+check 'sed -n "/^<!-- ledger:begin -->$/,/^<!-- ledger:end -->$/p" "$tmp/README.md" | grep -qx "H1 is H1 double; pass-approx holds at f = 1; ours 1.0605." &&
+  sed -n "/^<!-- ledger:begin -->$/,/^<!-- ledger:end -->$/p" "$tmp/README.md" | grep -q "^9 claims: 5 reproduced" &&
+  [ "$(head -1 "$tmp/README.md")" = x ] && [ "$(tail -1 "$tmp/README.md")" = y ] && ! grep -qx old "$tmp/README.md"' \
+  "the headline, the findings and the paragraph go into README between its ledger markers"
+printf 'x\n' > "$tmp/README2.md"
+paper/hypreport.sh readme "$tmp/hyp.md" "$tmp/README2.md" 2> "$tmp/rm.err"
+check '[ $? -eq 2 ] && grep -q "markers" "$tmp/rm.err" && [ "$(cat "$tmp/README2.md")" = x ]' "a README without the markers is an error, left alone"
 
 # ---- paper/claims.md against the data of `make all` and `make claims` -----------
 ledger=paper/claims.conf
 hconf=paper/hypotheses.conf
-missing=$(awk '$1 == "file" {print $5}' "$ledger" | while read -r f; do [ -f "data/$f" ] || echo "data/$f"; done
+missing=$(awk '$1 == "file" {print $5}' "$ledger" paper/onset.conf | while read -r f; do [ -f "data/$f" ] || echo "data/$f"; done
   for h in $(paper/hypparams.sh ids "$hconf"); do [ -f "data/claims/$h/claims.tsv" ] || echo "data/claims/$h/claims.tsv"; done
   [ -f data/claims/scan.txt ] || echo data/claims/scan.txt)
 if [ ! -f paper/claims.md ]; then
@@ -272,7 +318,7 @@ elif [ -n "$missing" ]; then
 else
   lc=$tmp/lit
   mkdir -p "$lc"
-  $C -q --data data -o "$lc/literal.md" --tsv "$lc/literal.tsv" "$ledger" 2> "$tmp/claims.err"
+  $C -q --data data -o "$lc/literal.md" --tsv "$lc/literal.tsv" "$ledger" paper/onset.conf 2> "$tmp/claims.err"
   rc=$?
   check "[ $rc -eq 0 ]" "paper/claims.conf evaluates against data/ ($(grep -c '^\[' "$ledger") claims)"
   if [ $rc -ne 0 ]; then sed 's/^/#   /' "$tmp/claims.err"; fi
@@ -285,6 +331,15 @@ else
     else
       nok "paper/claims.md is out of date with data/ (run make claims); first differences:"
       diff paper/claims.md "$tmp/claims.md" | head -6 | sed 's/^/#   /'
+    fi
+    # README's summary block is what the ledger gives
+    paper/hypreport.sh readme-block "$tmp/claims.md" > "$tmp/block"
+    sed -n '/^<!-- ledger:begin -->$/,/^<!-- ledger:end -->$/p' README.md | sed '1d;$d' > "$tmp/readme-block"
+    if [ -s "$tmp/block" ] && cmp -s "$tmp/block" "$tmp/readme-block"; then
+      ok "README's summary between its ledger markers is the ledger's ($(wc -l < "$tmp/block") lines)"
+    else
+      nok "README's summary between <!-- ledger:begin --> and <!-- ledger:end --> differs from the ledger's (run make claims); first differences:"
+      diff "$tmp/readme-block" "$tmp/block" | head -6 | sed 's/^/#   /'
     fi
   fi
 fi

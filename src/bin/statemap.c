@@ -17,7 +17,7 @@
 #include "es_params.h"
 
 static const char *const opts[] = {ES_STAGE_CYCLE_OPTIONS, ES_STAGE_GAMMA_OPTIONS, "n-theta1",
-                                   "n-theta2", "model", "tolerance", NULL};
+                                   "n-theta2", "model", "tolerance", "every-cell", NULL};
 static const char *const ignores[] = {"theta1", "theta2", "scene", NULL};
 /* only the auto model tier weighs --tolerance */
 static const char *unused(const es_params *p, const char *key) {
@@ -125,6 +125,7 @@ static es_status run_stage(es_stage_run *run) {
     }
   es_statemap_config cfg;
   if (s == ES_OK) s = es_stage_statemap_config(p, &cfg, err);
+  cfg.no_symmetry = p->every_cell; /* (the map-symmetry claim compares cells computed apart) */
   if (s == ES_OK)
     s = es_statemap_compute(&cfg, &run->lc, &run->z, p->d, p->n_theta1, p->n_theta2,
                             show ? progress : NULL, &ps, &m, err);
@@ -138,6 +139,8 @@ static es_status run_stage(es_stage_run *run) {
     if (s == ES_OK) agree[1] = es_energy_agreement(m.state, em.state_HF, NULL, cells);
   }
   if (s == ES_OK && run->out) s = write_output(run->out, &m, err);
+  if (s == ES_OK && run->out) /* 1: every cell computed, 0: mirror cells copied */
+    s = es_h5_attr_int(run->out, "/", "every_cell", p->every_cell, err);
   if (s == ES_OK && run->out) s = write_energy(run->out, &m, &em, agree, err);
   if (s == ES_OK) s = es_stage_run_commit(run);
   if (s == ES_OK) {

@@ -1,18 +1,25 @@
 /* es_resolution: how fine the phase grid must be for a requested accuracy,
- * from the spectral tail of the cycle and its phase sensitivity.
+ * and an estimate of the error of what is averaged over the cycle
+ * (doc/resolution.md has the derivation and the measurements).
  *
- * The cycle x, y and Z are periodic and analytic, so their Fourier
- * coefficients decay geometrically, |c_k| ~ ρ^k. On n points the
- * trigonometric interpolant (and every ψ-average built from it, Γ and ΔΓ)
- * errs by the aliased coefficients near k = n/2, ≈ ρ^(n/2) = t², where
- * t = max_{k >= n/4} |c_k| / max_k |c_k| is the tail ratio measured at
- * k = n/4. The estimate is t² over x, y (and Zx, Zy when given). Measured
- * against n = 65536 (frozen geometry, θ1 = 0.3, θ2 = 2.1, d/l = 3): the
- * true relative error of ΔΓ lay below the estimate at every μ in
- * {0.01, 1, 10, 30, 100} and n in [64, 32768] where the estimate was below
- * 1e-2, by factors 1 to 1e4 (it is conservative for moderate μ). At
- * μ = 1, n = 128 the estimate is 1e-20; relaxation cycles need more:
- * μ = 10 n = 1024, μ = 30 n = 4096, μ = 100 n = 16384 for 1e-8. */
+ * The estimate is a bound of the error of Γ's terms relative to their size
+ * (max |Γ1|, |Γ2|; the error of ΔΓ relative to ΔΓ is that times
+ * κ = max|Γi|/ΔΓ, es_resolution_dgamma_bound). It is the sum of
+ *  - the grid's part: the Fourier tail of what Γ averages (x and Zy; x, y
+ *    without Z) extrapolated to k = n, the first wavenumber the n-point grid
+ *    aliases onto the mean: t4 (t4/t8)^2 from the tail ratios at k >= n/4
+ *    and k >= n/8. For geometric decay that is t4^2 (the classical estimate
+ *    ρ^(n/2)); for the algebraic decay of a relaxation cycle whose jumps the
+ *    grid does not resolve yet (μ >= 100) it is the tail's value at n, where
+ *    t4^2 was 10-20 times below the measured error (μ = 300, n = 65536:
+ *    measured 2.1e-8, t4^2 1.9e-9);
+ *  - the samples' part: the integrator's relative tolerance, or the cycle's
+ *    closure and Z's normalisation residual where those show more, times
+ *    1/(1 - exp(λ T0)), the amplification of integration errors in the fixed
+ *    point of a return map that contracts by exp(λ T0) (16 at μ = 0.01);
+ * times the safety factor ES_RESOLUTION_SAFETY. tests/e2e_resolution.sh
+ * checks measured error <= estimate on μ in [0.01, 300] in both geometries
+ * against much finer runs. */
 #ifndef ES_RESOLUTION_H
 #define ES_RESOLUTION_H
 
@@ -20,19 +27,27 @@
 #include "es_limitcycle.h"
 #include "es_prc.h"
 
+/* The factor on the sum of the two parts: over the μ grid of
+ * tests/e2e_resolution.sh the measured error of ΔΓ reached 1.4 times κ times
+ * the unscaled sum (μ = 0.1, where the integrator's part sets it, and μ = 100
+ * on 4096 points; doc/resolution.md), so 4 leaves a margin of about 3 over
+ * the worst measured case. */
+#define ES_RESOLUTION_SAFETY 4.0
+
 /* Largest phase grid the automatic choice goes to (2^17 points). */
 #define ES_RESOLUTION_MAX_N 131072
 
 /* The tail ratio t of the n >= 8 periodic samples v (see above); 0 for a
  * constant. ES_ENOMEM; ES_EINVAL if n < 8; ES_EFAIL if the FFT fails. */
 es_status es_resolution_tail(const double *v, int n, double *t, es_err *err);
-/* The estimated relative error t² of quantities averaged over the cycle lc
- * on its grid: the worst of x, y and, when z is not NULL, Zx, Zy. Errors of
+/* The estimated relative error of the averages of Γ over the cycle lc on its
+ * grid (see above; with z NULL the averages of x and y). Errors of
  * es_resolution_tail. */
 es_status es_resolution_cycle_error(const es_limitcycle *lc, const es_prc *z, double *est,
                                     es_err *err);
 /* The cycle of μ with rtol on n0, 2 n0, 4 n0, ... points (at most
- * ES_RESOLUTION_MAX_N) until the estimate is at most accuracy; with
+ * ES_RESOLUTION_MAX_N) until the estimate is at most accuracy, or its grid
+ * part at most half of it (a finer grid cannot reduce the samples' part); with
  * want_z != 0 Z (adjoint) is computed and enters the estimate. Fills lc, z
  * (if want_z) and *est (which exceeds accuracy only when the cap was
  * reached). Errors of es_limitcycle_compute, es_prc_adjoint and
@@ -40,6 +55,13 @@ es_status es_resolution_cycle_error(const es_limitcycle *lc, const es_prc *z, do
 es_status es_resolution_choose_cycle(double mu, int n0, double rtol, double accuracy,
                                      int want_z, es_limitcycle *lc, es_prc *z, double *est,
                                      es_err *err);
+/* The bound of ΔΓ's relative error from the estimate est of es_resolution_
+ * cycle_error and Γ's two terms gamma1, gamma2 (n points): est times
+ * κ = max(1, max|Γi| / dGamma). Where Γ's terms nearly cancel (μ → 0, where
+ * the frozen Γ's odd part vanishes: κ = 100 at μ = 0.01) ΔΓ is that much less
+ * accurate than the terms. */
+double es_resolution_dgamma_bound(double est, const double *gamma1, const double *gamma2,
+                                  int n, double dGamma);
 
 /* What a caller may add to the search: check (may be NULL) sees the cycle
  * of the first grid before anything finer is computed (a premise that fails

@@ -92,6 +92,7 @@
   X(n_mu, "n-mu", 0, INT, "N", "1", "25", "number of log-spaced values of mu") \
   X(at, "at", 0, XY, "X,Y", "um", "", "evaluation point X,Y") \
   X(quad_check, "quad-check", 0, FLAG, "", "", "", "check the -o table against adaptive quadrature (~1 s)") \
+  X(every_cell, "every-cell", 0, FLAG, "", "", "", "compute every cell, mirror images too (default: cells mirror-symmetric on the grid are copied)") \
   X(accuracy, "accuracy", 0, DOUBLE, "EPS", "1", ES_PARAMS_DEF(ES_DEFAULT_ACCURACY), "relative error asked of dGamma and the roots: chooses -n and --cheb unless given") \
   X(strict, "strict", 0, FLAG, "", "", "", "an explicit -n or --cheb estimated too coarse for --accuracy is an error") \
   /* files and behaviour */ \

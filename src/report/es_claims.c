@@ -38,6 +38,10 @@ typedef struct {
 typedef struct {
   char *id, *claim, *paper, *criterion, *value, *format, *geometry, *note;
   char *finding; /* the finding the claim belongs to (variants share one) */
+  char *require, *require_note; /* a condition every element of which must hold for
+                                 * "reproduced" (e.g. every run locks into the
+                                 * paper's state), and what it says */
+  char *kind; /* "own": checks our own results, not a statement of the paper */
   const char *src;
   int line;
   double *v;
@@ -858,6 +862,8 @@ static void tex_escape(const char *s, char *out, size_t len) {
   out[k] = 0;
 }
 
+void es_claims_tex_escape(const char *s, char *out, size_t len) { tex_escape(s, out, len); }
+
 static void fmt_one(const char *conv, double d, int tex, char *buf, size_t len) {
   if (isnan(d)) {
     snprintf(buf, len, "%s", tex ? "NaN" : "nan");
@@ -949,9 +955,11 @@ static int valid_id(const char *s) {
 static es_status set_key(cl_claim *cl, const char *key, const char *value, const char *src,
                          int line, es_err *err) {
   static const char *const keys[] = {"claim", "paper", "criterion", "value",
-                                     "format", "geometry", "note", "finding", NULL};
+                                     "format", "geometry", "note", "finding",
+                                     "require", "require-note", "kind", NULL};
   char **slots[] = {&cl->claim, &cl->paper, &cl->criterion, &cl->value,
-                    &cl->format, &cl->geometry, &cl->note, &cl->finding};
+                    &cl->format, &cl->geometry, &cl->note, &cl->finding,
+                    &cl->require, &cl->require_note, &cl->kind};
   for (int i = 0; keys[i]; i++) {
     if (strcmp(key, keys[i])) continue;
     if (*slots[i]) return lerr(err, src, line, "[%s]: '%s' given twice", cl->id, key);
@@ -959,7 +967,7 @@ static es_status set_key(cl_claim *cl, const char *key, const char *value, const
     return ES_OK;
   }
   return lerr(err, src, line, "[%s]: unknown key '%s' (claim, paper, criterion, value, format, "
-              "geometry, note, finding)", cl->id, key);
+              "geometry, note, finding, require, require-note, kind)", cl->id, key);
 }
 
 static es_status check_claim(const cl_claim *cl, es_err *err) {
@@ -969,6 +977,10 @@ static es_status check_claim(const cl_claim *cl, es_err *err) {
   if (!cl->value && strncmp(cl->criterion, "none", 4))
     return lerr(err, cl->src, cl->line, "[%s]: no 'value' (only criterion 'none' may omit it)",
                 cl->id);
+  if (cl->kind && strcmp(cl->kind, "own") && strcmp(cl->kind, "paper"))
+    return lerr(err, cl->src, cl->line, "[%s]: kind '%s' is 'paper' or 'own'", cl->id, cl->kind);
+  if (!cl->require != !cl->require_note)
+    return lerr(err, cl->src, cl->line, "[%s]: 'require' and 'require-note' go together", cl->id);
   es_verdict v;
   char r[8];
   double one = 0;
@@ -1146,6 +1158,49 @@ static char *files_used(const es_claims *c) {
   return s;
 }
 
+/* The claim's requirement: every element of its value must be true (nonzero)
+ * for the verdict to stand. A reproduced claim whose requirement fails
+ * differs; one whose requirement reads a refusal record is refused; an empty
+ * requirement leaves nothing to check. The reason says how many elements
+ * fail and what the requirement is. */
+static es_status apply_require(es_claims *c, cl_claim *cl, es_err *err) {
+  val r = {0};
+  c->refused[0] = 0;
+  es_status s = eval_top(c, cl->require, &r, err);
+  if (s != ES_OK && c->refused[0]) {
+    val_free(&r);
+    cl->verdict = ES_VERDICT_REFUSED;
+    snprintf(cl->reason, sizeof cl->reason, "%s", c->refused);
+    es_err_clear(err);
+    return ES_OK;
+  }
+  if (s != ES_OK) return prefix_err(err, "%s:%d: [%s] require: ", cl->src, cl->line, cl->id);
+  size_t bad = 0;
+  char which[96] = "";
+  for (size_t i = 0; i < r.n; i++)
+    if (!(r.v[i] != 0) || isnan(r.v[i])) {
+      size_t k = strlen(which);
+      if (k + 16 < sizeof which) snprintf(which + k, sizeof which - k, "%s#%zu", bad ? ", " : "", i + 1);
+      else if (!strstr(which, "...")) snprintf(which + k, sizeof which - k, ", ...");
+      bad++;
+    }
+  size_t n = r.n;
+  val_free(&r);
+  char tmp[CL_REASON];
+  if (n == 0 && cl->verdict == ES_VERDICT_REPRODUCED) {
+    cl->verdict = ES_VERDICT_NOT_CHECKABLE;
+    snprintf(cl->reason, sizeof cl->reason, "nothing to test: the requirement (%s) is empty",
+             cl->require_note);
+  } else if (bad) {
+    snprintf(tmp, sizeof tmp, "%s", cl->reason);
+    if (cl->verdict == ES_VERDICT_REPRODUCED) tmp[0] = 0;
+    cl->verdict = cl->verdict == ES_VERDICT_NOT_CHECKABLE ? cl->verdict : ES_VERDICT_DIFFERS;
+    snprintf(cl->reason, sizeof cl->reason, "requirement not met for %zu of %zu (%s): %s%s%s", bad,
+             n, which, cl->require_note, tmp[0] ? "; " : "", tmp);
+  }
+  return ES_OK;
+}
+
 es_status es_claims_evaluate(es_claims *c, const char *data_dir, es_err *err) {
   free(c->data_dir);
   c->data_dir = dupstr(data_dir ? data_dir : "data");
@@ -1179,6 +1234,10 @@ es_status es_claims_evaluate(es_claims *c, const char *data_dir, es_err *err) {
     es_status s = es_claims_judge(cl->criterion, cl->v, cl->n, &cl->verdict, cl->reason,
                                   sizeof cl->reason, err);
     if (s != ES_OK) return s;
+    if (cl->require && cl->verdict != ES_VERDICT_REFUSED) {
+      s = apply_require(c, cl, err);
+      if (s != ES_OK) return s;
+    }
   }
   for (int i = 0; i < c->nnumbers; i++) {
     cl_number *nb = &c->numbers[i];
@@ -1270,9 +1329,34 @@ static void write_rows(const es_claims *c, FILE *f, int tex, int refused, row_fn
   }
 }
 
-static void count_verdicts(const es_claims *c, int cnt[ES_VERDICT_COUNT]) {
-  for (int v = 0; v < ES_VERDICT_COUNT; v++) cnt[v] = 0;
-  for (int i = 0; i < c->nclaims; i++) cnt[c->claims[i].verdict]++;
+static int is_own(const cl_claim *cl) { return cl->kind && !strcmp(cl->kind, "own"); }
+
+/* Verdicts of the statements of the paper (cnt; their number returned) and
+ * of the rows that check our own results (own, may be NULL): only the first
+ * make the reproduction count. */
+static int count_verdicts(const es_claims *c, int cnt[ES_VERDICT_COUNT],
+                          int own[ES_VERDICT_COUNT]) {
+  int np = 0;
+  for (int v = 0; v < ES_VERDICT_COUNT; v++) {
+    cnt[v] = 0;
+    if (own) own[v] = 0;
+  }
+  for (int i = 0; i < c->nclaims; i++) {
+    if (!is_own(&c->claims[i])) {
+      cnt[c->claims[i].verdict]++;
+      np++;
+    } else if (own) {
+      own[c->claims[i].verdict]++;
+    }
+  }
+  return np;
+}
+
+int es_claims_is_own(const es_claims *c, int i) { return is_own(&c->claims[i]); }
+
+/* The claim as shown in a table: an own check says so first. */
+static void claim_text(const cl_claim *cl, char *buf, size_t len) {
+  snprintf(buf, len, "%s%s", is_own(cl) ? "(own check) " : "", cl->claim);
 }
 
 /* ES_OK, or ES_EFAIL in fn if a write to f failed. */
@@ -1281,8 +1365,10 @@ static es_status written(FILE *f, const char *fn, es_err *err) {
 }
 
 static void md_row(FILE *f, const cl_claim *cl, const char *ours, const char *reason) {
+  char text[4096];
+  claim_text(cl, text, sizeof text);
   fprintf(f, "| %s | ", cl->id);
-  md_cell(f, cl->claim);
+  md_cell(f, text);
   fputs(" | ", f);
   md_cell(f, cl->geometry ? cl->geometry : "—");
   fputs(" | ", f);
@@ -1296,19 +1382,27 @@ static void md_row(FILE *f, const cl_claim *cl, const char *ours, const char *re
 }
 
 es_status es_claims_write_md(const es_claims *c, FILE *f, es_err *err) {
-  int cnt[ES_VERDICT_COUNT];
-  count_verdicts(c, cnt);
+  int cnt[ES_VERDICT_COUNT], own[ES_VERDICT_COUNT];
+  int np = count_verdicts(c, cnt, own);
   fprintf(f, "# Claims ledger: the paper against this reproduction\n\n");
   fprintf(f, "Generated by `make claims` (bin/claims) from ");
   for (int i = 0; i < c->nsrcs; i++) fprintf(f, "%s`%s`", i ? ", " : "", c->srcs[i]);
   fprintf(f, " and the HDF5 outputs under `%s/`; do not edit by hand. "
              "`make check` fails when this file is out of date with the data.\n\n",
           c->data_dir ? c->data_dir : "data");
-  fprintf(f, "%d claims: %d reproduced, %d differ, %d not checkable", c->nclaims, cnt[0], cnt[1],
+  fprintf(f, "%d claims: %d reproduced, %d differ, %d not checkable", np, cnt[0], cnt[1],
           cnt[2]);
   if (cnt[3]) fprintf(f, ", %d refused (premise)", cnt[3]);
   fprintf(f, ". A *differs* verdict is a finding of the reproduction, not a failure of the "
-             "build.\n\n");
+             "build.");
+  if (np < c->nclaims) {
+    fprintf(f, " Not counted: %d rows marked *(own check)* that check our own results rather "
+               "than a statement of the paper (%d met, %d not met, %d with nothing to judge",
+            c->nclaims - np, own[0], own[1], own[2]);
+    if (own[3]) fprintf(f, ", %d refused (premise)", own[3]);
+    fprintf(f, ").");
+  }
+  fprintf(f, "\n\n");
   fprintf(f, "| id | claim | geometry | paper | ours | verdict | reason |\n");
   fprintf(f, "|---|---|---|---|---|---|---|\n");
   write_rows(c, f, 0, 1, md_row);
@@ -1318,6 +1412,7 @@ es_status es_claims_write_md(const es_claims *c, FILE *f, es_err *err) {
     const cl_claim *cl = &c->claims[i];
     fprintf(f, "- **%s** (%s:%d): criterion `%s`", cl->id, cl->src, cl->line, cl->criterion);
     if (cl->value) fprintf(f, "; value `%s`; from %s", cl->value, cl->files_used);
+    if (cl->require) fprintf(f, "; require `%s` (%s)", cl->require, cl->require_note);
     fputs("\n", f);
   }
   return written(f, "es_claims_write_md", err);
@@ -1338,7 +1433,7 @@ static void tsv_row(FILE *f, const cl_claim *cl, const char *ours, const char *r
   tsv_cell(f, ours);
   fputc('\t', f);
   tsv_cell(f, reason);
-  fputc('\n', f);
+  fprintf(f, "\t%s\n", is_own(cl) ? "own" : "paper");
 }
 
 es_status es_claims_write_tsv(const es_claims *c, FILE *f, es_err *err) {
@@ -1347,8 +1442,10 @@ es_status es_claims_write_tsv(const es_claims *c, FILE *f, es_err *err) {
 }
 
 static void tex_row(FILE *f, const cl_claim *cl, const char *ours, const char *reason) {
+  char text[4096];
+  claim_text(cl, text, sizeof text);
   fprintf(f, "\\esdefclaim{%s}", cl->id);
-  tex_field(f, cl->claim);
+  tex_field(f, text);
   tex_field(f, cl->geometry ? cl->geometry : "---");
   tex_field(f, cl->paper);
   fprintf(f, "{%s}{%s}", ours, es_claims_verdict_name(cl->verdict));
@@ -1358,13 +1455,14 @@ static void tex_row(FILE *f, const cl_claim *cl, const char *ours, const char *r
 
 es_status es_claims_write_tex(const es_claims *c, FILE *f, es_err *err) {
   int cnt[ES_VERDICT_COUNT];
-  count_verdicts(c, cnt);
+  int np = count_verdicts(c, cnt, NULL);
   fprintf(f, "%% Generated by bin/claims from the HDF5 outputs; do not edit.\n");
   for (int i = 0; i < c->nnumbers; i++)
     fprintf(f, "\\esdefval{%s}{%s}\n", c->numbers[i].name, c->numbers[i].tex);
   fprintf(f, "\\esdefval{claims-n}{%d}\n\\esdefval{claims-reproduced}{%d}\n"
-             "\\esdefval{claims-differs}{%d}\n\\esdefval{claims-notcheckable}{%d}\n",
-          c->nclaims, cnt[0], cnt[1], cnt[2]);
+             "\\esdefval{claims-differs}{%d}\n\\esdefval{claims-notcheckable}{%d}\n"
+             "\\esdefval{claims-refused}{%d}\n\\esdefval{claims-own}{%d}\n",
+          np, cnt[0], cnt[1], cnt[2], cnt[3], c->nclaims - np);
   write_rows(c, f, 1, 1, tex_row);
   fprintf(f, "\\def\\esclaimrows{");
   for (int i = 0; i < c->nclaims; i++) fprintf(f, "\\esclaimrow{%s}", c->claims[i].id);
@@ -1400,7 +1498,8 @@ void es_claims_free(es_claims *c) {
   for (int i = 0; i < c->nclaims; i++) {
     cl_claim *cl = &c->claims[i];
     void *owned[] = {cl->id, cl->claim, cl->paper, cl->criterion, cl->value, cl->format,
-                     cl->geometry, cl->note, cl->finding, cl->v, cl->files_used};
+                     cl->geometry, cl->note, cl->finding, cl->require, cl->require_note,
+                     cl->kind, cl->v, cl->files_used};
     free_each(owned, sizeof owned / sizeof owned[0]);
   }
   free(c->claims);

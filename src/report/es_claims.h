@@ -10,7 +10,12 @@
  *   number NAME = EXPR [; FMT]    a value for the report (TeX macro only)
  *   [ID]                          starts a claim; its keys follow as KEY = VALUE:
  *     claim, paper, criterion, value, format, geometry, note, finding (the
- *     finding a claim belongs to, shared by its variants; not in the table)
+ *     finding a claim belongs to, shared by its variants; not in the table),
+ *     require (an expression every element of which must be true for the
+ *     verdict "reproduced": else "differs", the reason saying how many fail)
+ *     with require-note (what it requires, in words), kind (paper, the
+ *     default: a statement of the paper; own: a check of our own results,
+ *     marked "(own check)" and kept out of the reproduction count)
  * Expressions: numbers, pi, inf, + - * / ^, comparisons (< <= > >= == !=,
  * giving 0/1), ALIAS@attr (root attribute), ALIAS@/obj/attr, ALIAS:/dataset,
  * NAME of a def, and functions (see es_claims.c: min max sum mean median count
@@ -68,6 +73,12 @@ es_status es_claims_write_tex(const es_claims *c, FILE *f, es_err *err);
 void es_claims_free(es_claims *c);
 
 int es_claims_count(const es_claims *c);
+/* 1 if claim i is of kind "own" (not in the reproduction count). */
+int es_claims_is_own(const es_claims *c, int i);
+/* TeX escape of a text as the ledger's own texts are escaped (the report
+ * declares the Unicode it uses; "~" is \sim, "_" after a non-ASCII letter a
+ * subscript). */
+void es_claims_tex_escape(const char *s, char *out, size_t len);
 /* Verdict of claim i (after evaluation) and its id. */
 es_verdict es_claims_verdict(const es_claims *c, int i);
 const char *es_claims_id(const es_claims *c, int i);
