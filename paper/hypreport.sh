@@ -233,7 +233,7 @@ md|tex)
       printf "findings-n\t%d\nfindings-differ-n\t%d\n", nf, nfd
       printf "findings-differ-list\t%s\nfindings-reproduced-list\t%s\n", FDL, FRL
       l = "findings-head+\tfinding\trows"
-      for (j = 1; j <= nh; j++) l = l "\t" CF[H[j], "title"]
+      for (j = 1; j <= nh; j++) { t = CF[H[j], "title"]; sub(/ .*/, "", t); l = l "\t" t }
       print l
       for (q = 1; q <= nf; q++) { l = "findings-rows+\t" FL[q] "\t" FN[q]
         for (j = 1; j <= nh; j++) l = l "\t" FC[q, j]
@@ -247,10 +247,10 @@ md|tex)
       n = split(scan, sp, "\n")
       for (i = 1; i <= n; i++) { split(sp[i], a, " "); h = a[1]; count4(h)
         l = "scan-rows+\t" a[2] "\t" cr " / " cd " / " cx " / " cn "\t" runcells(h)
-        for (j = 1; j <= ns; j++) l = l "\t" short(V[h, show[j]])
+        for (j = 1; j <= ns; j++) l = l "\t" abbr(V[h, show[j]])
         print l }
-      printf "scan-ncols\t%d\n", ns + 3
     }
+    function abbr(v) { return v == "reproduced" ? "rep." : v == "differs" ? "diff." : v ~ /^refused/ ? "ref." : "n.c." }
     function CNTD(   k, c) { c = 0; for (k = 1; k <= ni; k++) if (KIND[ID[k]] != "own" && V["literal", ID[k]] == "differs") c++; return c }' ;;
 *) echo "usage: hypreport.sh scan|md|tex|readme|readme-block ..." >&2; exit 2 ;;
 esac

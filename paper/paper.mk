@@ -136,40 +136,58 @@ claims: paper/claims.md $(CLAIMS_FIG)
 
 # ---- the report ---------------------------------------------------------------------------
 # paper/numbers.tex: every number of the text, from the data (bin/claims on
-# the ledger and paper/numbers.conf), the test logs (paper/lognumbers.sh; run
-# `make check` first, missing numbers show as a marked gap) and the
-# speed/accuracy table (paper/mdtable.sh; a marked placeholder until
-# paper/tradeoff-table.md exists).
+# the ledger and paper/numbers.conf), the ledger's generated texts (findings,
+# hypotheses, scan, the paragraph "why it differs": paper/hypreport.sh tex,
+# the same as paper/claims.md), the logs of the unit tests the accuracy
+# section quotes (paper/lognumbers.sh; the logs are made here where they are
+# missing or older than their programs, so `make paper` after `make clean` has
+# every number) and the speed/accuracy table (paper/mdtable.sh).
 TEST_LOGS     := $(BUILD)/test-logs
+PAPER_TESTS   := test_greens test_compliance test_limitcycle test_prc test_gamma test_dns \
+                 test_statemap test_noise
+PAPER_TEST_LOGS := $(foreach t,$(PAPER_TESTS),$(TEST_LOGS)/$(t).log)
 TRADEOFF_MD   := paper/tradeoff-table.md
 PAPER_BUILD   := $(BUILD)/paper
 # Fixed dates in the PDF (pdfTeX honours SOURCE_DATE_EPOCH with FORCE_SOURCE_DATE).
 PAPER_EPOCH   ?= 1767225600
+# A unit test's log as make check leaves it (tests/run_tests.sh writes the
+# same file); a failing test stops the report.
+$(PAPER_TEST_LOGS): $(TEST_LOGS)/%.log: $(BUILD)/tests/%
+	$(Q)mkdir -p $(TEST_LOGS) && OMP_WAIT_POLICY=passive $< > $@.tmp.$$$$ 2>&1 && mv $@.tmp.$$$$ $@ || \
+	  { tail -20 $@.tmp.$$$$ >&2; rm -f $@.tmp.$$$$; echo "make paper: $* failed" >&2; false; }
+PAPER_TEXTS := $(PAPER_BUILD)/texts.txt
+$(PAPER_TEXTS): paper/hypreport.sh $(HYP_CONF) paper/findings.conf $(CLAIMS_LIT) $(HYP_TSV) \
+                $(CLAIMS_DATA)/scan.txt
+	$(Q)mkdir -p $(PAPER_BUILD) && paper/hypreport.sh tex $(HYP_CONF) $(CLAIMS_LEDGER) $(CLAIMS_DATA) \
+	  > $@.tmp.$$$$ && mv $@.tmp.$$$$ $@ || { rm -f $@.tmp.$$$$; false; }
 paper/numbers.tex: $(ES_BIN)/claims $(CLAIMS_LEDGER) $(CLAIMS_OWN_LEDGER) paper/numbers.conf \
                    paper/lognumbers.sh paper/mdtable.sh $(DATA_H5) $(CLAIMS_H5) $(CLAIMS_OWN_H5) \
-                   $(wildcard $(TEST_LOGS)/*.log) $(wildcard $(TRADEOFF_MD))
+                   $(PAPER_TEST_LOGS) $(PAPER_TEXTS) $(wildcard $(TRADEOFF_MD))
 	$(Q){ $(ES_BIN)/claims -q --data $(DATA) --tex - $(CLAIMS_LEDGER) $(CLAIMS_OWN_LEDGER) paper/numbers.conf && \
-	  paper/lognumbers.sh $(TEST_LOGS) && paper/mdtable.sh $(TRADEOFF_MD) && \
+	  $(ES_BIN)/claims --tex-text $(PAPER_TEXTS) && \
+	  paper/lognumbers.sh $(TEST_LOGS) $(PAPER_TESTS) && paper/mdtable.sh $(TRADEOFF_MD) && \
 	  echo '\esdefval{revision}{$(GIT_REV)}' && echo '\def\escmddir{$(PAPER_BUILD)}'; } \
 	  > $@.tmp.$$$$ && mv $@.tmp.$$$$ $@ || { rm -f $@.tmp.$$$$; false; }
 
 # The exact commands behind each figure and the ledger's extra runs.
-PAPER_CMDS := $(foreach f,fig1 fig2 fig3 fig4 fig5 claims,$(PAPER_BUILD)/cmd-$(f).txt)
+PAPER_CMDS := $(foreach f,fig1 fig2 fig3 fig4 fig5 fig6 claims,$(PAPER_BUILD)/cmd-$(f).txt)
 $(PAPER_BUILD)/cmd-claims.txt: paper/paper.mk paper/figcmds.sh $(wildcard $(PARAMS)/*.conf)
 	$(Q)mkdir -p $(PAPER_BUILD) && paper/figcmds.sh "$(MAKE)" claims-data | grep '$(CLAIMS_DATA)/' > $@
 $(PAPER_BUILD)/cmd-fig%.txt: figures/pipeline.mk paper/figcmds.sh $(wildcard $(PARAMS)/*.conf)
 	$(Q)mkdir -p $(PAPER_BUILD) && paper/figcmds.sh "$(MAKE)" $(FIGDIR)/fig$*.pdf > $@
 
 paper/reproduction.pdf: paper/reproduction.tex paper/numbers.tex paper/claims.md \
-                        paper/texdeps.sh $(FIGS) $(PAPER_CMDS)
+                        paper/texdeps.sh $(FIGS) $(FIGDIR)/fig6.pdf $(CLAIMS_FIG) $(PAPER_CMDS)
 	$(Q)paper/texdeps.sh
 	$(Q)mkdir -p $(PAPER_BUILD) && for pass in 1 2; do \
 	  SOURCE_DATE_EPOCH=$(PAPER_EPOCH) FORCE_SOURCE_DATE=1 TZ=UTC \
 	  pdflatex -interaction=nonstopmode -halt-on-error -output-directory $(PAPER_BUILD) \
 	    paper/reproduction.tex > $(PAPER_BUILD)/pdflatex.out 2>&1 \
 	  || { tail -40 $(PAPER_BUILD)/pdflatex.out >&2; exit 1; }; done
-	$(Q)if grep -q 'undefined number' $(PAPER_BUILD)/reproduction.log; then \
-	  grep 'undefined number' $(PAPER_BUILD)/reproduction.log | sort -u >&2; exit 1; fi
+	$(Q)if grep -E -q 'undefined number|Reference .* undefined|There were undefined references' \
+	  $(PAPER_BUILD)/reproduction.log; then \
+	  grep -E 'undefined number|Reference .* undefined|There were undefined references' \
+	    $(PAPER_BUILD)/reproduction.log | sort -u >&2; exit 1; fi
 	$(Q)cp $(PAPER_BUILD)/reproduction.pdf $@.tmp.$$$$ && mv $@.tmp.$$$$ $@ && echo "[pdflatex] $@" >&2
 paper: paper/reproduction.pdf
 
