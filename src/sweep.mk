@@ -45,3 +45,15 @@ $(SWEEP_DIR)/agreement.txt: $(foreach r,$(SWEEP_RUNS),$(SWEEP_DIR)/dns_x$(firstw
 $(FIGDIR)/sweep_agreement.pdf $(FIGDIR)/sweep_agreement.png: $(FIGDIR)/sweep_agreement.%: \
     figures/sweep_agreement.gp $(SWEEP_DIR)/agreement.txt $(ES_BIN)/pdfdate
 	$(Q)$(call es_gnuplot,$*,)
+
+# ---- make test-deps: the optional packages of the full test suite ------------------
+# What make check uses beyond the build's own packages, so that nothing skips
+# (.ci/run installs them; doc/ci.md): Open MPI (tests/e2e_sweep.sh), Slurm and
+# munge (tests/e2e_slurm.sh starts a single-node Slurm), poppler-utils (the
+# PDF checks of tests/e2e_paper.sh) and the TeX packages of make paper.
+.PHONY: test-deps slurm-deps
+slurm-deps:
+	@src/deps.sh --for "the Slurm test" slurm-wlm munge openmpi-bin libopenmpi-dev
+test-deps:
+	@src/deps.sh --for "the full test suite" openmpi-bin libopenmpi-dev slurm-wlm munge poppler-utils
+	@paper/texdeps.sh
