@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # The resolution estimate is conservative where README says so: for bin/gamma
 # on a grid of μ from 0.01 to 300 in both geometries, the measured error of
-# ΔΓ against a much finer run (4 times the grid, at most 2^17 points, and an
-# integrator tolerance 100 times tighter) lies below the stage's
+# ΔΓ against a much finer run (4 times the grid, at most 2^18 points: twice
+# the largest the estimate chooses, and an integrator tolerance 100 times
+# tighter) lies below the stage's
 # resolution_error times κ = max|Γ1|, |Γ2| over ΔΓ (es_resolution_dgamma_bound:
 # the estimate bounds Γ's terms; ΔΓ is their difference). The dynamic
 # geometry runs with l = 400 µm from μ = 30 on (at l = 20 µm the cycle's
 # x_max reaches l there, a refused premise); its Chebyshev part
 # (cheb_used, estimated by degree 2p) is in resolution_error too.
 # make check runs the cheap points; ES_TEST_FULL=1 the whole grid (minutes:
-# μ = 100..300 need 2^15..2^17 points and a reference at 2^17):
+# μ = 100..300 need 2^15..2^17 points and a reference at 2^17..2^18):
 #   ES_TEST_FULL=1 bash tests/e2e_resolution.sh
 set -u
 cd "$(dirname "$0")/.."
@@ -32,9 +33,9 @@ point() {
   n=$(val n_used "$tmp/a.out") c=$(val cheb_used "$tmp/a.out") est=$(val resolution_error "$tmp/a.out")
   dg=$(val dGamma "$tmp/a.out")
   local nr=$((4 * n)) cr=$c
-  [ "$nr" -gt 131072 ] && nr=131072
+  [ "$nr" -gt 262144 ] && nr=262144
   [ "$geo" = dynamic ] && cr=$((2 * c))
-  if [ "$nr" -le "$n" ]; then nok "$what: n = $n leaves no finer reference within 2^17 points"; return; fi
+  if [ "$nr" -le "$n" ]; then nok "$what: n = $n leaves no finer reference within 2^18 points"; return; fi
   local rt=1e-14
   bin/gamma -q --mu "$mu" $cfg --geometry "$geo" $extra -n "$nr" --cheb "$cr" --rtol "$rt" > "$tmp/r.out" 2> /dev/null ||
     { nok "$what: the reference (n = $nr) failed"; return; }
