@@ -3,9 +3,9 @@
 # on a grid of μ from 0.01 to 300 in both geometries, the measured error of
 # ΔΓ against a much finer run (4 times the grid, at most 2^18 points: twice
 # the largest the estimate chooses, and an integrator tolerance 100 times
-# tighter) lies below the stage's
-# resolution_error times κ = max|Γ1|, |Γ2| over ΔΓ (es_resolution_dgamma_bound:
-# the estimate bounds Γ's terms; ΔΓ is their difference). The dynamic
+# tighter) lies below the stage's resolution_error, plus the reference's own,
+# times κ = max|Γ1|, |Γ2| over ΔΓ (es_resolution_dgamma_bound: the estimate
+# bounds Γ's terms; ΔΓ is their difference). The dynamic
 # geometry runs with l = 400 µm from μ = 30 on (at l = 20 µm the cycle's
 # x_max reaches l there, a refused premise); its Chebyshev part
 # (cheb_used, estimated by degree 2p) is in resolution_error too.
@@ -39,14 +39,17 @@ point() {
   local rt=1e-14
   bin/gamma -q --mu "$mu" $cfg --geometry "$geo" $extra -n "$nr" --cheb "$cr" --rtol "$rt" > "$tmp/r.out" 2> /dev/null ||
     { nok "$what: the reference (n = $nr) failed"; return; }
-  local ref m
-  ref=$(val dGamma "$tmp/r.out") m=$(gmax "$tmp/a.h5")
-  awk -v a="$dg" -v b="$ref" -v e="$est" -v m="$m" -v what="$what" -v n="$n" -v nr="$nr" 'BEGIN {
+  local ref m er
+  ref=$(val dGamma "$tmp/r.out") m=$(gmax "$tmp/a.h5") er=$(val resolution_error "$tmp/r.out")
+  # |ours - ref| <= |ours - true| + |ref - true|: the reference's own estimate
+  # counts too (it is far below ours but at mu >= 200, where 2^18 steps of the
+  # integrator leave Z's normalisation less accurate than 2^17 do)
+  awk -v a="$dg" -v b="$ref" -v e="$est" -v er="$er" -v m="$m" -v what="$what" -v n="$n" -v nr="$nr" 'BEGIN {
     err = (a - b) / b; if (err < 0) err = -err
     kappa = m / a; if (kappa < 1) kappa = 1
-    bound = e * kappa
-    printf "%s - %s: n = %d, error of dGamma %.2g against n = %d, estimate %.2g x kappa %.3g = %.2g (ratio %.2g)\n",
-      (err <= bound ? "ok" : "not ok"), what, n, err, nr, e, kappa, bound, err / bound }'
+    bound = (e + er) * kappa
+    printf "%s - %s: n = %d, difference of dGamma %.2g to n = %d; estimates %.2g (ours) + %.2g (reference) x kappa %.3g = %.2g (ratio %.2g)\n",
+      (err <= bound ? "ok" : "not ok"), what, n, err, nr, e, er, kappa, bound, err / bound }'
 }
 for mu in 0.01 0.1 1 3 10 30; do point frozen "$mu"; done
 for mu in 0.01 0.1 1 3 10 30; do point dynamic "$mu"; done
