@@ -359,7 +359,7 @@ case_ "--tmax with the phase model" 2 "--tmax" "no effect" "--method phase" -- n
 case_ "--tolerance without --model auto" 2 "--tolerance" "no effect" -- gamma -i "$p" --tolerance 1e-3
 # F10: a premise that fails on the first grid is refused before the grid search
 SECONDS=0
-case_ "--mu 1000: refused before the grid search" 2 "x_max" "cell length" -- gamma --mu 1000
+case_ "--mu 1000: refused before the grid search (poles cross: a premise, exit 3)" 3 "x_max" "cell length" -- gamma --mu 1000
 [ "$SECONDS" -le 20 ] && ok "gamma --mu 1000 refused in ${SECONDS} s (at most 20)" ||
   nok "gamma --mu 1000 took ${SECONDS} s to be refused"
 # F13: a bad colour-scale top is refused, not replaced by the file's maximum
