@@ -15,7 +15,7 @@ tests=("$@")
 table='
 greens-quad|test_greens|s/.*closed form vs quadrature: [0-9]+ points, max \|dK\|\/\|K\| = ([^ ]+).*/\1/p
 greens-fast|test_greens|s/.*fast i0, i1\/X: max rel\. difference ([^ ]+) to GSL.*/\1/p
-greens-ns|test_greens|s/.*es_greens_kernel_project: ([0-9.]+) ns per call.*/\1/p
+greens-ns|test_greens|s/.*es_(greens_kernel|substrate)_project: ([0-9.]+) ns per call.*/\2/p
 greens-dd|test_greens|s/.*finite differences: max error ([^ ]+) of K.*/\1/p
 comp-recip|test_compliance|s/.*max \|M12 - M21\|\/\|M12\| = ([^ ]+) \(direct.*/\1/p
 comp-cross|test_compliance|s/.*crossover at d\/l = [0-9.]+: max \|far - direct\| \/ \|M12\| = ([^ ]+) .*/\1/p

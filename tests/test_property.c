@@ -376,7 +376,7 @@ static void run_draw(const draw *w, tally *t) {
   es_weak_report rep;
   s = es_weak_check(&g, k, lc.x_max, lc.floquet, p.geometry, p.coupling_scale, &rep, &err);
   if (s != ES_OK) {
-    PCHECK(s == ES_EINVAL && rep.verdict == ES_WEAK_FAIL && rep.message[0],
+    PCHECK(s == ES_EPREMISE && rep.verdict == ES_WEAK_FAIL && rep.message[0],
            "weak-coupling refusal: status %d, verdict %d", (int)s, (int)rep.verdict);
     t->refused_weak++;
   } else {
