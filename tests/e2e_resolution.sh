@@ -53,13 +53,13 @@ point() {
 }
 for mu in 0.01 0.1 1 3 10 30; do point frozen "$mu"; done
 for mu in 0.01 0.1 1 3 10 30; do point dynamic "$mu"; done
-# μ = 100 and 300 on a coarser grid than their default, cheap enough here
+# μ = 100 on a coarser grid than its default, cheap enough here (300: below)
 point frozen 100 4096
-point frozen 300 8192
 if [ -n "${ES_TEST_FULL:-}" ]; then
+  point frozen 300 8192
   for mu in 100 200 300; do point frozen "$mu"; point dynamic "$mu"; done
   point frozen 300 32768
   point frozen 300 65536
 else
-  echo "ok - the default grids at mu = 100..300 (2^15..2^17 points, minutes) # SKIP set ES_TEST_FULL=1"
+  echo "ok - mu = 300 on 8192 points and the default grids at mu = 100..300 (2^13..2^17 points, minutes) # SKIP set ES_TEST_FULL=1"
 fi
