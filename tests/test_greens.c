@@ -14,7 +14,8 @@
 #include "es_test.h"
 #include "es_greens.h"
 
-static const es_substrate paper = {.type = &es_greens_halfspace, .sigma = 5.0, .nu = 0.49, .E = 1.0};
+static const es_substrate paper = {.type = &es_greens_halfspace, .sigma = 5.0, .nu = 0.49, .E = 1.0,
+                                   .h = INFINITY};
 
 static double tensor_norm(const double K[3]) {
   return fmax(fabs(K[0]), fabs(K[2])) + fabs(K[1]);
@@ -440,7 +441,9 @@ static void test_type_table(void **state) {
       (void (*)(void))t->kernel,      (void (*)(void))t->project,
       (void (*)(void))t->point,       (void (*)(void))t->fourier,   (void (*)(void))t->kernel_dd,
       (void (*)(void))t->mixed_difference, (void (*)(void))t->dipole,
-      (void (*)(void))t->dipole_error, (void (*)(void))t->reference, (void (*)(void))t->response};
+      (void (*)(void))t->dipole_error, (void (*)(void))t->far_power,
+      (void (*)(void))t->kernel_error, (void (*)(void))t->reference,
+      (void (*)(void))t->reference_cross, (void (*)(void))t->response};
   for (size_t i = 0; i < sizeof fn / sizeof fn[0]; i++) assert_non_null(fn[i]);
   for (double w = 0; w < 100; w = 3 * w + 0.1) {
     double complex r = es_substrate_response(&paper, w);
@@ -465,12 +468,16 @@ static void test_type_table(void **state) {
   es_substrate a;
   es_substrate_init(&a, &es_greens_halfspace, 5.0, 0.49, 1.0);
   assert_true(es_substrate_equal(&a, &paper));
-  for (int k = 0; k < 4; k++) {
+  assert_int_equal(es_substrate_far_power(&a), 3);
+  assert_true(es_substrate_kernel_error(&a) == 0.0 && !t->far_is_sum);
+  for (int k = 0; k < 6; k++) {
     es_substrate b = a;
     if (k == 0) b.sigma = nextafter(b.sigma, 1e9);
     if (k == 1) b.nu = nextafter(b.nu, 1e9);
     if (k == 2) b.E = nextafter(b.E, 1e9);
     if (k == 3) b.state = &a;
+    if (k == 4) b.h = 1e300;
+    if (k == 5) b.base = 1;
     assert_false(es_substrate_equal(&a, &b));
   }
 }

@@ -448,7 +448,8 @@ static void test_thin_freeslip(void **state) {
  * with 0.5 itself, h from 0.1 to 1e4 µm, σ from 1 to 10 µm, E, both bases,
  * rmax): the table at tol = 1e-12 against the exact kernel at random points
  * (error <= tol of the table's scale, with the table's measured error <=
- * tol); kernel, project and project_n agree; beyond rmax the exact value. */
+ * tol); kernel, project and project_n agree; beyond rmax (panels built on
+ * demand) as close to the exact value. */
 static void test_table_random(void **state) {
   (void)state;
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
@@ -486,14 +487,17 @@ static void test_table_random(void **state) {
       double K[3];
       es_layer_table_kernel(t, x[k], y[k], K);
       double want = a[0] * (K[0] * b[0] + K[1] * b[1]) + a[1] * (K[1] * b[0] + K[2] * b[1]);
-      ES_ASSERT_ABS(v[k] / s, want / s, 4 * ES_EPS);
+      /* the rounding of the sum of the four products (a thin free-slip K
+       * grows like -ln r beyond h: they may exceed s and cancel) */
+      double sc = fmax(s, fabs(K[0]) + 2 * fabs(K[1]) + fabs(K[2]));
+      ES_ASSERT_ABS(v[k] / sc, want / sc, 4 * ES_EPS);
       assert_true(v[k] == es_layer_table_project(t, x[k], y[k], a, b));
     }
     double kp, kq, tp, tq;
     es_layer_table_radial(t, 0.0, &tp, &tq);
     ES_ASSERT_ABS(es_layer_table_origin(t) / s, tq / s, 0.0);
     ES_ASSERT_ABS(tp / s, tq / s, tol);
-    /* beyond rmax: the exact quadrature */
+    /* beyond rmax: panels built on first use, as accurate */
     ES_ASSERT_OK(es_layer_kernel_exact(&m, 1.5 * rmax, 1e-14, &kp, &kq, NULL, NULL));
     es_layer_table_radial(t, 1.5 * rmax, &tp, &tq);
     ES_ASSERT_ABS(tp / s, kp / s, tol);

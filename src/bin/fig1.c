@@ -11,7 +11,8 @@
 #include "es_stage.h"
 
 static const char *const opts[] = {NULL};
-static const char *const ignores[] = {"mu", "E", "nu", "kprime", "geometry", "pole-span", NULL};
+static const char *const ignores[] = {"mu", "E", "nu", "kprime", "geometry", "pole-span",
+                                      "thickness", "base", NULL};
 static const char *const examples[] = {
     "--theta1 30deg --theta2 120deg --d-over-l 2 -o fig1.pdf", "the schematic of make all",
     NULL};

@@ -8,6 +8,7 @@
 #include "es_cli.h"
 #include "es_compliance.h"
 #include "es_gamma.h"
+#include "es_greens.h"
 #include "es_h5.h"
 #include "es_model.h"
 #include "es_weak.h"
@@ -40,7 +41,10 @@ static const es_stage stage = {
         "\n"
         "Prints key = value lines on stdout: dGamma, n_stable, stable, unstable,\n"
         "state, dphi_star, Omega, Omega0, Omega_self_exact (with --model:\n"
-        "model_used, model_error_estimate), n_used, cheb_used, resolution_error.\n"
+        "model_used, model_error_estimate; on a layer with --model auto also\n"
+        "model_substrate, half-space or layer, and model_substrate_estimate, the\n"
+        "estimated effect of the half-space on Gamma relative to dGamma), n_used,\n"
+        "cheb_used, resolution_error.\n"
         "With -o FILE writes an HDF5 file: /dphi, /Gamma, /Gamma1, /Gamma2,\n"
         "/stable_roots, /unstable_roots, the values above as attributes and\n"
         "/parameters (the parameters used, with units).",
@@ -86,7 +90,7 @@ static es_status run_stage(es_stage_run *run) {
   es_err *err = &run->err;
   es_gamma_workspace *ws = NULL;
   es_model_workspace *mw = NULL;
-  es_model_choice ch = {ES_MODEL_DYNAMIC, 0, 0};
+  es_model_choice ch = {.used = ES_MODEL_DYNAMIC};
   double om_exact = 0;
   es_status s = es_params_check_separation(p, p->theta1, p->theta2, p->d, err);
   es_pair g;
@@ -110,6 +114,8 @@ static es_status run_stage(es_stage_run *run) {
   if (s == ES_OK)
     s = es_selfcycle_exact_frequency(&g, k, p->geometry, lc->mu, lc->n, p->rtol, &om_exact, err);
   const es_gamma_result *r = mw ? es_model_result(mw) : ws ? es_gamma_workspace_result(ws) : NULL;
+  /* auto on a layer: which substrate it used, and its estimate of the difference */
+  int layer_auto = mw && !strcmp(p->model, "auto") && g.medium.type != &es_greens_halfspace;
   es_h5 *h = run->out;
   if (s == ES_OK && h) s = write_curves(r, h, err);
   if (s == ES_OK && h) {
@@ -122,7 +128,9 @@ static es_status run_stage(es_stage_run *run) {
         ES_STAGE_T("state", es_gamma_state_name(r->state)), ES_STAGE_I("n_stable", r->nstable),
         ES_STAGE_T("geometry", geometry),
         ES_STAGE_T_IF(mw, "model_used", es_model_name(ch.used)),
-        ES_STAGE_D_IF(mw, "model_error", ch.error_estimate)};
+        ES_STAGE_D_IF(mw, "model_error", ch.error_estimate),
+        ES_STAGE_T_IF(layer_auto, "model_substrate", ch.halfspace ? "half-space" : "layer"),
+        ES_STAGE_D_IF(layer_auto, "model_substrate_estimate", ch.substrate_estimate)};
     s = es_stage_write_values(h, ES_STAGE_VALUES(attrs), err);
   }
   if (s == ES_OK) s = es_stage_run_commit(run);
@@ -135,7 +143,9 @@ static es_status run_stage(es_stage_run *run) {
         ES_STAGE_D("Omega", r->Omega), ES_STAGE_D("Omega0", run->z.Omega0),
         ES_STAGE_D("Omega_self_exact", om_exact),
         ES_STAGE_T_IF(mw, "model_used", es_model_name(ch.used)),
-        ES_STAGE_D_IF(mw, "model_error_estimate", ch.error_estimate)};
+        ES_STAGE_D_IF(mw, "model_error_estimate", ch.error_estimate),
+        ES_STAGE_T_IF(layer_auto, "model_substrate", ch.halfspace ? "half-space" : "layer"),
+        ES_STAGE_D_IF(layer_auto, "model_substrate_estimate", ch.substrate_estimate)};
     es_stage_print_values(ES_STAGE_VALUES(lines));
     es_stage_run_print_resolution(run);
     es_stage_run_announce(run, "coupling function");

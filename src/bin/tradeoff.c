@@ -13,9 +13,11 @@
 #include "es_stage.h"
 
 static const char *const opts[] = {NULL};
-/* the study runs the paper's scenes, in the dynamic geometry */
+/* the study runs the paper's scenes, in the dynamic geometry, on the
+ * half-space (its references, es_quad and the 2-D quadrature, are the
+ * half-space's) */
 static const char *const ignores[] = {"theta1", "theta2", "d", "d-over-l", "scene", "geometry",
-                                      NULL};
+                                      "thickness", "base", NULL};
 static const char *const examples[] = {
     "-o tradeoff.h5", "the study, with the Markdown table tradeoff.md",
     NULL};

@@ -131,11 +131,13 @@ double es_compliance_direct_rounding(const es_pair *g, double X1, double X2) {
     double br = r > 0 ? (g->e2[0] * x + g->e2[1] * y) / r : 0.0;
     sum += fabs(kperp * ab) + fabs((kpar - kperp) * ar * br);
   }
-  return 16 * DBL_EPSILON * sum;
+  /* and a tabulated kernel's error in each of the four terms (0: a closed form) */
+  return 16 * DBL_EPSILON * sum + 4 * es_substrate_kernel_error(&g->medium);
 }
 
 double es_compliance_cross_rounding(const es_pair *g, double X1, double X2) {
-  if (es_compliance_uses_far(g)) return 64 * DBL_EPSILON * fabs(es_compliance_cross_far(g, X1, X2));
+  if (es_compliance_uses_far(g) && !g->medium.type->far_is_sum)
+    return 64 * DBL_EPSILON * fabs(es_compliance_cross_far(g, X1, X2));
   return es_compliance_direct_rounding(g, X1, X2);
 }
 

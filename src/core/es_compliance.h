@@ -76,7 +76,9 @@ double es_compliance_cross_direct(const es_pair *g, double X1, double X2);
  * these sizes over thousands of draws). */
 double es_compliance_direct_rounding(const es_pair *g, double X1, double X2);
 /* The same for es_compliance_cross: es_compliance_direct_rounding on the
- * four-term sum, 64 ε |M12| on the far-field path (no cancellation). */
+ * four-term sum, 64 ε |M12| on the far-field path (no cancellation) unless
+ * the substrate's far path is the four-term sum too (far_is_sum). The
+ * direct bound adds 4 times the substrate's kernel_error (a table's). */
 double es_compliance_cross_rounding(const es_pair *g, double X1, double X2);
 /* M12 at every pair (X1[i], X2[j]), i < n1, j < n2, into M12[i n2 + j]: the
  * same values as es_compliance_cross, with the kernel evaluated in batches. */

@@ -1,7 +1,10 @@
 /* es_decay: ΔΓ against the distance d for the orientations of the paper's
- * scenes A, B, C, with the exact far-field asymptote C/d³ obtained from the
- * far-field (point-dipole) compliance, and local log-slopes
- * (doc/model.md §14). */
+ * scenes A, B, C, with the exact far-field asymptote C/d^n obtained from the
+ * substrate's point-dipole compliance (the half-space: n = 3), and local
+ * log-slopes (doc/model.md §14). A substrate without a point-dipole law (a
+ * layer: es_substrate far_power 0) has no asymptote (NaN); on a layer of
+ * finite thickness h the law beyond d = 2h is fitted instead (doc/layer.md
+ * §12). */
 #ifndef ES_DECAY_H
 #define ES_DECAY_H
 
@@ -19,9 +22,21 @@ typedef struct {
   double *dGamma[ES_DECAY_SCENES];        /* A, B, C */
   double *far_field[ES_DECAY_SCENES];     /* C_s / d³ */
   double *slope[ES_DECAY_SCENES];         /* d ln ΔΓ / d ln d */
-  double far_constant[ES_DECAY_SCENES];   /* C_s = lim ΔΓ d³ [µm³] */
+  double far_constant[ES_DECAY_SCENES];   /* C_s = lim ΔΓ d^n [µm^n] (NaN: no law) */
   double fit_slope[ES_DECAY_SCENES];      /* least-squares slope, upper third */
+  int far_power;                          /* n of the asymptote; 0: none */
+  /* a layer of finite h: the relative error of ΔΓ from the kernel's (M12's
+   * error bound over |M12| at X = 0; NULL otherwise), and the least-squares
+   * fit ln ΔΓ = c - rate d/h - power ln(d/h) over the distances d >= 2h
+   * whose kernel error is <= ES_DECAY_FIT_ERROR (NaN if fewer than 4) */
+  double *kernel_error[ES_DECAY_SCENES];
+  double exp_rate[ES_DECAY_SCENES], exp_power[ES_DECAY_SCENES];
+  int exp_points[ES_DECAY_SCENES];
+  double exp_from, exp_to[ES_DECAY_SCENES]; /* the fitted range [µm] */
 } es_decay;
+
+/* The largest kernel error (relative to ΔΓ) of a fitted distance. */
+#define ES_DECAY_FIT_ERROR 1e-6
 
 /* The orientations θ1, θ2 [rad] of scene s (0, 1, 2 for A, B, C; no other
  * value). */

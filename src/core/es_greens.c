@@ -9,6 +9,7 @@
  * where ĩn = e^{-X} In(X) and j = ĩ1/X (entire, j(0) = 1/2). Radially:
  *   Kperp = C A,  Kpar = C [(1-ν/2) ĩ0 + (ν/2) ĩ1]. */
 #include "es_greens.h"
+#include "es_quad.h"
 
 #include <float.h>
 #include <math.h>
@@ -549,6 +550,18 @@ static double hs_dipole_error(const es_substrate *m, double d, double t1, double
   return 5 * (L * L + 4 * s * s) / (d * d) * (bmax / lead);
 }
 
+/* The half-space's M12 of point dipoles is exactly ∝ d⁻³. */
+static int hs_far_power(const es_substrate *m) {
+  (void)m;
+  return 3;
+}
+
+/* The closed form carries only rounding (counted by the compliance sums). */
+static double hs_kernel_error(const es_substrate *m) {
+  (void)m;
+  return 0.0;
+}
+
 /* ---- independent quadrature ------------------------------------------
  * Polar coordinates around the singular point: ρ = r - r', so
  *   K = ∫_0^∞ dρ ∫_0^{2π} dφ ρ G(ρ, φ) S(r - ρ(cos φ, sin φ)),
@@ -684,8 +697,12 @@ const es_substrate_type es_greens_halfspace = {
     .fourier = hs_fourier,
     .kernel_dd = hs_kernel_dd,
     .mixed_difference = hs_mixed_difference,
+    .far_is_sum = 0,
     .dipole = hs_dipole,
     .dipole_error = hs_dipole_error,
+    .far_power = hs_far_power,
+    .kernel_error = hs_kernel_error,
     .reference = hs_quadrature,
+    .reference_cross = es_quad_reference_cross,
     .response = es_substrate_response_elastic,
 };

@@ -4,6 +4,7 @@
 #include <float.h>
 #include <math.h>
 #include <pthread.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -306,27 +307,52 @@ es_status es_layer_offset(const es_layer_medium *m, double rtol, double *c, doub
   return ES_OK;
 }
 
-/* ---- the Chebyshev table ----------------------------------------------------- */
+/* ---- the Chebyshev table -----------------------------------------------------
+ * Dyadic panels in u = r²: panel 0 is [0, σ²], panel k >= 1 is
+ * [σ² 2^(k-1), σ² 2^k]. Each is fitted on its own (bisected where degree 64
+ * is not enough) against a fixed absolute tolerance tol·s, s = |K(0)|, so a
+ * panel's coefficients depend on the medium and k alone: panels built on
+ * demand, in any order or thread, give the same bits. A panel is published
+ * with a release store once complete and never changed; readers load it
+ * with acquire. */
 
 #define ES_LAYER_DEG0 16
 #define ES_LAYER_NODE_RTOL 4e-15 /* just above the 4 ε rounding allowance */
 #define ES_LAYER_DEGMAX 64
-#define ES_LAYER_MAXPAN 4096
+#define ES_LAYER_KMAX 400 /* dyadic panels: u up to σ² 2^399 (beyond the range anyway) */
+#define ES_LAYER_SUBMAX 64 /* sub-panels of one dyadic panel */
+/* the range: a node's quadrature starts with Q/w0 <= ES_LAYER_RANGE_PANELS panels */
+#define ES_LAYER_RANGE_PANELS 4096.0
+
+typedef struct {
+  int npan;       /* sub-panels */
+  double ub[ES_LAYER_SUBMAX + 1]; /* their ends in u [µm²] */
+  int deg[ES_LAYER_SUBMAX], off[ES_LAYER_SUBMAX];
+  double *coef;   /* (K∥, K⊥) pairs of Chebyshev coefficients [µm/nN] */
+  int ncoef;      /* doubles in coef */
+  double error;   /* measured, relative to the table's scale */
+  int failed;     /* could not be built: its values are NaN */
+} dyadic;
 
 struct es_layer_table {
   es_layer_medium m;
   int halfspace;  /* h = inf: es_greens directly */
-  double rmax;    /* [µm] */
   double tol;     /* requested, relative to scale */
-  double scale;   /* max |K| at r = 0 and rmax [µm/nN] */
-  double error;   /* measured, relative to scale */
+  double scale;   /* |K(0)| [µm/nN] */
   double k0;      /* K(0) [µm/nN] */
-  int npan;
-  double *ub;     /* npan + 1 panel ends in u = r² [µm²] */
-  int *deg, *off; /* degree of each panel, offset of its coefficients */
-  double *coef;   /* (K∥, K⊥) pairs of Chebyshev coefficients [µm/nN] */
-  int ncoef;      /* doubles in coef */
+  double inv_s2;  /* 1/σ² [1/µm²] */
+  double range;   /* largest r served [µm] (es_layer_range) */
+  pthread_mutex_t lock; /* held while a panel is built */
+  es_err failure; /* the first panel that could not be built (status ES_OK: none) */
+  dyadic *pan[ES_LAYER_KMAX];
 };
+
+double es_layer_range(const es_layer_medium *m) {
+  /* a node's quadrature starts with panels no wider than 4/r on [0, Q] */
+  double Q = 30.0 / m->h;
+  if (9.5 / m->sigma < Q) Q = 9.5 / m->sigma;
+  return 4.0 * ES_LAYER_RANGE_PANELS / Q;
+}
 
 /* Clenshaw for the two interleaved series c[2j], c[2j+1], j = 0..n, at t. */
 static void clenshaw2(const double *c, int n, double t, double *p0, double *p1) {
@@ -340,6 +366,26 @@ static void clenshaw2(const double *c, int n, double t, double *p0, double *p1) 
   }
   *p0 = t * b0 - d0 + c[0];
   *p1 = t * b1 - d1 + c[1];
+}
+
+/* The derivative series of the interleaved pair: c' of degree n - 1. */
+static void cheb_deriv2(const double *c, int n, double *d) {
+  if (n == 0) {
+    d[0] = d[1] = 0.0;
+    return;
+  }
+  double a0 = 0.0, a1 = 0.0, b0 = 0.0, b1 = 0.0; /* c'_{j+1}, c'_{j+2} */
+  for (int j = n; j >= 1; j--) {
+    double n0 = b0 + 2.0 * j * c[2 * j], n1 = b1 + 2.0 * j * c[2 * j + 1];
+    b0 = a0;
+    b1 = a1;
+    a0 = n0;
+    a1 = n1;
+    d[2 * (j - 1)] = n0;
+    d[2 * (j - 1) + 1] = n1;
+  }
+  d[0] *= 0.5;
+  d[1] *= 0.5;
 }
 
 /* Chebyshev coefficients of degree n from the values f[2k], f[2k+1] at the
@@ -377,29 +423,23 @@ static es_status eval_nodes(const es_layer_table *t, int n, const double *u, dou
   return shared;
 }
 
-static int find_panel(const es_layer_table *t, double u) {
-  int lo = 0, hi = t->npan - 1;
-  while (lo < hi) {
-    int mid = (lo + hi + 1) / 2;
-    if (u >= t->ub[mid]) lo = mid;
-    else hi = mid - 1;
-  }
-  return lo;
+static void dyadic_free(dyadic *d) {
+  if (!d) return;
+  free(d->coef);
+  free(d);
 }
 
 void es_layer_table_free(es_layer_table *t) {
   if (!t) return;
-  free(t->ub);
-  free(t->deg);
-  free(t->off);
-  free(t->coef);
+  for (int k = 0; k < ES_LAYER_KMAX; k++) dyadic_free(t->pan[k]);
+  pthread_mutex_destroy(&t->lock);
   free(t);
 }
 
-/* Fits one panel [a, b] (in u); on success appends it. *fitted = 0 when
- * degree 64 is not enough (the caller bisects). */
-static es_status fit_panel(es_layer_table *t, double a, double b, double atol, int *fitted,
-                           es_err *err) {
+/* Fits one sub-panel [a, b] (in u) of d; on success appends it. *fitted = 0
+ * when degree 64 is not enough (the caller bisects). */
+static es_status fit_panel(const es_layer_table *t, dyadic *d, double a, double b, double atol,
+                           int *fitted, es_err *err) {
   static const char fn[] = "es_layer_table_build";
   double u[ES_LAYER_DEGMAX + 1], f[2 * (ES_LAYER_DEGMAX + 1)], g[2 * ES_LAYER_DEGMAX];
   double c[2 * (ES_LAYER_DEGMAX + 1)], mid = 0.5 * (a + b), hw = 0.5 * (b - a);
@@ -418,18 +458,18 @@ static es_status fit_panel(es_layer_table *t, double a, double b, double atol, i
       worst = fmax(worst, fmax(fabs(p0 - g[2 * k]), fabs(p1 - g[2 * k + 1])));
     }
     if (worst <= t->tol * t->scale) {
-      int np = t->npan;
-      double *nc = realloc(t->coef, sizeof *nc * (size_t)(t->ncoef + 2 * (n + 1)));
+      int np = d->npan;
+      double *nc = realloc(d->coef, sizeof *nc * (size_t)(d->ncoef + 2 * (n + 1)));
       if (!nc) return es_err_set(err, ES_ENOMEM, fn, "out of memory for the layer kernel table");
-      t->coef = nc;
-      memcpy(t->coef + t->ncoef, c, sizeof *c * (size_t)(2 * (n + 1)));
-      t->ub[np] = a;
-      t->ub[np + 1] = b;
-      t->deg[np] = n;
-      t->off[np] = t->ncoef;
-      t->ncoef += 2 * (n + 1);
-      t->npan = np + 1;
-      t->error = fmax(t->error, worst / t->scale);
+      d->coef = nc;
+      memcpy(d->coef + d->ncoef, c, sizeof *c * (size_t)(2 * (n + 1)));
+      d->ub[np] = a;
+      d->ub[np + 1] = b;
+      d->deg[np] = n;
+      d->off[np] = d->ncoef;
+      d->ncoef += 2 * (n + 1);
+      d->npan = np + 1;
+      d->error = fmax(d->error, worst / t->scale);
       *fitted = 1;
       return ES_OK;
     }
@@ -447,6 +487,106 @@ static es_status fit_panel(es_layer_table *t, double a, double b, double atol, i
   }
 }
 
+/* The ends of dyadic panel k in u (exact: σ² times powers of two). */
+static void dyadic_ends(const es_layer_table *t, int k, double *a, double *b) {
+  double s2 = t->m.sigma * t->m.sigma;
+  *a = k == 0 ? 0.0 : ldexp(s2, k - 1);
+  *b = ldexp(s2, k);
+}
+
+/* Builds dyadic panel k (bisected where needed, lowest sub-panel first). */
+static es_status dyadic_build(const es_layer_table *t, int k, dyadic **out, es_err *err) {
+  static const char fn[] = "es_layer_table_build";
+  *out = NULL;
+  dyadic *d = calloc(1, sizeof *d);
+  if (!d) return es_err_set(err, ES_ENOMEM, fn, "out of memory for the layer kernel table");
+  double atol = t->tol * t->scale / 4.0, stk[2 * ES_LAYER_SUBMAX + 4];
+  int ns = 0;
+  dyadic_ends(t, k, &stk[0], &stk[1]);
+  ns = 1;
+  while (ns > 0) {
+    ns--;
+    double a = stk[2 * ns], b = stk[2 * ns + 1];
+    int fitted = 0;
+    if (d->npan + ns + 2 > ES_LAYER_SUBMAX) {
+      dyadic_free(d);
+      return es_err_set(err, ES_EFAIL, fn,
+                        "the layer kernel table (h = %g um, sigma = %g um) needs more than %d "
+                        "panels on r in [%g, %g] um",
+                        t->m.h, t->m.sigma, ES_LAYER_SUBMAX, sqrt(a), sqrt(b));
+    }
+    if (fit_panel(t, d, a, b, atol, &fitted, err) != ES_OK) {
+      dyadic_free(d);
+      return es_err_status(err);
+    }
+    if (!fitted) { /* bisect: the upper half below, the lower on top */
+      double c = 0.5 * (a + b);
+      stk[2 * ns] = c;
+      stk[2 * ns + 1] = b;
+      stk[2 * ns + 2] = a;
+      stk[2 * ns + 3] = c;
+      ns += 2;
+    }
+  }
+  *out = d;
+  return ES_OK;
+}
+
+/* Dyadic panel k, built now if it is not yet (under the lock); NULL if it
+ * cannot be (the first such failure is kept in t->failure). */
+static const dyadic *panel_get(es_layer_table *t, int k, es_err *err) {
+  dyadic *d = __atomic_load_n(&t->pan[k], __ATOMIC_ACQUIRE);
+  if (d) {
+    if (d->failed && err) *err = t->failure;
+    return d->failed ? NULL : d;
+  }
+  pthread_mutex_lock(&t->lock);
+  d = __atomic_load_n(&t->pan[k], __ATOMIC_ACQUIRE);
+  if (!d) {
+    es_err e;
+    es_err_clear(&e);
+    if (dyadic_build(t, k, &d, &e) != ES_OK) {
+      d = calloc(1, sizeof *d); /* a failed panel: NaN from now on */
+      if (t->failure.status == ES_OK) t->failure = e;
+      if (d) d->failed = 1;
+    }
+    if (d) __atomic_store_n(&t->pan[k], d, __ATOMIC_RELEASE);
+  }
+  pthread_mutex_unlock(&t->lock);
+  if (!d || d->failed) {
+    if (err) *err = t->failure;
+    return NULL;
+  }
+  return d;
+}
+
+/* The dyadic panel of u: 0 below σ², else the exponent e of u/σ² = m 2^e,
+ * m in [1/2, 1). ES_LAYER_KMAX when out of range (or NaN). */
+static inline int dyadic_index(const es_layer_table *t, double u) {
+  double x = u * t->inv_s2;
+  if (x < 1.0) return 0;
+  if (!(x < 1e300)) return ES_LAYER_KMAX;
+  uint64_t bits;
+  memcpy(&bits, &x, sizeof bits);
+  int e = (int)((bits >> 52) & 0x7ff) - 1022;
+  return e < ES_LAYER_KMAX ? e : ES_LAYER_KMAX;
+}
+
+es_status es_layer_table_extend(es_layer_table *t, double rmax, es_err *err) {
+  static const char fn[] = "es_layer_table_extend";
+  if (!(rmax >= 0.0) || !isfinite(rmax))
+    return es_err_set(err, ES_EINVAL, fn, "table range rmax = %g um must be finite and >= 0", rmax);
+  if (t->halfspace) return ES_OK;
+  if (rmax > t->range)
+    return es_err_set(err, ES_EINVAL, fn,
+                      "distance %g um is beyond the layer kernel's range %g um (h = %g um, sigma "
+                      "= %g um)", rmax, t->range, t->m.h, t->m.sigma);
+  int kmax = dyadic_index(t, rmax * rmax);
+  for (int k = 0; k <= kmax; k++)
+    if (!panel_get(t, k, err)) return es_err_chain(err, fn);
+  return ES_OK;
+}
+
 es_status es_layer_table_build(es_layer_table **tp, const es_layer_medium *m, double rmax,
                                double tol, es_err *err) {
   static const char fn[] = "es_layer_table_build";
@@ -459,112 +599,139 @@ es_status es_layer_table_build(es_layer_table **tp, const es_layer_medium *m, do
     return es_err_set(err, ES_EINVAL, fn, "table tolerance %g lies outside [1e-14, 1e-3]", tol);
   es_layer_table *t = calloc(1, sizeof *t);
   if (!t) return es_err_set(err, ES_ENOMEM, fn, "out of memory for the layer kernel table");
+  if (pthread_mutex_init(&t->lock, NULL) != 0) {
+    free(t);
+    return es_err_set(err, ES_ENOMEM, fn, "cannot create the layer kernel table's lock");
+  }
+  es_err_clear(&t->failure);
   t->m = *m;
-  t->rmax = rmax;
   t->tol = tol;
+  t->inv_s2 = 1.0 / (m->sigma * m->sigma);
   es_substrate e = half_medium(m);
   if (isinf(m->h)) {
     t->halfspace = 1;
     t->k0 = es_substrate_origin(&e);
     t->scale = t->k0;
+    t->range = INFINITY;
     *tp = t;
     return ES_OK;
   }
-  t->ub = malloc(sizeof *t->ub * (ES_LAYER_MAXPAN + 1));
-  t->deg = malloc(sizeof *t->deg * ES_LAYER_MAXPAN);
-  t->off = malloc(sizeof *t->off * ES_LAYER_MAXPAN);
-  if (!t->ub || !t->deg || !t->off) {
-    es_layer_table_free(t);
-    return es_err_set(err, ES_ENOMEM, fn, "out of memory for the layer kernel table");
-  }
-  /* the scale: |K| at both ends (to 1e-6 of the terms: 6 digits suffice) */
-  double k[4];
-  if (kernel_at(m, 0.0, 1, 1e-6, 0.0, &k[0], &k[1], NULL, err) != ES_OK ||
-      kernel_at(m, rmax, 1, 1e-6, 0.0, &k[2], &k[3], NULL, err) != ES_OK) {
+  t->range = es_layer_range(m);
+  /* the scale |K(0)| (to 1e-6 of the terms: 6 digits suffice for a
+   * tolerance); it fixes the absolute tolerance of every panel */
+  double k[2];
+  if (kernel_at(m, 0.0, 1, 1e-6, 0.0, &k[0], &k[1], NULL, err) != ES_OK) {
     es_layer_table_free(t);
     return es_err_chain(err, fn);
   }
-  t->scale = fmax(fmax(fabs(k[0]), fabs(k[1])), fmax(fabs(k[2]), fabs(k[3])));
-  /* nodes to tol/4 of the scale, or to their rounding level where that is
-   * larger (then the fit check sees the rounding noise) */
-  double atol = tol * t->scale / 4.0;
-  /* panels [0, σ²], [σ², 2σ²], ... (a stack, lowest first), bisected when
-   * degree 64 does not reach tol */
-  double umax = rmax * rmax, s2 = m->sigma * m->sigma;
-  enum { STK = 160 };
-  double stk[2 * STK], ends[80];
-  int ns = 0, ne = 0;
-  ends[ne++] = 0.0;
-  for (double v = s2; v < umax && ne < 78; v *= 2.0) ends[ne++] = v;
-  ends[ne++] = umax;
-  for (int i = ne - 2; i >= 0; i--) { /* the lowest panel on top */
-    stk[2 * ns] = ends[i];
-    stk[2 * ns + 1] = ends[i + 1];
-    ns++;
-  }
-  while (ns > 0) {
-    ns--;
-    double a = stk[2 * ns], b = stk[2 * ns + 1];
-    int fitted = 0;
-    if (t->npan >= ES_LAYER_MAXPAN || ns + 2 > STK) {
-      es_err_set(err, ES_EFAIL, fn,
-                 "the layer kernel table (h = %g um, sigma = %g um) needs more than %d panels",
-                 m->h, m->sigma, t->npan);
-      es_layer_table_free(t);
-      return ES_EFAIL;
-    }
-    if (fit_panel(t, a, b, atol, &fitted, err) != ES_OK) {
-      es_layer_table_free(t);
-      return es_err_status(err);
-    }
-    if (!fitted) { /* bisect: the upper half below, the lower on top */
-      double c = 0.5 * (a + b);
-      stk[2 * ns] = c;
-      stk[2 * ns + 1] = b;
-      stk[2 * ns + 2] = a;
-      stk[2 * ns + 3] = c;
-      ns += 2;
-    }
+  t->scale = fmax(fabs(k[0]), fabs(k[1]));
+  const dyadic *d0 = panel_get(t, 0, err);
+  if (!d0 || es_layer_table_extend(t, fmin(rmax, t->range), err) != ES_OK) {
+    es_layer_table_free(t);
+    return es_err_chain(err, fn);
   }
   double p0, p1;
-  clenshaw2(t->coef + t->off[0], t->deg[0], -1.0, &p0, &p1);
+  clenshaw2(d0->coef + d0->off[0], d0->deg[0], -1.0, &p0, &p1);
   t->k0 = p1;
   *tp = t;
   return ES_OK;
 }
 
-double es_layer_table_error(const es_layer_table *t) { return t->error; }
+static void table_counts(const es_layer_table *t, int *npan, int *ncoef, double *error) {
+  *npan = *ncoef = 0;
+  *error = 0.0;
+  for (int k = 0; k < ES_LAYER_KMAX; k++) {
+    const dyadic *d = __atomic_load_n(&t->pan[k], __ATOMIC_ACQUIRE);
+    if (!d) continue;
+    *npan += d->npan;
+    *ncoef += d->ncoef;
+    *error = fmax(*error, d->error);
+  }
+}
+
+double es_layer_table_error(const es_layer_table *t) {
+  int a, b;
+  double e;
+  table_counts(t, &a, &b, &e);
+  return e;
+}
+int es_layer_table_panels(const es_layer_table *t) {
+  int a, b;
+  double e;
+  table_counts(t, &a, &b, &e);
+  return a;
+}
+int es_layer_table_coefficients(const es_layer_table *t) {
+  int a, b;
+  double e;
+  table_counts(t, &a, &b, &e);
+  return b;
+}
 double es_layer_table_scale(const es_layer_table *t) { return t->scale; }
-int es_layer_table_panels(const es_layer_table *t) { return t->npan; }
-int es_layer_table_coefficients(const es_layer_table *t) { return t->ncoef; }
+double es_layer_table_tolerance(const es_layer_table *t) { return t->tol; }
+double es_layer_table_range(const es_layer_table *t) { return t->range; }
 const es_layer_medium *es_layer_table_medium(const es_layer_table *t) { return &t->m; }
 double es_layer_table_origin(const es_layer_table *t) { return t->k0; }
 
-/* K∥, K⊥ at u = r². */
-static void table_u(const es_layer_table *t, double u, double *kpar, double *kperp) {
+/* The sub-panel of u in d (a short linear search: most have one). */
+static inline int sub_panel(const dyadic *d, double u) {
+  int p = 0;
+  while (p + 1 < d->npan && u >= d->ub[p + 1]) p++;
+  return p;
+}
+
+/* K∥, K⊥ at u = r²; with f (may be NULL) also their first and second
+ * derivatives in u into f[0..3] = {K∥', K⊥', K∥'', K⊥''}. */
+static void table_u(const es_layer_table *t, double u, double *kpar, double *kperp, double *f) {
   if (t->halfspace) {
     es_substrate e = half_medium(&t->m);
     es_substrate_radial(&e, sqrt(u), kpar, kperp);
+    if (f) f[0] = f[1] = f[2] = f[3] = NAN; /* (not used: es_greens has its own) */
     return;
   }
-  if (u > t->ub[t->npan]) {
-    if (kernel_at(&t->m, sqrt(u), 1, ES_LAYER_NODE_RTOL, t->tol * t->scale / 4.0, kpar, kperp, NULL,
-                  NULL) != ES_OK)
-      *kpar = *kperp = NAN;
+  int k = dyadic_index(t, u);
+  const dyadic *d = k < ES_LAYER_KMAX && !(u > t->range * t->range)
+                        ? panel_get((es_layer_table *)t, k, NULL)
+                        : NULL;
+  if (!d) {
+    *kpar = *kperp = NAN;
+    if (f) f[0] = f[1] = f[2] = f[3] = NAN;
     return;
   }
-  int p = find_panel(t, u);
-  double a = t->ub[p], b = t->ub[p + 1];
-  clenshaw2(t->coef + t->off[p], t->deg[p], (2.0 * u - a - b) / (b - a), kpar, kperp);
+  int p = sub_panel(d, u);
+  double a = d->ub[p], b = d->ub[p + 1], tt = (2.0 * u - a - b) / (b - a);
+  const double *c = d->coef + d->off[p];
+  clenshaw2(c, d->deg[p], tt, kpar, kperp);
+  if (!f) return;
+  double c1[2 * ES_LAYER_DEGMAX + 2], c2[2 * ES_LAYER_DEGMAX + 2], s = 2.0 / (b - a);
+  int n = d->deg[p];
+  cheb_deriv2(c, n, c1);
+  cheb_deriv2(c1, n - 1, c2);
+  clenshaw2(c1, n - 1, tt, &f[0], &f[1]);
+  clenshaw2(c2, n - 2, tt, &f[2], &f[3]);
+  f[0] *= s;
+  f[1] *= s;
+  f[2] *= s * s;
+  f[3] *= s * s;
 }
 
 void es_layer_table_radial(const es_layer_table *t, double r, double *kpar, double *kperp) {
-  table_u(t, r * r, kpar, kperp);
+  table_u(t, r * r, kpar, kperp, NULL);
+}
+
+void es_layer_table_derivs(const es_layer_table *t, double r, double k[2], double d1[2],
+                           double d2[2]) {
+  double f[4];
+  table_u(t, r * r, &k[0], &k[1], f);
+  d1[0] = f[0];
+  d1[1] = f[1];
+  d2[0] = f[2];
+  d2[1] = f[3];
 }
 
 void es_layer_table_kernel(const es_layer_table *t, double x, double y, double K[3]) {
   double u = x * x + y * y, kp, kq;
-  table_u(t, u, &kp, &kq);
+  table_u(t, u, &kp, &kq, NULL);
   double ani = u > 0.0 ? (kp - kq) / u : 0.0;
   K[0] = kq + ani * x * x;
   K[1] = ani * x * y;
@@ -574,7 +741,7 @@ void es_layer_table_kernel(const es_layer_table *t, double x, double y, double K
 double es_layer_table_project(const es_layer_table *t, double x, double y, const double a[2],
                               const double b[2]) {
   double u = x * x + y * y, kp, kq;
-  table_u(t, u, &kp, &kq);
+  table_u(t, u, &kp, &kq, NULL);
   double ab = a[0] * b[0] + a[1] * b[1];
   if (!(u > 0.0)) return kq * ab;
   double ar = a[0] * x + a[1] * y, br = b[0] * x + b[1] * y;

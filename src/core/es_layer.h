@@ -70,28 +70,49 @@ es_status es_layer_point_exact(const es_layer_medium *m, double r, double rtol, 
 es_status es_layer_offset(const es_layer_medium *m, double rtol, double *c, double *errest,
                           es_err *err);
 
-/* A Chebyshev table of K∥(r), K⊥(r) in u = r² on [0, rmax²]: panels
- * [0, σ²], [σ², 2σ²], [2σ², 4σ²], ..., each fitted at the lowest degree
- * 16, 32 or 64 (else bisected) whose error, measured against the exact
- * quadrature at the angular midpoints between the Chebyshev-Lobatto nodes,
- * is at most tol times s = max|K| over {0, rmax}. Beyond rmax the exact
- * quadrature is called (slow; NaN if it fails). Built once per medium;
- * read-only afterwards (thread-safe). */
+/* The largest distance r [µm] at which the layer's kernel is served (the
+ * table and its nodes): where a node's quadrature would start with more
+ * than 4096 panels, r = 4·4096/min(9.5/σ, 30/h) (1.1e4 µm at h = 20 µm,
+ * σ = 5 µm); +inf for h = inf. */
+double es_layer_range(const es_layer_medium *m);
+
+/* A Chebyshev table of K∥(r), K⊥(r) in u = r²: dyadic panels [0, σ²],
+ * [σ², 2σ²], [2σ², 4σ²], ..., each fitted at the lowest degree 16, 32 or 64
+ * (else bisected) whose error, measured against the exact quadrature at the
+ * angular midpoints between the Chebyshev-Lobatto nodes, is at most tol
+ * times s = |K(0)|. A panel depends on the medium and its place alone:
+ * those up to rmax are built with the table, any other on its first use
+ * (under a lock; published complete, never changed), so the values are the
+ * same bits whatever was asked before, in any thread. Beyond
+ * es_layer_range, or where a panel cannot be built, the values are NaN.
+ * Thread-safe. */
 typedef struct es_layer_table es_layer_table;
 /* ES_EINVAL for a bad medium, rmax (> 0 µm) or tol ([1e-14, 1e-3]);
- * ES_ENOMEM; ES_EFAIL if a panel cannot be fitted. *t is NULL on error. */
+ * ES_ENOMEM; ES_EFAIL if a panel cannot be fitted. *t is NULL on error.
+ * Panels up to min(rmax, range) are built now. */
 es_status es_layer_table_build(es_layer_table **t, const es_layer_medium *m, double rmax,
                                double tol, es_err *err);
+/* Builds the panels up to rmax [µm] now (reporting a failure, which a
+ * value would only show as NaN). ES_EINVAL beyond es_layer_range. */
+es_status es_layer_table_extend(es_layer_table *t, double rmax, es_err *err);
 void es_layer_table_free(es_layer_table *t);
-/* The largest error measured on the check grids, relative to s; s [µm/nN];
- * the number of panels and of coefficients; the medium. */
+/* The largest error measured on the check grids of the panels built so
+ * far, relative to s; s [µm/nN]; the tolerance asked; the range [µm]; the
+ * number of panels and of coefficients built so far; the medium. */
 double es_layer_table_error(const es_layer_table *t);
 double es_layer_table_scale(const es_layer_table *t);
+double es_layer_table_tolerance(const es_layer_table *t);
+double es_layer_table_range(const es_layer_table *t);
 int es_layer_table_panels(const es_layer_table *t);
 int es_layer_table_coefficients(const es_layer_table *t);
 const es_layer_medium *es_layer_table_medium(const es_layer_table *t);
 /* K∥, K⊥ [µm/nN] at r >= 0 [µm]. */
 void es_layer_table_radial(const es_layer_table *t, double r, double *kpar, double *kperp);
+/* k = {K∥, K⊥} at r >= 0 [µm] with their derivatives in u = r²: d1 the
+ * first [µm/nN per µm²], d2 the second [per µm⁴] (of the interpolant). NaN
+ * for h = inf (es_greens has its own). */
+void es_layer_table_derivs(const es_layer_table *t, double r, double k[2], double d1[2],
+                           double d2[2]);
 /* K at (x, y) [µm] into K[3] = {xx, xy, yy} [µm/nN]. */
 void es_layer_table_kernel(const es_layer_table *t, double x, double y, double K[3]);
 /* a·K(x, y)·b [µm/nN] for unit vectors a, b (no square root). */

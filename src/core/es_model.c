@@ -4,6 +4,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "es_greens.h"
+
 struct es_model_workspace {
   es_gamma_workspace *full; /* degree p: the result handed out */
   es_gamma_workspace *low;  /* degree ES_MODEL_LOW_DEGREE: estimates of the dynamic correction */
@@ -98,12 +100,60 @@ static es_status dynamic_estimate(es_model_workspace *mw, const es_pair *g, doub
   return ES_OK;
 }
 
-es_status es_model_compute(es_model_workspace *mw, const es_pair *g, double k, es_model model,
+/* The effect of the half-space (gh) in place of the substrate of g: the
+ * degree-3 dynamic Γ of both, their distance relative to the substrate's
+ * ΔΓ, doubled (the truncation is alike on both sides: their difference is a
+ * smooth function of M, which degree 3 resolves as for the frozen tier). */
+static es_status substrate_estimate(es_model_workspace *mw, const es_pair *g, const es_pair *gh,
+                                    double k, double scale, double *eps, es_err *err) {
+  es_gamma_result *r = es_gamma_workspace_result(mw->low);
+  es_status s = es_gamma_compute(mw->low, g, k, ES_GEOMETRY_DYNAMIC, scale, err);
+  if (s != ES_OK) return s;
+  es_gamma_result layer = *r; /* (the coefficients' arrays stay the workspace's: copied below) */
+  int nm = r->nmodes;
+  double *c = malloc(sizeof(double) * 2 * (size_t)(nm > 0 ? nm : 1));
+  if (!c) return es_err_set(err, ES_ENOMEM, "es_model_substrate_estimate", "out of memory");
+  memcpy(c, r->gre, sizeof(double) * (size_t)nm);
+  memcpy(c + nm, r->gim, sizeof(double) * (size_t)nm);
+  layer.gre = c;
+  layer.gim = c + nm;
+  s = es_gamma_compute(mw->low, gh, k, ES_GEOMETRY_DYNAMIC, scale, err);
+  if (s == ES_OK)
+    *eps = layer.dGamma > 0 ? 2 * es_model_series_distance(r, &layer) / layer.dGamma : INFINITY;
+  free(c);
+  return s;
+}
+
+es_status es_model_compute(es_model_workspace *mw, const es_pair *g0, double k, es_model model,
                            double tolerance, double scale, es_model_choice *ch, es_err *err) {
   const char *fn = "es_model_compute";
   es_status s = ES_OK;
   ch->error_estimate = 0;
   ch->m_evaluations = 0;
+  ch->substrate_estimate = 0;
+  ch->halfspace = 0;
+  const es_pair *g = g0;
+  es_pair gh;
+  if (model == ES_MODEL_FAR_FIELD && es_substrate_far_power(&g0->medium) == 0)
+    return es_err_set(err, ES_EINVAL, fn,
+                      "model: far-field needs a point-dipole law of the substrate; the %s "
+                      "(thickness h = %g um) has none",
+                      g0->medium.type->name, g0->medium.h);
+  if (model == ES_MODEL_AUTO && g0->medium.type != &es_greens_halfspace) {
+    gh = *g0;
+    es_substrate_init(&gh.medium, &es_greens_halfspace, g0->medium.sigma, g0->medium.nu,
+                      g0->medium.E);
+    double eps = INFINITY;
+    s = substrate_estimate(mw, g0, &gh, k, scale, &eps, err);
+    if (s != ES_OK) return es_err_chain(err, fn);
+    ch->m_evaluations += 2 * (ES_MODEL_LOW_DEGREE + 1) * (ES_MODEL_LOW_DEGREE + 1);
+    ch->substrate_estimate = eps;
+    if (eps <= 0.5 * tolerance) {
+      g = &gh;
+      ch->halfspace = 1;
+      tolerance -= eps;
+    }
+  }
   es_gamma_result *full = es_gamma_workspace_result(mw->full);
   if (model == ES_MODEL_FAR_FIELD || model == ES_MODEL_AUTO) {
     /* dynamic geometry with the point-dipole M12(X1, X2): cheap, since the
@@ -113,7 +163,9 @@ es_status es_model_compute(es_model_workspace *mw, const es_pair *g, double k, e
     if (model == ES_MODEL_FAR_FIELD || ch->error_estimate <= tolerance) {
       s = es_gamma_compute_custom(mw->full, g, far_coefficient, (void *)g, k, ES_GEOMETRY_DYNAMIC,
                                   scale, err);
-      return s == ES_OK ? ES_OK : es_err_chain(err, fn);
+      if (s != ES_OK) return es_err_chain(err, fn);
+      if (ch->halfspace) ch->error_estimate += ch->substrate_estimate;
+      return ES_OK;
     }
   }
   if (model == ES_MODEL_FROZEN || model == ES_MODEL_AUTO) {
@@ -124,13 +176,16 @@ es_status es_model_compute(es_model_workspace *mw, const es_pair *g, double k, e
     ch->m_evaluations += 1 + (ES_MODEL_LOW_DEGREE + 1) * (ES_MODEL_LOW_DEGREE + 1);
     ch->error_estimate = eps_dyn;
     ch->used = ES_MODEL_FROZEN;
-    if (model == ES_MODEL_FROZEN || eps_dyn <= tolerance) return ES_OK;
+    if (model == ES_MODEL_FROZEN || eps_dyn <= tolerance) {
+      if (ch->halfspace) ch->error_estimate += ch->substrate_estimate;
+      return ES_OK;
+    }
   }
   s = es_gamma_compute(mw->full, g, k, ES_GEOMETRY_DYNAMIC, scale, err);
   if (s != ES_OK) return es_err_chain(err, fn);
   int q = es_gamma_workspace_degree(mw->full) + 1;
   ch->m_evaluations += (long)q * q;
-  ch->error_estimate = 0;
+  ch->error_estimate = ch->halfspace ? ch->substrate_estimate : 0;
   ch->used = ES_MODEL_DYNAMIC;
   return ES_OK;
 }

@@ -9,7 +9,10 @@
  *   dynamic:   the full model, M(X1, X2) (Chebyshev degree p: (p+1)² of M).
  * The dynamic correction of a cheaper tier is estimated with a degree-3
  * expansion (16 evaluations of M), doubled for safety (degree 2 misses the
- * cubic terms that carry it, see es_model.c). */
+ * cubic terms that carry it, see es_model.c). On a layer, auto may also put
+ * the half-space in its place where the two degree-3 Γ differ by less than
+ * half the tolerance (doubled, as above); far-field needs the substrate's
+ * point-dipole law (es_substrate far_power), which a layer lacks. */
 #ifndef ES_MODEL_H
 #define ES_MODEL_H
 
@@ -29,8 +32,15 @@ typedef enum {
 
 typedef struct {
   es_model used;
-  double error_estimate; /* relative to ΔΓ; 0 for the full model */
+  double error_estimate; /* relative to ΔΓ; 0 for the full model (plus substrate_estimate
+                          * when the half-space stood in for the substrate) */
   long m_evaluations;    /* evaluations of the compliance (cost measure) */
+  /* auto on a substrate other than the half-space (a layer): the estimated
+   * effect on Γ, relative to ΔΓ, of the half-space of the same σ, ν, E in
+   * its place, and whether it was used (estimate <= tolerance/2; the tier
+   * then gets the rest of the tolerance). 0, 0 otherwise. */
+  double substrate_estimate;
+  int halfspace;
 } es_model_choice;
 
 /* "dynamic", "frozen", "far-field" or "auto" into *out; ES_EINVAL (naming
@@ -49,9 +59,12 @@ void es_model_workspace_free(es_model_workspace *mw);
 /* The result of the tier that was used (owned by mw). */
 es_gamma_result *es_model_result(es_model_workspace *mw);
 /* Γ for g with the given tier (ES_MODEL_AUTO: the cheapest whose estimated
- * error, relative to ΔΓ, is <= tolerance), stiffness k [nN/µm] and coupling
- * scale; *choice records the tier, its estimate and the cost. Errors of
- * es_gamma_compute(_custom) (ES_EINVAL for a singular or indefinite M). */
+ * error, relative to ΔΓ, is <= tolerance; on a layer possibly with the
+ * half-space), stiffness k [nN/µm] and coupling scale; *choice records the
+ * tier, its estimate, the substrate choice and the cost. ES_EINVAL
+ * ("model: ...") for far-field on a substrate without a point-dipole law;
+ * errors of es_gamma_compute(_custom) (ES_EINVAL for a singular or
+ * indefinite M). */
 es_status es_model_compute(es_model_workspace *mw, const es_pair *g, double k, es_model model,
                            double tolerance, double scale, es_model_choice *choice,
                            es_err *err);

@@ -7,6 +7,7 @@
  * Slow (microseconds per term): for tests and the trade-off study only. */
 #include "es_quad.h"
 
+#include <float.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
@@ -92,13 +93,15 @@ static void q_bessel(qd X, qd *i0, qd *j) {
   *j = 0.5Q * 4 / spi * S[1] / (z * sq);
 }
 
-double es_quad_cross(const es_pair *g, double X1, double X2) {
+/* Σ_{s,t} s t e1·K(-d + s a1 e1 - t a2 e2)·e2 of the half-space (σ, ν, E) in
+ * quadruple precision, the pole positions formed from the qd a1, a2, d. */
+static qd quad_sum(const es_substrate *m, qd a1, qd a2, qd d, const double e1[2],
+                   const double e2[2], qd *l1) {
   pthread_once(&q_once, q_init);
-  qd sig = g->medium.sigma, nu = g->medium.nu, E = g->medium.E;
+  qd sig = m->sigma, nu = m->nu, E = m->E;
   qd C = (1 + nu) / (q_sqrt(2 * QPI) * E * sig);
-  qd a1 = (qd)g->span * ((qd)g->l + X1) / 2, a2 = (qd)g->span * ((qd)g->l + X2) / 2, d = g->d;
-  qd e1x = g->e1[0], e1y = g->e1[1], e2x = g->e2[0], e2y = g->e2[1];
-  qd c12 = e1x * e2x + e1y * e2y, sum = 0;
+  qd e1x = e1[0], e1y = e1[1], e2x = e2[0], e2y = e2[1];
+  qd c12 = e1x * e2x + e1y * e2y, sum = 0, mag = 0;
   for (int s = -1; s <= 1; s += 2)
     for (int t = -1; t <= 1; t += 2) {
       qd x = -d + s * a1 * e1x - t * a2 * e2x, y = s * a1 * e1y - t * a2 * e2y;
@@ -107,10 +110,29 @@ double es_quad_cross(const es_pair *g, double X1, double X2) {
       qd p = e1x * x + e1y * y, q = e2x * x + e2y * y;
       qd P = ((1 - nu / 2) * i0 - nu / 2 * X * j) * c12 + nu * j / (4 * sig * sig) * p * q;
       sum += s * t * C * P;
+      mag += q_abs(C * P);
     }
-  return (double)sum;
+  if (l1) *l1 = mag;
+  return sum;
 }
 
+double es_quad_cross(const es_pair *g, double X1, double X2) {
+  qd a1 = (qd)g->span * ((qd)g->l + X1) / 2, a2 = (qd)g->span * ((qd)g->l + X2) / 2, d = g->d;
+  return (double)quad_sum(&g->medium, a1, a2, d, g->e1, g->e2, NULL);
+}
+
+es_status es_quad_reference_cross(const es_substrate *m, double d, const double a[2], double ha,
+                                  const double b[2], double hb, double *value, double *abserr,
+                                  es_err *err) {
+  (void)err;
+  qd l1;
+  double v = (double)quad_sum(m, ha, hb, d, a, b, &l1);
+  *value = v;
+  /* the rounding to double, and the series' 1e-30 of the terms (the file's
+   * header: ~20 digits survive a cancellation of 1e14) */
+  *abserr = 0.5 * DBL_EPSILON * fabs(v) + 1e-30 * (double)l1;
+  return ES_OK;
+}
 
 void es_quad_bessel_i0_j(double X, double *i0, double *j) {
   pthread_once(&q_once, q_init);

@@ -16,13 +16,15 @@ void es_substrate_init(es_substrate *s, const es_substrate_type *t, double sigma
   s->sigma = sigma;
   s->nu = nu;
   s->E = E;
+  s->h = INFINITY;
+  s->base = 0;
 }
 
 static int same(double a, double b) { return memcmp(&a, &b, sizeof a) == 0; }
 
 int es_substrate_equal(const es_substrate *a, const es_substrate *b) {
   return a->type == b->type && same(a->sigma, b->sigma) && same(a->nu, b->nu) &&
-         same(a->E, b->E) && a->state == b->state;
+         same(a->E, b->E) && same(a->h, b->h) && a->base == b->base && a->state == b->state;
 }
 
 es_status es_substrate_check(const es_substrate *s, es_err *err) {

@@ -22,6 +22,8 @@ typedef struct {
   double sigma; /* Gaussian width of a pole [µm]: the smoothing of K */
   double nu;    /* Poisson ratio, -1 < ν <= 0.5 */
   double E;     /* Young's modulus [kPa = nN/µm²]: the static (relaxed) one */
+  double h;     /* layer thickness [µm]; +inf for the half-space */
+  int base;     /* a layer's base (es_layer_base: 0 no-slip, 1 free-slip); 0 otherwise */
   const void *state; /* the type's precomputed, read-only data for these parameters
                       * (e.g. a tabulated kernel), owned by whoever built it and
                       * outliving every copy; NULL for the half-space */
@@ -67,24 +69,50 @@ struct es_substrate_type {
   /* (a·∇)(b·∇)(a·K(x, y)·b) [µm/nN per µm²]. */
   double (*kernel_dd)(const es_substrate *s, double x, double y, const double a[2],
                       const double b[2]);
-  /* Σ_{s,t=±1} s t a·K(d + s ha a + t hb b)·b [µm/nN] without cancellation,
-   * d = (dx, dy), half-lengths ha, hb [µm]; meant for |d| >~ 5 (ha + hb). */
+  /* Σ_{s,t=±1} s t a·K(d + s ha a + t hb b)·b [µm/nN], d = (dx, dy),
+   * half-lengths ha, hb [µm]; meant for |d| >~ 5 (ha + hb): without
+   * cancellation, or (far_is_sum) the four-term sum of project. */
   double (*mixed_difference)(const es_substrate *s, double dx, double dy, const double a[2],
                              double ha, const double b[2], double hb);
+  /* 1 if mixed_difference is the four-term sum of project (its rounding is
+   * the sum's, es_compliance_direct_rounding), 0 if free of cancellation. */
+  int far_is_sum;
   /* Leading far-field M12 [µm/nN] of two point dipoles of lengths L1, L2
    * [µm] at angles θ1, θ2 [rad] to their separation d [µm] (along x). */
   double (*dipole)(const es_substrate *s, double d, double theta1, double theta2, double L1,
                    double L2);
   /* A priori bound on the relative error of dipole(d, θ1, θ2, L0, L0) as
-   * M12 of real dipoles of pole separation up to L [µm] (L0: at rest). */
+   * M12 of real dipoles of pole separation up to L [µm] (L0: at rest);
+   * +inf where the type has no power law (far_power 0). */
   double (*dipole_error)(const es_substrate *s, double d, double theta1, double theta2,
                          double L0, double L);
+  /* n of the point-dipole law M12 ~ d^-n that dipole computes (3 for the
+   * half-space), or 0 if the type has none (dipole is then NaN: a no-slip
+   * layer decays exponentially beyond d ~ h). */
+  int (*far_power)(const es_substrate *s);
+
+  /* ---- accuracy */
+  /* A bound [µm/nN] on the error of origin, radial, kernel, project and
+   * batch values beyond the few ulps of rounding that
+   * es_compliance_direct_rounding counts (0 for a closed form; a table's
+   * interpolation error). */
+  double (*kernel_error)(const es_substrate *s);
 
   /* ---- an independent evaluation of K at (x, y) to relative tolerance
    * rtol, for checks (slow). ES_EINVAL for a bad point or rtol; ES_EFAIL if
    * the quadrature fails. */
   es_status (*reference)(const es_substrate *s, double x, double y, double rtol, double K[3],
                          es_err *err);
+  /* The four-term sum of M12, Σ_{s,t=±1} s t a·K(-(d, 0) + s ha a - t hb b)·b
+   * [µm/nN] (d, half-lengths ha, hb in µm), by an independent method into
+   * *value with an error bound *abserr [µm/nN]: the reference of the
+   * compliance's direct and far paths (slow; for checks and the trade-off
+   * study). The half-space: es_quad's quadruple precision (a half-space
+   * reference only); a layer: the exact quadrature of K at the four points.
+   * ES_EFAIL if a quadrature fails. */
+  es_status (*reference_cross)(const es_substrate *s, double d, const double a[2], double ha,
+                               const double b[2], double hb, double *value, double *abserr,
+                               es_err *err);
 
   /* ---- frequency response: the complex modulus ratio E*(ω)/E (E the
    * static modulus above) at angular frequency ω [1/time unit of the
@@ -97,7 +125,8 @@ struct es_substrate_type {
   double _Complex (*response)(const es_substrate *s, double omega);
 };
 
-/* Fills s with type t and the parameters shared by every type today. */
+/* Fills s with type t and the parameters every type has (h = +inf, base 0,
+ * no state: a layer adds its own, es_layer_substrate_init). */
 void es_substrate_init(es_substrate *s, const es_substrate_type *t, double sigma, double nu,
                        double E);
 /* 1 if a and b are the same type with the same parameters (bitwise), else
@@ -163,6 +192,19 @@ static inline double es_substrate_dipole(const es_substrate *s, double d, double
 static inline double es_substrate_dipole_error(const es_substrate *s, double d, double theta1,
                                                double theta2, double L0, double L) {
   return s->type->dipole_error(s, d, theta1, theta2, L0, L);
+}
+static inline int es_substrate_far_power(const es_substrate *s) {
+  return s->type->far_power(s);
+}
+static inline double es_substrate_kernel_error(const es_substrate *s) {
+  return s->type->kernel_error(s);
+}
+static inline es_status es_substrate_reference_cross(const es_substrate *s, double d,
+                                                     const double a[2], double ha,
+                                                     const double b[2], double hb,
+                                                     double *value, double *abserr,
+                                                     es_err *err) {
+  return s->type->reference_cross(s, d, a, ha, b, hb, value, abserr, err);
 }
 static inline es_status es_substrate_reference(const es_substrate *s, double x, double y,
                                                double rtol, double K[3], es_err *err) {

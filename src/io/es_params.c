@@ -13,6 +13,7 @@
 #include <sys/stat.h>
 
 #include "es_greens.h"
+#include "es_layer_type.h"
 #include "es_scene.h"
 #include "es_text.h"
 
@@ -32,7 +33,8 @@ const char *es_version = ES_VERSION;
 const char *es_git_revision = ES_GIT_REVISION;
 
 typedef enum {
-  K_DOUBLE, K_ANGLE, K_INT, K_NAME, K_PATH, K_GEOMETRY, K_SCENE, K_FLAG, K_XY, K_ACTION
+  K_DOUBLE, K_DOUBLE_INF, K_ANGLE, K_INT, K_NAME, K_PATH, K_GEOMETRY, K_SCENE, K_FLAG, K_XY,
+  K_ACTION
 } key_kind;
 
 typedef struct {
@@ -49,6 +51,7 @@ typedef struct {
 
 /* The key table, from the one list (ES_PARAMS_LIST). */
 #define OFF_DOUBLE(f) offsetof(es_params, f), 0
+#define OFF_DOUBLE_INF(f) offsetof(es_params, f), 0
 #define OFF_ANGLE(f) offsetof(es_params, f), 0
 #define OFF_INT(f) offsetof(es_params, f), 0
 #define OFF_NAME(f) offsetof(es_params, f), sizeof(((es_params *)0)->f)
@@ -64,9 +67,13 @@ static const key_def keys[] = {ES_PARAMS_LIST(KEY_DEF)};
 #define NKEYS ((int)(sizeof keys / sizeof keys[0]))
 _Static_assert(sizeof keys / sizeof keys[0] <= ES_PARAMS_MAX_KEYS, "raise ES_PARAMS_MAX_KEYS");
 
+static int uses_layer(const es_params *p);
+static es_layer_base layer_base(const es_params *p);
+
 static const char *const common_keys[] = {
     "l", "sigma", "E", "nu", "mu", "kprime", "d", "d-over-l", "theta1",
-    "theta2", "geometry", "pole-span", "scene", "params", "output", "help", "version", "quiet", NULL};
+    "theta2", "geometry", "pole-span", "scene", "thickness", "base", "params", "output", "help",
+    "version", "quiet", NULL};
 
 
 double es_params_stiffness(const es_params *p) {
@@ -208,6 +215,10 @@ static es_status set_index(es_params *p, int i, const char *value, es_err *err) 
     case K_ANGLE:
       s = es_params_parse_double(k->name, value, k->kind == K_ANGLE,
                                  (double *)(base + k->off), err);
+      break;
+    case K_DOUBLE_INF: /* "inf" (exactly) is +infinity */
+      if (value && !strcmp(value, "inf")) *(double *)(base + k->off) = INFINITY;
+      else s = es_params_parse_double(k->name, value, 0, (double *)(base + k->off), err);
       break;
     case K_INT:
       s = parse_int(k->name, value, (int *)(base + k->off), err);
@@ -643,13 +654,23 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
   for (int i = 0; i < NKEYS; i++) {
     const char *why = NULL;
     p->used[i] = (unsigned char)stage_takes(st, keys[i].name);
-    if (p->used[i] && st->unused) why = st->unused(p, keys[i].name);
+    /* the half-space has no thickness to record (--thickness inf is the
+     * default, not an option without effect); --base needs a layer */
+    if (p->used[i] && !strcmp(keys[i].name, "thickness") && isinf(p->thickness)) {
+      p->used[i] = 0;
+      continue;
+    }
+    if (p->used[i] && !strcmp(keys[i].name, "base") && isinf(p->thickness))
+      why = "without a finite --thickness (the half-space has no base)";
+    if (p->used[i] && !why && st->unused) why = st->unused(p, keys[i].name);
     if (!why) continue;
     p->used[i] = 0;
     if (level[i] == LV_CLI)
       return es_err_set(err, ES_EINVAL, fn, "--%s has no effect %s; drop it", keys[i].name, why);
   }
   if (es_params_validate(p, err) != ES_OK) return err->status;
+  if (p->used[key_index("thickness")] && es_params_prepare_substrate(p, err) != ES_OK)
+    return err->status;
   /* an angle beyond a full turn in radians is most likely meant in degrees;
    * a note only (it is a valid angle), and only once the input is accepted */
   for (int i = 0; i < NKEYS && !p->quiet; i++) {
@@ -707,6 +728,25 @@ es_status es_params_validate(const es_params *p, es_err *err) {
   CHECK(fabs(p->at_x) <= far && fabs(p->at_y) <= far,
         "--at: (%g, %g) um is beyond the computable range (|X|, |Y| at most %g sigma = %g um; "
         "farther, the kernel underflows)", p->at_x, p->at_y, ES_PARAMS_FAR_LIMIT, far);
+  /* the layer (doc/layer.md): thin down to the limits test_layer checks,
+   * distances within its kernel's range (es_layer_range) */
+  CHECK((isinf(p->thickness) && p->thickness > 0) ||
+            (p->thickness >= 1e-3 * p->sigma && p->thickness <= far),
+        "--thickness: %g um must lie in [1e-3 sigma, %g sigma] = [%g, %g] um, or be inf (the "
+        "half-space)", p->thickness, ES_PARAMS_FAR_LIMIT, 1e-3 * p->sigma, far);
+  CHECK(!strcmp(p->base, "no-slip") || !strcmp(p->base, "free-slip"),
+        "--base: '%s' is neither no-slip nor free-slip", p->base);
+  if (uses_layer(p)) {
+    es_layer_medium m = {p->sigma, p->nu, p->E, p->thickness, layer_base(p)};
+    double range = es_layer_range(&m), dm = isfinite(p->d_max) ? p->d_max : 0;
+    CHECK(p->d <= range && dm <= range && hypot(p->at_x, p->at_y) <= range,
+          "--thickness: distances beyond %.4g um (--d %g, --d-max %g) are out of the layer "
+          "kernel's range at --thickness %g, --sigma %g", range, p->d, p->d_max, p->thickness,
+          p->sigma);
+    CHECK(strcmp(p->model, "far-field"),
+          "--model: far-field needs the point-dipole law of the half-space (M12 ~ d^-3); a "
+          "layer (--thickness %g) has none", p->thickness);
+  }
   CHECK(p->coupling_scale >= 0, "--coupling-scale: %g must not be negative", p->coupling_scale);
   CHECK(p->pole_span > 0 && p->pole_span <= 10, "--pole-span: %g must lie in (0, 10]", p->pole_span);
   /* Γ ≡ 0: no roots, the state and Δφ* are undefined, nothing to compute */
@@ -782,9 +822,53 @@ es_status es_params_check_separation(const es_params *p, double theta1, double t
   return ES_OK;
 }
 
+/* 1 if p asks for a layer: a finite --thickness that the program uses (a
+ * stage that ignores it, given in a shared parameter file, computes on the
+ * half-space). */
+static int uses_layer(const es_params *p) {
+  return !isinf(p->thickness) && p->used[key_index("thickness")];
+}
+
+/* The layer's base of p (validated: no-slip or free-slip). */
+static es_layer_base layer_base(const es_params *p) {
+  return strcmp(p->base, "free-slip") ? ES_LAYER_NO_SLIP : ES_LAYER_FREE_SLIP;
+}
+
+/* The farthest pole separation the parameters reach: the largest distance
+ * they name, plus both cells (extensions up to l each; the table grows on
+ * demand beyond, so this only decides what is built at once). */
+static double substrate_reach(const es_params *p) {
+  double r = p->d;
+  if (isfinite(p->d_max) && p->d_max > r) r = p->d_max;
+  if (isfinite(p->at_x) && isfinite(p->at_y) && hypot(p->at_x, p->at_y) > r)
+    r = hypot(p->at_x, p->at_y);
+  return r + 2.0 * p->pole_span * p->l + 4.0 * p->sigma;
+}
+
+es_status es_params_prepare_substrate(const es_params *p, es_err *err) {
+  if (!uses_layer(p)) return ES_OK;
+  es_substrate s;
+  double reach = substrate_reach(p);
+  es_layer_medium m = {p->sigma, p->nu, p->E, p->thickness, layer_base(p)};
+  double range = es_layer_range(&m);
+  if (reach > range) reach = range; /* (the distances themselves are validated) */
+  if (es_layer_substrate_init(&s, p->sigma, p->nu, p->E, p->thickness, layer_base(p), reach,
+                              err) != ES_OK)
+    return es_err_chain(err, "es_params_prepare_substrate");
+  return ES_OK;
+}
+
 void es_params_substrate(es_substrate *s, const es_params *p) {
-  /* the half-space: the one type the options can choose today */
-  es_substrate_init(s, &es_greens_halfspace, p->sigma, p->nu, p->E);
+  if (!uses_layer(p)) { /* the half-space, as before the layer existed */
+    es_substrate_init(s, &es_greens_halfspace, p->sigma, p->nu, p->E);
+    return;
+  }
+  /* found in the registry (es_params_prepare_substrate built it); panels
+   * beyond are built when first used */
+  es_err e;
+  if (es_layer_substrate_init(s, p->sigma, p->nu, p->E, p->thickness, layer_base(p), 0.0, &e) !=
+      ES_OK)
+    s->state = NULL; /* its check names the failure; its values are NaN */
 }
 
 void es_params_pair(es_pair *g, const es_params *p) {
@@ -807,6 +891,7 @@ static void visit_key(const es_params *p, const key_def *k, es_params_visitor f,
     if (*c == '-') *c = '_';
   switch (k->kind) {
     case K_DOUBLE:
+    case K_DOUBLE_INF:
     case K_ANGLE: f(ctx, name, *(const double *)(base + k->off), NULL, k->unit); break;
     case K_INT: f(ctx, name, *(const int *)(base + k->off), NULL, k->unit); break;
     case K_FLAG: break;

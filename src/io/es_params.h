@@ -36,7 +36,8 @@
  *        ACTION: none);
  * key:   the option --key and the parameter-file key ('-' or '_');
  * short: a one-letter option, or 0;
- * kind:  DOUBLE, ANGLE (a double in rad, "deg" suffix allowed), INT, NAME
+ * kind:  DOUBLE, DOUBLE_INF (a double or "inf"), ANGLE (a double in rad,
+ *        "deg" suffix allowed), INT, NAME
  *        (text up to ES_NAME_LEN), PATH (up to ES_PATH_LEN), GEOMETRY, SCENE,
  *        FLAG, XY (two doubles "X,Y"), ACTION (--help, --version);
  * arg:   the value's placeholder in --help ("" for flags);
@@ -65,6 +66,9 @@
   X(coupling_scale, "coupling-scale", 0, DOUBLE, "F", "1", "1", "factor on the interaction force (studies, tests)") \
   X(pole_span, "pole-span", 0, DOUBLE, "P", "1", "1", "poles at +-p(l+X)/2 along the cell axis (1: the paper's; 2: poles at +-(l+X))") \
   X(scene, "scene", 0, SCENE, "A|B|C", "", "", "paper's scene A, B or C: sets theta1, theta2 and d") \
+  /* the substrate (doc/layer.md) */ \
+  X(thickness, "thickness", 0, DOUBLE_INF, "UM", "um", "inf", "substrate thickness h: an elastic layer on a rigid base (inf: the half-space)") \
+  X(base, "base", 0, NAME, "no-slip|free-slip", "", "no-slip", "the layer's base (with a finite --thickness): no-slip (bonded to glass) or free-slip") \
   /* numerical */ \
   X(n, "n", 'n', INT, "N", "1", ES_PARAMS_DEF(ES_DEFAULT_N), "points of the uniform phase grid") \
   X(cheb, "cheb", 0, INT, "P", "1", ES_PARAMS_DEF(ES_DEFAULT_CHEB), "Chebyshev degree in X1, X2 for the dynamic geometry") \
@@ -105,6 +109,7 @@
 
 /* The members of each kind. */
 #define ES_PARAMS_MEMBER_DOUBLE(f) double f;
+#define ES_PARAMS_MEMBER_DOUBLE_INF(f) double f;
 #define ES_PARAMS_MEMBER_ANGLE(f) double f;
 #define ES_PARAMS_MEMBER_INT(f) int f;
 #define ES_PARAMS_MEMBER_NAME(f) char f[ES_NAME_LEN];
@@ -198,10 +203,18 @@ es_status es_params_check_separation(const es_params *p, double theta1,
                                      double theta2, double d, es_err *err);
 /* k = 2πσ²k' [nN/µm]. */
 double es_params_stiffness(const es_params *p);
-/* The core's view of the parameters: the substrate (type, σ, ν, E), the
- * pair (substrate, l, far switch, θ1, θ2, d, pole span) and the coupling
- * (k, geometry, coupling scale, degree). */
+/* The core's view of the parameters: the substrate (type, σ, ν, E; with a
+ * finite --thickness the layer on --base, its kernel table from the core's
+ * registry, es_layer_type.h), the pair (substrate, l, far switch, θ1, θ2, d,
+ * pole span) and the coupling (k, geometry, coupling scale, degree). A
+ * layer's table is built by es_params_parse_cli (which reports a failure);
+ * failing later, the substrate has no table (NaN, refused by its check). */
 void es_params_substrate(es_substrate *s, const es_params *p);
+/* Builds the substrate's precomputed data (a layer's table, to the
+ * distances the parameters reach) and reports a failure; ES_OK at once for
+ * the half-space. Called by es_params_parse_cli when the stage uses
+ * --thickness. */
+es_status es_params_prepare_substrate(const es_params *p, es_err *err);
 void es_params_pair(es_pair *g, const es_params *p);
 es_gamma_config es_params_gamma_config(const es_params *p);
 

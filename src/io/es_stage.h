@@ -32,7 +32,7 @@
  * bin/prc) do not use (es_stage.ignores): the pair and its substrate. */
 #define ES_STAGE_CYCLE_IGNORES                                                                 \
   "l", "sigma", "E", "nu", "kprime", "d", "d-over-l", "theta1", "theta2", "geometry", "scene", \
-      "pole-span"
+      "pole-span", "thickness", "base"
 
 /* The cycle and Z: read from p->input (an output of bin/prc, schema
  * checked) if given, otherwise computed from p->mu, p->n, p->rtol. */
