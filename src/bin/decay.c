@@ -6,6 +6,7 @@
 #include "es_decay.h"
 #include "es_gamma.h"
 #include "es_h5.h"
+#include "es_layer.h"
 #include "es_prc.h"
 #include "es_weak.h"
 #include "es_stage.h"
@@ -31,24 +32,45 @@ static const es_stage stage = {
         "of ln dGamma on ln d over the last third), slope_at_dmax_A/B/C,\n"
         "far_constant_A/B/C, n_used, cheb_used, resolution_error. With -o FILE\n"
         "writes an HDF5 file: /d, /dGamma_*, /far_field_*, /slope_*, the values as\n"
-        "attributes and /parameters (the parameters used).",
+        "attributes and /parameters (the parameters used).\n"
+        "\n"
+        "On a layer (--thickness) there is no power law and no far_constant or\n"
+        "/far_field_*: instead exp_rate_A/B/C and exp_power_A/B/C of the fit\n"
+        "ln dGamma = c - rate d/h - power ln(d/h) over d >= 2h where the kernel\n"
+        "resolves dGamma to 1e-4 (/kernel_error_*: its relative error), beside\n"
+        "kernel_decay_rate, the kernel's own rate y0 (e^(-y0 r/h)).",
     .examples = examples,
     .options = opts, .ignores = ignores};
 
-static es_status write_output(es_h5 *h, const es_decay *o, es_err *err) {
+static es_status write_output(es_h5 *h, const es_decay *o, const es_pair *pair, es_err *err) {
   size_t n[1] = {(size_t)o->nd};
   es_status s = es_h5_write_double(h, "/d", o->d, 1, n, "um", err);
   const char *sc = "ABC";
   char name[64];
+  int law = o->far_power > 0, layer = o->kernel_error[0] != NULL;
+  if (s == ES_OK && layer) /* the kernel's own rate, beside the fitted ones */
+    s = es_h5_attr_double(h, "/", "kernel_decay_rate", es_layer_decay_rate(pair->medium.nu), err);
+  if (s == ES_OK && layer) s = es_h5_attr_double(h, "/", "exp_from", o->exp_from, err);
   for (int i = 0; s == ES_OK && i < ES_DECAY_SCENES; i++) {
     snprintf(name, sizeof name, "/dGamma_%c", sc[i]);
     s = es_h5_write_double(h, name, o->dGamma[i], 1, n, "rad/(1/omega)", err);
     snprintf(name, sizeof name, "/far_field_%c", sc[i]);
-    if (s == ES_OK) s = es_h5_write_double(h, name, o->far_field[i], 1, n, "rad/(1/omega)", err);
+    if (s == ES_OK && law)
+      s = es_h5_write_double(h, name, o->far_field[i], 1, n, "rad/(1/omega)", err);
+    snprintf(name, sizeof name, "/kernel_error_%c", sc[i]);
+    if (s == ES_OK && layer) s = es_h5_write_double(h, name, o->kernel_error[i], 1, n, "1", err);
     snprintf(name, sizeof name, "/slope_%c", sc[i]);
     if (s == ES_OK) s = es_h5_write_double(h, name, o->slope[i], 1, n, "1", err);
     snprintf(name, sizeof name, "far_constant_%c", sc[i]);
-    if (s == ES_OK) s = es_h5_attr_double(h, "/", name, o->far_constant[i], err);
+    if (s == ES_OK && law) s = es_h5_attr_double(h, "/", name, o->far_constant[i], err);
+    snprintf(name, sizeof name, "exp_rate_%c", sc[i]);
+    if (s == ES_OK && layer) s = es_h5_attr_double(h, "/", name, o->exp_rate[i], err);
+    snprintf(name, sizeof name, "exp_power_%c", sc[i]);
+    if (s == ES_OK && layer) s = es_h5_attr_double(h, "/", name, o->exp_power[i], err);
+    snprintf(name, sizeof name, "exp_points_%c", sc[i]);
+    if (s == ES_OK && layer) s = es_h5_attr_int(h, "/", name, o->exp_points[i], err);
+    snprintf(name, sizeof name, "exp_to_%c", sc[i]);
+    if (s == ES_OK && layer) s = es_h5_attr_double(h, "/", name, o->exp_to[i], err);
     /* fit_slope_S, not slope_S: the dataset /slope_S is the local slope */
     snprintf(name, sizeof name, "fit_slope_%c", sc[i]);
     if (s == ES_OK) s = es_h5_attr_double(h, "/", name, o->fit_slope[i], err);
@@ -86,7 +108,7 @@ static es_status run_stage(es_stage_run *run) {
   }
   if (s == ES_OK)
     s = es_decay_compute(&pair, &coupling, &run->lc, &run->z, p->d_min, p->d_max, p->n_d, &o, err);
-  if (s == ES_OK && run->out) s = write_output(run->out, &o, err);
+  if (s == ES_OK && run->out) s = write_output(run->out, &o, &pair, err);
   if (s == ES_OK) s = es_stage_run_commit(run);
   if (s == ES_OK) {
     /* two slopes, named apart: the least-squares fit of ln ΔΓ on ln d over
@@ -98,7 +120,15 @@ static es_status run_stage(es_stage_run *run) {
     for (int i = 0; i < ES_DECAY_SCENES; i++) es_cli_print_double(fits[i], o.fit_slope[i]);
     for (int i = 0; i < ES_DECAY_SCENES; i++)
       es_cli_print_double(ends[i], o.slope[i][o.nd - 1]);
-    for (int i = 0; i < ES_DECAY_SCENES; i++) es_cli_print_double(consts[i], o.far_constant[i]);
+    const char *rates[] = {"exp_rate_A", "exp_rate_B", "exp_rate_C"};
+    const char *powers[] = {"exp_power_A", "exp_power_B", "exp_power_C"};
+    for (int i = 0; i < ES_DECAY_SCENES && o.far_power; i++)
+      es_cli_print_double(consts[i], o.far_constant[i]);
+    for (int i = 0; i < ES_DECAY_SCENES && o.kernel_error[0]; i++)
+      es_cli_print_double(rates[i], o.exp_rate[i]);
+    for (int i = 0; i < ES_DECAY_SCENES && o.kernel_error[0]; i++)
+      es_cli_print_double(powers[i], o.exp_power[i]);
+    if (o.kernel_error[0]) es_cli_print_double("kernel_decay_rate", es_layer_decay_rate(p->nu));
     es_stage_run_print_resolution(run);
     es_stage_run_announce(run, "coupling amplitude against distance");
   }

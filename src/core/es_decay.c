@@ -182,12 +182,12 @@ es_status es_decay_compute(const es_pair *pair, const es_gamma_config *cp,
       s = es_err_set(err, ES_ENOMEM, fn, "out of memory");
       break;
     }
-    o->exp_from = 2.0 * h;
+    o->exp_from = ES_DECAY_FIT_FROM * h;
     o->exp_to[sc] = NAN;
     for (int i = 0; i < nd; i++) {
       x[i] = o->d[i] / h;
       x[nd + i] = log(o->dGamma[sc][i]);
-      use[i] = o->d[i] >= 2.0 * h && o->dGamma[sc][i] > 0 &&
+      use[i] = o->d[i] >= ES_DECAY_FIT_FROM * h && o->dGamma[sc][i] > 0 &&
                o->kernel_error[sc][i] <= ES_DECAY_FIT_ERROR;
       if (use[i]) o->exp_to[sc] = o->d[i];
     }

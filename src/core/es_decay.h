@@ -27,7 +27,7 @@ typedef struct {
   int far_power;                          /* n of the asymptote; 0: none */
   /* a layer of finite h: the relative error of ΔΓ from the kernel's (M12's
    * error bound over |M12| at X = 0; NULL otherwise), and the least-squares
-   * fit ln ΔΓ = c - rate d/h - power ln(d/h) over the distances d >= 2h
+   * fit ln ΔΓ = c - rate d/h - power ln(d/h) over the distances d >= 4h
    * whose kernel error is <= ES_DECAY_FIT_ERROR (NaN if fewer than 4) */
   double *kernel_error[ES_DECAY_SCENES];
   double exp_rate[ES_DECAY_SCENES], exp_power[ES_DECAY_SCENES];
@@ -35,8 +35,12 @@ typedef struct {
   double exp_from, exp_to[ES_DECAY_SCENES]; /* the fitted range [µm] */
 } es_decay;
 
-/* The largest kernel error (relative to ΔΓ) of a fitted distance. */
-#define ES_DECAY_FIT_ERROR 1e-6
+/* The fit of the layer's law starts at d = ES_DECAY_FIT_FROM h (below, the
+ * local rate -d ln ΔΓ/d(d/h) still falls steeply: 1.0-1.6 at 2h), and takes
+ * the distances whose kernel error (relative to ΔΓ) is at most
+ * ES_DECAY_FIT_ERROR. */
+#define ES_DECAY_FIT_FROM 4.0
+#define ES_DECAY_FIT_ERROR 1e-4
 
 /* The orientations θ1, θ2 [rad] of scene s (0, 1, 2 for A, B, C; no other
  * value). */

@@ -347,6 +347,28 @@ struct es_layer_table {
   dyadic *pan[ES_LAYER_KMAX];
 };
 
+static double decay_f(double k, double y) { return k * cos(2.0 * y) - 2.0 * y * y + 0.5 * (1.0 + k * k); }
+
+double es_layer_decay_rate(double nu) {
+  double k = 3.0 - 4.0 * nu, a = 0.0, b = 0.5 * M_PI;
+  if (decay_f(k, b) > 0) return b; /* no root below π/2: the SH pole decides */
+  /* f(0) > 0: the first sign change on a grid, then bisection */
+  for (int i = 1; i <= 1000; i++) {
+    double y = 0.5 * M_PI * i / 1000.0;
+    if (decay_f(k, y) <= 0) {
+      b = y;
+      break;
+    }
+    a = y;
+  }
+  for (int it = 0; it < 200 && b - a > 4 * DBL_EPSILON * b; it++) {
+    double c = 0.5 * (a + b);
+    if (decay_f(k, c) > 0) a = c;
+    else b = c;
+  }
+  return 0.5 * (a + b);
+}
+
 double es_layer_range(const es_layer_medium *m) {
   /* a node's quadrature starts with panels no wider than 4/r on [0, Q] */
   double Q = 30.0 / m->h;

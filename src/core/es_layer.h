@@ -70,6 +70,13 @@ es_status es_layer_point_exact(const es_layer_medium *m, double r, double rtol, 
 es_status es_layer_offset(const es_layer_medium *m, double rtol, double *c, double *errest,
                           es_err *err);
 
+/* The decay rate y0 of a no-slip layer's kernel, K ~ e^{-y0 r/h} beyond
+ * r ~ h (doc/layer.md §6): the smallest positive root of
+ * κ cos 2y - 2y² + (1+κ²)/2 = 0, κ = 3 - 4ν (the P-SV denominator at
+ * q = i y/h), or π/2 (the pole of tanh qh) if that is nearer; 0.739085 at
+ * ν = 1/2 (cos y = y). */
+double es_layer_decay_rate(double nu);
+
 /* The largest distance r [µm] at which the layer's kernel is served (the
  * table and its nodes): where a node's quadrature would start with more
  * than 4096 panels, r = 4·4096/min(9.5/σ, 30/h) (1.1e4 µm at h = 20 µm,
