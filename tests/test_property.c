@@ -4,12 +4,15 @@
  *   options drawn: --pole-span, --geometry (dynamic/frozen), --cycle
  *   (bare/self), --coupling-scale, --far-switch, --model (auto, far-field,
  *   frozen, dynamic) with its --tolerance, --mu, --nu, --sigma, --l, --E,
- *   --kprime, --theta1, --theta2, --d;
+ *   --kprime, --theta1, --theta2, --d, and on one draw in LAYER_SHARE the
+ *   layer: --thickness (0.1 to 1000 sigma) and --base (no-slip, free-slip);
  *   checks: (1) batched against scalar kernels and compliances, bit for bit
  *   (the substrate's batch, es_compliance_cross_grid,
  *   es_compliance_matrix_batch); (2) the far-field path of M12 against the
  *   exact four-term sum (quadruple precision, es_quad_cross; and the double
- *   sum within its cancellation bound); (3) Chebyshev against nodal Γ
+ *   sum within its cancellation bound; on a layer: the exact quadrature of
+ *   K at the four points, es_substrate_reference_cross, and the kernel
+ *   itself against es_substrate_reference); (3) Chebyshev against nodal Γ
  *   (ΔΓ to 1e-10 relative, the same stable roots and state; degree 24); (4) the model
  *   tier's Γ against the full dynamic Γ, within the tier's own error
  *   estimate; (5) a small state map with mirror cells copied against the
@@ -31,6 +34,7 @@
 #include "es_dns.h"
 #include "es_gamma.h"
 #include "es_greens.h"
+#include "es_layer_type.h"
 #include "es_limitcycle.h"
 #include "es_mcheb.h"
 #include "es_model.h"
@@ -44,6 +48,7 @@
 
 #define DEFAULT_SEED 20260523ULL
 #define DEFAULT_DRAWS 300
+#define LAYER_SHARE 0.08 /* of the draws on a layer: each builds its kernel table */
 #define NGRID 16 /* phase grid: both sides of every comparison use the same one */
 #define CHEB 24  /* Chebyshev degree of the Γ checks: its truncation is below the rounding
                   * of ΔΓ in the region drawn (3000 draws of seed 11: at most 2.5e-11
@@ -81,11 +86,11 @@ static void describe(const draw *w) {
            "ES_PROPERTY_DRAWS=1): --mu %.17g --nu %.17g --sigma %.17g --l %.17g --E %.17g "
            "--kprime %.17g --pole-span %.17g --coupling-scale %.17g --far-switch %.17g "
            "--theta1 %.17g --theta2 %.17g --d %.17g --geometry %s --cycle %s --model %s "
-           "--tolerance %.17g",
+           "--tolerance %.17g --thickness %.17g --base %s",
            w->seed, w->index, w->seed, w->index, p->mu, p->nu, p->sigma, p->l, p->E, p->kprime,
            p->pole_span, p->coupling_scale, p->far_switch, p->theta1, p->theta2, p->d,
            p->geometry == ES_GEOMETRY_FROZEN ? "frozen" : "dynamic", p->cycle, p->model,
-           p->tolerance);
+           p->tolerance, p->thickness, p->base);
 }
 
 #define PCHECK(cond, ...)                                                     \
@@ -126,14 +131,20 @@ static void make_draw(unsigned long long seed, int index, draw *w) {
   snprintf(p->model, sizeof p->model, "%s", MODELS[(int)uniform(&s, 0, 4)]);
   p->n = NGRID;
   p->cheb = CHEB;
+  /* drawn last: the other values are those of the half-space draws before */
+  if (uniform(&s, 0, 1) < LAYER_SHARE) {
+    p->thickness = loguniform(&s, 0.1, 1e3) * p->sigma;
+    snprintf(p->base, sizeof p->base, "%s", uniform(&s, 0, 1) < 0.5 ? "no-slip" : "free-slip");
+  }
   describe(w);
 }
 
 /* ---- the checks ------------------------------------------------------------------------ */
 
 typedef struct {
-  int draws, refused_overlap, refused_weak, refused_cycle, checked;
-  long bits, far_points, gamma, tiers, map_cells, map_refused, mcheb_points;
+  int draws, refused_overlap, refused_weak, refused_cycle, refused_model, checked, layers;
+  long bits, far_points, gamma, tiers, map_cells, map_refused, mcheb_points, layer_points;
+  double layer_err, layer_far; /* layer: max |fast - exact| / K(0), far path / its bound */
   double far_err, direct_err, direct_ulps, gamma_err, root_err, tier_ratio, mcheb_err, mcheb_claim; /* mcheb: in units of tol */
   int mcheb_floored; /* fits whose M12 is noisier than tol */
   int tier_used[4], tier_void;
@@ -188,10 +199,23 @@ static void check_batches(const es_pair *g, double xmax, unsigned long long *s, 
 static void check_far(const es_pair *g, double xmax, unsigned long long *s, tally *t) {
   if (!es_compliance_uses_far(g)) return;
   for (int q = 0; q < 3; q++) {
-    double X1 = uniform(s, -xmax, xmax), X2 = uniform(s, -xmax, xmax);
-    double far = es_compliance_cross(g, X1, X2), exact = es_quad_cross(g, X1, X2);
+    double X1 = uniform(s, -xmax, xmax), X2 = uniform(s, -xmax, xmax), exact, ebound;
+    double far = es_compliance_cross(g, X1, X2);
+    es_err err;
+    PCHECK(es_substrate_reference_cross(&g->medium, g->d, g->e1, es_compliance_half_span(g, X1),
+                                        g->e2, es_compliance_half_span(g, X2), &exact, &ebound,
+                                        &err) == ES_OK,
+           "reference_cross: %s", err.msg);
     double direct = es_compliance_cross_direct(g, X1, X2);
     double ef = fabs(far - exact) / fabs(exact), bound = es_compliance_direct_rounding(g, X1, X2);
+    if (g->medium.type->far_is_sum) { /* a layer: the table's error, not rounding, bounds it */
+      double fb = es_compliance_cross_rounding(g, X1, X2) + ebound;
+      PCHECK(fabs(far - exact) <= fb, "far path %.17g vs exact %.17g beyond its bound %.3g", far,
+             exact, fb);
+      t->layer_far = fmax(t->layer_far, fabs(far - exact) / fb);
+      t->far_points++;
+      continue;
+    }
     PCHECK(ef <= 1e-12, "far path %.17g vs exact %.17g: rel. error %.3g at X = (%g, %g)", far,
            exact, ef, X1, X2);
     PCHECK(fabs(direct - exact) <= bound, "four-term sum %.17g vs exact %.17g beyond its bound %.3g",
@@ -203,6 +227,37 @@ static void check_far(const es_pair *g, double xmax, unsigned long long *s, tall
     t->direct_ulps = fmax(t->direct_ulps, 16 * fabs(direct - exact) / bound);
     t->far_points++;
   }
+}
+
+/* (2b) A layer's kernel (its table) against the exact quadrature at points
+ * the pair reaches (0 to d + the cells), within the type's kernel_error and
+ * the quadrature's 1e-13 of K(0); the four-term M12 near the cells against
+ * the same at the four points. */
+static void check_layer(const es_pair *g, double xmax, unsigned long long *s, tally *t) {
+  const es_substrate *m = &g->medium;
+  double k0 = es_substrate_origin(m), kerr = es_substrate_kernel_error(m);
+  double reach = fabs(g->d) + g->span * (g->l + 2 * xmax);
+  es_err err;
+  for (int q = 0; q < 4; q++) {
+    double r = reach * uniform(s, 0, 1), phi = uniform(s, -M_PI, M_PI), K[3];
+    double x = r * cos(phi), y = r * sin(phi);
+    PCHECK(es_substrate_reference(m, x, y, 1e-14, K, &err) == ES_OK, "reference: %s", err.msg);
+    double want = g->e1[0] * (K[0] * g->e2[0] + K[1] * g->e2[1]) +
+                  g->e1[1] * (K[1] * g->e2[0] + K[2] * g->e2[1]);
+    double got = es_substrate_project(m, x, y, g->e1, g->e2);
+    PCHECK(fabs(got - want) <= kerr + 1e-13 * fabs(k0),
+           "layer kernel %.17g vs exact %.17g at (%g, %g): beyond %.3g", got, want, x, y,
+           kerr + 1e-13 * fabs(k0));
+    t->layer_err = fmax(t->layer_err, fabs(got - want) / fabs(k0));
+    t->layer_points++;
+  }
+  double X1 = uniform(s, -xmax, xmax), X2 = uniform(s, -xmax, xmax), exact, eb;
+  PCHECK(es_substrate_reference_cross(m, g->d, g->e1, es_compliance_half_span(g, X1), g->e2,
+                                      es_compliance_half_span(g, X2), &exact, &eb, &err) == ES_OK,
+         "reference_cross: %s", err.msg);
+  double direct = es_compliance_cross_direct(g, X1, X2), b = es_compliance_direct_rounding(g, X1, X2) + eb;
+  PCHECK(fabs(direct - exact) <= b, "layer M12 %.17g vs exact %.17g beyond its bound %.3g", direct,
+         exact, b);
 }
 
 /* The largest |Γ_a - Γ_b| on a fine grid of Δφ. */
@@ -350,6 +405,13 @@ static void check_mcheb(const es_pair *g, double xmax, unsigned long long *s, ta
 static void run_draw(const draw *w, tally *t) {
   es_params p = w->p;
   es_err err;
+  if (!isinf(p.thickness) && !strcmp(p.model, "far-field")) { /* no point-dipole law */
+    PCHECK(es_params_validate(&p, &err) == ES_EINVAL && strstr(err.msg, "--model: far-field"),
+           "far-field on a layer refused as: %s", err.msg);
+    t->draws++;
+    t->refused_model++;
+    return;
+  }
   PCHECK(es_params_validate(&p, &err) == ES_OK, "the draw is not a valid parameter set: %s",
          err.msg);
   es_pair g;
@@ -390,6 +452,10 @@ static void run_draw(const draw *w, tally *t) {
     PCHECK(es_model_parse(p.model, &model, &err) == ES_OK, "%s", err.msg);
     check_batches(&g, xmax, &rs, t);
     check_far(&g, xmax, &rs, t);
+    if (!isinf(p.thickness)) {
+      check_layer(&g, xmax, &rs, t);
+      t->layers++;
+    }
     check_gamma(wc, wn, &g, k, p.geometry, p.coupling_scale, t);
     check_tier(mw, wc, p.geometry == ES_GEOMETRY_DYNAMIC, &g, k, model, p.tolerance,
                p.coupling_scale, t);
@@ -425,10 +491,12 @@ static void test_properties(void **state) {
     make_draw(seed, i, &w);
     run_draw(&w, &t);
   }
-  ES_LOG("seed %llu, draws %d..%d in %.1f s: %d checked, refused %d (overlap), %d (weak "
-         "coupling), %d (no self cycle)",
-         seed, from, from + n - 1, es_test_now() - t0, t.checked, t.refused_overlap,
-         t.refused_weak, t.refused_cycle);
+  ES_LOG("seed %llu, draws %d..%d in %.1f s: %d checked (%d on a layer), refused %d (overlap), "
+         "%d (weak coupling), %d (no self cycle), %d (far-field on a layer)",
+         seed, from, from + n - 1, es_test_now() - t0, t.checked, t.layers, t.refused_overlap,
+         t.refused_weak, t.refused_cycle, t.refused_model);
+  ES_LOG("layer: %ld kernel values vs exact, max error %.2g of K(0); far path (the four-term "
+         "sum) vs exact at most %.2g of its bound", t.layer_points, t.layer_err, t.layer_far);
   ES_LOG("batched == scalar: %ld values bitwise; far path: %ld points, max rel. error %.2g "
          "(four-term sum %.2g, %.1f eps of its parts' sizes)",
          t.bits, t.far_points, t.far_err, t.direct_err, t.direct_ulps);
@@ -441,6 +509,7 @@ static void test_properties(void **state) {
          t.map_cells, t.map_refused, t.mcheb_points, t.mcheb_err, t.mcheb_claim, t.mcheb_floored);
   /* the draws must exercise the region, not only its refusals */
   assert_true(t.checked * 2 >= t.draws);
+  es_layer_substrate_release_all();
 }
 
 ES_TEST_MAIN(es_test_setup_init, NULL, test_properties)

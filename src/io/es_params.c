@@ -728,12 +728,13 @@ es_status es_params_validate(const es_params *p, es_err *err) {
   CHECK(fabs(p->at_x) <= far && fabs(p->at_y) <= far,
         "--at: (%g, %g) um is beyond the computable range (|X|, |Y| at most %g sigma = %g um; "
         "farther, the kernel underflows)", p->at_x, p->at_y, ES_PARAMS_FAR_LIMIT, far);
-  /* the layer (doc/layer.md): thin down to the limits test_layer checks,
-   * distances within its kernel's range (es_layer_range) */
+  /* the layer (doc/layer.md §8): thinner than 0.05 sigma its table's nodes
+   * lose digits to rounding (a free-slip table at 1e-3 sigma cannot reach
+   * 1e-12); distances within its kernel's range (es_layer_range) */
   CHECK((isinf(p->thickness) && p->thickness > 0) ||
-            (p->thickness >= 1e-3 * p->sigma && p->thickness <= far),
-        "--thickness: %g um must lie in [1e-3 sigma, %g sigma] = [%g, %g] um, or be inf (the "
-        "half-space)", p->thickness, ES_PARAMS_FAR_LIMIT, 1e-3 * p->sigma, far);
+            (p->thickness >= 0.05 * p->sigma && p->thickness <= far),
+        "--thickness: %g um must lie in [0.05 sigma, %g sigma] = [%g, %g] um, or be inf (the "
+        "half-space)", p->thickness, ES_PARAMS_FAR_LIMIT, 0.05 * p->sigma, far);
   CHECK(!strcmp(p->base, "no-slip") || !strcmp(p->base, "free-slip"),
         "--base: '%s' is neither no-slip nor free-slip", p->base);
   if (uses_layer(p)) {
