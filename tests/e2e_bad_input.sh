@@ -186,6 +186,16 @@ case_ "--at 0,-1e155 (r^2 overflows)" 2 "--at" "computable range" -- greens --at
 case_ "--d 1e155" 2 "--d" "computable range" -- compliance --d 1e155
 case_ "--d-over-l 1e60" 2 "--d" "computable range" -- gamma -i "$p" --d-over-l 1e60
 case_ "--d-max 1e155" 2 "--d-max" "computable range" -- decay -i "$p" --d-max 1e155
+# ---- the layer (--thickness, --base) ---------------------------------------------
+case_ "--thickness 0" 2 "--thickness" "inf (the half-space)" -- compliance --thickness 0
+case_ "--thickness -20" 2 "--thickness" "0.05 sigma" -- gamma -i "$p" --thickness -20
+case_ "--thickness nan" 2 "--thickness" "finite" -- greens --thickness nan
+case_ "--thickness 0.1 (below 0.05 sigma)" 2 "--thickness" "0.05 sigma" -- compliance --thickness 0.1
+case_ "--base without --thickness" 2 "--base" "finite --thickness" -- compliance --base free-slip
+case_ "--base glued" 2 "--base" "no-slip nor free-slip" -- gamma -i "$p" --thickness 20 --base glued
+case_ "--thickness beyond the layer kernel's range" 2 "--thickness" "range" -- compliance --thickness 20 --d 5e4
+case_ "--model far-field on a layer" 2 "--model" "far-field" -- gamma -i "$p" --thickness 20 --model far-field
+case_ "--thickness on limitcycle" 2 "--thickness" "no effect" -- limitcycle --thickness 20
 # ---- overlapping cells ------------------------------------------------------------
 case_ "overlapping cells, --d 10" 3 "--d" "overlap" -- compliance --d 10
 case_ "overlapping cells, --d-over-l 0.5" 3 "overlap" "2 sigma" -- gamma -i "$p" --d-over-l 0.5

@@ -280,7 +280,10 @@ static void check_gamma(es_gamma_workspace *wc, es_gamma_workspace *wn, const es
   PCHECK(b == ES_OK, "es_gamma_compute_nodal: %s", err.msg);
   const es_gamma_result *c = es_gamma_workspace_result(wc), *n = es_gamma_workspace_result(wn);
   double e = fabs(c->dGamma - n->dGamma) / n->dGamma;
-  PCHECK(e <= 1e-10, "Chebyshev dGamma %.17g vs nodal %.17g: rel. diff %.3g", c->dGamma,
+  /* a tabulated kernel (a layer) is smooth only to its error: the
+   * interpolant in X may see it, relative to M12 (0 on the half-space) */
+  double kern = 8 * es_substrate_kernel_error(&g->medium) / fabs(es_compliance_cross(g, 0, 0));
+  PCHECK(e <= 1e-10 + kern, "Chebyshev dGamma %.17g vs nodal %.17g: rel. diff %.3g", c->dGamma,
          n->dGamma, e);
   PCHECK(c->state == n->state, "state %d (Chebyshev) vs %d (nodal)", (int)c->state, (int)n->state);
   PCHECK(c->nstable == n->nstable, "%d stable roots (Chebyshev) vs %d (nodal)", c->nstable,
@@ -288,7 +291,7 @@ static void check_gamma(es_gamma_workspace *wc, es_gamma_workspace *wn, const es
   for (int i = 0; i < c->nstable; i++) { /* the nearest root: one at ±π may wrap */
     double d = INFINITY;
     for (int j = 0; j < n->nstable; j++) d = fmin(d, fabs(es_phase_wrap(c->stable[i] - n->stable[j])));
-    PCHECK(d <= 1e-7, "stable root %.17g (Chebyshev): the nearest nodal one is %.3g away",
+    PCHECK(d <= 1e-7 + kern, "stable root %.17g (Chebyshev): the nearest nodal one is %.3g away",
            c->stable[i], d);
     t->root_err = fmax(t->root_err, d);
   }

@@ -6,6 +6,7 @@
  * (--quad-check) /quad_rel_error on /r; /r_G = /r[1:] with /G_parallel,
  * /G_perp (the point tensor is singular at r = 0, so its arrays start at the
  * first r > 0). */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -28,13 +29,21 @@ static const es_stage stage = {
     .purpose = "Gaussian-smoothed surface Green tensor K = G*S of the substrate",
     .description =
         "Evaluates K in closed form (scaled Bessel functions) for the medium given\n"
-        "by --sigma, --nu, --E.\n"
+        "by --sigma, --nu, --E; with --thickness, for an elastic layer on a rigid\n"
+        "base (--base): its Chebyshev table (--quad-check: against the layer's\n"
+        "exact quadrature). On a no-slip base K is the physical response. On a\n"
+        "free-slip base a net force has no finite response (the layer slides):\n"
+        "K is defined up to a constant, and is reported in the gauge\n"
+        "K(0) = K_half(0), the half-space's self value; only differences of K are\n"
+        "physical there (a force-free dipole feels only those), and the point\n"
+        "tensor G is reported with G - G_half -> 0 at r -> 0.\n"
         "\n"
         "Prints key = value lines on stdout: Kxx, Kxy, Kyy [um/nN] at --at X,Y (the\n"
         "origin by default; with -o only when --at is given) and, with --quad-check,\n"
         "quad_max_rel_error. With -o FILE writes an HDF5 file: the radial table /r,\n"
         "/K_parallel, /K_perp, the point tensor /r_G, /G_parallel, /G_perp,\n"
-        "(--quad-check) /quad_rel_error and /parameters (the parameters used).",
+        "(--quad-check) /quad_rel_error, the attribute gauge and /parameters (the\n"
+        "parameters used).",
     .examples = examples,
     .options = opts, .ignores = ignores};
 
@@ -59,6 +68,12 @@ static es_status write_table(es_h5 *h, const es_substrate *m, double rtol, int c
   if (s == ES_OK) s = es_h5_write_double(h, "/G_perp", gperp + 1, 1, &n1, "um/nN", err);
   if (s == ES_OK) s = es_h5_attr_double(h, "/", "K_origin", es_substrate_origin(m), err);
   if (check && s == ES_OK) s = es_h5_attr_double(h, "/", "quad_rtol", rtol, err);
+  if (s == ES_OK && isfinite(m->h)) /* a layer: what its K means (the half-space's file is as before) */
+    s = es_h5_attr_text(h, "/", "gauge",
+                        m->base ? "free-slip: K(0) = K_half(0); K is defined up to a constant, only "
+                                  "differences of K are physical"
+                                : "no-slip: K is the physical response",
+                        err);
   if (check && s == ES_OK) s = es_h5_attr_double(h, "/", "quad_max_rel_error", *maxerr, err);
   if (s == ES_OK)
     s = es_h5_attr_text(h, "/", "layout",
