@@ -1,6 +1,6 @@
 # The figure pipeline, included by the top Makefile: stage outputs in
 # $(DATA)/*.h5, text columns for gnuplot in $(DATA)/*.txt, figures in
-# $(FIGDIR)/fig1..fig6.{pdf,png} (and fig_mu, make energy-mu). Every output depends on the program that makes
+# $(FIGDIR)/fig1..fig7.{pdf,png}, fig7_maps (and fig_mu, make energy-mu). Every output depends on the program that makes
 # it, its input files and the parameter files under $(PARAMS)/ it reads, so
 # editing one parameter file rebuilds exactly what depends on it.
 #   make all | fig1 | fig2 | fig3 | fig4 | data      (V=1 shows the commands)
@@ -40,8 +40,9 @@ $(ES_CONF_MK): $(ES_CONF_FILES) | $(ES_BIN)/confmk
 	$(Q)mkdir -p $(@D) && $(ES_BIN)/confmk -o $@ $(ES_CONF_FILES)
 endif
 # (empty until $(ES_CONF_MK) is read: make reads this file once before it
-# remakes that one; es_conf_files is the list confmk read)
-es_conf = $(if $(es_conf_files),$(or $(es_conf_$(1)__$(subst _,-,$(2))),$(error \
+# remakes that one; es_conf_files is the list confmk read, and a file it has
+# not read yet, new since, is empty too until then)
+es_conf = $(if $(filter $(1),$(es_conf_files)),$(or $(es_conf_$(1)__$(subst _,-,$(2))),$(error \
   $(PARAMS)/$(1).conf: no value for '$(2)')))
 # 1 2 ... N without a process (N up to 69: more runs of one scene than any
 # figure draws is refused)
@@ -180,14 +181,63 @@ $(FIGDIR)/fig_mu.pdf $(FIGDIR)/fig_mu.png: $(FIGDIR)/fig_mu.%: figures/fig_mu.gp
 .PHONY: energy-mu
 energy-mu: $(DATA)/energy_mu_frozen.h5 $(DATA)/energy_mu_dynamic.h5 $(FIGDIR)/fig_mu.pdf $(FIGDIR)/fig_mu.png
 
+# ---- Fig. 7 (beyond the paper): layers of finite thickness on glass ------------------
+# ΔΓ(d) of A, B, C on no-slip layers of the thicknesses of fig7.conf (inf: the
+# half-space), and the state map on one layer beside the half-space's, the
+# cells whose state differs marked (doc/layer.md §12).
+FIG7_H := $(call es_conf,fig7,thickness)
+FIG7_MAP_H := $(call es_conf,fig7,map-thickness)
+FIG7_MAP_D := $(call es_conf,fig7,map-d-over-l)
+$(DATA)/decay_h%.h5: $(ES_BIN)/decay $(DATA)/prc.h5 $(PARAMS)/paper.conf $(PARAMS)/fig7.conf
+	$(Q)$(ES_RUN)$(ES_BIN)/decay $(PAPER_CYCLE) -i $(DATA)/prc.h5 --thickness $* \
+	  --d-min $(call es_conf,fig7,d-min) --d-max $(call es_conf,fig7,d-max) \
+	  --n-d $(call es_conf,fig7,n-d) -o $@ >/dev/null
+# a layer: ΔΓ and the kernel's error of it; the half-space has no kernel error
+$(DATA)/decay_h%.txt: $(DATA)/decay_h%.h5 $(ES_BIN)/h5cols
+	$(Q)$(call es_cols,--schema decay $< /d /dGamma_A /dGamma_B /dGamma_C \
+	  /kernel_error_A /kernel_error_B /kernel_error_C)
+$(DATA)/decay_hinf.txt: $(DATA)/decay_hinf.h5 $(ES_BIN)/h5cols
+	$(Q)$(call es_cols,--schema decay $< /d /dGamma_A /dGamma_B /dGamma_C)
+# the fitted laws as gnuplot variables (h5cols --attr reads each)
+FIG7_FIT_KEYS := exp_const_A exp_rate_A exp_power_A exp_const_B exp_rate_B exp_power_B \
+                 exp_const_C exp_rate_C exp_power_C exp_from exp_to_A exp_to_B exp_to_C
+FIG7_LAYERS := $(filter-out inf,$(FIG7_H))
+$(DATA)/decay_fits.gp: $(foreach h,$(FIG7_LAYERS),$(DATA)/decay_h$(h).h5) $(ES_BIN)/h5cols
+	$(Q){ $(foreach h,$(FIG7_LAYERS),$(foreach k,$(FIG7_FIT_KEYS),\
+	  echo "$(k)_$(h) = $$($(ES_BIN)/h5cols --attr $(k) $(DATA)/decay_h$(h).h5)" &&)) true; } \
+	  > $@.tmp && mv $@.tmp $@
+$(DATA)/statemap_layer.h5: $(ES_BIN)/statemap $(DATA)/prc.h5 $(PARAMS)/paper.conf \
+                           $(PARAMS)/fig3.conf $(PARAMS)/fig7.conf
+	$(Q)$(ES_RUN)$(ES_BIN)/statemap $(PAPER_CYCLE) -i $(DATA)/prc.h5 --d-over-l $(FIG7_MAP_D) \
+	  --thickness $(FIG7_MAP_H) --n-theta1 $(call es_conf,fig3,n-theta1) \
+	  --n-theta2 $(call es_conf,fig3,n-theta2) -o $@ >/dev/null
+$(DATA)/statemap_%_state.txt: $(DATA)/statemap_%.h5 $(ES_BIN)/h5cols
+	$(Q)$(call es_cols,--schema statemap --grid $< /theta1 /theta2 /state)
+# the cells whose state differs between the half-space and the layer: θ1 θ2
+# and the two states (the same grids, line by line)
+$(DATA)/statemap_layer_diff.txt: $(DATA)/statemap_$(FIG7_MAP_D)_state.txt \
+                                 $(DATA)/statemap_layer_state.txt
+	$(Q)paste $^ | awk '!/^#/ && NF == 6 && $$3 != $$6 {print $$1, $$2, $$3, $$6}' > $@.tmp \
+	  && mv $@.tmp $@
+FIG7_IN := $(foreach h,$(FIG7_H),$(DATA)/decay_h$(h).txt) $(DATA)/decay_fits.gp
+$(FIGDIR)/fig7.pdf $(FIGDIR)/fig7.png: $(FIGDIR)/fig7.%: figures/fig7.gp $(FIG7_IN) \
+                                      $(ES_BIN)/pdfdate
+	$(Q)$(call es_gnuplot,$*,hs='$(FIG7_LAYERS)';)
+FIG7M_IN := $(DATA)/statemap_$(FIG7_MAP_D)_rgb.txt $(DATA)/statemap_layer_rgb.txt \
+            $(DATA)/statemap_layer_diff.txt
+$(FIGDIR)/fig7_maps.pdf $(FIGDIR)/fig7_maps.png: $(FIGDIR)/fig7_maps.%: figures/fig7_maps.gp \
+                                                $(FIG7M_IN) $(ES_BIN)/pdfdate
+	$(Q)$(call es_gnuplot,$*,D='$(FIG7_MAP_D)'; HL='$(FIG7_MAP_H)';)
+
 # ---- goals ---------------------------------------------------------------------------
-FIGS := $(foreach f,fig1 fig2 fig3 fig4 fig5,$(FIGDIR)/$(f).pdf $(FIGDIR)/$(f).png)
+FIGS := $(foreach f,fig1 fig2 fig3 fig4 fig5 fig7 fig7_maps,$(FIGDIR)/$(f).pdf $(FIGDIR)/$(f).png)
 DATA_H5 := $(DATA)/limitcycle.h5 $(DATA)/prc.h5 $(foreach s,$(SCENES),$(DATA)/gamma_$(s).h5) \
            $(foreach r,$(DNS_IDS),$(DATA)/dns_$(r).h5) \
            $(foreach x,$(MAP_DS),$(DATA)/statemap_$(x).h5) $(DATA)/decay.h5 \
-           $(foreach s,$(SCENES),$(DATA)/energy_$(s).h5)
-.PHONY: fig1 fig2 fig3 fig4 fig5 data
-fig1 fig2 fig3 fig4 fig5: %: $(FIGDIR)/%.pdf $(FIGDIR)/%.png
+           $(foreach s,$(SCENES),$(DATA)/energy_$(s).h5) \
+           $(foreach h,$(FIG7_H),$(DATA)/decay_h$(h).h5) $(DATA)/statemap_layer.h5
+.PHONY: fig1 fig2 fig3 fig4 fig5 fig7 fig7_maps data
+fig1 fig2 fig3 fig4 fig5 fig7 fig7_maps: %: $(FIGDIR)/%.pdf $(FIGDIR)/%.png
 data: $(DATA_H5)
 all: programs $(FIGS)
 

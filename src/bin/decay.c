@@ -36,9 +36,10 @@ static const es_stage stage = {
         "\n"
         "On a layer (--thickness) there is no power law and no far_constant or\n"
         "/far_field_*: instead exp_rate_A/B/C and exp_power_A/B/C of the fit\n"
-        "ln dGamma = c - rate d/h - power ln(d/h) over d >= 2h where the kernel\n"
+        "ln dGamma = c - rate d/h - power ln(d/h) over d >= 4h where the kernel\n"
         "resolves dGamma to 1e-4 (/kernel_error_*: its relative error), beside\n"
-        "kernel_decay_rate, the kernel's own rate y0 (e^(-y0 r/h)).",
+        "kernel_decay_rate, the kernel's own rate y0 (e^(-y0 r/h)); the file also\n"
+        "has exp_const_A/B/C (c), exp_points_A/B/C, exp_from and exp_to_A/B/C.",
     .examples = examples,
     .options = opts, .ignores = ignores};
 
@@ -67,6 +68,8 @@ static es_status write_output(es_h5 *h, const es_decay *o, const es_pair *pair, 
     if (s == ES_OK && layer) s = es_h5_attr_double(h, "/", name, o->exp_rate[i], err);
     snprintf(name, sizeof name, "exp_power_%c", sc[i]);
     if (s == ES_OK && layer) s = es_h5_attr_double(h, "/", name, o->exp_power[i], err);
+    snprintf(name, sizeof name, "exp_const_%c", sc[i]);
+    if (s == ES_OK && layer) s = es_h5_attr_double(h, "/", name, o->exp_const[i], err);
     snprintf(name, sizeof name, "exp_points_%c", sc[i]);
     if (s == ES_OK && layer) s = es_h5_attr_int(h, "/", name, o->exp_points[i], err);
     snprintf(name, sizeof name, "exp_to_%c", sc[i]);

@@ -74,8 +74,8 @@ es_status es_decay_far_constant(const es_pair *pair, const es_gamma_config *cp,
 /* Least squares of y = c - rate x - power ln x over the points i with
  * use[i] (x = d/h): the 3x3 normal equations by Cramer's rule (the columns
  * 1, x, ln x are far from parallel over d/h in [2, 30]). */
-static void exp_fit(int n, const double *x, const double *y, const int *use, double *rate,
-                    double *power, int *count) {
+static void exp_fit(int n, const double *x, const double *y, const int *use, double *c0,
+                    double *rate, double *power, int *count) {
   double A[3][3] = {{0}}, b[3] = {0};
   int m = 0;
   for (int i = 0; i < n; i++) {
@@ -88,7 +88,7 @@ static void exp_fit(int n, const double *x, const double *y, const int *use, dou
     m++;
   }
   *count = m;
-  *rate = *power = NAN;
+  *c0 = *rate = *power = NAN;
   if (m < 4) return;
   double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
                A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
@@ -98,6 +98,10 @@ static void exp_fit(int n, const double *x, const double *y, const int *use, dou
               A[0][2] * (A[1][0] * b[2] - b[1] * A[2][0]);
   double d2 = A[0][0] * (A[1][1] * b[2] - b[1] * A[2][1]) - A[0][1] * (A[1][0] * b[2] - b[1] * A[2][0]) +
               b[0] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+  double d0 = b[0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
+              A[0][1] * (b[1] * A[2][2] - A[1][2] * b[2]) +
+              A[0][2] * (b[1] * A[2][1] - A[1][1] * b[2]);
+  *c0 = d0 / det;
   *rate = d1 / det;
   *power = d2 / det;
 }
@@ -191,7 +195,8 @@ es_status es_decay_compute(const es_pair *pair, const es_gamma_config *cp,
                o->kernel_error[sc][i] <= ES_DECAY_FIT_ERROR;
       if (use[i]) o->exp_to[sc] = o->d[i];
     }
-    exp_fit(nd, x, x + nd, use, &o->exp_rate[sc], &o->exp_power[sc], &o->exp_points[sc]);
+    exp_fit(nd, x, x + nd, use, &o->exp_const[sc], &o->exp_rate[sc], &o->exp_power[sc],
+            &o->exp_points[sc]);
     free(x);
     free(use);
   }

@@ -30,7 +30,7 @@ typedef struct {
    * fit ln ΔΓ = c - rate d/h - power ln(d/h) over the distances d >= 4h
    * whose kernel error is <= ES_DECAY_FIT_ERROR (NaN if fewer than 4) */
   double *kernel_error[ES_DECAY_SCENES];
-  double exp_rate[ES_DECAY_SCENES], exp_power[ES_DECAY_SCENES];
+  double exp_rate[ES_DECAY_SCENES], exp_power[ES_DECAY_SCENES], exp_const[ES_DECAY_SCENES];
   int exp_points[ES_DECAY_SCENES];
   double exp_from, exp_to[ES_DECAY_SCENES]; /* the fitted range [µm] */
 } es_decay;
