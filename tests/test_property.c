@@ -21,7 +21,8 @@
  * A draw outside the model's valid region (cells overlap, the coupling is
  * not weak, the poles cross) must be refused, and the refusal is asserted.
  * Fixed seed; ES_PROPERTY_SEED, ES_PROPERTY_DRAWS and ES_PROPERTY_FROM (the
- * first draw) run other or more draws by hand. A failure prints the seed,
+ * first draw) run other or more draws by hand, ES_PROPERTY_LAYERS another
+ * share of layer draws (0 to 1). A failure prints the seed,
  * the draw's index and all its values. */
 #include "es_test.h"
 
@@ -49,6 +50,7 @@
 #define DEFAULT_SEED 20260523ULL
 #define DEFAULT_DRAWS 300
 #define LAYER_SHARE 0.08 /* of the draws on a layer: each builds its kernel table */
+static double layer_share = LAYER_SHARE; /* ES_PROPERTY_LAYERS overrides it */
 #define NGRID 16 /* phase grid: both sides of every comparison use the same one */
 #define CHEB 24  /* Chebyshev degree of the Γ checks: its truncation is below the rounding
                   * of ΔΓ in the region drawn (3000 draws of seed 11: at most 2.5e-11
@@ -132,7 +134,7 @@ static void make_draw(unsigned long long seed, int index, draw *w) {
   p->n = NGRID;
   p->cheb = CHEB;
   /* drawn last: the other values are those of the half-space draws before */
-  if (uniform(&s, 0, 1) < LAYER_SHARE) {
+  if (uniform(&s, 0, 1) < layer_share) {
     p->thickness = loguniform(&s, 0.1, 1e3) * p->sigma;
     snprintf(p->base, sizeof p->base, "%s", uniform(&s, 0, 1) < 0.5 ? "no-slip" : "free-slip");
   }
@@ -238,16 +240,19 @@ static void check_layer(const es_pair *g, double xmax, unsigned long long *s, ta
   double k0 = es_substrate_origin(m), kerr = es_substrate_kernel_error(m);
   double reach = fabs(g->d) + g->span * (g->l + 2 * xmax);
   es_err err;
+  es_layer_medium lm = es_layer_substrate_medium(m);
   for (int q = 0; q < 4; q++) {
-    double r = reach * uniform(s, 0, 1), phi = uniform(s, -M_PI, M_PI), K[3];
+    double r = reach * uniform(s, 0, 1), phi = uniform(s, -M_PI, M_PI), kp, kq, est;
     double x = r * cos(phi), y = r * sin(phi);
-    PCHECK(es_substrate_reference(m, x, y, 1e-14, K, &err) == ES_OK, "reference: %s", err.msg);
-    double want = g->e1[0] * (K[0] * g->e2[0] + K[1] * g->e2[1]) +
-                  g->e1[1] * (K[1] * g->e2[0] + K[2] * g->e2[1]);
+    /* the type's reference (es_layer_kernel_exact), with its error estimate */
+    PCHECK(es_layer_kernel_exact(&lm, r, 1e-13, &kp, &kq, &est, &err) == ES_OK, "reference: %s",
+           err.msg);
+    double ab = g->e1[0] * g->e2[0] + g->e1[1] * g->e2[1];
+    double ar = r > 0 ? (g->e1[0] * x + g->e1[1] * y) / r : 0, br = r > 0 ? (g->e2[0] * x + g->e2[1] * y) / r : 0;
+    double want = kq * ab + (kp - kq) * ar * br, tol = kerr + 3 * est + 8 * ES_EPS * fabs(kp);
     double got = es_substrate_project(m, x, y, g->e1, g->e2);
-    PCHECK(fabs(got - want) <= kerr + 1e-13 * fabs(k0),
-           "layer kernel %.17g vs exact %.17g at (%g, %g): beyond %.3g", got, want, x, y,
-           kerr + 1e-13 * fabs(k0));
+    PCHECK(fabs(got - want) <= tol, "layer kernel %.17g vs exact %.17g at (%g, %g): beyond %.3g",
+           got, want, x, y, tol);
     t->layer_err = fmax(t->layer_err, fabs(got - want) / fabs(k0));
     t->layer_points++;
   }
@@ -482,6 +487,8 @@ static void test_properties(void **state) {
   (void)state;
   unsigned long long seed = env_ull("ES_PROPERTY_SEED", DEFAULT_SEED);
   int n = (int)env_ull("ES_PROPERTY_DRAWS", DEFAULT_DRAWS), from = (int)env_ull("ES_PROPERTY_FROM", 0);
+  const char *ls = getenv("ES_PROPERTY_LAYERS");
+  if (ls && *ls) layer_share = atof(ls);
   tally t;
   memset(&t, 0, sizeof t);
   /* one thread: the 15-cell maps cost less than waking an OpenMP team on a

@@ -342,6 +342,7 @@ struct es_layer_table {
   double k0;      /* K(0) [µm/nN] */
   double inv_s2;  /* 1/σ² [1/µm²] */
   double range;   /* largest r served [µm] (es_layer_range) */
+  double range2;  /* its square [µm²] */
   pthread_mutex_t lock; /* held while a panel is built */
   es_err failure; /* the first panel that could not be built (status ES_OK: none) */
   dyadic *pan[ES_LAYER_KMAX];
@@ -634,11 +635,12 @@ es_status es_layer_table_build(es_layer_table **tp, const es_layer_medium *m, do
     t->halfspace = 1;
     t->k0 = es_substrate_origin(&e);
     t->scale = t->k0;
-    t->range = INFINITY;
+    t->range = t->range2 = INFINITY;
     *tp = t;
     return ES_OK;
   }
   t->range = es_layer_range(m);
+  t->range2 = t->range * t->range;
   /* the scale |K(0)| (to 1e-6 of the terms: 6 digits suffice for a
    * tolerance); it fixes the absolute tolerance of every panel */
   double k[2];
@@ -712,9 +714,11 @@ static void table_u(const es_layer_table *t, double u, double *kpar, double *kpe
     return;
   }
   int k = dyadic_index(t, u);
-  const dyadic *d = k < ES_LAYER_KMAX && !(u > t->range * t->range)
-                        ? panel_get((es_layer_table *)t, k, NULL)
-                        : NULL;
+  const dyadic *d = NULL;
+  if (k < ES_LAYER_KMAX && !(u > t->range2)) { /* built and complete: one load */
+    d = __atomic_load_n(&t->pan[k], __ATOMIC_ACQUIRE);
+    if (!d || d->failed) d = panel_get((es_layer_table *)t, k, NULL);
+  }
   if (!d) {
     *kpar = *kperp = NAN;
     if (f) f[0] = f[1] = f[2] = f[3] = NAN;

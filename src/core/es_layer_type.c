@@ -258,8 +258,11 @@ static es_status ly_reference(const es_substrate *s, double x, double y, double 
   return ES_OK;
 }
 
-/* The four terms from es_layer_kernel_exact at its finest tolerance, with
- * its error estimate δ per point: |δ(a·K·b)| <= δ (|a·b| + 2 |(a·r̂)(b·r̂)|). */
+/* The four terms from es_layer_kernel_exact at 1e-13 of its scale (20
+ * times below the table's tolerance; at 1e-14 the rounding of the ~10⁵
+ * terms a node needs far out, r ~ 600 σ on a thin free-slip layer, does not
+ * let the refinement converge), with its error estimate δ per point:
+ * |δ(a·K·b)| <= δ (|a·b| + 2 |(a·r̂)(b·r̂)|). */
 static es_status ly_reference_cross(const es_substrate *s, double d, const double a[2], double ha,
                                     const double b[2], double hb, double *value, double *abserr,
                                     es_err *err) {
@@ -270,7 +273,7 @@ static es_status ly_reference_cross(const es_substrate *s, double d, const doubl
     for (int j = -1; j <= 1; j += 2) {
       double x = -d + i * ha * a[0] - j * hb * b[0], y = i * ha * a[1] - j * hb * b[1];
       double r = hypot(x, y), kp, kq, est;
-      if (es_layer_kernel_exact(&m, r, 1e-14, &kp, &kq, &est, err) != ES_OK)
+      if (es_layer_kernel_exact(&m, r, 1e-13, &kp, &kq, &est, err) != ES_OK)
         return es_err_chain(err, fn);
       double ar = r > 0 ? (a[0] * x + a[1] * y) / r : 0.0, br = r > 0 ? (b[0] * x + b[1] * y) / r : 0.0;
       double v = kq * ab + (kp - kq) * ar * br;

@@ -6,7 +6,9 @@
 #   make bench      each stage at the paper's settings, the two 1°x1° state
 #                   maps, DNS steps per second and the NumPy/SciPy peer
 #                   (tests/bench/statemap_peer.py) on a subset of the cells:
-#                   $(DATA)/bench.h5 and $(DATA)/bench.md
+#                   $(DATA)/bench.h5 and $(DATA)/bench.md; then the layer
+#                   against the half-space (callgrind counts: kernel per call,
+#                   table, the 1° maps): $(DATA)/bench_layer.md
 #   make timings    times make all and make check in a clean clone of HEAD and
 #                   writes the table into doc/timings.md (with $(DATA)/bench.md
 #                   if make bench has run); tests/bench/timings.sh
@@ -37,11 +39,16 @@ $(BUILD)/bench:
 $(BENCH_BIN): tests/bench/bench.c $(LIB) | $(BUILD)/bench
 	$(CC) $(CPPFLAGS) $(CFLAGS) $(LDFLAGS) -MMD -MP $< $(LIB) $(LDLIBS) -o $@
 -include $(BUILD)/bench/bench.d
+BENCH_LAYER_BIN := $(BUILD)/bench/bench_layer
+$(BENCH_LAYER_BIN): tests/bench/bench_layer.c $(LIB) | $(BUILD)/bench
+	$(CC) $(CPPFLAGS) $(CFLAGS) $(LDFLAGS) -MMD -MP $< $(LIB) $(LDLIBS) -o $@
+-include $(BUILD)/bench/bench_layer.d
 
 # Always re-measured (a benchmark, not a build product).
-bench: $(BENCH_BIN) programs
+bench: $(BENCH_BIN) $(BENCH_LAYER_BIN) programs
 	$(Q)mkdir -p $(DATA) && BUILD=$(BUILD) BIN=$(ES_BIN) DATA=$(DATA) PARAMS=$(PARAMS) \
 	  tests/bench/bench.sh
+	$(Q)BUILD=$(BUILD) BIN=$(ES_BIN) DATA=$(DATA) PARAMS=$(PARAMS) tests/bench/bench_layer.sh
 
 # Always re-measured; the clone is of the committed HEAD.
 timings:
