@@ -147,6 +147,7 @@ typedef struct {
   int draws, refused_overlap, refused_weak, refused_cycle, refused_model, checked, layers;
   long bits, far_points, gamma, tiers, map_cells, map_refused, mcheb_points, layer_points;
   double layer_err, layer_far; /* layer: max |fast - exact| / K(0), far path / its bound */
+  double layer_gamma;          /* layer: max Chebyshev-vs-nodal dGamma / its bound */
   double far_err, direct_err, direct_ulps, gamma_err, root_err, tier_ratio, mcheb_err, mcheb_claim; /* mcheb: in units of tol */
   int mcheb_floored; /* fits whose M12 is noisier than tol */
   int tier_used[4], tier_void;
@@ -300,7 +301,8 @@ static void check_gamma(es_gamma_workspace *wc, es_gamma_workspace *wn, const es
            c->stable[i], d);
     t->root_err = fmax(t->root_err, d);
   }
-  t->gamma_err = fmax(t->gamma_err, e);
+  if (kern > 0) t->layer_gamma = fmax(t->layer_gamma, e / (1e-10 + kern));
+  else t->gamma_err = fmax(t->gamma_err, e);
   t->gamma++;
 }
 
@@ -506,11 +508,13 @@ static void test_properties(void **state) {
          seed, from, from + n - 1, es_test_now() - t0, t.checked, t.layers, t.refused_overlap,
          t.refused_weak, t.refused_cycle, t.refused_model);
   ES_LOG("layer: %ld kernel values vs exact, max error %.2g of K(0); far path (the four-term "
-         "sum) vs exact at most %.2g of its bound", t.layer_points, t.layer_err, t.layer_far);
+         "sum) vs exact at most %.2g of its bound; Chebyshev vs nodal dGamma at most %.2g of "
+         "its bound (1e-10 + 8 kernel_error/|M12|)", t.layer_points, t.layer_err, t.layer_far,
+         t.layer_gamma);
   ES_LOG("batched == scalar: %ld values bitwise; far path: %ld points, max rel. error %.2g "
          "(four-term sum %.2g, %.1f eps of its parts' sizes)",
          t.bits, t.far_points, t.far_err, t.direct_err, t.direct_ulps);
-  ES_LOG("Chebyshev vs nodal: %ld, max rel. dGamma %.2g, roots %.2g rad; tiers: %ld (dynamic %d, "
+  ES_LOG("Chebyshev vs nodal: %ld, max rel. dGamma %.2g (half-space), roots %.2g rad; tiers: %ld (dynamic %d, "
          "frozen %d, far-field %d), max measured/estimate %.2g (%d estimates >= 50%%: no claim)",
          t.gamma, t.gamma_err, t.root_err, t.tiers, t.tier_used[ES_MODEL_DYNAMIC],
          t.tier_used[ES_MODEL_FROZEN], t.tier_used[ES_MODEL_FAR_FIELD], t.tier_ratio, t.tier_void);
