@@ -19,6 +19,7 @@ if (fmt eq 'pdf') {
 }
 set output out
 P = fmt eq 'pdf' ? 0.45 : 0.9
+nan = NaN  # (h5cols writes a fit that has too few points as nan)
 load dir.'/decay_fits.gp'
 array name[3] = ['A', 'B', 'C']
 array desc[3] = ['A: θ_1 = θ_2 = π/2', 'B: θ_1 = θ_2 = 0', 'C: θ_1 = π/2, θ_2 = 0']

@@ -22,8 +22,8 @@ n = 2
 file(i) = i == 1 ? sprintf('%s/statemap_%s_rgb.txt', dir, D) : sprintf('%s/statemap_layer_rgb.txt', dir)
 title(i) = i == 1 ? sprintf('(a)  half-space, d/l = %s', D) : sprintf('(b)  %s µm layer on glass, d/l = %s', HL, D)
 fdiff = dir.'/statemap_layer_diff.txt'
-stats fdiff using 1 nooutput
-ndiff = STATS_records
+# (counted by grep: stats and plot warn about an empty file)
+ndiff = int(system(sprintf("grep -vc '^#' '%s' || true", fdiff)))
 letter(i) = i == 1 ? 'a' : i == 2 ? 'b' : i == 3 ? 'c' : 'd'
 bot = 0.15; top = 0.92
 # map width for equal units on both axes (θ2 spans twice the range of θ1)
@@ -69,13 +69,21 @@ do for [i = 1:n] {
   set ylabel 'θ_2' offset 1.5,0
   set border 15
   unset key
-  plot f index 0 using 1:2:3:4:5 with rgbimage, \
-       for [m = 1:nmark] f index 0 using 1:($2*is_mark($3, $4, $5, m)) \
-         with points pt mark_pt[m] ps MPS lc rgb 'white', \
-       for [m = 1:nmark] f index 0 using 1:($2*is_mark($3, $4, $5, m)) \
-         with points pt mark_pt[m] ps 0.65*MPS lc rgb sprintf('#%06x', mark_rgb[m]), \
-       fdiff using 1:2 with points pt 2 ps 0.55*MPS lc rgb 'white' lw 2.2, \
-       fdiff using 1:2 with points pt 2 ps 0.55*MPS lc rgb 'black' lw 0.8
+  if (ndiff > 0) {
+    plot f index 0 using 1:2:3:4:5 with rgbimage, \
+         for [m = 1:nmark] f index 0 using 1:($2*is_mark($3, $4, $5, m)) \
+           with points pt mark_pt[m] ps MPS lc rgb 'white', \
+         for [m = 1:nmark] f index 0 using 1:($2*is_mark($3, $4, $5, m)) \
+           with points pt mark_pt[m] ps 0.65*MPS lc rgb sprintf('#%06x', mark_rgb[m]), \
+         fdiff using 1:2 with points pt 2 ps 0.55*MPS lc rgb 'white' lw 2.2, \
+         fdiff using 1:2 with points pt 2 ps 0.55*MPS lc rgb 'black' lw 0.8
+  } else {
+    plot f index 0 using 1:2:3:4:5 with rgbimage, \
+         for [m = 1:nmark] f index 0 using 1:($2*is_mark($3, $4, $5, m)) \
+           with points pt mark_pt[m] ps MPS lc rgb 'white', \
+         for [m = 1:nmark] f index 0 using 1:($2*is_mark($3, $4, $5, m)) \
+           with points pt mark_pt[m] ps 0.65*MPS lc rgb sprintf('#%06x', mark_rgb[m])
+  }
   # ---- its colour bar: log10 ΔΓ against state (0 in-phase, 1 anti-phase) ----
   set xrange [*:*]; set yrange [*:*]  # stats honours the ranges
   stats f index 1 using 1 nooutput

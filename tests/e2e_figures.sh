@@ -109,14 +109,14 @@ rc=$?
 secs=$(awk -v a="$start" -v b="$(date +%s%N)" 'BEGIN {printf "%.1f", (b - a) / 1e9}')
 check '[ $rc -eq 0 ]' "reduced pipeline: make -j2 all succeeds (${secs} s)"
 [ $rc -eq 0 ] || sed 's/^/#   /' "$tmp/m1.out" | tail -20
-check '[ "$(ls "$tmp/run/figs" | sort | tr "\n" " ")" = "fig1.pdf fig1.png fig2.pdf fig2.png fig3.pdf fig3.png fig4.pdf fig4.png fig5.pdf fig5.png fig6.pdf fig6.png " ]' \
-  "reduced pipeline: all twelve figure files"
+check '[ "$(ls "$tmp/run/figs" | sort | tr "\n" " ")" = "fig1.pdf fig1.png fig2.pdf fig2.png fig3.pdf fig3.png fig4.pdf fig4.png fig5.pdf fig5.png fig6.pdf fig6.png fig7.pdf fig7.png fig7_maps.pdf fig7_maps.png " ]' \
+  "reduced pipeline: all sixteen figure files"
 # gnuplot's complaints (a tic option carried into the next panel, an empty
 # data file, an undefined value) go to stderr, which m1.out holds
 check '! grep -i "warning" "$tmp/m1.out"' "reduced pipeline: the figure scripts print no gnuplot warning"
 grep -i -B1 "warning" "$tmp/m1.out" | sed 's/^/#   /' | head
-check '[ "$(grep -c "^\[dns\]" "$tmp/m1.out")" = 4 ] && [ "$(grep -c "^\[statemap\]" "$tmp/m1.out")" = 2 ]' \
-  "reduced pipeline: one announcement per stage run (4 dns, 2 statemap)"
+check '[ "$(grep -c "^\[dns\]" "$tmp/m1.out")" = 4 ] && [ "$(grep -c "^\[statemap\]" "$tmp/m1.out")" = 3 ]' \
+  "reduced pipeline: one announcement per stage run (4 dns, 3 statemap: Fig. 3's two, Fig. 7's layer)"
 sums > "$tmp/s1"
 # The figures again, from the same data: a copy of the run (time stamps
 # kept) without its figures and text columns, made up to date. (Each stage's
@@ -149,6 +149,9 @@ has() { grep -q -- "$1" "$tmp/n.out"; }
 dry fig4.conf
 check 'has "bin/decay" && has "fig4.pdf" && has "fig4.png" && ! has "bin/dns" && ! has "bin/statemap" && ! has "bin/gamma" && ! has "fig2" && ! has "fig3"' \
   "touch fig4.conf: make -n reruns decay and Fig. 4 only"
+dry fig7.conf
+check 'has "thickness 10" && has "thickness 100" && has "thickness 20" && has "fig7.pdf" && has "fig7_maps.png" && ! has "bin/dns" && ! has "bin/gamma" && ! has "fig4" && ! has "fig3"' \
+  "touch fig7.conf: make -n reruns the layer runs and Fig. 7 only"
 dry fig3-colour.conf
 check 'has "statemap-rgb" && has "fig3.pdf" && ! has "bin/statemap " && ! has "bin/decay" && ! has "fig2"' \
   "touch fig3-colour.conf: new colour tables and Fig. 3, no state-map computation"
