@@ -396,6 +396,12 @@ static void check_mcheb(const es_pair *g, double xmax, unsigned long long *s, ta
     big[0] = fmax(big[0], fmax(fabs(Md[q][0]), fabs(Md[q][3])));
     big[1] = fmax(big[1], fabs(Md[q][1]));
   }
+  /* the entries' scale is their largest modulus on the box, as the fit's:
+   * the random points and the box's corners and centre (on a thin layer M12
+   * changes by e^(0.75 Δd/h) across the box, ~50x) */
+  static const double corner[5][2] = {{-1, -1}, {-1, 1}, {1, -1}, {1, 1}, {0, 0}};
+  for (int k = 0; k < 5; k++)
+    big[1] = fmax(big[1], fabs(es_compliance_cross(g, R * corner[k][0], R * corner[k][1])));
   for (int q = 0; q < NQ; q++)
     for (int e = 0; e < 4; e++) {
       int cross = e == 1 || e == 2;
