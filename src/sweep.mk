@@ -17,15 +17,19 @@ $(BUILD)/bin/sweep.o: src/bin/sweep.c | sweep-deps $(BUILD)/bin
 $(SWEEP_BIN): $(BUILD)/bin/sweep.o $(LIB) | $(BINDIR)
 	OMPI_CC=$(CC) $(MPICC) $(LDFLAGS) $< $(LIB) $(LDLIBS) -o $@
 
-# ---- make sweep-science: the simulation-verified state map at d/l = 2.5 -----------
-# Direct simulations from four initial phase differences a cell, at the
-# literal coupling (x1, 10-degree grid, tmax 1e5: ~0.5 core-hours), x10 and
-# x157 = 2 pi sigma^2 (5-degree grid; tmax 2e4 and 5e3). Checkpointed in
-# $(DATA)/sweep/*.ckpt: an interrupted run continues. SWEEP_NP ranks.
+# ---- make sweep-science: the simulation-verified state maps at d/l = 2.5 -----------
+# Direct simulations from four initial phase differences a cell at the
+# literal coupling (x1, the 1-degree map) and at x10 and x157 = 2 pi sigma^2
+# (5-degree grids). Every run ends locked by the lock criterion, drifting
+# (a full 2 pi, or not locked by the cap tmax = 1e8) or broken down
+# (doc/sweeps.md); runs are projective bursts of the full model with M from
+# the interpolants. ~0.1 core-hours in all (--dry-run predicts it).
+# Checkpointed in $(DATA)/sweep/*.ckpt: an interrupted run continues.
+# SWEEP_NP ranks.
 SWEEP_NP  ?= 2
 SWEEP_DIR := $(DATA)/sweep
 # coupling:tmax:n_theta1:n_theta2
-SWEEP_RUNS := 1:100000:10:19 10:20000:19:37 157:5000:19:37
+SWEEP_RUNS := 1:1e8:91:181 10:1e8:19:37 157:1e8:19:37
 es_sw = $(word $(2),$(subst :, ,$(filter $(1):%,$(SWEEP_RUNS))))
 .PHONY: sweep-science
 sweep-science: $(foreach r,$(SWEEP_RUNS),$(SWEEP_DIR)/dns_x$(firstword $(subst :, ,$(r))).h5) \
@@ -34,9 +38,12 @@ $(SWEEP_DIR)/dns_x%.h5: $(SWEEP_BIN) $(PARAMS)/paper.conf
 	$(Q)mkdir -p $(SWEEP_DIR) && OMP_NUM_THREADS=1 mpirun --allow-run-as-root --oversubscribe \
 	  -np $(SWEEP_NP) $(SWEEP_BIN) -q $(PAPER) --method dns --d-over-l 2.5 --coupling-scale $* \
 	  --axis theta1=0:90deg:$(call es_sw,$*,3) --axis theta2=0:180deg:$(call es_sw,$*,4) \
-	  --tmax $(call es_sw,$*,2) --tile 1 --checkpoint $(SWEEP_DIR)/dns_x$*.ckpt -o $@ > $@.log
+	  --tmax $(call es_sw,$*,2) --stop state --integration projective --compliance chebyshev \
+	  --tile 1 --checkpoint $(SWEEP_DIR)/dns_x$*.ckpt -o $@ > $@.log
 SWEEP_ATTRS := fraction_agree_all mean_agreement fraction_multistable_dns \
-               fraction_intermediate_dns fraction_not_locked fraction_multistable_phase
+               fraction_intermediate_dns fraction_drifting fraction_multistable_phase \
+               fraction_runs_drifting drift_rate_rel_error_median fraction_breakdown_dns \
+               points_computed cost_steps
 $(SWEEP_DIR)/agreement.txt: $(foreach r,$(SWEEP_RUNS),$(SWEEP_DIR)/dns_x$(firstword $(subst :, ,$(r))).h5) $(ES_BIN)/h5cols
 	$(Q){ echo "# coupling $(SWEEP_ATTRS)"; for f in $(filter %.h5,$^); do \
 	  c=$${f##*_x}; printf '%s' "$${c%.h5}"; \

@@ -46,8 +46,9 @@ check "phase sweep: dGamma equal to bin/statemap's on a grid without mirror cell
 # ---- kill and resume (direct simulations, one point a tile) --------------------------
 # (tmax long enough that a tile takes a good fraction of a second: the kill
 # below must come while tiles are still missing)
+# (plain runs to tmax, the paper's: the projective ones stop too soon)
 dns=(-q --method dns --axis theta1=0:90deg:3 --axis theta2=0:90deg:2 --d-over-l 2.5
-     --coupling-scale 10 --tmax 15000 --tile 1)
+     --coupling-scale 10 --tmax 15000 --tile 1 --stop tmax --integration plain)
 OMP_NUM_THREADS=1 "$BIN"/sweep "${dns[@]}" -o "$tmp/dns_ref.h5" > /dev/null
 OMP_NUM_THREADS=1 mpi 2 "$BIN"/sweep "${dns[@]}" --checkpoint "$tmp/ck" -o "$tmp/dns.h5" > /dev/null 2>&1 &
 pid=$!
@@ -97,6 +98,30 @@ breakdown_ok() {
 }
 check "dns sweep with a point where the model breaks down: exit 0, that point's four runs -2 ($states), fraction_breakdown_dns = 0.5" \
   breakdown_ok
+
+# ---- runs that stop when answered (the dns defaults: --stop state, projective) --------
+ans=(-q --method dns --axis theta1=0:90deg:3 --axis theta2=0:90deg:2 --d-over-l 2.5
+     --coupling-scale 10 --tmax 1e6 --tile 1)
+OMP_NUM_THREADS=1 "$BIN"/sweep "${ans[@]}" -o "$tmp/ans1.h5" > "$tmp/ans.out" 2>&1
+OMP_NUM_THREADS=1 mpi 2 "$BIN"/sweep "${ans[@]}" -o "$tmp/ans2.h5" > /dev/null 2>&1
+check "projective dns sweep: the same bytes on 2 ranks as without mpirun" cmp -s "$tmp/ans1.h5" "$tmp/ans2.h5"
+raw "$tmp/ans1.h5" /state_dns "$tmp/ans.bin"
+astates=$(od -An -v -t d1 "$tmp/ans.bin" | tr -s ' \n' '  ' | sed 's/^ //; s/ $//')
+raw "$tmp/ans1.h5" /t_end "$tmp/tend.bin"
+tmax_end=$(od -An -v -t f8 "$tmp/tend.bin" | awk '{ for (i = 1; i <= NF; i++) if ($i > m) m = $i } END { print m }')
+answered_ok() {
+  for st in $astates; do case $st in 0|1|2|-3) ;; *) return 1 ;; esac; done
+  grep -q '^fraction_drifting = ' "$tmp/ans.out" && grep -q '^cost_steps = ' "$tmp/ans.out" &&
+    awk -v t="$tmax_end" 'BEGIN { exit !(t > 0 && t < 1e6) }'
+}
+check "x10 runs stop when answered: every run locked or drifting ($astates), latest end t = $tmax_end < tmax" answered_ok
+for ds in /drift_rate /phase_model_rate /t_end /cost_steps /lock_slope; do
+  check "dns sweep output has $ds" sh -c "h5dump -H -d $ds '$tmp/ans1.h5' > /dev/null 2>&1"
+done
+"$BIN"/sweep --method dns --axis theta1=0:90deg:4 --axis theta2=0:180deg:7 --d-over-l 2.5 \
+  --coupling-scale 10 --tmax 1e6 --dry-run > "$tmp/drydns" 2>&1
+check "--dry-run (dns): the cost model's core-hours beside the sample's, with its error" \
+  sh -c "grep -q '^core_hours = ' '$tmp/drydns' && grep -q '^core_hours_sample_error = ' '$tmp/drydns' && grep -q '^sample_points = 8' '$tmp/drydns'"
 
 # ---- dry run and bad input ------------------------------------------------------------
 "$BIN"/sweep "${grid[@]}" --dry-run > "$tmp/dry" 2>&1

@@ -276,6 +276,127 @@ static void test_pole_crossing(void **state) {
   }
 }
 
+
+/* Runs of the pair (θ1, θ2) at d = 2.5 l, coupling x10 (locks within ~1e4
+ * time units), from dphi0 with the criterion (tol 1e-3 rad, 3 e-folding
+ * times, stop when locked) and M from the interpolants, plain or
+ * projective. */
+static void run_lock(run *x, double t1, double t2, double dphi0, double tmax,
+                     es_dns_integration integ) {
+  es_params_pair(&x->g, &P);
+  es_compliance_pair_set(&x->g, t1, t2, 2.5 * P.l);
+  es_err err;
+  double k = es_params_stiffness(&P);
+  assert_int_equal(es_gamma_workspace_alloc(&x->ws, &LC, &Z, P.cheb, &err), ES_OK);
+  assert_int_equal(es_gamma_compute(x->ws, &x->g, k, ES_GEOMETRY_DYNAMIC, 10, &err), ES_OK);
+  es_dns_config c = {.sys = {.pair = &x->g, .mu = P.mu, .k = k, .scale = 10,
+                     .geometry = ES_GEOMETRY_DYNAMIC}, .method = ES_DNS_RK4, .dt = P.dt,
+                     .tmax = tmax, .dphi0 = dphi0, .compliance = ES_DNS_M_CHEBYSHEV,
+                     .lock = {.tol = 1e-3, .efolds = 3, .stop = ES_LOCK_STOP_LOCKED},
+                     .integration = integ, .readout = ES_DNS_READOUT_NEWTON};
+  if (es_dns_run(&c, &LC, &x->r, &err) != ES_OK) {
+    print_error("%s\n", err.msg);
+    fail();
+  }
+}
+
+/* The reduced form of the subset comparison (tests/sweep_subset.sh runs the
+ * 10° map at x1 against plain runs to 1e6): four pairs, two starts each, at
+ * x10. Expected: plain and projective runs both lock (well before the cap),
+ * at the same Δφ within the lock tolerance (1e-3 rad; both find the same
+ * root of the same dynamics, measured: <= 1e-4), the plain run stops at its
+ * lock (t_end < tmax), and the projective one costs a fraction of its
+ * steps. */
+static void test_projective_against_plain(void **state) {
+  (void)state;
+  const double cells[][2] = {{M_PI / 6, M_PI / 3}, {0, 0}, {M_PI / 2, 0}, {M_PI / 3, 2 * M_PI / 3}};
+  const double starts[] = {-2.5, 2.0};
+  double worst = 0, steps[2] = {0, 0};
+  for (size_t i = 0; i < 4; i++)
+    for (size_t j = 0; j < 2; j++) {
+      run a, b;
+      run_lock(&a, cells[i][0], cells[i][1], starts[j], 2e5, ES_DNS_PLAIN);
+      run_lock(&b, cells[i][0], cells[i][1], starts[j], 2e5, ES_DNS_PROJECTIVE);
+      double d = fabs(es_phase_wrap(a.r.final_dphi - b.r.final_dphi));
+      ES_LOG("(%3.0f, %3.0f) deg from %+.1f: plain %+.6f at t = %.0f (%zu steps), projective "
+             "%+.6f at t = %.0f (%zu steps, %zu bursts); slopes %.3g, %.3g", cells[i][0] * 180 / M_PI,
+             cells[i][1] * 180 / M_PI, starts[j], a.r.final_dphi, a.r.t_end, a.r.steps + a.r.extra_steps,
+             b.r.final_dphi, b.r.t_end, b.r.steps + b.r.extra_steps, b.r.bursts, a.r.slope, b.r.slope);
+      assert_int_equal(a.r.verdict, ES_LOCK_LOCKED);
+      assert_int_equal(b.r.verdict, ES_LOCK_LOCKED);
+      assert_true(a.r.t_end < 2e5);
+      assert_true(d < 1e-3);
+      worst = fmax(worst, d);
+      steps[0] += (double)(a.r.steps + a.r.extra_steps);
+      steps[1] += (double)(b.r.steps + b.r.extra_steps);
+      release(&a);
+      release(&b);
+    }
+  ES_LOG("largest difference %.2e rad; projective/plain steps %.3f", worst, steps[1] / steps[0]);
+  assert_true(steps[1] < 0.5 * steps[0]);
+}
+
+/* Expected: runs started next to the phase model's unstable root (1e-3 and
+ * 1e-6 rad off, both sides) of two pairs leave it: none is declared locked
+ * within 0.05 rad of it; they lock at a stable root instead (the false-lock
+ * rate of make bench's lockcheck, reduced). */
+static void test_no_lock_at_unstable_root(void **state) {
+  (void)state;
+  const double cells[][2] = {{M_PI / 6, M_PI / 3}, {M_PI / 2, 0}};
+  for (size_t i = 0; i < 2; i++) {
+    run x;
+    run_lock(&x, cells[i][0], cells[i][1], 0.0, 100, ES_DNS_PLAIN); /* for Γ */
+    const es_gamma_result *g = es_gamma_workspace_result(x.ws);
+    assert_true(g->nunstable >= 1);
+    double u = g->unstable[0];
+    release(&x);
+    const double off[] = {1e-3, -1e-3, 1e-6, -1e-6};
+    for (size_t j = 0; j < 4; j++) {
+      run y;
+      run_lock(&y, cells[i][0], cells[i][1], u + off[j], 1e7, ES_DNS_PROJECTIVE);
+      ES_LOG("(%3.0f, %3.0f) deg, unstable root %+.5f %+.0e: verdict %d at %+.5f, t = %.0f",
+             cells[i][0] * 180 / M_PI, cells[i][1] * 180 / M_PI, u, off[j], y.r.verdict,
+             y.r.final_dphi, y.r.t_end);
+      assert_int_equal(y.r.verdict, ES_LOCK_LOCKED);
+      assert_true(fabs(es_phase_wrap(y.r.final_dphi - u)) > 0.05);
+      release(&y);
+    }
+  }
+}
+
+/* Expected: with stop = tmax a criterion still decides (locked) but the
+ * run goes to tmax; without a criterion there is no verdict and no rate. */
+static void test_criterion_without_stop(void **state) {
+  (void)state;
+  run x;
+  es_params_pair(&x.g, &P);
+  es_compliance_pair_set(&x.g, M_PI / 2, 0, 50);
+  es_err err;
+  double k = es_params_stiffness(&P);
+  es_dns_config c = {.sys = {.pair = &x.g, .mu = P.mu, .k = k, .scale = 10,
+                     .geometry = ES_GEOMETRY_DYNAMIC}, .method = ES_DNS_RK4, .dt = P.dt,
+                     .tmax = 3e4, .dphi0 = 1.0,
+                     .lock = {.tol = 1e-3, .efolds = 3, .stop = ES_LOCK_STOP_TMAX},
+                     .readout = ES_DNS_READOUT_NEWTON};
+  assert_int_equal(es_dns_run(&c, &LC, &x.r, &err), ES_OK);
+  assert_int_equal(x.r.verdict, ES_LOCK_LOCKED);
+  ES_ASSERT_ABS(x.r.t_end, 3e4, 1e-9);
+  es_dns_result_free(&x.r);
+  c.lock.tol = 0;
+  c.readout = ES_DNS_READOUT_HERMITE;
+  assert_int_equal(es_dns_run(&c, &LC, &x.r, &err), ES_OK);
+  assert_int_equal(x.r.verdict, ES_LOCK_RUNNING);
+  assert_true(isnan(x.r.rate));
+  es_dns_result_free(&x.r);
+  /* projective needs RK4 and a criterion */
+  c.integration = ES_DNS_PROJECTIVE;
+  assert_int_equal(es_dns_run(&c, &LC, &x.r, &err), ES_EINVAL);
+  c.lock.tol = 1e-3;
+  c.method = ES_DNS_ADAPTIVE;
+  assert_int_equal(es_dns_run(&c, &LC, &x.r, &err), ES_EINVAL);
+}
+
 ES_TEST_MAIN(setup, teardown, test_sync_time_rule, test_readout_sign_and_conservation,
              test_follows_phase_model, test_coupled_period, test_rk4_against_adaptive,
-             test_scenes_lock, test_pole_crossing)
+             test_scenes_lock, test_pole_crossing, test_projective_against_plain,
+             test_no_lock_at_unstable_root, test_criterion_without_stop)

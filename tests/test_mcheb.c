@@ -60,8 +60,8 @@ static void test_scenes_within_tolerance(void **state) {
       worst[0] = fmax(worst[0], fmax(fabs(Mf[0] - Me[0]), fabs(Mf[3] - Me[3])));
       worst[1] = fmax(worst[1], fabs(Mf[1] - Me[1]));
     }
-    ES_LOG("scene %c: degrees %d (self), %d (cross); fit estimate %.2g; scatter: self %.2g, "
-           "cross %.2g of their largest moduli", es_scene_get(s)->name, f.ps, f.pc, f.error,
+    ES_LOG("scene %c: %d intervals (self), %d patches a side (cross); fit estimate %.2g; scatter: self %.2g, "
+           "cross %.2g of their largest moduli", es_scene_get(s)->name, f.Ks, f.Kc, f.error,
            worst[0] / big[0], worst[1] / big[1]);
     assert_true(worst[0] <= 4 * ES_DNS_CHEB_TOL * big[0]);
     assert_true(worst[1] <= 4 * ES_DNS_CHEB_TOL * big[1]);
@@ -102,14 +102,14 @@ static void test_dns_against_kernels(void **state) {
   assert_int_equal(ch.nbeats, ex.nbeats);
   double worst = 0;
   for (size_t i = 0; i < ex.nbeats; i++) worst = fmax(worst, fabs(ch.dphi[i] - ex.dphi[i]));
-  ES_LOG("%zu beats: max |dphi_cheb - dphi_exact| = %.2g rad; degrees %d, %d; error %.2g; "
-         "fallbacks %zu", ex.nbeats, worst, ch.cheb_degree[0], ch.cheb_degree[1], ch.cheb_error,
+  ES_LOG("%zu beats: max |dphi_cheb - dphi_exact| = %.2g rad; %d x %d patches; error %.2g; "
+         "fallbacks %zu", ex.nbeats, worst, ch.cheb_patches, ch.cheb_patches, ch.cheb_error,
          ch.cheb_fallbacks);
   assert_true(worst <= 1e-9);
   assert_int_equal(ch.cheb_fallbacks, 0);
-  assert_true(ch.cheb_degree[0] >= 4 && ch.cheb_degree[1] >= 4);
+  assert_true(ch.cheb_patches >= 4);
   assert_true(ch.cheb_error > 0 && ch.cheb_error <= ES_DNS_CHEB_TOL);
-  assert_int_equal(ex.cheb_degree[0], 0); /* the kernels: no interpolant */
+  assert_int_equal(ex.cheb_patches, 0); /* the kernels: no interpolant */
   es_dns_result_free(&ex);
   es_dns_result_free(&ch);
 }

@@ -16,7 +16,8 @@
 #include "es_params.h"
 
 static const char *const opts[] = {ES_STAGE_CYCLE_OPTIONS, ES_STAGE_GAMMA_OPTIONS, "scene",
-                                   "dphi0", "tmax", "dt", "method", "compliance", NULL};
+                                   "dphi0", "tmax", "dt", "method", "compliance", "stop",
+                                   "lock-tol", "lock-window", "integration", NULL};
 static const char *const examples[] = {
     "-i prc.h5 --scene C --dphi0 1.5708 --tmax 40000 -o dns_C.h5", "scene C from dphi = pi/2, beside the phase model",
     NULL};
@@ -67,6 +68,7 @@ static es_status run_stage(es_stage_run *run) {
   es_pair g;
   es_params_pair(&g, p);
   double k = es_params_stiffness(p);
+  int crit = 0; /* the lock criterion was asked */
   es_status s = es_params_check_separation(p, p->theta1, p->theta2, p->d, err);
   /* M: the kernels (the paper's) or the interpolants (dynamic geometry only) */
   int cheb = !strcmp(p->compliance, "chebyshev");
@@ -93,6 +95,7 @@ static es_status run_stage(es_stage_run *run) {
   if (s == ES_OK) {
     es_dns_config c = es_stage_dns_config(
         p, &g, lc, p->method_index == METHOD_ADAPTIVE ? ES_DNS_ADAPTIVE : ES_DNS_RK4, p->dphi0);
+    crit = c.lock.tol > 0;
     s = es_dns_run(&c, lc, &r, err);
   }
   const es_gamma_result *gr = ws ? es_gamma_workspace_result(ws) : NULL;
@@ -102,6 +105,7 @@ static es_status run_stage(es_stage_run *run) {
     s = es_selfcycle_exact_frequency(&g, k, p->geometry, lc->mu, lc->n, p->rtol, &om_exact, err);
   es_dns_summary m = {0};
   if (s == ES_OK) es_dns_summarize(&r, gr, pt, pd, np, run->T0_bare, om_exact, &m);
+  double gam_end = gr && s == ES_OK ? es_gamma_eval(gr, 0, r.final_dphi, NULL) : NAN;
   /* the summary, and what the interpolants cost in accuracy */
   const es_stage_value attrs[] = {
       ES_STAGE_D("T_over_T0", m.T_over_T0), ES_STAGE_D("final_dphi", m.final_dphi),
@@ -110,9 +114,14 @@ static es_status run_stage(es_stage_run *run) {
       ES_STAGE_D("T_over_T0_phase_model", m.T_over_T0_phase_model),
       ES_STAGE_D("steps", m.steps), ES_STAGE_D("T_over_T0_self_exact", m.T_over_T0_self_exact),
       ES_STAGE_D_IF(cheb, "compliance_error", r.cheb_error),
-      ES_STAGE_I_IF(cheb, "compliance_degree_self", r.cheb_degree[0]),
-      ES_STAGE_I_IF(cheb, "compliance_degree_cross", r.cheb_degree[1]),
-      ES_STAGE_I_IF(cheb, "compliance_fallbacks", r.cheb_fallbacks)};
+      ES_STAGE_I_IF(cheb, "compliance_patches", r.cheb_patches),
+      ES_STAGE_I_IF(cheb, "compliance_fallbacks", r.cheb_fallbacks),
+      /* the criterion's verdict (1 locked, 2 drifting), the drift at the end, its cost */
+      ES_STAGE_D_IF(crit, "lock_verdict", r.verdict), ES_STAGE_D_IF(crit, "drift_rate", r.rate),
+      ES_STAGE_D_IF(crit, "drift_rate_error", r.rate_err),
+      ES_STAGE_D_IF(crit, "phase_model_rate", gam_end), ES_STAGE_D_IF(crit, "lock_slope", r.slope),
+      ES_STAGE_D_IF(crit, "lock_window", r.window), ES_STAGE_D_IF(crit, "t_end", r.t_end),
+      ES_STAGE_D_IF(crit, "steps_extra", r.extra_steps), ES_STAGE_D_IF(crit, "bursts", r.bursts)};
   const es_stage_value lines[] = {
       ES_STAGE_D("T_over_T0", m.T_over_T0), ES_STAGE_D("final_dphi", m.final_dphi),
       ES_STAGE_D("sync_time", m.sync_time),
@@ -122,9 +131,13 @@ static es_status run_stage(es_stage_run *run) {
       ES_STAGE_D("T_over_T0_self_exact", m.T_over_T0_self_exact),
       ES_STAGE_I("beats", r.nbeats),
       ES_STAGE_D_IF(cheb, "compliance_error", r.cheb_error),
-      ES_STAGE_I_IF(cheb, "compliance_degree_self", r.cheb_degree[0]),
-      ES_STAGE_I_IF(cheb, "compliance_degree_cross", r.cheb_degree[1]),
-      ES_STAGE_I_IF(cheb, "compliance_fallbacks", r.cheb_fallbacks)};
+      ES_STAGE_I_IF(cheb, "compliance_patches", r.cheb_patches),
+      ES_STAGE_I_IF(cheb, "compliance_fallbacks", r.cheb_fallbacks),
+      ES_STAGE_D_IF(crit, "lock_verdict", r.verdict), ES_STAGE_D_IF(crit, "drift_rate", r.rate),
+      ES_STAGE_D_IF(crit, "drift_rate_error", r.rate_err),
+      ES_STAGE_D_IF(crit, "phase_model_rate", gam_end), ES_STAGE_D_IF(crit, "lock_slope", r.slope),
+      ES_STAGE_D_IF(crit, "lock_window", r.window), ES_STAGE_D_IF(crit, "t_end", r.t_end),
+      ES_STAGE_D_IF(crit, "steps_extra", r.extra_steps), ES_STAGE_D_IF(crit, "bursts", r.bursts)};
   if (s == ES_OK && run->out) s = write_output(run->out, &r, pt, pd, np, err);
   if (s == ES_OK && run->out) s = es_stage_write_values(run->out, ES_STAGE_VALUES(attrs), err);
   if (s == ES_OK) s = es_stage_run_commit(run);

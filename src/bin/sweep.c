@@ -11,13 +11,15 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 
 #include "es_cli.h"
 #include "es_stage.h"
 #include "es_sweep.h"
 
 static const char *const opts[] = {"input", "n", "rtol", "cycle", ES_STAGE_GAMMA_OPTIONS, "dt",
-                                   "tmax", "method", NULL};
+                                   "tmax", "method", "compliance", "stop", "lock-tol",
+                                   "lock-window", "integration", NULL};
 static const char *const examples[] = {
     "--axis theta1=0:90deg:10 --axis theta2=0:180deg:19 --d-over-l 3 -o map.h5", "the phase reduction on a 10 x 19 map",
     "--method dns --axis theta1=0:90deg:3 --axis theta2=0:90deg:2 --tmax 20000 -o dns.h5", "direct simulations on 6 points (under mpirun: the tiles spread over the ranks)",
@@ -41,13 +43,17 @@ static const es_stage stage = {
         "the --axis grids; tiles of points spread over MPI ranks and OpenMP\n"
         "threads, the same bytes at any count; restartable from --checkpoint DIR.\n"
         "Every point is validated as the stages would before any work. Runs\n"
-        "without mpirun as one process.\n"
+        "without mpirun as one process. With --method dns the runs stop when\n"
+        "answered: unless given, --stop state, --integration projective,\n"
+        "--compliance chebyshev (tmax is the cap; doc/sweeps.md).\n"
         "\n"
         "Prints key = value lines on stdout: points, tiles, tiles_computed,\n"
         "tiles_from_checkpoint (dns: the fractions of agreement, multistability,\n"
-        "intermediate, not locked, breakdown). -o FILE (required) gets /axes/*,\n"
-        "/grid_shape, /dGamma, /dphi_star, /Omega, /state, /n_stable (dns:\n"
-        "/dphi0, /final_dphi, /sync_time, /state_dns, /agreement) and /parameters.",
+        "intermediate, drifting, breakdown, the cost in steps). -o FILE (required)\n"
+        "gets /axes/*, /grid_shape, /dGamma, /dphi_star, /Omega, /state, /n_stable\n"
+        "(dns: /dphi0, /final_dphi, /sync_time, /state_dns, /drift_rate,\n"
+        "/phase_model_rate, /t_end, /cost_steps, /lock_slope, /agreement) and\n"
+        "/parameters.",
     .examples = examples, .option_help = option_help,
     .extra_options =
         "      --axis NAME=START:STOP:COUNT  a grid axis (up to 4; NAME one of theta1,\n"
@@ -57,7 +63,8 @@ static const es_stage stage = {
         "                            (default: -2.5,-1,0.5,2)\n"
         "      --tile N              points per tile (default: 256, dns: 4)\n"
         "      --checkpoint DIR      keep finished tiles in DIR; a rerun resumes\n"
-        "      --dry-run             time a few points and print the cost of the job\n",
+        "      --dry-run             the cost of the job: the phase model's prediction\n"
+        "                            of every point, calibrated by a timed sample\n",
     .options = opts, .default_method = "phase", .methods = "phase|dns", .unused = unused};
 
 typedef struct {
@@ -110,6 +117,18 @@ static int take_options(int *argc, char **argv, sweep_opts *o, int rank) {
   return 0;
 }
 
+/* A dns sweep asks for the state of each run: unless given otherwise its
+ * runs stop when locked or after a full 2π drift, are integrated
+ * projectively and take M from the interpolants (recorded as used). */
+static void dns_defaults(es_params *p) {
+  const struct { const char *key; char *field; const char *value; } d[] = {
+      {"stop", p->stop, "state"},
+      {"integration", p->integration, "projective"},
+      {"compliance", p->compliance, "chebyshev"}};
+  for (size_t i = 0; i < sizeof d / sizeof d[0]; i++)
+    if (es_params_given(p, d[i].key) <= 0) snprintf(d[i].field, ES_NAME_LEN, "%s", d[i].value);
+}
+
 static es_status setup(es_sweep *w, const es_params *p, const sweep_opts *o, es_err *err) {
   memset(w, 0, sizeof *w);
   w->base = *p;
@@ -147,38 +166,123 @@ static es_status setup(es_sweep *w, const es_params *p, const sweep_opts *o, es_
   return es_sweep_init(w, err);
 }
 
-/* Times a few points spread over the grid and prints the cost of the job. */
+/* CPU time of the calling thread [s]: on shared cores wall time measures
+ * the other processes too. */
+static double thread_cpu(void) {
+  struct timespec t;
+  return clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t) == 0 ? (double)t.tv_sec + 1e-9 * (double)t.tv_nsec
+                                                         : es_cli_clock();
+}
+
+static const double *sort_units; /* for qsort's comparison */
+static int cmp_index(const void *a, const void *b) {
+  double x = sort_units[*(const size_t *)a], y = sort_units[*(const size_t *)b];
+  return (x > y) - (x < y);
+}
+
+/* The cost of the job (doc/sweeps.md, "Cost model"): the phase model of
+ * every point predicts its runs' RK4 steps (es_sweep_predict_point); a
+ * sample of points spread over those predictions (1 %, 8 to 64 points) is
+ * computed and timed (CPU time); seconds = a + b steps_predicted is fitted
+ * to the sample (in relative terms) and summed over the grid. Printed
+ * beside it: the sample's own extrapolation (its mean times the points)
+ * with its standard error, and the rms of the model's relative error on
+ * the sample's points. */
 static es_status dry_run(const es_sweep *w, int nranks, es_err *err) {
   es_sweep tw = *w; /* one-point tiles: tile i is point i */
   tw.tile = 1;
   tw.ntiles = w->npoints;
   es_sweep_worker *k = NULL;
   es_status s = es_sweep_worker_alloc(&k, &tw, err);
-  size_t vpp = es_sweep_values_per_point(w), sample = w->npoints < 4 ? w->npoints : 4;
-  double *v = malloc(sizeof(double) * vpp);
-  if (!v && s == ES_OK) s = es_err_set(err, ES_ENOMEM, "sweep", "out of memory");
-  double t0 = es_cli_clock();
-  if (s == ES_OK) s = es_sweep_compute_tile(k, 0, v, err); /* pays for the first cycle */
-  double setup_s = es_cli_clock() - t0, spent = 0;
-  for (size_t q = 0; s == ES_OK && q < sample; q++) {
-    size_t i = sample > 1 ? q * (w->npoints - 1) / (sample - 1) : 0;
-    t0 = es_cli_clock();
+  size_t n = w->npoints, vpp = es_sweep_values_per_point(w), ncomp = 0;
+  double *units = malloc(sizeof(double) * (n ? n : 1)), *v = malloc(sizeof(double) * vpp);
+  size_t *idx = malloc(sizeof(size_t) * (n ? n : 1));
+  if ((!units || !v || !idx) && s == ES_OK) s = es_err_set(err, ES_ENOMEM, "sweep", "out of memory");
+  double c0 = thread_cpu(), total_units = 0;
+  /* (a phase sweep's prediction would be the sweep itself: its points are sampled alike) */
+  if (w->method != ES_SWEEP_DNS)
+    for (size_t i = 0; i < n; i++) idx[ncomp++] = i, units[i] = 0;
+  for (size_t i = 0; s == ES_OK && w->method == ES_SWEEP_DNS && i < n; i++) {
+    int comp;
+    s = es_sweep_predict_point(k, i, &units[i], &comp, err);
+    if (s == ES_OK && comp) idx[ncomp++] = i, total_units += units[i];
+  }
+  double phase_s = thread_cpu() - c0;
+  /* the sample: equally spaced quantiles of the predicted cost */
+  size_t S = ncomp / 100;
+  S = S < 8 ? 8 : S > 64 ? 64 : S;
+  if (S > ncomp) S = ncomp;
+  sort_units = units;
+  if (s == ES_OK) qsort(idx, ncomp, sizeof *idx, cmp_index);
+  double su = 0, sx = 0, sy = 0, syy = 0, ssteps = 0;
+  double *xs = malloc(sizeof(double) * (S ? S : 1)), *ys = malloc(sizeof(double) * (S ? S : 1));
+  if ((!xs || !ys) && s == ES_OK) s = es_err_set(err, ES_ENOMEM, "sweep", "out of memory");
+  for (size_t q = 0; s == ES_OK && q < S; q++) {
+    size_t i = idx[(size_t)(((double)q + 0.5) * (double)ncomp / (double)S)];
+    double t0 = thread_cpu();
     s = es_sweep_compute_tile(k, i, v, err);
-    spent += es_cli_clock() - t0;
+    double y = thread_cpu() - t0, x = units[i];
+    xs[q] = x, ys[q] = y;
+    su += x, sx += x, sy += y, syy += y * y;
+    es_sweep_summary sm;
+    tw.npoints = 1; /* the summary of this one point: its steps */
+    es_sweep_summarize(&tw, v, &sm);
+    tw.npoints = w->npoints;
+    ssteps += sm.cost_steps;
   }
   es_sweep_worker_free(k);
   free(v);
-  if (s != ES_OK) return s;
-  double per = spent / (double)(sample ? sample : 1);
-  double hours = per * (double)w->npoints / 3600.0;
-  double mb = (double)w->npoints * (double)vpp * 8.0 * 2.0 / 1e6; /* values + output buffer */
-  printf("points = %zu\n", w->npoints);
+  if (s != ES_OK) {
+    free(units), free(idx), free(xs), free(ys);
+    return s;
+  }
+  /* seconds = a + b units fitted to the sample in relative terms (minimise
+   * Σ ((a + b x)/y - 1)²: cheap and dear points count alike) */
+  double Sd = (double)(S ? S : 1), a = 0, b = sx > 0 ? sy / sx : 0;
+  {
+    double p11 = 0, p12 = 0, p22 = 0, r1 = 0, r2 = 0;
+    for (size_t q = 0; q < S; q++) {
+      double u1 = 1 / ys[q], u2 = xs[q] / ys[q];
+      p11 += u1 * u1, p12 += u1 * u2, p22 += u2 * u2, r1 += u1, r2 += u2;
+    }
+    double dn = p11 * p22 - p12 * p12;
+    if (S > 2 && dn > 0) {
+      a = (r1 * p22 - r2 * p12) / dn;
+      b = (p11 * r2 - p12 * r1) / dn;
+    }
+    if (!(a >= 0) || !(b >= 0)) a = 0, b = sx > 0 ? sy / sx : 0;
+  }
+  double pred_s = a * (double)ncomp + b * total_units + phase_s;
+  if (w->method != ES_SWEEP_DNS) pred_s = sy / Sd * (double)n; /* the sample's mean, all points */
+  /* the model's error on the sample: the rms of its per-point relative errors */
+  double loo = 0;
+  for (size_t q = 0; q < S; q++) {
+    double e = (a + b * xs[q]) / ys[q] - 1;
+    loo += e * e;
+  }
+  loo = S ? sqrt(loo / Sd) : NAN;
+  double mean = sy / Sd, var = S > 1 ? (syy - Sd * mean * mean) / (Sd - 1) : 0;
+  double samp_h = mean * (double)ncomp / 3600, samp_err = sqrt(var > 0 ? var : 0) / sqrt(Sd) * (double)ncomp / 3600;
+  double mb = (double)n * (double)vpp * 8.0 * 2.0 / 1e6; /* values + output buffer */
+  printf("points = %zu\n", n);
+  printf("points_computed = %zu\n", ncomp);
   printf("tiles = %zu\n", w->ntiles);
-  printf("setup_seconds = %.6g\n", setup_s);
-  printf("seconds_per_point = %.6g\n", per);
-  printf("core_hours = %.6g\n", hours);
-  printf("wall_hours_at_%d_ranks = %.6g\n", nranks, hours / nranks);
+  printf("phase_model_cpu_seconds = %.6g\n", phase_s);
+  printf("predicted_steps = %.6g\n", total_units);
+  printf("sample_points = %zu\n", S);
+  printf("sample_cpu_seconds = %.6g\n", sy);
+  printf("sample_steps_measured = %.6g\n", ssteps);
+  printf("sample_steps_predicted = %.6g\n", su);
+  printf("seconds_per_point = %.6g\n", mean);
+  printf("core_hours_sample = %.6g\n", samp_h);
+  printf("core_hours_sample_error = %.6g\n", samp_err);
+  printf("model_fixed_seconds_per_point = %.6g\n", a);
+  printf("model_seconds_per_predicted_step = %.6g\n", b);
+  printf("model_point_rms_relative_error = %.6g\n", loo);
+  printf("core_hours = %.6g\n", pred_s / 3600);
+  printf("wall_hours_at_%d_ranks = %.6g\n", nranks, pred_s / 3600 / nranks);
   printf("memory_rank0_MB = %.6g\n", mb);
+  free(units), free(idx), free(xs), free(ys);
   return ES_OK;
 }
 
@@ -211,6 +315,7 @@ int main(int argc, char **argv) {
   /* an input's cycle as the stages read it: its mu, n and rtol are the ones
    * used and recorded, a conflicting command-line value is refused */
   es_status s = run.p.input[0] ? es_stage_run_cycle(&run) : ES_OK;
+  if (run.p.method_index == 1) dns_defaults(&run.p);
   if (s == ES_OK) s = setup(&w, &run.p, &o, &run.err);
   if (s == ES_OK) run.p = w.base; /* what is recorded: the axes' keys marked unused */
   if (s == ES_OK && o.dry_run) {

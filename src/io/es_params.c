@@ -762,6 +762,12 @@ es_status es_params_validate(const es_params *p, es_err *err) {
   CHECK(p->accuracy >= 1e-14 && p->accuracy < 1, "--accuracy: %g must lie in [1e-14, 1)",
         p->accuracy);
   CHECK(p->tolerance > 0 && p->tolerance < 1, "--tolerance: %g must lie in (0, 1)", p->tolerance);
+  CHECK(!strcmp(p->stop, "tmax") || !strcmp(p->stop, "locked") || !strcmp(p->stop, "state"),
+        "--stop: '%s' is not one of tmax, locked, state", p->stop);
+  CHECK(!strcmp(p->integration, "plain") || !strcmp(p->integration, "projective"),
+        "--integration: '%s' is neither 'plain' nor 'projective'", p->integration);
+  CHECK(p->lock_tol > 0 && p->lock_tol < 1, "--lock-tol: %g rad must lie in (0, 1)", p->lock_tol);
+  CHECK(p->lock_window > 0 && p->lock_window <= 100, "--lock-window: %g must lie in (0, 100]", p->lock_window);
   CHECK(p->n >= 8, "-n/--n: %d phase points are too few (need at least 8)", p->n);
   /* the cycle (phase, x, y) and Z (Zx, Zy) alone take 5 doubles a point */
   CHECK(p->n <= (1 << 20),

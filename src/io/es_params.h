@@ -79,6 +79,10 @@
   X(dphi0, "dphi0", 0, ANGLE, "ANGLE", "rad", "90deg", "initial phase difference phi2 - phi1") \
   X(method, "method", 0, NAME, "NAME", "", "", "numerical method") \
   X(compliance, "compliance", 0, NAME, "exact|chebyshev", "", "exact", "M in the dynamic direct simulation: exact (the kernels at every evaluation, the paper's) or chebyshev (interpolants over the cycle's range, 1e-12 relative)") \
+  X(stop, "stop", 0, NAME, "tmax|locked|state", "", "tmax", "what ends a direct simulation: tmax (the paper's), locked (the lock criterion, tmax a cap) or state (locked or a full 2 pi drift)") \
+  X(lock_tol, "lock-tol", 0, DOUBLE, "RAD", "rad", "1e-3", "lock criterion: Delta phi and its distance to the lock within this") \
+  X(lock_window, "lock-window", 0, DOUBLE, "E", "1", "3", "lock criterion: window in e-folding times of the measured relaxation") \
+  X(integration, "integration", 0, NAME, "plain|projective", "", "plain", "dns: plain (every step) or projective (bursts of the full model joined by jumps of the slow drift; needs RK4)") \
   X(model, "model", 0, NAME, "TIER", "", "", "model tier: auto, far-field, frozen or dynamic (default: as --geometry)") \
   X(tolerance, "tolerance", 0, DOUBLE, "TOL", "1", "1e-6", "error the auto model tier may make, relative to dGamma") \
   X(cycle, "cycle", 0, NAME, "bare|self", "", "bare", "cycle of the phase reduction: bare (the paper's) or self (with the self-response)") \

@@ -60,6 +60,7 @@ es_dns_config es_stage_dns_config(const es_params *p, const es_pair *g, const es
                      .dphi0 = dphi0,
                      .compliance = !strcmp(p->compliance, "chebyshev") ? ES_DNS_M_CHEBYSHEV
                                                                        : ES_DNS_M_EXACT};
+  es_stage_dns_criterion(p, &c);
   return c;
 }
 
@@ -397,4 +398,18 @@ void es_stage_run_print_resolution(const es_stage_run *r) {
   es_cli_print_int("n_used", r->p.n);
   es_cli_print_int("cheb_used", r->p.cheb);
   es_cli_print_double("resolution_error", r->grid_error + r->cheb_error);
+}
+
+void es_stage_dns_criterion(const es_params *p, es_dns_config *c) {
+  int projective = !strcmp(p->integration, "projective");
+  es_lock_stop stop = !strcmp(p->stop, "locked") ? ES_LOCK_STOP_LOCKED
+                      : !strcmp(p->stop, "state") ? ES_LOCK_STOP_STATE : ES_LOCK_STOP_TMAX;
+  c->integration = projective ? ES_DNS_PROJECTIVE : ES_DNS_PLAIN;
+  if (stop == ES_LOCK_STOP_TMAX && !projective) {
+    c->lock = (es_lock_config){0};
+    c->readout = ES_DNS_READOUT_HERMITE;
+    return;
+  }
+  c->lock = (es_lock_config){.tol = p->lock_tol, .efolds = p->lock_window, .stop = stop};
+  c->readout = ES_DNS_READOUT_NEWTON;
 }

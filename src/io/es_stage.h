@@ -10,6 +10,7 @@
 #include "es_h5.h"
 #include "es_limitcycle.h"
 #include "es_model.h"
+#include "es_dns.h"
 #include "es_params.h"
 #include "es_prc.h"
 #include "es_resolution.h"
@@ -182,5 +183,14 @@ const char *es_stage_weak_verdict(const es_weak_report *rep);
 es_status es_stage_weak_check_report(const es_params *p, const es_pair *g,
                                      const es_limitcycle *lc, const char *prog, int refuse,
                                      es_weak_report *rep, es_err *err);
+
+/* The direct simulation's criterion and integration from p (--stop,
+ * --lock-tol, --lock-window, --integration; es_params_validate has checked
+ * their spellings) into c->lock, c->integration and c->readout: with a
+ * criterion (stop other than tmax, or projective) beats are read by Newton
+ * (the criterion measures rates near 1e-10 rad a period), without it by
+ * the paper's Hermite read-out. A projective run needs RK4 and a criterion:
+ * with --stop tmax it gets one that decides but does not stop. */
+void es_stage_dns_criterion(const es_params *p, es_dns_config *c);
 
 #endif

@@ -24,12 +24,14 @@ static const struct {
     [ES_AXIS_MU] = {"mu", 0, "1"},             [ES_AXIS_NU] = {"nu", 0, "1"},
     [ES_AXIS_SIGMA] = {"sigma", 0, "um"},      [ES_AXIS_COUPLING_SCALE] = {"coupling-scale", 0, "1"}};
 
-/* The results a point holds, in this order (dns adds the per-run blocks). */
+/* The results a point holds, in this order (dns adds the per-run blocks of
+ * NRV values, R_* in this order, then the point's agreement). */
 enum { V_DGAMMA, V_DPHI_STAR, V_OMEGA, V_STATE, V_NSTABLE, V_PHASE };
+enum { R_FINAL, R_SYNC, R_STATE, R_RATE, R_MODEL_RATE, R_TEND, R_COST, R_SLOPE, NRV };
 #define NOT_COMPUTED (-2.0)
 
 size_t es_sweep_values_per_point(const es_sweep *w) {
-  return V_PHASE + (w->method == ES_SWEEP_DNS ? 3 * (size_t)w->nruns + 1 : 0);
+  return V_PHASE + (w->method == ES_SWEEP_DNS ? NRV * (size_t)w->nruns + 2 : 0);
 }
 
 es_status es_sweep_parse_axis(const char *text, es_sweep_axis *a, es_err *err) {
@@ -310,35 +312,75 @@ static int same_cycle(const es_params *a, const es_params *b) {
          a->kprime == b->kprime && a->geometry == b->geometry;
 }
 
+/* The phase reduction at point i into the worker (its parameters into *p,
+ * its pair into *g); *ok = 0 where the point is outside the model's
+ * premises (marked, not fatal). */
+static es_status point_gamma(es_sweep_worker *k, size_t i, es_params *p, es_pair *g, int *ok,
+                             es_err *err) {
+  const es_sweep *w = k->w;
+  *ok = 0;
+  es_sweep_point_params(w, i, p);
+  es_status s = ES_OK;
+  if (!k->have_cycle || !same_cycle(&k->cycle_p, p)) {
+    drop_cycle(k);
+    s = es_stage_prepare_gamma(p, &k->self, &k->lc, &k->z, &k->T0, err);
+    if (s == ES_OK) s = es_gamma_workspace_alloc(&k->ws, &k->lc, &k->z, p->cheb, err);
+    if (s != ES_OK) return s;
+    k->have_cycle = 1;
+    k->cycle_p = *p;
+  }
+  es_params_pair(g, p);
+  double kk = es_params_stiffness(p);
+  es_err e;
+  es_err_clear(&e);
+  if (es_compliance_check_separation(g, p->theta1, p->theta2, p->d, &e) != ES_OK) return ES_OK;
+  es_weak_report rep;
+  if (es_weak_check(g, kk, k->lc.x_max, k->lc.floquet, p->geometry, p->coupling_scale, &rep, &e) != ES_OK &&
+      (w->method == ES_SWEEP_PHASE || rep.undefined)) /* (no model to simulate either) */
+    return ES_OK;
+  s = es_gamma_compute(k->ws, g, kk, p->geometry, p->coupling_scale, err);
+  *ok = s == ES_OK;
+  return s;
+}
+
+/* The configuration of run `run` of a dns point (fit: the interpolants or NULL). */
+static es_dns_config run_config(const es_sweep_worker *k, const es_params *p, const es_pair *g,
+                                int run, const es_mcheb *fit) {
+  es_dns_config c = es_stage_dns_config(p, g, &k->lc, ES_DNS_RK4, k->w->dphi0[run]);
+  c.compliance = fit ? ES_DNS_M_CHEBYSHEV : ES_DNS_M_EXACT;
+  c.fit = fit;
+  return c;
+}
+
+es_status es_sweep_predict_point(es_sweep_worker *k, size_t i, double *steps, int *computed,
+                                 es_err *err) {
+  es_params p;
+  es_pair g;
+  int ok;
+  *steps = 0;
+  es_status s = point_gamma(k, i, &p, &g, &ok, err);
+  *computed = ok;
+  if (s != ES_OK || !ok || k->w->method != ES_SWEEP_DNS) return s;
+  const es_gamma_result *r = es_gamma_workspace_result(k->ws);
+  for (int run = 0; run < k->w->nruns; run++) {
+    es_dns_config c = run_config(k, &p, &g, run, NULL);
+    es_lock_verdict v;
+    double t_end;
+    *steps += es_dns_predict_cost(&c, r, k->lc.T0, &v, &t_end);
+  }
+  return ES_OK;
+}
+
 static es_status point(es_sweep_worker *k, size_t i, double *v, es_err *err) {
   const es_sweep *w = k->w;
   size_t vpp = es_sweep_values_per_point(w);
   for (size_t j = 0; j < vpp; j++) v[j] = NAN;
   v[V_STATE] = NOT_COMPUTED;
   es_params p;
-  es_sweep_point_params(w, i, &p);
-  es_status s = ES_OK;
-  if (!k->have_cycle || !same_cycle(&k->cycle_p, &p)) {
-    drop_cycle(k);
-    s = es_stage_prepare_gamma(&p, &k->self, &k->lc, &k->z, &k->T0, err);
-    if (s == ES_OK) s = es_gamma_workspace_alloc(&k->ws, &k->lc, &k->z, p.cheb, err);
-    if (s != ES_OK) return s;
-    k->have_cycle = 1;
-    k->cycle_p = p;
-  }
   es_pair g;
-  es_params_pair(&g, &p);
-  double kk = es_params_stiffness(&p);
-  es_err e;
-  es_err_clear(&e);
-  /* a point outside the model's premises is marked, not fatal */
-  if (es_compliance_check_separation(&g, p.theta1, p.theta2, p.d, &e) != ES_OK) return ES_OK;
-  es_weak_report rep;
-  if (es_weak_check(&g, kk, k->lc.x_max, k->lc.floquet, p.geometry, p.coupling_scale, &rep, &e) != ES_OK &&
-      (w->method == ES_SWEEP_PHASE || rep.undefined)) /* (no model to simulate either) */
-    return ES_OK;
-  s = es_gamma_compute(k->ws, &g, kk, p.geometry, p.coupling_scale, err);
-  if (s != ES_OK) return s;
+  int ok;
+  es_status s = point_gamma(k, i, &p, &g, &ok, err);
+  if (s != ES_OK || !ok) return s;
   const es_gamma_result *r = es_gamma_workspace_result(k->ws);
   v[V_DGAMMA] = r->dGamma;
   v[V_DPHI_STAR] = r->dphi_star;
@@ -346,37 +388,50 @@ static es_status point(es_sweep_worker *k, size_t i, double *v, es_err *err) {
   v[V_STATE] = (double)r->state;
   v[V_NSTABLE] = (double)r->nstable;
   if (w->method != ES_SWEEP_DNS) return ES_OK;
+  /* the interpolants of M are fitted once for the point's runs */
+  es_mcheb fit = {0};
+  int cheb = !strcmp(p.compliance, "chebyshev") && p.geometry != ES_GEOMETRY_FROZEN;
+  if (cheb && (s = es_mcheb_fit(&fit, &g, ES_DNS_CHEB_MARGIN * k->lc.x_max, ES_DNS_CHEB_TOL, err)) != ES_OK) {
+    /* where M12 nearly vanishes its kernels' rounding is above 1e-12 of it: the kernels then */
+    if (s != ES_EFAIL) return s;
+    es_err_clear(err);
+    s = ES_OK;
+    cheb = 0;
+  }
+  v[V_PHASE + NRV * w->nruns + 1] = cheb;
   int agree = 0;
   for (int run = 0; run < w->nruns; run++) {
-    es_dns_config c = es_stage_dns_config(&p, &g, &k->lc, ES_DNS_RK4, w->dphi0[run]);
+    es_dns_config c = run_config(k, &p, &g, run, cheb ? &fit : NULL);
     es_dns_result d = {0};
-    double *pt = NULL, *pd = NULL;
-    size_t np = 0;
+    double *b = v + V_PHASE + NRV * run;
     s = es_dns_run(&c, &k->lc, &d, err);
     if (s == ES_EPREMISE) { /* the model broke down on the way: this run is marked, the sweep goes on */
-      double *b = v + V_PHASE + 3 * run;
-      b[0] = b[1] = NAN;
-      b[2] = -2.0;
+      b[R_STATE] = -2.0;
       es_dns_result_free(&d);
       es_err_clear(err);
       s = ES_OK;
       continue;
     }
-    if (s == ES_OK) s = es_dns_phase_model(r, w->dphi0[run], p.tmax, k->T0, &pt, &pd, &np, err);
-    if (s == ES_OK) {
-      double *b = v + V_PHASE + 3 * run;
-      int locked = isfinite(d.sync_time);
-      b[0] = d.final_dphi;
-      b[1] = d.sync_time;
-      b[2] = locked ? (double)es_gamma_classify(d.final_dphi) : -1.0;
-      agree += locked && fabs(es_phase_wrap(d.final_dphi - pd[np - 1])) < 0.1;
-    }
-    free(pt);
-    free(pd);
+    if (s != ES_OK) break;
+    /* where the phase model's flow from the same Δφ0 ends */
+    double dest, t_lock;
+    es_dns_phase_model_fate(r, w->dphi0[run], p.lock_tol, &dest, &t_lock);
+    int locked = c.lock.tol > 0 ? d.verdict == ES_LOCK_LOCKED : isfinite(d.sync_time);
+    b[R_FINAL] = d.final_dphi;
+    b[R_SYNC] = d.sync_time;
+    b[R_STATE] = locked ? (double)es_gamma_classify(d.final_dphi)
+                        : d.verdict == ES_LOCK_DRIFTING ? ES_SWEEP_DRIFTING : -1.0;
+    b[R_RATE] = d.rate;
+    b[R_MODEL_RATE] = es_gamma_eval(r, 0, d.final_dphi, NULL);
+    b[R_TEND] = d.t_end;
+    b[R_COST] = (double)(d.steps + d.extra_steps);
+    b[R_SLOPE] = d.slope;
+    agree += locked && isfinite(dest) && fabs(es_phase_wrap(d.final_dphi - dest)) < 0.1;
     es_dns_result_free(&d);
-    if (s != ES_OK) return s;
   }
-  v[V_PHASE + 3 * w->nruns] = (double)agree / w->nruns;
+  es_mcheb_free(&fit);
+  if (s != ES_OK) return s;
+  v[V_PHASE + NRV * w->nruns] = (double)agree / w->nruns;
   return ES_OK;
 }
 
@@ -445,37 +500,54 @@ es_status es_sweep_checkpoint_store(const es_sweep *w, const char *dir, size_t t
   return s;
 }
 
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
 void es_sweep_summarize(const es_sweep *w, const double *values, es_sweep_summary *sm) {
   memset(sm, 0, sizeof *sm);
+  sm->drift_rel_median = NAN;
   if (w->method != ES_SWEEP_DNS) return;
-  size_t vpp = es_sweep_values_per_point(w);
-  double agree = 0, all = 0, multi = 0, inter = 0, nolock = 0, broke = 0, pmulti = 0;
+  size_t vpp = es_sweep_values_per_point(w), runs = 0, ndrift = 0;
+  double agree = 0, all = 0, multi = 0, inter = 0, nolock = 0, broke = 0, pmulti = 0, drift = 0;
+  double *rel = malloc(sizeof(double) * (w->npoints * (size_t)w->nruns + 1));
   for (size_t i = 0; i < w->npoints; i++) {
     const double *v = values + i * vpp;
     if (v[V_STATE] == NOT_COMPUTED) continue;
     sm->computed++;
-    double a = v[V_PHASE + 3 * w->nruns];
+    double a = v[V_PHASE + NRV * w->nruns];
+    sm->points_kernels += v[V_PHASE + NRV * w->nruns + 1] == 0;
     agree += a;
     all += a == 1.0;
     pmulti += v[V_NSTABLE] >= 2;
-    int clusters = 0, has_inter = 0, has_free = 0, has_broken = 0;
+    int clusters = 0, has_inter = 0, has_free = 0, has_broken = 0, has_drift = 0;
     double seen[ES_SWEEP_RUNS];
     for (int r = 0; r < w->nruns; r++) {
-      const double *b = v + V_PHASE + 3 * r;
-      if (b[2] < 0) {
-        if (b[2] == -2.0) has_broken = 1;
-        else has_free = 1;
+      const double *b = v + V_PHASE + NRV * r;
+      runs++;
+      if (isfinite(b[R_COST])) sm->cost_steps += b[R_COST];
+      if (b[R_STATE] < 0) {
+        if (b[R_STATE] == -2.0) has_broken = 1;
+        else if (b[R_STATE] == ES_SWEEP_DRIFTING) {
+          has_drift = 1;
+          double e = fabs(b[R_RATE] / b[R_MODEL_RATE] - 1);
+          if (rel && isfinite(e)) rel[ndrift] = e;
+          ndrift += rel && isfinite(e);
+          sm->runs_drifting++;
+        } else has_free = 1;
         continue;
       }
-      has_inter |= b[2] == (double)ES_STATE_INTERMEDIATE;
+      has_inter |= b[R_STATE] == (double)ES_STATE_INTERMEDIATE;
       int known = 0;
-      for (int c = 0; c < clusters; c++) known |= fabs(es_phase_wrap(b[0] - seen[c])) < 0.1;
-      if (!known) seen[clusters++] = b[0];
+      for (int c = 0; c < clusters; c++) known |= fabs(es_phase_wrap(b[R_FINAL] - seen[c])) < 0.1;
+      if (!known) seen[clusters++] = b[R_FINAL];
     }
     multi += clusters >= 2;
     inter += has_inter;
     nolock += has_free;
     broke += has_broken;
+    drift += has_drift;
   }
   double n = sm->computed ? (double)sm->computed : 1.0;
   sm->agree_all = all / n;
@@ -484,7 +556,14 @@ void es_sweep_summarize(const es_sweep *w, const double *values, es_sweep_summar
   sm->intermediate = inter / n;
   sm->not_locked = nolock / n;
   sm->broke_down = broke / n;
+  sm->drifting = drift / n;
+  sm->runs_drifting /= runs ? (double)runs : 1.0;
   sm->phase_multistable = pmulti / n;
+  if (ndrift) {
+    qsort(rel, ndrift, sizeof *rel, cmp_double);
+    sm->drift_rel_median = ndrift % 2 ? rel[ndrift / 2] : 0.5 * (rel[ndrift / 2 - 1] + rel[ndrift / 2]);
+  }
+  free(rel);
 }
 
 void es_sweep_summary_values(const es_sweep_summary *sm, int to_file, es_stage_value *v) {
@@ -497,8 +576,13 @@ void es_sweep_summary_values(const es_sweep_summary *sm, int to_file, es_stage_v
       ES_STAGE_D("fraction_multistable_dns", sm->multistable),
       ES_STAGE_D("fraction_intermediate_dns", sm->intermediate),
       ES_STAGE_D("fraction_not_locked", sm->not_locked),
+      ES_STAGE_D("fraction_drifting", sm->drifting),
+      ES_STAGE_D("fraction_runs_drifting", sm->runs_drifting),
+      ES_STAGE_D("drift_rate_rel_error_median", sm->drift_rel_median),
       ES_STAGE_D("fraction_breakdown_dns", sm->broke_down),
-      ES_STAGE_D("fraction_multistable_phase", sm->phase_multistable)};
+      ES_STAGE_D("fraction_multistable_phase", sm->phase_multistable),
+      ES_STAGE_D("cost_steps", sm->cost_steps),
+      ES_STAGE_D("points_compliance_kernels", sm->points_kernels)};
   memcpy(v, t, sizeof t);
 }
 
@@ -514,7 +598,7 @@ static es_status column(es_h5 *h, const char *name, const double *values, size_t
     return es_err_set(err, ES_ENOMEM, "es_sweep_write", "out of memory");
   }
   for (size_t i = 0; i < np; i++)
-    for (size_t j = 0; j < width; j++) buf[i * width + j] = values[i * vpp + off + 3 * j];
+    for (size_t j = 0; j < width; j++) buf[i * width + j] = values[i * vpp + off + NRV * j];
   size_t dims[2] = {np, width};
   es_status s;
   if (as_int8) {
@@ -564,15 +648,25 @@ es_status es_sweep_write(const es_sweep *w, const double *values, es_h5 *h, es_e
     size_t nr[1] = {(size_t)w->nruns};
     s = es_h5_write_double(h, "/dphi0", w->dphi0, 1, nr, "rad", err);
     size_t R = (size_t)w->nruns;
-    if (s == ES_OK) s = column(h, "/final_dphi", values, np, vpp, V_PHASE, R, 0, "rad", err);
-    if (s == ES_OK) s = column(h, "/sync_time", values, np, vpp, V_PHASE + 1, R, 0, "1/omega", err);
+    const struct { const char *name; int off, int8; const char *unit; } runs[] = {
+        {"/final_dphi", R_FINAL, 0, "rad"},
+        {"/sync_time", R_SYNC, 0, "1/omega"},
+        {"/state_dns", R_STATE, 1,
+         "state of each run: locked by the criterion (0 in-phase, 1 anti-phase, 2 intermediate), "
+         "-3 drifting (a full 2 pi drift, or not locked by tmax), -2 the model broke down on the "
+         "way (a cell's poles met, or the run went away), -1 not locked (no criterion)"},
+        {"/drift_rate", R_RATE, 0, "rad omega (d dphi/dt at the run's end)"},
+        {"/phase_model_rate", R_MODEL_RATE, 0, "rad omega (Gamma at the run's final dphi)"},
+        {"/t_end", R_TEND, 0, "1/omega (where the run stopped; tmax is the cap)"},
+        {"/cost_steps", R_COST, 0, "RK4 steps the run took (its cost)"},
+        {"/lock_slope", R_SLOPE, 0, "omega (measured d rate/d dphi at the run's end)"}};
+    for (size_t i = 0; s == ES_OK && i < sizeof runs / sizeof runs[0]; i++)
+      s = column(h, runs[i].name, values, np, vpp, V_PHASE + (size_t)runs[i].off, R, runs[i].int8,
+                 runs[i].unit, err);
     if (s == ES_OK)
-      s = column(h, "/state_dns", values, np, vpp, V_PHASE + 2, R, 1,
-                 "locked state of each run by the 0.1 rad rule, -1 not locked, -2 the model broke "
-                 "down on the way (a cell's poles met, or the run went away)", err);
-    if (s == ES_OK)
-      s = column(h, "/agreement", values, np, vpp, V_PHASE + 3 * R, 1, 0,
-                 "fraction of runs ending within 0.1 rad of the phase model's end", err);
+      s = column(h, "/agreement", values, np, vpp, V_PHASE + NRV * R, 1, 0,
+                 "fraction of runs locking within 0.1 rad of where the phase model's flow from "
+                 "the same dphi0 ends", err);
     es_sweep_summary sm;
     es_sweep_summarize(w, values, &sm);
     es_stage_value at[ES_SWEEP_SUMMARY_VALUES];

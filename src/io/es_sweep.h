@@ -55,9 +55,16 @@ typedef struct {
 } es_sweep;
 
 /* Values stored per point: phase: dGamma, dphi_star, Omega, state, n_stable;
- * dns adds, per run, final_dphi, sync_time and the run's locked state
- * (-1: not locked), and per point the fraction of runs that end where the
- * phase model started from the same Δφ0 ends (within 0.1 rad). */
+ * dns adds, per run, final_dphi, sync_time, the run's state (its locked
+ * state by the criterion es_lock, or ES_SWEEP_DRIFTING, or -2: broke down;
+ * -1: not locked, only without a criterion), drift_rate (dΔφ/dt at the
+ * end), phase_model_rate (Γ there), t_end (where the run stopped: the
+ * lock, a 2π drift or the cap tmax), its cost in RK4 steps and the measured
+ * slope dR/dΔφ, and per point the fraction of runs that lock where the
+ * phase model's flow from the same Δφ0 ends (within 0.1 rad) and whether
+ * M came from the interpolants (1) or the kernels (0: asked for, or where
+ * the interpolants cannot reach 1e-12). */
+#define ES_SWEEP_DRIFTING (-3.0)
 size_t es_sweep_values_per_point(const es_sweep *w);
 
 /* Parses "NAME=START:STOP:COUNT" (angles in radians or with the deg suffix;
@@ -80,6 +87,12 @@ void es_sweep_worker_free(es_sweep_worker *k);
  * es_sweep_values_per_point). A point the premise check or the geometry
  * refuses gets NaN values and state -2 (not computed), not an error. */
 es_status es_sweep_compute_tile(es_sweep_worker *k, size_t t, double *values, es_err *err);
+/* The cost model of point i: the RK4 steps its dns runs would take by the
+ * phase model (es_dns_predict_cost, summed; 0 for a phase sweep) into
+ * *steps, and whether the point is computed at all (*computed: 0 where it
+ * is marked, see es_sweep_compute_tile). */
+es_status es_sweep_predict_point(es_sweep_worker *k, size_t i, double *steps, int *computed,
+                                 es_err *err);
 /* Points of tile t: [*first, *first + *n). */
 void es_sweep_tile_range(const es_sweep *w, size_t t, size_t *first, size_t *n);
 
@@ -99,7 +112,12 @@ typedef struct {
   double agree_mean;          /* mean over points of the fraction of such runs */
   double multistable;         /* fraction whose locked runs end on >= 2 attractors (0.1 rad apart) */
   double intermediate;        /* fraction with a run locked to an intermediate state */
-  double not_locked;          /* fraction with a run not locked by tmax */
+  double not_locked;          /* fraction with a run without a verdict (no criterion) */
+  double drifting;            /* fraction with a run declared drifting (state_dns -3) */
+  double runs_drifting;       /* fraction of the computed runs declared drifting */
+  double drift_rel_median;    /* median over drifting runs of |drift_rate/phase_model_rate - 1| */
+  double cost_steps;          /* RK4 steps of all runs */
+  double points_kernels;      /* computed points whose M came from the kernels */
   double broke_down;          /* fraction with a run where the model broke down on the way
                                * (a cell's poles met, or the run went away): state_dns -2 */
   double phase_multistable;   /* fraction the phase reduction gives >= 2 stable roots */
@@ -109,7 +127,7 @@ typedef struct {
 void es_sweep_summarize(const es_sweep *w, const double *values, es_sweep_summary *s);
 /* The summary as named values, for the output's attributes (to_file) and
  * the result lines (points_computed printed as an integer). */
-#define ES_SWEEP_SUMMARY_VALUES 8
+#define ES_SWEEP_SUMMARY_VALUES 13
 void es_sweep_summary_values(const es_sweep_summary *sm, int to_file, es_stage_value *v);
 
 /* Writes the assembled result (values of all points, in point order) to the

@@ -4,8 +4,10 @@
 #                   $(DATA)/tradeoff.h5, $(DATA)/tradeoff.md (the table) and
 #                   $(FIGDIR)/tradeoff.{pdf,png}
 #   make bench      each stage at the paper's settings, the two 1°x1° state
-#                   maps, DNS steps per second and the NumPy/SciPy peer
-#                   (tests/bench/statemap_peer.py) on a subset of the cells:
+#                   maps, DNS steps per second and the NumPy/SciPy peers
+#                   (tests/bench/statemap_peer*.py), the cost of the 1° x1
+#                   simulation-verified map (bin/sweep --dry-run, when built)
+#                   and the lock criterion's false-lock rate (lockcheck):
 #                   $(DATA)/bench.h5 and $(DATA)/bench.md; then the layer
 #                   against the half-space (callgrind counts: kernel per call,
 #                   table, the 1° maps): $(DATA)/bench_layer.md
@@ -43,9 +45,13 @@ BENCH_LAYER_BIN := $(BUILD)/bench/bench_layer
 $(BENCH_LAYER_BIN): tests/bench/bench_layer.c $(LIB) | $(BUILD)/bench
 	$(CC) $(CPPFLAGS) $(CFLAGS) $(LDFLAGS) -MMD -MP $< $(LIB) $(LDLIBS) -o $@
 -include $(BUILD)/bench/bench_layer.d
+LOCKCHECK_BIN := $(BUILD)/bench/lockcheck
+$(LOCKCHECK_BIN): tests/bench/lockcheck.c $(LIB) | $(BUILD)/bench
+	$(CC) $(CPPFLAGS) $(CFLAGS) $(LDFLAGS) -MMD -MP $< $(LIB) $(LDLIBS) -o $@
+-include $(BUILD)/bench/lockcheck.d
 
 # Always re-measured (a benchmark, not a build product).
-bench: $(BENCH_BIN) $(BENCH_LAYER_BIN) programs
+bench: $(BENCH_BIN) $(BENCH_LAYER_BIN) $(LOCKCHECK_BIN) programs
 	$(Q)mkdir -p $(DATA) && BUILD=$(BUILD) BIN=$(ES_BIN) DATA=$(DATA) PARAMS=$(PARAMS) \
 	  tests/bench/bench.sh
 	$(Q)BUILD=$(BUILD) BIN=$(ES_BIN) DATA=$(DATA) PARAMS=$(PARAMS) tests/bench/bench_layer.sh

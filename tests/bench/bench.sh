@@ -64,6 +64,11 @@ for sc in A B C; do
   stage "dns_$sc" 1 "$BIN/dns" "${PAPER[@]}" -i "$S/prc.h5" --scene "$sc" \
     --dt "$(conf "fig2-$sc" dt)" --tmax "$(conf "fig2-$sc" tmax)" --dphi0 "$d0" -o "$S/dns_$sc.h5"
 done
+# the dynamic geometry against the frozen one, whole program at the paper's
+# settings (scene B, default tmax): the interpolants' share of a run
+stage dns_B_frozen 3 "$BIN/dns" "${PAPER[@]}" -i "$S/prc.h5" --scene B --geometry frozen -o "$S/dns_Bf.h5"
+stage dns_B_cheb 3 "$BIN/dns" "${PAPER[@]}" -i "$S/prc.h5" --scene B --compliance chebyshev -o "$S/dns_Bc.h5"
+stage dns_B_exact 3 "$BIN/dns" "${PAPER[@]}" -i "$S/prc.h5" --scene B -o "$S/dns_Be.h5"
 for dl in $(conf fig3 d-over-l); do
   stage "statemap_$dl" 3 "$BIN/statemap" "${PAPER[@]}" -i "$S/prc.h5" --d-over-l "$dl" \
     --n-theta1 "$(conf fig3 n-theta1)" --n-theta2 "$(conf fig3 n-theta2)" -o "$S/statemap_$dl.h5"
@@ -74,4 +79,25 @@ stage decay 3 "$BIN/decay" "${PAPER[@]}" -i "$S/prc.h5" $(conf_args fig4) -o "$S
 mkdir -p "$DATA"
 "$BUILD/bench/bench" --params "$PARAMS/paper.conf" --prc "$S/prc.h5" --stages "$S/stages.txt" \
   --scratch "$S" --out "$DATA" ${PEER:+--peer "$PEER"} ${PEER_CHEB:+--peer-cheb "$PEER_CHEB"}
+awk '$1 == "dns_B_frozen" { f = $2 } $1 == "dns_B_cheb" { c = $2 } $1 == "dns_B_exact" { e = $2 }
+     END { printf "\nbin/dns, scene B at the paper'"'"'s settings (whole program, best of 3): the dynamic geometry runs at %.3f of the frozen one'"'"'s rate with `--compliance chebyshev` (goal >= 0.6), %.3f with the kernels.\n", f / c, f / e }' \
+  "$S/stages.txt" >> "$DATA/bench.md"
+
+# ---- the cost of the 1° simulation-verified map at x1 (bin/sweep --dry-run: its
+# cost model and a timed sample of 64 points, CPU time) and the lock
+# criterion's false-lock rate (lockcheck: runs started next to the phase
+# model's unstable roots of the 10° map)
+if [ -x "$BIN/sweep" ]; then
+  OMP_NUM_THREADS=1 OMPI_MCA_pml=ob1 OMPI_MCA_btl=self,vader "$BIN/sweep" "${PAPER[@]}" --method dns \
+    --d-over-l 2.5 --axis theta1=0:90deg:91 --axis theta2=0:180deg:181 --tmax 1e8 --stop state \
+    --integration projective --compliance chebyshev --dry-run > "$S/sweep_cost.txt"
+  { echo; echo "1° map at d/l = 2.5, x1 coupling, four runs a cell, cap t = 1e8 (\`bin/sweep --dry-run\`, one core, CPU time):"
+    echo; sed 's/^/    /' "$S/sweep_cost.txt"; } >> "$DATA/bench.md"
+else
+  echo "[bench] bin/sweep not built (make sweep): its cost is not measured" >&2
+fi
+OMP_NUM_THREADS=2 "$BUILD/bench/lockcheck" "${PAPER[@]}" --d-over-l 2.5 --n-theta1 10 --n-theta2 19 \
+  --tmax 1e8 > "$S/lockcheck.txt"
+{ echo; echo "Lock criterion, runs started 1e-2, 1e-4, 1e-6 rad either side of the phase model's unstable roots (10° map, d/l = 2.5, x1, projective, cap 1e8):"
+  echo; sed 's/^/    /' "$S/lockcheck.txt"; } >> "$DATA/bench.md"
 cat "$DATA/bench.md"

@@ -1,17 +1,20 @@
 #!/usr/bin/env python3
 """Algorithm-matched NumPy peer of the state-map cells: the same
-Chebyshev/correlation method as es_gamma_compute, batched over all cells
-with numpy arrays (statemap_peer.py is the nodal n^2 algorithm instead).
+Chebyshev/correlation method as es_gamma_compute, batched over all cells of
+the maps with numpy arrays, one einsum (BLAS underneath) a stage, the way a
+competent NumPy user writes it (statemap_peer.py is the nodal n^2 algorithm
+instead).
 
 Per cell: m(X1, X2) = (M^-1)_12 at the (p+1)^2 Chebyshev node pairs (the
 smoothed Green tensor from scipy.special.i0e/i1e, the four pole pairs of the
 direct compliance sum), the 2-D Chebyshev transform of c = m X2 and
 g = m X1, and Gamma1, Gamma2 as sums of products of the cycle-only spectra
 (Zy T_a(X0) and T_b(X0), numpy rfft, matching half-wave parities), all cells
-of a chunk in one einsum/matmul. The analysis: Gamma sampled at 4n points by
+of a chunk in one einsum each. The analysis: Gamma sampled at 4n points by
 one batched irfft, the extrema polished by Newton on Gamma', the roots
 bracketed by sign changes and polished by safeguarded Newton, all brackets
-of a chunk at once; the state by the paper's rule (stable root with the
+of a chunk at once, the series summed from the powers of e^{ix} (one
+complex exponential a point, then products) by einsum; the state by the paper's rule (stable root with the
 widest basin). Same n and degree as the C code; the mirror symmetry of the
 map is not used (every cell is computed).
 
@@ -27,7 +30,7 @@ import numpy as np
 
 from peer_common import kernel_ab, read_inputs, write_results
 
-CHUNK = 2048
+CHUNK = 2048  # cells a batch: cache-sized (1024-2048 measured fastest; 4096 and all at once slower)
 
 
 class Method:
@@ -66,6 +69,8 @@ class Method:
         self.Mself = 2.0 * (K0 - kernel_ab(L, 0 * L, e, e, sigma, nu, E))
         self.ns = 4 * n
         self.mm = np.arange(self.nm)
+        two = np.where(self.mm > 0, 2.0, 1.0)
+        self.weights = np.stack([two, -two * self.mm, -two * self.mm ** 2.0])
 
     def coefficients(self, t1, t2, d):
         """Gamma's Fourier coefficients c_m (m = 0..nm-1) for arrays of cells."""
@@ -83,11 +88,11 @@ class Method:
         det = self.Mself[None, :, None] * self.Mself[None, None, :] - M12 * M12
         F = -M12 / det
         T = self.T
-        Cc = self.W * (T @ (F * Xn[None, None, :]) @ T.T)
-        Cg = self.W * (T @ (F * Xn[None, :, None]) @ T.T)
+        Cc = self.W * np.einsum("ai,nij,bj->nab", T, F * Xn[None, None, :], T, optimize=True)
+        Cg = self.W * np.einsum("ai,nij,bj->nab", T, F * Xn[None, :, None], T, optimize=True)
         f = -1.0 / self.k
-        G1 = f * (Cc.reshape(-1, q * q) @ self.P1)
-        G2 = f * (Cg.reshape(-1, q * q) @ self.P2)
+        G1 = f * np.einsum("nk,km->nm", Cc.reshape(-1, q * q), self.P1, optimize=True)
+        G2 = f * np.einsum("nk,km->nm", Cg.reshape(-1, q * q), self.P2, optimize=True)
         if self.n % 2 == 0:  # the Nyquist term counts once
             G1[:, -1] = G1[:, -1].real * 0.5 + 1j * G1[:, -1].imag
             G2[:, -1] = G2[:, -1].real * 0.5 + 1j * G2[:, -1].imag
@@ -97,11 +102,16 @@ class Method:
 
     def series(self, c, x):
         """Gamma, Gamma', Gamma'' of coefficient rows c at points x (one per row)."""
-        e = np.exp(1j * self.mm[None, :] * x[:, None]) * c
-        e[:, 1:] *= 2
-        v = e.real.sum(axis=1)  # c_0 once, the rest twice
-        d1 = (1j * self.mm * e).real.sum(axis=1)
-        d2 = (-(self.mm ** 2) * e).real.sum(axis=1)
+        z = np.exp(1j * x)
+        p = np.empty((len(x), self.nm), dtype=complex)  # z^m by products
+        p[:, 0] = 1
+        p[:, 1:] = z[:, None]
+        np.cumprod(p[:, 1:], axis=1, out=p[:, 1:])
+        e = p * c
+        w = self.weights  # c_0 once, the rest twice; with m and -m^2
+        v = np.einsum("nm,m->n", e.real, w[0])
+        d1 = np.einsum("nm,m->n", e.imag, w[1])
+        d2 = np.einsum("nm,m->n", e.real, w[2])
         return v, d1, d2
 
     def analyse(self, G, size):
