@@ -30,9 +30,12 @@ static const char *const option_help[] = {
     NULL};
 /* the phase reduction has no time steps */
 static const char *unused(const es_params *p, const char *key) {
-  return p->method_index == 0 && (!strcmp(key, "dt") || !strcmp(key, "tmax"))
-             ? "with --method phase (the phase reduction has no time steps)"
-             : NULL;
+  static const char *const dns_only[] = {"dt", "tmax", "compliance", "stop", "lock-tol",
+                                         "lock-window", "integration", NULL};
+  if (p->method_index != 0) return NULL;
+  for (int i = 0; dns_only[i]; i++)
+    if (!strcmp(key, dns_only[i])) return "with --method phase (the phase reduction has no direct simulations)";
+  return NULL;
 }
 static const es_stage stage = {
     .prog = "sweep",
