@@ -66,9 +66,9 @@ for sc in A B C; do
 done
 # the dynamic geometry against the frozen one, whole program at the paper's
 # settings (scene B, default tmax): the interpolants' share of a run
-stage dns_B_frozen 3 "$BIN/dns" "${PAPER[@]}" -i "$S/prc.h5" --scene B --geometry frozen -o "$S/dns_Bf.h5"
-stage dns_B_cheb 3 "$BIN/dns" "${PAPER[@]}" -i "$S/prc.h5" --scene B --compliance chebyshev -o "$S/dns_Bc.h5"
-stage dns_B_exact 3 "$BIN/dns" "${PAPER[@]}" -i "$S/prc.h5" --scene B -o "$S/dns_Be.h5"
+stage dns_B_frozen 3 "$BIN/dns" "${PAPER[@]}" -i "$S/prc.h5" --scene B --geometry frozen -o "$S/dns_B_frozen.h5"
+stage dns_B_cheb 3 "$BIN/dns" "${PAPER[@]}" -i "$S/prc.h5" --scene B --compliance chebyshev -o "$S/dns_B_cheb.h5"
+stage dns_B_exact 3 "$BIN/dns" "${PAPER[@]}" -i "$S/prc.h5" --scene B -o "$S/dns_B_exact.h5"
 for dl in $(conf fig3 d-over-l); do
   stage "statemap_$dl" 3 "$BIN/statemap" "${PAPER[@]}" -i "$S/prc.h5" --d-over-l "$dl" \
     --n-theta1 "$(conf fig3 n-theta1)" --n-theta2 "$(conf fig3 n-theta2)" -o "$S/statemap_$dl.h5"
