@@ -146,6 +146,7 @@ clean:
 # ---- the figure pipeline -----------------------------------------------------
 include figures/pipeline.mk
 -include tests/bench/bench.mk
+-include tests/bench/culture.mk
 -include paper/paper.mk
 # make fuzz, make check-asan
 -include tests/fuzz/fuzz.mk

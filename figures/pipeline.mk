@@ -293,3 +293,71 @@ all: $(FIGDIR)/fig6.pdf $(FIGDIR)/fig6.png
 F6_H5 := $(foreach c,$(F6_CURVES),$(N6)/phase_$(c).h5) $(foreach p,$(F6_POINTS),$(N6)/lgv_$(p).h5)
 .SECONDARY: $(F6_H5)
 data: $(F6_H5)
+
+# ---- Figs. 9 and 10 (beyond the paper): a dish of cells (bin/culture) ---------------
+# A random dish and a jittered lattice drawn at three saved times with R(t) (fig9.conf), and a
+# scan of random dishes over density and nematic order (fig10.conf): one
+# culture run per point and seed; bin/sweep's axes are the pair's own
+# parameters (doc/culture.md §10). One thread a run: the runs go side by
+# side under make -j.
+CUL := $(DATA)/culture
+es9 = $(call es_conf,fig9,$(1))
+es10 = $(call es_conf,fig10,$(1))
+es_culture = OMP_NUM_THREADS=1 $(ES_RUN)$(ES_BIN)/culture $(PAPER_CYCLE) -i $(DATA)/prc.h5 -q --cycle self
+$(CUL)/fig9_random.h5: $(ES_BIN)/culture $(DATA)/prc.h5 $(PARAMS)/paper.conf $(PARAMS)/cycle.conf \
+                       $(PARAMS)/fig9.conf
+	$(Q)mkdir -p $(CUL) && $(es_culture) --generate $(call es9,generate) --density $(call es9,density) \
+	  --order $(call es9,order) --seed $(call es9,seed) --tmax $(call es9,tmax) \
+	  --n-save $(call es9,n-save) -o $@ > /dev/null
+$(CUL)/lattice.csv: $(PARAMS)/fig9.conf
+	$(Q)mkdir -p $(CUL) && awk -v nx=$(call es9,lattice-nx) -v ny=$(call es9,lattice-ny) \
+	  -v dx=$(call es9,lattice-dx) -v dy=$(call es9,lattice-dy) -v jit=$(call es9,lattice-jitter) \
+	  -v tilt=$(call es9,lattice-tilt) -v seed=$(call es9,seed) 'BEGIN { srand(seed); pi = 3.14159265358979; \
+	  print "x,y,theta,l"; for (i = 0; i < nx; i++) for (j = 0; j < ny; j++) \
+	  printf "%.6f,%.6f,%.9f,20\n", dx * i + jit * (2 * rand() - 1), dy * j + jit * (2 * rand() - 1), \
+	    pi / 2 + tilt * pi / 180 * (2 * rand() - 1) }' > $@.tmp && mv $@.tmp $@
+$(CUL)/fig9_lattice.h5: $(ES_BIN)/culture $(DATA)/prc.h5 $(PARAMS)/paper.conf $(PARAMS)/cycle.conf \
+                        $(PARAMS)/fig9.conf $(CUL)/lattice.csv
+	$(Q)$(es_culture) --cells $(CUL)/lattice.csv --seed $(call es9,seed) --tmax $(call es9,tmax) \
+	  --n-save $(call es9,n-save) -o $@ > /dev/null
+$(CUL)/fig9_%_R.txt: $(CUL)/fig9_%.h5 $(ES_BIN)/h5cols
+	$(Q)$(call es_cols,--schema culture $< /t /R)
+# the cells (x, y, l, minor, theta) and their phases at the snapshot times,
+# a column each (h5dump takes the columns of the cells x times matrix)
+$(CUL)/fig9_%_cells.txt: $(CUL)/fig9_%.h5 $(ES_BIN)/h5cols $(PARAMS)/fig9.conf
+	$(Q)trap 'rm -f $@.*.$$$$' INT TERM HUP; n=$$($(ES_BIN)/h5cols --schema culture --attr cells_n $<) && \
+	  $(ES_BIN)/h5cols --schema culture $< /cells/x /cells/y /cells/l /cells/minor /cells/theta \
+	    -o $@.c.$$$$ && cols="" && for k in $(call es9,snapshots); do \
+	    h5dump -d /phase -s "0,$$k" -c "$$n,1" -y -m '%.17g' -o $@.k$$k.$$$$ $< > /dev/null && \
+	    tr -d ' ,' < $@.k$$k.$$$$ | grep -E '^-?[0-9.]+(e[-+]?[0-9]+)?$$' > $@.p$$k.$$$$ && \
+	    cols="$$cols $@.p$$k.$$$$" || exit 1; done && \
+	  paste -d' ' <(grep -v '^#' $@.c.$$$$) $$cols > $@.t.$$$$ && \
+	  mv $@.t.$$$$ $@; s=$$?; rm -f $@.*.$$$$; exit $$s
+# scan_<density>_<order>_<seed>.h5
+F10_POINTS := $(foreach r,$(call es10,density),$(foreach o,$(call es10,order),$(foreach s,$(call \
+  es10,seeds),$(r)_$(o)_$(s))))
+$(CUL)/scan_%.h5: $(ES_BIN)/culture $(DATA)/prc.h5 $(PARAMS)/paper.conf $(PARAMS)/cycle.conf $(PARAMS)/fig10.conf
+	$(Q)mkdir -p $(CUL) && set -- $(subst _, ,$*) && $(es_culture) --generate $(call es10,generate) \
+	  --density $$1 --order $$2 --seed $$3 --tmax $(call es10,tmax) --n-save $(call es10,n-save) -o $@ > /dev/null
+# one line a run: density order seed, then the attributes of F10_ATTRS (sync_time NaN: never)
+F10_ATTRS := R_final sync_time local_order_mean frequency_sd order_realised largest_cluster
+$(CUL)/fig10.txt: $(foreach p,$(F10_POINTS),$(CUL)/scan_$(p).h5) $(ES_BIN)/h5cols
+	$(Q)trap 'rm -f $@.tmp.$$$$' INT TERM HUP; { echo "# density order seed $(F10_ATTRS)"; \
+	  for p in $(F10_POINTS); do printf '%s' "$$(echo $$p | tr _ ' ')"; \
+	  for a in $(F10_ATTRS); do v=$$($(ES_BIN)/h5cols --schema culture --attr $$a $(CUL)/scan_$$p.h5) || exit 1; \
+	    case $$v in inf|-inf|nan|-nan) v=NaN;; esac; printf ' %s' "$$v"; done; echo; \
+	  done; } > $@.tmp.$$$$ && mv $@.tmp.$$$$ $@ || { rm -f $@.tmp.$$$$; false; }
+$(FIGDIR)/fig9.pdf $(FIGDIR)/fig9.png: $(FIGDIR)/fig9.%: figures/fig9.gp \
+    $(foreach d,random lattice,$(CUL)/fig9_$(d)_R.txt $(CUL)/fig9_$(d)_cells.txt) $(ES_BIN)/pdfdate
+	$(Q)$(call es_gnuplot,$*,cul='$(CUL)'; snaps='$(call es9,snapshots)'; tmax=$(call es9,tmax); nsave=$(call es9,n-save); \
+	  S=$(call es9,order); rho=$(call es9,density);)
+$(FIGDIR)/fig10.pdf $(FIGDIR)/fig10.png: $(FIGDIR)/fig10.%: figures/fig10.gp $(CUL)/fig10.txt $(ES_BIN)/pdfdate
+	$(Q)$(call es_gnuplot,$*,cul='$(CUL)'; orders='$(call es10,order)'; tmax=$(call es10,tmax); ncell=$(call es10,generate);)
+.PHONY: fig9 fig10
+fig9 fig10: %: $(FIGDIR)/%.pdf $(FIGDIR)/%.png
+all: $(FIGDIR)/fig9.pdf $(FIGDIR)/fig9.png $(FIGDIR)/fig10.pdf $(FIGDIR)/fig10.png
+CUL_H5 := $(CUL)/fig9_random.h5 $(CUL)/fig9_lattice.h5 $(foreach p,$(F10_POINTS),$(CUL)/scan_$(p).h5)
+# the ledger reads Fig. 9's two dishes (paper/claims.conf), under every hypothesis
+DATA_H5 += $(CUL)/fig9_random.h5 $(CUL)/fig9_lattice.h5
+.SECONDARY: $(CUL_H5)
+data: $(CUL_H5)

@@ -64,3 +64,14 @@ slurm-deps:
 test-deps:
 	@src/deps.sh --for "the full test suite" openmpi-bin libopenmpi-dev slurm-wlm munge poppler-utils
 	@paper/texdeps.sh
+
+# ---- make culture-mpi: bin/culture-mpi, the culture stage on Open MPI ranks --------
+# (the same source as bin/culture, with the MPI communication table; tiles
+# over ranks, the same bytes at any number of ranks: tests/e2e_culture.sh)
+.PHONY: culture-mpi
+CULTURE_MPI_BIN := $(BINDIR)/culture-mpi
+culture-mpi: $(CULTURE_MPI_BIN)
+$(BUILD)/bin/culture-mpi.o: src/bin/culture.c | sweep-deps $(BUILD)/bin
+	OMPI_CC=$(CC) $(MPICC) $(CPPFLAGS) $(CFLAGS) -DES_CULTURE_MPI -MMD -MP -c $< -o $@
+$(CULTURE_MPI_BIN): $(BUILD)/bin/culture-mpi.o $(LIB_IO) $(LIB_CORE) | $(BINDIR)
+	OMPI_CC=$(CC) $(MPICC) $(LDFLAGS) $< $(LIB_IO) $(LIB_CORE) $(LDLIBS) -o $@

@@ -109,8 +109,8 @@ rc=$?
 secs=$(awk -v a="$start" -v b="$(date +%s%N)" 'BEGIN {printf "%.1f", (b - a) / 1e9}')
 check '[ $rc -eq 0 ]' "reduced pipeline: make -j2 all succeeds (${secs} s)"
 [ $rc -eq 0 ] || sed 's/^/#   /' "$tmp/m1.out" | tail -20
-check '[ "$(ls "$tmp/run/figs" | sort | tr "\n" " ")" = "fig1.pdf fig1.png fig2.pdf fig2.png fig3.pdf fig3.png fig4.pdf fig4.png fig5.pdf fig5.png fig6.pdf fig6.png fig7.pdf fig7.png fig7_maps.pdf fig7_maps.png " ]' \
-  "reduced pipeline: all sixteen figure files"
+check '[ "$(ls "$tmp/run/figs" | sort | tr "\n" " ")" = "fig1.pdf fig1.png fig10.pdf fig10.png fig2.pdf fig2.png fig3.pdf fig3.png fig4.pdf fig4.png fig5.pdf fig5.png fig6.pdf fig6.png fig7.pdf fig7.png fig7_maps.pdf fig7_maps.png fig9.pdf fig9.png " ]' \
+  "reduced pipeline: all twenty figure files"
 # gnuplot's complaints (a tic option carried into the next panel, an empty
 # data file, an undefined value) go to stderr, which m1.out holds
 check '! grep -i "warning" "$tmp/m1.out"' "reduced pipeline: the figure scripts print no gnuplot warning"

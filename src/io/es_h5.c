@@ -566,3 +566,27 @@ es_status es_h5_read_attr_path(es_h5 *h, const char *path, double *value, es_err
   }
   return es_h5_read_attr_double(h, obj, name, value, err);
 }
+
+typedef struct {
+  es_h5_name_fn f;
+  void *ctx;
+} list_ctx;
+static herr_t list_one(hid_t g, const char *name, const H5L_info_t *info, void *vctx) {
+  (void)g, (void)info;
+  list_ctx *c = vctx;
+  c->f(c->ctx, name);
+  return 0;
+}
+
+es_status es_h5_list(es_h5 *h, const char *group, es_h5_name_fn f, void *ctx, es_err *err) {
+  if (H5Lexists(h->file, group, H5P_DEFAULT) <= 0)
+    return es_err_set(err, ES_EINVAL, "es_h5_list", "'%s' has no group '%s'", h->path, group);
+  hid_t g = H5Gopen2(h->file, group, H5P_DEFAULT);
+  if (g < 0) return es_err_set(err, ES_EINVAL, "es_h5_list", "'%s': '%s' is not a group", h->path, group);
+  list_ctx c = {f, ctx};
+  hsize_t idx = 0;
+  herr_t r = H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, &idx, list_one, &c);
+  H5Gclose(g);
+  if (r < 0) return es_err_set(err, ES_EFAIL, "es_h5_list", "'%s': cannot list '%s'", h->path, group);
+  return ES_OK;
+}

@@ -59,5 +59,9 @@ es_status es_h5_read_attr_double(es_h5 *h, const char *object,
  * root; an object beyond 511 bytes is cut there). */
 es_status es_h5_read_attr_path(es_h5 *h, const char *path, double *value, es_err *err);
 const char *es_h5_path(const es_h5 *h);
+/* The names of the members of group (e.g. "/cells") in name order, each to
+ * f(ctx, name). ES_EINVAL if there is no such group. */
+typedef void (*es_h5_name_fn)(void *ctx, const char *name);
+es_status es_h5_list(es_h5 *h, const char *group, es_h5_name_fn f, void *ctx, es_err *err);
 
 #endif

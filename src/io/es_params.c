@@ -810,6 +810,15 @@ es_status es_params_validate(const es_params *p, es_err *err) {
   CHECK(p->realisations >= 2 && p->realisations <= 1000000,
         "--realisations: %d must lie in [2, 1000000]", p->realisations);
   CHECK(p->seed >= 0, "--seed: %d must not be negative", p->seed);
+  CHECK(p->generate >= 0 && p->generate <= 100000000, "--generate: %d cells (0 to 1e8)", p->generate);
+  CHECK(p->density > 0 && p->density < 1e6, "--density: %g cells/mm^2 must lie in (0, 1e6)", p->density);
+  CHECK(p->order >= 0 && p->order <= 1, "--order: %g is not in [0, 1]", p->order);
+  CHECK(p->omega_spread >= 0 && p->omega_spread <= 0.2, "--omega-spread: %g must lie in [0, 0.2]", p->omega_spread);
+  CHECK(isnan(p->cutoff) || (p->cutoff > 0 && p->cutoff < 1e9), "--cutoff: %g um must be positive", p->cutoff);
+  CHECK(p->pair_tol > 0 && p->pair_tol < 1, "--pair-tol: %g is not in (0, 1)", p->pair_tol);
+  CHECK(p->phase_tol > 0 && p->phase_tol < 1, "--phase-tol: %g rad is not in (0, 1)", p->phase_tol);
+  CHECK(p->n_save >= 2 && p->n_save <= 1000000, "--n-save: %d must lie in [2, 1e6]", p->n_save);
+  CHECK(p->r_sync > 0 && p->r_sync < 1, "--r-sync: %g is not in (0, 1)", p->r_sync);
   CHECK(p->mu_min > 0 && p->mu_min <= 1000, "--mu-min: %g must lie in (0, 1000]", p->mu_min);
   CHECK(p->mu_max >= p->mu_min && p->mu_max <= 1000,
         "--mu-max: %g must lie in [--mu-min, 1000] (--mu-min = %g)", p->mu_max, p->mu_min);

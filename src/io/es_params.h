@@ -23,7 +23,7 @@
  * results keep double precision (see es_params_validate). */
 #define ES_PARAMS_FAR_LIMIT 1e50
 /* Room for the level of every key (es_params.c checks it). */
-#define ES_PARAMS_MAX_KEYS 64
+#define ES_PARAMS_MAX_KEYS 72
 /* --params may be given this often (files read in order; a key may appear
  * in only one of them). */
 #define ES_PARAMS_MAX_FILES 4
@@ -103,6 +103,18 @@
   X(every_cell, "every-cell", 0, FLAG, "", "", "", "compute every cell, mirror images too (default: cells mirror-symmetric on the grid are copied)") \
   X(accuracy, "accuracy", 0, DOUBLE, "EPS", "1", ES_PARAMS_DEF(ES_DEFAULT_ACCURACY), "relative error asked of dGamma and the roots: chooses -n and --cheb unless given") \
   X(strict, "strict", 0, FLAG, "", "", "", "an explicit -n or --cheb estimated too coarse for --accuracy is an error") \
+  /* a dish of cells (bin/culture, doc/culture.md) */ \
+  X(cells, "cells", 0, PATH, "FILE", "", "", "cell table: CSV (plain x,y,theta; Fiji Fit ellipse; CellProfiler AreaShape) or HDF5") \
+  X(pixel_size, "pixel-size", 0, DOUBLE, "UM", "um", "", "size of a pixel of an uncalibrated image's table") \
+  X(generate, "generate", 0, INT, "N", "1", "0", "draw a random culture of N cells (instead of --cells)") \
+  X(density, "density", 0, DOUBLE, "RHO", "1/mm^2", "500", "density of the random culture") \
+  X(order, "order", 0, DOUBLE, "S", "1", "0", "nematic order <cos 2(theta - mean)> of the random culture, in [0, 1]") \
+  X(omega_spread, "omega-spread", 0, DOUBLE, "S", "1", "0", "relative spread (standard deviation) of the cells' frequency factors") \
+  X(cutoff, "cutoff", 0, DOUBLE, "UM", "um", "", "pairs beyond are neglected (default: chosen, doc/culture.md)") \
+  X(pair_tol, "pair-tol", 0, DOUBLE, "TOL", "1", "0.01", "error of the far-field tier and of the series, relative to the pair's coupling") \
+  X(phase_tol, "phase-tol", 0, DOUBLE, "RAD", "rad", "1e-8", "local error of an adaptive network step") \
+  X(n_save, "n-save", 0, INT, "N", "1", "101", "saved times on [0, tmax]") \
+  X(r_sync, "r-sync", 0, DOUBLE, "R", "1", "0.9", "order R above which the dish counts as synchronised") \
   /* files and behaviour */ \
   X(input, "input", 'i', PATH, "FILE", "", "", "input HDF5 file") \
   X(output, "output", 'o', PATH, "FILE", "", "", "output HDF5 file") \
