@@ -124,7 +124,7 @@ typedef struct {
                           * functions and the near pairs */
   double cheb_error;     /* of the u_i expansion (dynamic, several lengths); 0 otherwise */
   double tail_bound;     /* bound on the neglected tail of one cell [rad/τ] */
-  double tail_relative;  /* tail_bound over the median cell's coupling sum */
+  double tail_relative;  /* tail_bound over the mean cell's coupling sum Σ_j max|H_ij| */
   double coupling_max;   /* max_i Σ_j max|H_ij| [rad/τ] */
   double kappa_collective; /* max_i s Σ_j |m_ij| / k: the collective weak-coupling measure */
   double self_shift_max; /* max_i |δΩ_i| [rad/τ] */
