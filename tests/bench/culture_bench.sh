@@ -32,7 +32,7 @@ OMP_NUM_THREADS=1 valgrind --tool=callgrind --callgrind-out-file="$tmp/cg.fro" \
 incl() { callgrind_annotate --inclusive=yes "$1" 2> /dev/null |
   awk -v f="$2" 'index($0, "es_culture_net.c:" f " ") { gsub(",", "", $1); a += $1 }
     index($0, "es_culture_net.c:" f "._omp_fn.0 ") { gsub(",", "", $1); b += $1 }
-    END { printf "%.0f", a > 0 ? a : b }'; }
+    END { v = (a > 0) ? a : b; printf "%.0f", v }'; }
 ir_near=$(incl "$tmp/cg.dyn" near_entries); ir_far=$(incl "$tmp/cg.dyn" weighted_entries)
 ir_fnear=$(incl "$tmp/cg.fro" weighted_entries)
 ir_rhs=$(( $(incl "$tmp/cg.fro" rhs_prepared) + $(incl "$tmp/cg.fro" prepare) ))
