@@ -104,6 +104,17 @@ check "paste -d' ' <(lastcol $tmp/dns.h5) <(lastcol $tmp/net.h5) |
    awk '{ d = \$1 - \$2; if (d < 0) d = -d; if (d > 0.01) bad = 1 } END { exit bad }'" \
   "network and dns phases within 0.01 rad after 600 time units (x10, three lengths)"
 
+# the substrate comes with the pair machinery: a 20 um layer on glass (no
+# power law: every pair near, the cutoff where the coupling has fallen to the
+# tolerance), network against the N-cell simulation on the same layer
+"$prog" "${run[@]/600/300}" --cells "$tmp/three.csv" --thickness 20 --method dns --n-save 31 -o "$tmp/ldns.h5" > /dev/null 2>&1
+"$prog" "${run[@]/600/300}" --cells "$tmp/three.csv" --thickness 20 --n-save 31 -o "$tmp/lnet.h5" > "$tmp/o_lnet" 2>&1
+check "[ '$(val d_far "$tmp/o_lnet")' = inf ] && [ '$(val tail_bound "$tmp/o_lnet")' = nan ]" \
+  "on a layer: no far tier (d_far = inf), no tail bound (nan)"
+check "paste -d' ' <(lastcol $tmp/ldns.h5) <(lastcol $tmp/lnet.h5) |
+   awk '{ d = \$1 - \$2; if (d < 0) d = -d; if (d > 0.01) bad = 1 } END { exit bad || NR != 3 }'" \
+  "on a 20 um layer: network and dns phases within 0.01 rad after 300 time units"
+
 # ---- malformed tables: refused naming the row ---------------------------------------------
 echo "precious" > "$tmp/keep.ref"
 bad() { local name=$1 word=$2; shift 2; bad_input "$name" "$word" "$tmp/keep.ref" "$prog" "${run[@]}" "$@"; }
@@ -132,13 +143,21 @@ bad "--omega-spread and an omega column" "--omega-spread" --cells "$tmp/om.csv" 
 WANT_RC=3 bad_input "strong coupling refused (a premise: exit 3)" "weak-coupling premise fails" "$tmp/keep.ref" "$prog" -q --generate 200 --density 900 --coupling-scale 400 --geometry frozen
 
 # ---- kill and resume ------------------------------------------------------------------------
-ck=(-q --generate 1000 --density 500 --seed 8 --geometry frozen --cycle self --tmax 12000 --n-save 40
+ck=(-q --generate 1000 --density 500 --seed 8 --geometry frozen --cycle self --tmax 16000 --n-save 40
     --omega-spread 0.003 --cutoff 150)
 OMP_NUM_THREADS=1 "$prog" "${ck[@]}" -o "$tmp/ck_ref.h5" > /dev/null 2>&1
 OMP_NUM_THREADS=1 "$prog" "${ck[@]}" --checkpoint "$tmp/ck" -o "$tmp/ck.h5" > /dev/null 2>&1 &
 pid=$!
-for _ in $(seq 600); do [ -e "$tmp/ck/culture.ckpt" ] && break; sleep 0.05; done
-sleep 0.3
+# (killed once the checkpoint has been replaced three times: every saved time
+# renames a new file into place, so its inode number changes)
+seen=0 last=
+for _ in $(seq 3000); do
+  ino=$(stat -c %i "$tmp/ck/culture.ckpt" 2> /dev/null) || ino=
+  if [ -n "$ino" ] && [ "$ino" != "$last" ]; then seen=$((seen + 1)) last=$ino; fi
+  [ "$seen" -ge 4 ] && break
+  kill -0 "$pid" 2> /dev/null || break
+  sleep 0.01
+done
 kill -9 "$pid" 2> /dev/null; wait "$pid" 2> /dev/null
 check "[ -e $tmp/ck/culture.ckpt -a ! -e $tmp/ck.h5 ]" "killed mid-run: a checkpoint and no output"
 cp -r "$tmp/ck" "$tmp/ck_partial"

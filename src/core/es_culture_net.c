@@ -8,7 +8,6 @@
 
 #include "es_culture.h"
 #include "es_culture_impl.h"
-#include "es_greens.h"
 #include "es_noise.h"
 #include "es_selfcycle.h"
 #include "es_series.h"
@@ -101,14 +100,13 @@ static void canonical_pair(const es_culture_net *net, size_t lo, size_t hi, es_p
   *dl = c->l[hi] - c->l[lo];
 }
 
-/* The far tier and the tail bound assume the half-space's point-dipole
- * d⁻³ law (the substrate's `dipole` entry, through
- * es_compliance_cross_asymptotic). A substrate whose far field decays
- * otherwise (a layer on a rigid base) must answer no here: the hook where
- * the tier selection asks the substrate type table. Today only the
- * half-space's type is known to have it. */
+/* The far tier and the tail bound assume the point-dipole d⁻³ law (the
+ * substrate's `dipole` entry, through es_compliance_cross_asymptotic): the
+ * tier selection asks the substrate type table for its far-field power. A
+ * layer on a rigid base has none (it decays exponentially beyond d ~ h):
+ * then every pair within the cutoff is near and the tail has no bound. */
 static int far_field_is_dipolar(const es_pair *g) {
-  return g->medium.type == &es_greens_halfspace && g->medium.type->dipole != NULL;
+  return es_substrate_far_power(&g->medium) == 3;
 }
 
 /* m(X1, X2) of the pair with cell 2 longer by dl: X2 shifted by dl. */
@@ -151,7 +149,7 @@ static void u_components(const es_culture_net *net, double l, const xrange *r, d
     *tail = 0;
     return;
   }
-  if (net->nb == 1) {
+  if (net->nb == 1 || !far_field_is_dipolar(t)) { /* (without a far tier u is not used) */
     U[0] = 1;
     *tail = 0;
     return;
@@ -238,7 +236,10 @@ static es_status universal_functions(es_culture_net *net, es_gamma_workspace *ws
   es_compliance_pair_set(&g, 0, 0, 1000 * lref);
   for (int a = 0; a < nb; a++)
     for (int b = 0; b < nb; b++) {
-      comp_ctx k = {&net->cfg.pair, lref, a, b, *r, nb == 1, net->cfg.geometry == ES_GEOMETRY_FROZEN};
+      /* (without a far tier the functions serve the frozen near pairs only:
+       * m = 1 there, and in the dynamic geometry they are not used) */
+      comp_ctx k = {&net->cfg.pair, lref, a, b, *r, nb == 1,
+                    net->cfg.geometry == ES_GEOMETRY_FROZEN || !far_field_is_dipolar(&net->cfg.pair)};
       es_status s = es_gamma_compute_custom(ws, &g, comp_coefficient, &k, net->cfg.k,
                                             net->cfg.geometry, net->cfg.scale, err);
       if (s != ES_OK) return s;
@@ -282,7 +283,7 @@ static es_status near_gamma(const es_culture_net *net, es_gamma_workspace *ws, c
  * series need, from the universal functions and the nearest probes. */
 static es_status choose_tiers(es_culture_net *net, es_gamma_workspace *ws, const full_series *F,
                               double lref, double d0, double dmax, const double *Uref,
-                              double *d_far, double *far_err, es_err *err) {
+                              double *d_far, double *far_err, double *d_cut, es_err *err) {
   int nm = F->nmodes;
   double *fre = malloc(2 * nm * sizeof(double)), *fim = fre + nm;
   if (!fre) return es_err_set(err, ES_ENOMEM, "es_culture_net_build", "out of memory");
@@ -304,10 +305,12 @@ static es_status choose_tiers(es_culture_net *net, es_gamma_workspace *ws, const
   } while (0)
   for (int f = 0; f < net->nb * net->nb; f++) ES_CULTURE_TAIL(F->re + (size_t)f * nm, F->im + (size_t)f * nm);
   double dfar = INFINITY, ferr = 0;
-  int ok_from = -1;
+  int ok_from = -1, dip = far_field_is_dipolar(&net->cfg.pair);
   double errs[64], ds[64];
   int nd = 0;
   es_status s = ES_OK;
+  double b0 = 0; /* without a far tier: the coupling scale at d0, for the cutoff */
+  *d_cut = NAN;
   for (double d = d0; nd < 64 && (nd == 0 || d <= dmax * 1.0001); d *= pow(2, 0.25), nd++) {
     double emax = 0, bmax = 0;
     for (int a = 0; a < 6 && s == ES_OK; a++)
@@ -320,14 +323,28 @@ static es_status choose_tiers(es_culture_net *net, es_gamma_workspace *ws, const
         if ((s = near_gamma(net, ws, &g, 0, err)) != ES_OK) break;
         const es_gamma_result *res = es_gamma_workspace_result(ws);
         if (nd == 0) ES_CULTURE_TAIL(res->g1re, res->g1im);
+        bmax = fmax(bmax, series_bound(res->g1re, res->g1im, nm));
+        if (!dip) continue; /* no far tier to probe: the scale only */
         far_series(net, F, &g, Uref, fre, fim);
         double e = fabs(res->g1re[0] - fre[0]);
         for (int m = 1; m < nm; m++) e += 2 * hypot(res->g1re[m] - fre[m], res->g1im[m] - fim[m]);
         emax = fmax(emax, e);
-        bmax = fmax(bmax, series_bound(res->g1re, res->g1im, nm));
       }
     if (s != ES_OK) break;
     ds[nd] = d;
+    if (!dip) {
+      /* a substrate without a power law (a layer on a rigid base decays
+       * exponentially): the cutoff where the largest pair coupling has fallen
+       * below tol of the closest pair's, three probe distances in a row */
+      if (nd == 0) b0 = bmax;
+      errs[nd] = b0 > 0 ? bmax / b0 : INFINITY;
+      if (nd >= 2 && errs[nd] <= tol && errs[nd - 1] <= tol && errs[nd - 2] <= tol) {
+        *d_cut = ds[nd - 2];
+        nd++;
+        break;
+      }
+      continue;
+    }
     errs[nd] = bmax > 0 ? emax / bmax : INFINITY;
     /* the error falls like d⁻² beyond: three passing distances in a row
      * (a factor 1.7 in d) end the probes */
@@ -339,8 +356,8 @@ static es_status choose_tiers(es_culture_net *net, es_gamma_workspace *ws, const
 #undef ES_CULTURE_TAIL
   free(fre);
   if (s != ES_OK) return s;
-  for (int k = nd - 1; k >= 0 && errs[k] <= tol; k--) ok_from = k;
-  if (ok_from >= 0 && far_field_is_dipolar(&net->cfg.pair)) {
+  for (int k = nd - 1; dip && k >= 0 && errs[k] <= tol; k--) ok_from = k;
+  if (ok_from >= 0) {
     dfar = ds[ok_from];
     ferr = errs[ok_from];
   }
@@ -765,7 +782,7 @@ static int cell_sums(es_culture_net *net, const double *wM12, const double *nM12
   es_pair g = net->cfg.pair;
   g.l = lmax;
   double fmx = 0;
-  for (int a = 0; a < 36; a++)
+  for (int a = 0; a < 36 && far_field_is_dipolar(&g); a++)
     for (int b = 0; b < 36; b++) {
       es_compliance_pair_set(&g, a * M_PI / 36, b * M_PI / 36, 1.0);
       fmx = fmax(fmx, fabs(es_compliance_cross_asymptotic(&g, 0, 0)));
@@ -826,13 +843,17 @@ es_status es_culture_net_build(es_culture_net **out, const es_culture_cells *c,
   for (size_t i = 0; i < c->n; i++)
     x0 = fmin(x0, c->x[i]), x1 = fmax(x1, c->x[i]), y0 = fmin(y0, c->y[i]), y1 = fmax(y1, c->y[i]);
   double diam = hypot(x1 - x0, y1 - y0), area = fmax((x1 - x0) * (y1 - y0), 1.0);
-  double rho = c->n / area; /* per µm² */
+  /* the mean spacing: of the box, or the median nearest-neighbour distance for
+   * a dish whose box is degenerate (cells along a line) */
+  double a_nn = c->n > 1 ? es_culture_nearest_median(c) : 0;
+  double spacing = fmax(sqrt(area / c->n), isfinite(a_nn) ? a_nn : 0);
+  double rho = 1 / (spacing * spacing); /* per µm² */
   double d0 = cfg->pair.span * lmax + 2 * cfg->pair.medium.sigma; /* no closer at any angle */
   double dmax = cfg->cutoff > 0 ? cfg->cutoff : fmax(64 * lmax, 8 / sqrt(rho));
-  double dfar = INFINITY, ferr = 0;
-  if (s == ES_OK) s = choose_tiers(net, ws, &F, lmax, d0, dmax, Uref, &dfar, &ferr, err);
+  double dfar = INFINITY, ferr = 0, dcut = NAN;
+  if (s == ES_OK) s = choose_tiers(net, ws, &F, lmax, d0, dmax, Uref, &dfar, &ferr, &dcut, err);
   double cutoff = cfg->cutoff > 0 ? cfg->cutoff : fmax(2 * dfar, 8 / sqrt(rho));
-  if (!isfinite(cutoff)) cutoff = 8 / sqrt(rho);
+  if (!isfinite(cutoff)) cutoff = isfinite(dcut) ? dcut : 8 / sqrt(rho);
   cutoff = fmin(cutoff, fmax(diam * 1.0001, 1.0)) + 0; /* beyond the dish changes nothing */
   if (cfg->cutoff > 0) cutoff = cfg->cutoff;
   net->diameter = diam;
