@@ -36,6 +36,10 @@ check "awk -v m=$(val M12 "$tmp/f.txt") 'BEGIN {nu = 0.49; t1 = 0.3; t2 = 1.1; d
   "far-field M12 matches the point-dipole formula (doc/model.md §5) to (l/d)^2"
 "$BIN" -q --d-over-l 10 --far-switch 20 > "$tmp/s.txt" 2>&1
 check '[ "$(val far_field_path "$tmp/s.txt")" = 0 ]' "--far-switch moves the switch"
+# the switch is at d = R p l (es_compliance_uses_far): with --pole-span 2, d/l = 10 is below R = 8
+"$BIN" -q --d-over-l 10 --pole-span 2 > "$tmp/s2.txt" 2>&1
+check '[ "$(val far_field_path "$tmp/s2.txt")" = 0 ] && "$BIN" --help | grep -q "far-switch R  *d/(p l) (p = --pole-span)"' \
+  "--far-switch is d/(p l): at --pole-span 2 and d/l = 10 the direct path; --help says d/(p l)"
 
 # frozen geometry ignores --x1/--x2, dynamic does not
 "$BIN" -q --geometry frozen --x1 3 --x2 -2 > "$tmp/fr.txt" 2>&1

@@ -67,6 +67,27 @@ if [ -z "$bad" ]; then ok "a readable man page elastosync-NAME.1 for each of the
 else nok "man pages missing, unreadable or not under the installed name:$bad"; fi
 if [ -z "$mentions" ]; then ok "no man page mentions bin/"; else nok "man pages mention bin/:$mentions"; fi
 
+# The installed programs name themselves as invoked: --help's usage and
+# examples say elastosync-NAME and nothing of bin/; an error is
+# "elastosync-NAME: error: ..."; a message that sends the user to another
+# stage names it as installed (elastosync-prc), not as bin/prc.
+badhelp=""
+for s in $stages; do
+  h=$("$root/bin/elastosync-$s" --help 2>&1)
+  { grep -qE "^Usage: elastosync-$s( |$)" <<< "$h" && ! grep -q 'bin/' <<< "$h" &&
+    ! grep -qE "^(Usage: |  or: |  )$s " <<< "$h"; } || badhelp="$badhelp $s"
+done
+if [ -z "$badhelp" ]; then ok "every installed program's --help names it elastosync-NAME (usage, examples) and says nothing of bin/"
+else nok "--help of the installed program not under its installed name, or mentions bin/:$badhelp"; fi
+"$root/bin/elastosync-gamma" --bogus > /dev/null 2> "$tmp/ig.err"; rc=$?
+bin/limitcycle -q -n 64 -o "$tmp/lc.h5" > /dev/null 2>&1
+"$root/bin/elastosync-gamma" -q -i "$tmp/lc.h5" > /dev/null 2> "$tmp/ig2.err"; rc2=$?
+if [ $rc -eq 2 ] && grep -q "^elastosync-gamma: error: .*--bogus" "$tmp/ig.err" && [ $rc2 -eq 2 ] &&
+   grep -q "^elastosync-gamma: error: .*needs the output of elastosync-prc$" "$tmp/ig2.err" &&
+   bin/gamma -q -i "$tmp/lc.h5" 2>&1 | grep -q "^gamma: error: .*needs the output of bin/prc$"; then
+  ok "installed, errors say elastosync-gamma and send the user to elastosync-prc (in the checkout: gamma, bin/prc)"
+else nok "installed program's errors: $(cat "$tmp/ig.err" "$tmp/ig2.err")"; fi
+
 # the example through the installed pkg-config file (the sysroot maps the
 # .pc's /usr/local onto the staged tree)
 pc() { PKG_CONFIG_PATH=$root/lib/pkgconfig PKG_CONFIG_SYSROOT_DIR=$stage pkg-config "$@"; }

@@ -335,14 +335,20 @@ static void test_inverse(void **state) {
   es_err err;
   double S[4] = {1, 2, 2, 4};
   es_err_clear(&err);
-  assert_int_equal(es_compliance_inverse(S, Mi, &err), ES_EINVAL);
+  /* a premise of the model at the source (exit status 3), no caller converts it */
+  assert_int_equal(es_compliance_inverse(S, Mi, &err), ES_EPREMISE);
+  assert_int_equal(err.premise, ES_PREMISE_SINGULAR_M);
+  assert_int_equal(es_err_exit_code(err.status), ES_EXIT_PREMISE);
   assert_non_null(strstr(err.msg, "singular compliance matrix"));
   assert_non_null(strstr(err.msg, "cells too close?"));
   double N[4] = {1, NAN, NAN, 1};
   es_err_clear(&err);
-  assert_int_equal(es_compliance_inverse(N, Mi, &err), ES_EINVAL);
+  assert_int_equal(es_compliance_inverse(N, Mi, &err), ES_EPREMISE);
+  assert_int_equal(err.premise, ES_PREMISE_SINGULAR_M);
   double I[4] = {1, 0, 0, INFINITY};
-  assert_int_equal(es_compliance_inverse(I, Mi, &err), ES_EINVAL);
+  es_err_clear(&err);
+  assert_int_equal(es_compliance_inverse(I, Mi, &err), ES_EPREMISE);
+  assert_int_equal(err.premise, ES_PREMISE_SINGULAR_M);
 }
 
 static void test_force(void **state) {
@@ -403,7 +409,9 @@ static void test_pole_span(void **state) {
   es_err e;
   assert_int_equal(es_compliance_check_separation(&g, 0, 0, 50.0, &e), ES_OK);
   g.span = 2.0;
-  assert_int_equal(es_compliance_check_separation(&g, 0, 0, 50.0, &e), ES_EINVAL);
+  es_err_clear(&e);
+  assert_int_equal(es_compliance_check_separation(&g, 0, 0, 50.0, &e), ES_EPREMISE);
+  assert_int_equal(e.premise, ES_PREMISE_OVERLAP);
   assert_non_null(strstr(e.msg, "cells overlap"));
 }
 

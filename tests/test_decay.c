@@ -204,7 +204,8 @@ static void test_refusals(void **state) {
   /* collinear cells of l = 20 at d = 25: the poles are 5 um apart < 2 sigma */
   es_err err;
   es_err_clear(&err);
-  assert_int_equal(es_decay_compute(&G, &cp, &LC, &Z, 25, 100, 3, &o, &err), ES_EINVAL);
+  assert_int_equal(es_decay_compute(&G, &cp, &LC, &Z, 25, 100, 3, &o, &err), ES_EPREMISE);
+  assert_int_equal(err.premise, ES_PREMISE_OVERLAP); /* from the core: exit status 3 */
   assert_null(o.d);
   ES_LOG("overlap: %s", err.msg);
   assert_non_null(strstr(err.msg, "25"));

@@ -342,7 +342,7 @@ static void check_tier(es_model_workspace *mw, es_gamma_workspace *wc, int have_
  * mirror cells copied against the map computed cell by cell: states equal,
  * ΔΓ within the mirror bound (64 ε of the map's largest ΔΓ + 1e-12 of the
  * cell's: the rounding of Γ2 - Γ1, test_speed_equiv), at least every
- * orbit's first cell bitwise. Both maps refuse alike (cells overlapping
+ * orbit's first cell bitwise. Both maps refuse alike, as a premise (cells overlapping
  * when collinear, M indefinite somewhere). */
 static void check_map(const es_params *p, const es_limitcycle *lc, const es_prc *z, tally *t) {
   es_statemap_config cfg;
@@ -355,7 +355,7 @@ static void check_map(const es_params *p, const es_limitcycle *lc, const es_prc 
   es_status b = es_statemap_compute(&cfg, lc, z, p->d, 3, 5, NULL, NULL, &all, &err);
   PCHECK(a == b, "the map with mirror copies returns %d, the one cell by cell %d", (int)a, (int)b);
   if (a != ES_OK) {
-    PCHECK(a == ES_EINVAL, "map failed with status %d: %s", (int)a, err.msg);
+    PCHECK(a == ES_EPREMISE, "map failed with status %d: %s", (int)a, err.msg);
     t->map_refused++;
     return;
   }
@@ -434,8 +434,9 @@ static void run_draw(const draw *w, tally *t) {
   es_params_pair(&g, &p);
   t->draws++;
   if (es_compliance_check_separation(&g, p.theta1, p.theta2, p.d, &err) != ES_OK) {
-    PCHECK(err.status == ES_EINVAL && strstr(err.msg, "overlap"), "overlap refused as: %s",
-           err.msg);
+    PCHECK(err.status == ES_EPREMISE && err.premise == ES_PREMISE_OVERLAP &&
+               strstr(err.msg, "overlap"),
+           "overlap refused as: %s", err.msg);
     t->refused_overlap++;
     return;
   }

@@ -19,7 +19,7 @@ static const char prog[] = "claims";
 
 static void usage(FILE *f) {
   fprintf(f,
-          "Usage: claims [OPTION]... LEDGER...\n"
+          "Usage: %1$s [OPTION]... LEDGER...\n"
           "Evaluates the claims ledger against the stages' HDF5 outputs\n"
           "\n"
           "Each claim of the LEDGER files (paper/claims.conf) is computed from the\n"
@@ -49,10 +49,11 @@ static void usage(FILE *f) {
           "  2   bad input: an option, a ledger or a data file (the message names it)\n"
           "\n"
           "Examples:\n"
-          "  claims --data data -o claims.md paper/claims.conf\n"
+          "  %1$s --data data -o claims.md paper/claims.conf\n"
           "      the verdicts of make claims' ledger\n"
-          "  claims --eval 'gA@dGamma' paper/claims.conf\n"
-          "      one value through the ledger's file aliases\n");
+          "  %1$s --eval 'gA@dGamma' paper/claims.conf\n"
+          "      one value through the ledger's file aliases\n",
+          es_cli_name(prog));
 }
 
 typedef es_status (*writer_fn)(const es_claims *, FILE *, es_err *);
@@ -157,6 +158,7 @@ int main(int argc, char **argv) {
   int quiet = 0, c;
   es_err err;
   es_err_clear(&err);
+  es_cli_set_name(argv[0]);
   if (es_cli_setup(prog, &err) != ES_OK) return es_cli_fail(prog, &err);
   opterr = 0;
   while ((c = getopt_long(argc, argv, ":o:qh", lo, NULL)) != -1) {
@@ -203,7 +205,7 @@ int main(int argc, char **argv) {
       cnt[es_claims_verdict(cl, i)]++;
       n++;
     }
-    fprintf(stderr, "[claims] %d claims: %d reproduced, %d differ, %d not checkable", n, cnt[0],
+    fprintf(stderr, "[%s] %d claims: %d reproduced, %d differ, %d not checkable", es_cli_name(prog), n, cnt[0],
             cnt[1], cnt[2]);
     if (cnt[3]) fprintf(stderr, ", %d refused (premise)", cnt[3]);
     if (own) fprintf(stderr, "; %d own checks not counted", own);

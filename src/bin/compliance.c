@@ -20,7 +20,7 @@ static const es_stage stage = {
     .description =
         "M(X1, X2) of the cells at --theta1, --theta2, --d with extensions --x1,\n"
         "--x2, its inverse and the coefficients of the reaction force M^-1 X / k; a\n"
-        "cancellation-free far-field path for d >= --far-switch l.\n"
+        "cancellation-free far-field path for d >= --far-switch p l (p = --pole-span).\n"
         "\n"
         "Prints key = value lines on stdout: M11, M12, M21, M22, self_coefficient,\n"
         "interaction_coefficient, self_coefficient_2, interaction_coefficient_21,\n"

@@ -38,7 +38,7 @@ static void usage(void) {
          "Examples:\n"
          "  %s -o build/conf.mk data/params/*.conf\n"
          "      the variables of the pipeline's parameter files\n",
-         prog, prog);
+         es_cli_name(prog), es_cli_name(prog));
 }
 
 static int is_name(const char *s, size_t n) {
@@ -98,6 +98,7 @@ int main(int argc, char **argv) {
   const char *outpath = NULL;
   es_err err;
   es_err_clear(&err);
+  es_cli_set_name(argv[0]);
   if (es_cli_setup(prog, &err) != ES_OK) return es_cli_fail(prog, &err);
   opterr = 0;
   int c;

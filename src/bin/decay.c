@@ -103,10 +103,7 @@ static es_status run_stage(es_stage_run *run) {
     es_decay_scene_angles(sc, &t1, &t2);
     es_compliance_pair_set(&g, t1, t2, p->d_min);
     s = es_compliance_check_separation(&g, t1, t2, p->d_min, err);
-    if (s != ES_OK) { /* overlapping cells: a premise (exit 3); the distance checked is d_min */
-      s = es_err_as_premise(err, ES_PREMISE_OVERLAP);
-      es_err_context(err, "--d-min");
-    }
+    if (s != ES_OK) es_err_context(err, "--d-min"); /* overlap (exit 3) at d_min */
     if (s == ES_OK) s = es_stage_weak_check(p, &g, &run->lc, stage.prog, 1, err);
   }
   if (s == ES_OK)

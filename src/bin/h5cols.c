@@ -18,10 +18,10 @@ static const char prog[] = "h5cols";
 
 static void usage(FILE *f) {
   fprintf(f,
-          "Usage: h5cols [OPTION]... FILE /ds1 [/ds2 ...]\n"
-          "  or: h5cols [OPTION]... --grid FILE /x /y /z [/z2 ...]\n"
-          "  or: h5cols [OPTION]... --attr NAME FILE\n"
-          "  or: h5cols [OPTION]... --statemap-rgb FILE\n"
+          "Usage: %1$s [OPTION]... FILE /ds1 [/ds2 ...]\n"
+          "  or: %1$s [OPTION]... --grid FILE /x /y /z [/z2 ...]\n"
+          "  or: %1$s [OPTION]... --attr NAME FILE\n"
+          "  or: %1$s [OPTION]... --statemap-rgb FILE\n"
           "HDF5 datasets of the stages as text columns for gnuplot\n"
           "\n"
           "Prints the datasets of FILE side by side, one row per element, each\n"
@@ -33,7 +33,7 @@ static void usage(FILE *f) {
           "\n"
           "Options:\n"
           "  -o, --output OUT          write to OUT (atomically) instead of stdout\n"
-          "      --schema PROG         require a file written by bin/PROG\n"
+          "      --schema PROG         require a file written by the stage PROG\n"
           "      --grid                2-D /z (n1 x n2) over /x (n1), /y (n2); several\n"
           "                            fields of one shape: 'x y z z2 ...'\n"
           "      --attr NAME           print the numeric root attribute NAME\n"
@@ -49,10 +49,11 @@ static void usage(FILE *f) {
           "  2   bad input: an option or FILE (the message names it)\n"
           "\n"
           "Examples:\n"
-          "  h5cols --schema gamma data/gamma_A.h5 /dphi /Gamma\n"
+          "  %1$s --schema gamma data/gamma_A.h5 /dphi /Gamma\n"
           "      Gamma of scene A against dphi, as Fig. 2 plots it\n"
-          "  h5cols --schema noise --attr R data/fig6/lgv_kp_C_0.01_100.h5\n"
-          "      one number: R of a Langevin run\n");
+          "  %1$s --schema noise --attr R data/fig6/lgv_kp_C_0.01_100.h5\n"
+          "      one number: R of a Langevin run\n",
+          es_cli_name(prog));
 }
 
 int main(int argc, char **argv) {
@@ -67,6 +68,7 @@ int main(int argc, char **argv) {
   double dg_max = 0, decades = 2;
   es_err err;
   es_err_clear(&err);
+  es_cli_set_name(argv[0]);
   if (es_cli_guard_stdout(prog, &err) != ES_OK) return es_cli_fail(prog, &err);
   opterr = 0;
   while ((c = getopt_long(argc, argv, ":ho:", lo, NULL)) != -1) {

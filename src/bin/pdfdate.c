@@ -11,8 +11,9 @@
 #include "es_plot.h"
 
 int main(int argc, char **argv) {
+  es_cli_set_name(argv[0]);
   if (argc < 2 || !strcmp(argv[1], "-h") || !strcmp(argv[1], "--help")) {
-    printf("Usage: pdfdate FILE.pdf...\n"
+    printf("Usage: %1$s FILE.pdf...\n"
            "Makes PDF files that gnuplot's pdfcairo wrote reproducible\n"
            "\n"
            "Overwrites every /CreationDate and /ModDate of each FILE.pdf in place with\n"
@@ -27,8 +28,9 @@ int main(int argc, char **argv) {
            "      names it)\n"
            "\n"
            "Examples:\n"
-           "  pdfdate figures/fig2.pdf\n"
-           "      as the figure pipeline runs it after gnuplot\n");
+           "  %1$s figures/fig2.pdf\n"
+           "      as the figure pipeline runs it after gnuplot\n",
+           es_cli_name("pdfdate"));
     return argc < 2 ? 2 : 0;
   }
   es_err err;

@@ -54,7 +54,7 @@ static void progress(void *ctx, double f) {
   double now = es_cli_clock();
   if (now - ps->start < 1.0 || now - ps->last < 0.2) return;
   ps->last = now;
-  fprintf(stderr, "\r[statemap] %5.1f%%", 100 * f);
+  fprintf(stderr, "\r[%s] %5.1f%%", es_cli_name("statemap"), 100 * f);
   fflush(stderr);
 }
 

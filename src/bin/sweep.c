@@ -98,18 +98,18 @@ static int take_options(int *argc, char **argv, sweep_opts *o, int rank) {
       continue;
     }
     if (i + 1 >= *argc) {
-      if (rank == 0) fprintf(stderr, "sweep: error: %s needs a value\n", name);
+      if (rank == 0) fprintf(stderr, "%s: error: %s needs a value\n", es_cli_name("sweep"), name);
       return 2;
     }
     const char *v = argv[++i];
     if (!slot) {
       if (o->naxes == ES_SWEEP_AXES) {
-        if (rank == 0) fprintf(stderr, "sweep: error: --axis: at most %d axes\n", ES_SWEEP_AXES);
+        if (rank == 0) fprintf(stderr, "%s: error: --axis: at most %d axes\n", es_cli_name("sweep"), ES_SWEEP_AXES);
         return 2;
       }
       o->axes[o->naxes++] = v;
     } else if (*slot) {
-      if (rank == 0) fprintf(stderr, "sweep: error: %s: given twice\n", name);
+      if (rank == 0) fprintf(stderr, "%s: error: %s: given twice\n", es_cli_name("sweep"), name);
       return 2;
     } else {
       *slot = v;
@@ -300,6 +300,7 @@ int main(int argc, char **argv) {
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   sweep_opts o;
   memset(&o, 0, sizeof o);
+  es_cli_set_name(argv[0]);
   int rc = take_options(&argc, argv, &o, rank);
   if (rc) {
     MPI_Finalize();

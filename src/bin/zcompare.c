@@ -24,7 +24,7 @@ static const char prog[] = "zcompare";
 
 static void usage(FILE *f) {
   fprintf(f,
-          "Usage: zcompare --record DIR [OPTION]... MANIFEST\n"
+          "Usage: %1$s --record DIR [OPTION]... MANIFEST\n"
           "Compares a published record (Zenodo) with our outputs\n"
           "\n"
           "For each dataset MANIFEST lists: identical, within tolerance\n"
@@ -47,8 +47,9 @@ static void usage(FILE *f) {
           "  2   bad input: an option or MANIFEST (the message names it)\n"
           "\n"
           "Examples:\n"
-          "  zcompare --record /tmp/record --data data zenodo/manifest.example\n"
-          "      a fetched record (zenodo/fetch -o /tmp/record ID) against make all's outputs\n");
+          "  %1$s --record /tmp/record --data data zenodo/manifest.example\n"
+          "      a fetched record (zenodo/fetch -o /tmp/record ID) against make all's outputs\n",
+          es_cli_name(prog));
 }
 
 static int is_dir(const char *p) {
@@ -67,6 +68,7 @@ int main(int argc, char **argv) {
   const char *rec_dir = NULL, *data = "data", *md = NULL, *ov = NULL;
   es_err err;
   es_err_clear(&err);
+  es_cli_set_name(argv[0]);
   if (es_cli_setup(prog, &err) != ES_OK) return es_cli_fail(prog, &err);
   int c;
   opterr = 0;

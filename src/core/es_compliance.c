@@ -67,10 +67,10 @@ es_status es_compliance_check_separation(const es_pair *g, double theta1, double
   double b0[2] = {d - h * cos(theta2), -h * sin(theta2)}, b1[2] = {d + h * cos(theta2), h * sin(theta2)};
   double gap = segment_distance(a0, a1, b0, b1);
   if (!(gap > 2 * g->medium.sigma))
-    return es_err_set(err, ES_EINVAL, "es_compliance_check_separation",
-                      "cells overlap at d = %g um (theta1 = %g, theta2 = %g): their closest "
-                      "approach %g um is not larger than 2 sigma = %g um",
-                      d, theta1, theta2, gap, 2 * g->medium.sigma);
+    return es_err_premise(err, ES_PREMISE_OVERLAP, "es_compliance_check_separation",
+                          "cells overlap at d = %g um (theta1 = %g, theta2 = %g): their closest "
+                          "approach %g um is not larger than 2 sigma = %g um",
+                          d, theta1, theta2, gap, 2 * g->medium.sigma);
   return ES_OK;
 }
 
@@ -239,15 +239,15 @@ es_status es_compliance_inverse(const double M[4], double Minv[4], es_err *err) 
   double scale = fabs(M[0] * M[3]) + fabs(M[1] * M[2]);
   for (int i = 0; i < 4; i++)
     if (!isfinite(M[i]))
-      return es_err_set(err, ES_EINVAL, fn,
-                        "singular compliance matrix: M = [%g %g; %g %g] is not finite", M[0],
-                        M[1], M[2], M[3]);
+      return es_err_premise(err, ES_PREMISE_SINGULAR_M, fn,
+                            "singular compliance matrix: M = [%g %g; %g %g] is not finite",
+                            M[0], M[1], M[2], M[3]);
   /* below this |det| is at the rounding level of its two products */
   if (!(fabs(det) > 64.0 * DBL_EPSILON * scale) || !isfinite(det))
-    return es_err_set(err, ES_EINVAL, fn,
-                      "singular compliance matrix: M = [%g %g; %g %g], det = %g "
-                      "(cells too close?)",
-                      M[0], M[1], M[2], M[3], det);
+    return es_err_premise(err, ES_PREMISE_SINGULAR_M, fn,
+                          "singular compliance matrix: M = [%g %g; %g %g], det = %g "
+                          "(cells too close?)",
+                          M[0], M[1], M[2], M[3], det);
   Minv[0] = M[3] / det;
   Minv[1] = -M[1] / det;
   Minv[2] = -M[2] / det;

@@ -49,7 +49,8 @@ void es_compliance_cross_points(const es_pair *g, double X1, double X2, double x
 double es_compliance_stiffness(double sigma, double kprime);
 /* The cells of g placed at θ1, θ2 [rad] and distance d [µm] must not
  * overlap: the closest approach of the two pole segments (length p l) must
- * exceed 2σ. ES_EINVAL naming d, the angles and the gap otherwise. */
+ * exceed 2σ. Otherwise ES_EPREMISE (premise ES_PREMISE_OVERLAP: exit status 3)
+ * naming d, the angles and the gap. */
 es_status es_compliance_check_separation(const es_pair *g, double theta1, double theta2,
                                          double d, es_err *err);
 /* Same medium and cells at other angles θ1, θ2 [rad] and distance d [µm]
@@ -102,14 +103,15 @@ void es_compliance_matrix(const es_pair *g, double X1, double X2, double M[4]);
 void es_compliance_matrix_batch(const es_pair *g, int n, const double *X1, const double *X2,
                                 double (*M)[4]);
 /* Inverse of a 2x2 matrix M (row-major) into Minv [nN/µm for a compliance].
- * ES_EINVAL ("singular compliance matrix ... (cells too close?)") if an
- * entry is not finite or |det| is at the rounding level of its products: a
- * geometry problem. Minv is untouched on error. */
+ * ES_EPREMISE (premise ES_PREMISE_SINGULAR_M: "singular compliance matrix
+ * ... (cells too close?)") if an entry is not finite or |det| is at the
+ * rounding level of its products: the geometry fails the model's premise.
+ * Minv is untouched on error. */
 es_status es_compliance_inverse(const double M[4], double Minv[4], es_err *err);
 /* Dimensionless reaction force F̂ = M⁻¹X/k (k = 2πσ²k' [nN/µm], L0 = 1 µm)
  * with the dynamic M(X1, X2), extensions in µm:
  * self[i] = (M⁻¹)_ii X_i / k, inter[i] = (M⁻¹)_ij X_j / k (j != i).
- * ES_EINVAL if k is not positive and finite or M is singular
+ * ES_EINVAL if k is not positive and finite; ES_EPREMISE if M is singular
  * (es_compliance_inverse). */
 es_status es_compliance_force(const es_pair *g, double k, double X1, double X2,
                               double self[2], double inter[2], es_err *err);

@@ -91,9 +91,10 @@ static inline int minv(rhs_ctx *x, int n, const double *const qs[], double Mi[][
     es_compliance_matrix_batch(c->pair, n, X1, X2, M);
   }
   for (int p = 0; p < n; p++)
-    if (es_compliance_inverse(M[p], Mi[p], x->err) != ES_OK) {
-      /* M singular on the way: the run broke down */
-      x->status = es_err_as_premise(x->err, ES_PREMISE_BREAKDOWN);
+    if ((x->status = es_compliance_inverse(M[p], Mi[p], x->err)) != ES_OK) {
+      /* (ES_EPREMISE) M singular on the way: the premise that failed is the run's,
+       * it broke down (a singular M at the start is singular-M) */
+      es_err_as_premise(x->err, ES_PREMISE_BREAKDOWN);
       return 1;
     }
   return 0;

@@ -275,8 +275,9 @@ es_status es_energy_compute(es_energy_workspace *ws, const es_pair *g, double k,
     double M[4], Mi[4];
     es_compliance_matrix(g, 0, 0, M);
     if (!(M[0] * M[3] - M[1] * M[2] > 0) || es_compliance_inverse(M, Mi, err) != ES_OK)
-      return es_err_set(err, ES_EINVAL, fn,
-                        "compliance matrix is singular or indefinite at X = 0 (cells too close?)");
+      return es_err_premise(err, ES_PREMISE_SINGULAR_M, fn,
+                            "compliance matrix is singular or indefinite at X = 0 (cells too "
+                            "close?)");
     double s2 = 0;
     for (int j = 0; j < n; j++) s2 += ws->x0[j] * ws->x0[j];
     s2 /= n;

@@ -60,7 +60,8 @@ es_status es_err_set(es_err *err, es_status status, const char *func,
 es_status es_err_premise(es_err *err, es_premise premise, const char *func, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
 /* Marks the failure already recorded in err as the failed premise `premise`
- * (for a check whose own function reports it as bad input). Returns
+ * (a premise failure seen by a caller that knows better which premise it is:
+ * M singular in the middle of a run is the run breaking down). Returns
  * ES_EPREMISE (ES_EFAIL if err is NULL). */
 es_status es_err_as_premise(es_err *err, es_premise premise);
 /* "weak-coupling", "overlap", "poles-cross", "singular-M", "breakdown"

@@ -369,8 +369,8 @@ static int pair_field(void *vctx, const double *q, double *f) {
     double M[4];
     if (es_dns_check_extensions(&c->sys, q[0], q[2], x->err) != ES_OK) return 1;
     es_compliance_matrix(c->sys.pair, q[0], q[2], M);
-    if (es_compliance_inverse(M, Mi, x->err) != ES_OK) { /* singular on the way: broke down */
-      es_err_as_premise(x->err, ES_PREMISE_BREAKDOWN);
+    if (es_compliance_inverse(M, Mi, x->err) != ES_OK) { /* (ES_EPREMISE) */
+      es_err_as_premise(x->err, ES_PREMISE_BREAKDOWN); /* singular on the way: broke down */
       return 1;
     }
   }

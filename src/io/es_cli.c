@@ -12,6 +12,24 @@
 #include <unistd.h>
 
 static const char *stdout_prog = "elastosync";
+/* The basename of argv[0] (es_cli_set_name), NULL until a main sets it */
+static const char *invoked;
+
+void es_cli_set_name(const char *argv0) {
+  if (!argv0 || !*argv0) return;
+  const char *slash = strrchr(argv0, '/');
+  if (slash && slash[1]) invoked = slash + 1;
+  else if (!slash) invoked = argv0;
+}
+
+const char *es_cli_name(const char *prog) { return invoked ? invoked : prog; }
+
+const char *es_cli_stage_command(const char *stage, char *buf, size_t n) {
+  static const char pre[] = "elastosync-";
+  int installed = invoked && !strncmp(invoked, pre, sizeof pre - 1);
+  snprintf(buf, n, "%s%s", installed ? pre : "bin/", stage);
+  return buf;
+}
 
 /* At exit: results that could not be written (disk full, closed pipe) must
  * not leave exit status 0. exit() cannot be called again from an atexit
@@ -28,7 +46,7 @@ static void check_stdout_at_exit(void) {
     e = errno;
   }
   if (!bad) return;
-  fprintf(stderr, "%s: error: cannot write the results to stdout%s%s\n", stdout_prog,
+  fprintf(stderr, "%s: error: cannot write the results to stdout%s%s\n", es_cli_name(stdout_prog),
           e ? ": " : "", e ? strerror(e) : "");
   _exit(1);
 }
@@ -60,6 +78,7 @@ static char **cli_argv;
 int es_cli_start(es_params *p, const es_stage *st, int argc, char **argv) {
   cli_argc = argc;
   cli_argv = argv;
+  es_cli_set_name(argc > 0 ? argv[0] : NULL);
   es_err err;
   es_err_clear(&err);
   if (es_cli_setup(st->prog, &err) != ES_OK) return es_cli_fail(st->prog, &err);
@@ -105,7 +124,8 @@ es_status es_cli_write_refusal(const char *path, const char *prog, const es_err 
   return es_atomic_commit(&a, werr);
 }
 
-int es_cli_fail(const char *prog, const es_err *err) {
+int es_cli_fail(const char *stage, const es_err *err) {
+  const char *prog = es_cli_name(stage); /* as invoked; the record names the stage */
   char msg[ES_ERR_LEN];
   es_params_option_message(err->msg, msg, sizeof msg); /* the core names quantities */
   fprintf(stderr, "%s: error: %s\n", prog, msg);
@@ -119,7 +139,7 @@ int es_cli_fail(const char *prog, const es_err *err) {
   if (err->status == ES_EPREMISE && rec && *rec) {
     es_err werr;
     es_err_clear(&werr);
-    if (es_cli_write_refusal(rec, prog, err, msg, &werr) != ES_OK) {
+    if (es_cli_write_refusal(rec, stage, err, msg, &werr) != ES_OK) {
       fprintf(stderr, "%s: error: the refusal record: %s\n", prog, werr.msg);
       return ES_EXIT_RUNTIME;
     }
@@ -147,7 +167,7 @@ void es_cli_print_list(const char *key, const double *v, int n) {
 
 void es_cli_announce(const es_params *p, const char *prog, const char *what, double seconds) {
   if (p->quiet) return;
-  fprintf(stderr, "[%s] %s (%.2f s)\n", prog, what, seconds);
+  fprintf(stderr, "[%s] %s (%.2f s)\n", es_cli_name(prog), what, seconds);
 }
 
 double es_cli_clock(void) {

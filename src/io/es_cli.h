@@ -6,6 +6,17 @@
 #include "es_error.h"
 #include "es_params.h"
 
+/* The name the program was invoked as, for its usage and messages: main
+ * passes argv[0] (es_cli_start does) and es_cli_name(prog) is then its
+ * basename: "gamma" as bin/gamma in the checkout, "elastosync-gamma" as
+ * installed; prog (the stage's name) until then. Data (refusal records,
+ * provenance) name the stage, not the command. */
+void es_cli_set_name(const char *argv0);
+const char *es_cli_name(const char *prog);
+/* How to run another stage from this program, into buf: "elastosync-STAGE"
+ * when this one runs installed (its name starts with elastosync-),
+ * "bin/STAGE" in the checkout. Returns buf. */
+const char *es_cli_stage_command(const char *stage, char *buf, size_t n);
 /* The start of every program: es_cli_guard_stdout, then es_init. */
 es_status es_cli_setup(const char *prog, es_err *err);
 /* es_cli_setup + es_params_parse_cli. Returns -1 to continue, otherwise the exit
@@ -15,7 +26,7 @@ int es_cli_start(es_params *p, const es_stage *st, int argc, char **argv);
  * failed write or flush of stdout into "prog: error: ..." and exit status 1.
  * es_cli_start calls it; programs with their own main may too. */
 es_status es_cli_guard_stdout(const char *prog, es_err *err);
-/* Prints "prog: error: message" on stderr and returns the exit code for err
+/* Prints "NAME: error: message" (NAME: es_cli_name(prog)) on stderr and returns the exit code for err
  * (es_err_exit_code: 1 runtime, 2 bad input, 3 a premise fails). On a
  * premise (ES_EPREMISE) with ES_REFUSAL_FILE=PATH in the environment it
  * writes the refusal record to PATH first (es_cli_write_refusal; exit 1 if

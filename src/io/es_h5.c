@@ -1,6 +1,7 @@
 #include "es_h5.h"
 
 #include "es_atomic.h"
+#include "es_cli.h"
 
 #include <hdf5.h>
 #include <dirent.h>
@@ -391,6 +392,8 @@ static es_status own_storage(es_h5 *h, hid_t ds, const char *name, es_err *err) 
 /* schema == NULL (es_h5_open_any) skips the schema and version checks. */
 static es_status open_file(es_h5 **out, const char *path, const char *schema, es_err *err) {
   const char *fn = schema ? "es_h5_open" : "es_h5_open_any";
+  char cmd[128]; /* the stage that writes the schema, as this program would call it */
+  if (schema) es_cli_stage_command(schema, cmd, sizeof cmd);
   quiet_hdf5();
   *out = NULL;
   if (!path || !*path) return es_err_set(err, ES_EINVAL, fn, "-i/--input: no input file given");
@@ -401,8 +404,8 @@ static es_status open_file(es_h5 **out, const char *path, const char *schema, es
   if (schema && !checksummed(path))
     return es_err_set(err, ES_EINVAL, fn,
                       "-i/--input: '%s' has HDF5 metadata without checksums (written by "
-                      "another program or an older build); regenerate it with bin/%s",
-                      path, schema);
+                      "another program or an older build); regenerate it with %s",
+                      path, cmd);
   hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0)
     return es_err_set(err, ES_EINVAL, fn,
@@ -416,19 +419,19 @@ static es_status open_file(es_h5 **out, const char *path, const char *schema, es
   } else if (read_text_attr(root, "schema", got, sizeof got) != ES_OK) {
     s = es_err_set(err, ES_EINVAL, fn,
                    "-i/--input: '%s' is not an elastosync file (no schema attribute); "
-                   "expected output of bin/%s",
-                   path, schema);
+                   "expected output of %s",
+                   path, cmd);
   } else if (strcmp(got, schema)) {
     s = es_err_set(err, ES_EINVAL, fn,
-                   "-i/--input: '%s' was written by bin/%s, but this program needs the "
-                   "output of bin/%s",
-                   path, got, schema);
+                   "-i/--input: '%s' was written by the %s stage, but this program needs "
+                   "the output of %s",
+                   path, got, cmd);
   } else if (read_long_attr(root, "schema_version", &sv) != ES_OK ||
              sv != ES_H5_SCHEMA_VERSION) {
     s = es_err_set(err, ES_EINVAL, fn,
                    "-i/--input: '%s' has schema version %ld, this build reads version %d; "
-                   "regenerate it with bin/%s",
-                   path, sv, ES_H5_SCHEMA_VERSION, schema);
+                   "regenerate it with %s",
+                   path, sv, ES_H5_SCHEMA_VERSION, cmd);
   }
   H5Gclose(root);
   if (s != ES_OK) {

@@ -1,5 +1,6 @@
 #include "es_params.h"
 #include "es_atomic.h"
+#include "es_cli.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -406,7 +407,7 @@ static es_status read_file(es_params *p, const es_stage *st, const char *path,
   file_ctx c = {p, st, path, level, scene_level, plain, seen, seen_in, ""};
   es_status s = es_params_read_lines(path, file_line, &c, err);
   if (s == ES_OK && *c.unused && !p->quiet && st)
-    fprintf(stderr, "%s: note: keys in %s not used by this program: %s\n", st->prog,
+    fprintf(stderr, "%s: note: keys in %s not used by this program: %s\n", es_cli_name(st->prog),
             path, c.unused);
   return s;
 }
@@ -678,7 +679,7 @@ es_status es_params_parse_cli(es_params *p, const es_stage *st, int argc, char *
     double v = *(const double *)((const char *)p + keys[i].off);
     if (fabs(v) > 2 * M_PI)
       fprintf(stderr, "%s: warning: --%s %g is read in radians (beyond 2 pi); write %gdeg "
-              "for degrees\n", st->prog, keys[i].name, v, v);
+              "for degrees\n", es_cli_name(st->prog), keys[i].name, v, v);
   }
   return p->input[0] ? es_params_check_input(p->input, err) : ES_OK;
 }
@@ -774,7 +775,7 @@ es_status es_params_validate(const es_params *p, es_err *err) {
         "-n/--n: %d phase points exceed the limit 1048576 (would need at least %.3g MB)", p->n,
         5.0 * 8.0 * p->n / 1e6);
   CHECK(p->cheb >= 1 && p->cheb <= 64, "--cheb: degree %d must lie in [1, 64]", p->cheb);
-  CHECK(p->far_switch >= 2, "--far-switch: %g must be at least 2 (d/l)", p->far_switch);
+  CHECK(p->far_switch >= 2, "--far-switch: %g must be at least 2 (d/(p l), p = --pole-span)", p->far_switch);
   CHECK(p->rtol >= 1e-15 && p->rtol <= 1e-2, "--rtol: %g must lie in [1e-15, 1e-2]", p->rtol);
   CHECK(p->dt > 0, "--dt: time step %g must be positive", p->dt);
   CHECK(p->tmax > 0, "--tmax: duration %g must be positive", p->tmax);
@@ -831,10 +832,8 @@ es_status es_params_check_separation(const es_params *p, double theta1, double t
                                      double d, es_err *err) {
   es_pair g;
   es_params_pair(&g, p);
-  if (es_compliance_check_separation(&g, theta1, theta2, d, err) != ES_OK) {
-    es_err_as_premise(err, ES_PREMISE_OVERLAP); /* separate cells: a premise (exit 3) */
-    return es_err_context(err, "--d");
-  }
+  if (es_compliance_check_separation(&g, theta1, theta2, d, err) != ES_OK)
+    return es_err_context(err, "--d"); /* (ES_EPREMISE, overlap: exit 3) */
   return ES_OK;
 }
 

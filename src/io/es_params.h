@@ -72,7 +72,7 @@
   /* numerical */ \
   X(n, "n", 'n', INT, "N", "1", ES_PARAMS_DEF(ES_DEFAULT_N), "points of the uniform phase grid") \
   X(cheb, "cheb", 0, INT, "P", "1", ES_PARAMS_DEF(ES_DEFAULT_CHEB), "Chebyshev degree in X1, X2 for the dynamic geometry") \
-  X(far_switch, "far-switch", 0, DOUBLE, "R", "1", ES_PARAMS_DEF(ES_DEFAULT_FAR_SWITCH), "d/l beyond which M12 uses the far-field path") \
+  X(far_switch, "far-switch", 0, DOUBLE, "R", "1", ES_PARAMS_DEF(ES_DEFAULT_FAR_SWITCH), "d/(p l) (p = --pole-span) at and beyond which M12 uses the far-field path") \
   X(rtol, "rtol", 0, DOUBLE, "TOL", "1", ES_PARAMS_DEF(ES_DEFAULT_RTOL), "relative tolerance of adaptive integrators") \
   X(dt, "dt", 0, DOUBLE, "DT", "1/omega", ES_PARAMS_DEF(ES_PAPER_DT), "RK4 time step") \
   X(tmax, "tmax", 0, DOUBLE, "T", "1/omega", "40000", "duration of the direct simulation") \

@@ -88,7 +88,7 @@ es_status es_stage_weak_check_report(const es_params *p, const es_pair *g,
     return s;
   }
   if (rep->verdict != ES_WEAK_OK && !p->quiet)
-    fprintf(stderr, "%s: %s%s\n", prog, rep->verdict == ES_WEAK_FAIL ? "warning: " : "",
+    fprintf(stderr, "%s: %s%s\n", es_cli_name(prog), rep->verdict == ES_WEAK_FAIL ? "warning: " : "",
             rep->message);
   return ES_OK;
 }
@@ -152,7 +152,7 @@ static es_status too_coarse(es_stage_run *r, const char *what, double est) {
                       "(--strict)", what, p->accuracy, est);
   if (!p->quiet)
     fprintf(stderr, "%s: warning: %s is too coarse for --accuracy %g: estimated relative "
-            "error %.2g\n", r->stage->prog, what, p->accuracy, est);
+            "error %.2g\n", es_cli_name(r->stage->prog), what, p->accuracy, est);
   return ES_OK;
 }
 
@@ -201,7 +201,7 @@ static void search_progress(void *ctx, int n, double est, int next_n) {
   if (r->p.quiet || es_cli_clock() - r->t0 < ES_STAGE_QUIET_SECONDS) return;
   fprintf(stderr, "%s: resolution: n = %d phase points estimated at %.2g > --accuracy %g after "
           "%.0f s; computing n = %d (-n fixes the grid, a larger --accuracy ends sooner)\n",
-          r->stage->prog, n, est, r->p.accuracy, es_cli_clock() - r->t0, next_n);
+          es_cli_name(r->stage->prog), n, est, r->p.accuracy, es_cli_clock() - r->t0, next_n);
 }
 
 /* The premise on the search's first grid (es_stage_run.premise): where the
@@ -335,7 +335,7 @@ es_status es_stage_run_cheb(es_stage_run *r, const es_pair *g, int npairs) {
     }
     if (!p->quiet && es_cli_clock() - r->t0 >= ES_STAGE_QUIET_SECONDS)
       fprintf(stderr, "%s: resolution: Chebyshev degree %d estimated at %.2g > --accuracy %g "
-              "after %.0f s; computing degree %d (--cheb fixes it)\n", r->stage->prog, p->cheb,
+              "after %.0f s; computing degree %d (--cheb fixes it)\n", es_cli_name(r->stage->prog), p->cheb,
               worst, p->accuracy, es_cli_clock() - r->t0, hi);
     p->cheb = hi;
   }
@@ -351,7 +351,7 @@ es_status es_stage_run_resolution(es_stage_run *r) {
                p->geometry != ES_GEOMETRY_FROZEN;
   if (!p->quiet && (grew_n || grew_c))
     fprintf(stderr, "%s: resolution: n = %d phase points, Chebyshev degree %d, estimated "
-            "relative error %.2g (--accuracy %g)\n", r->stage->prog, p->n, p->cheb, e,
+            "relative error %.2g (--accuracy %g)\n", es_cli_name(r->stage->prog), p->n, p->cheb, e,
             p->accuracy);
   es_status s = ES_OK;
   if (r->out) s = es_h5_attr_int(r->out, "/", "n_used", p->n, &r->err);

@@ -1006,7 +1006,7 @@ es_status es_tradeoff_run(const es_params *p, int verbose, es_tradeoff *t, es_er
     double tk = es_cli_clock();
     s = knobs[i].f(&S, t, err);
     if (verbose && s == ES_OK)
-      fprintf(stderr, "[tradeoff] %-22s %6.2f s\n", knobs[i].what, es_cli_clock() - tk);
+      fprintf(stderr, "[%s] %-22s %6.2f s\n", es_cli_name("tradeoff"), knobs[i].what, es_cli_clock() - tk);
   }
   es_prc_free(&S.z);
   es_limitcycle_free(&S.lc);
