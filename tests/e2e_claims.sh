@@ -197,7 +197,7 @@ bad_case "bad.conf:1: \[x\]: no 'criterion'" "claim without a criterion" $'[x]\n
 bad_case "unknown kind 'roughly'" "unknown criterion" $'[x]\nclaim = c\npaper = p\ncriterion = roughly 1\nvalue = 1'
 bad_case "unknown file alias 'nope'" "unknown alias" $'[x]\nclaim = c\npaper = p\ncriterion = true\nvalue = nope@T0'
 bad_case "is missing: run .make claims." "missing data file" $'file z = gamma z.h5\n[x]\nclaim = c\npaper = p\ncriterion = true\nvalue = z@dGamma'
-bad_case "'.*lc.h5' was written by the limitcycle stage" "file of the wrong stage" $'file z = gamma lc.h5\n[x]\nclaim = c\npaper = p\ncriterion = true\nvalue = z@dGamma'
+bad_case "'.*lc.h5' was written by bin/limitcycle" "file of the wrong stage" $'file z = gamma lc.h5\n[x]\nclaim = c\npaper = p\ncriterion = true\nvalue = z@dGamma'
 bad_case "has no dataset '/nope'" "missing dataset" $'file z = limitcycle lc.h5\n[x]\nclaim = c\npaper = p\ncriterion = true\nvalue = len(z:/nope)'
 bad_case "unknown function 'frobnicate'" "unknown function" $'[x]\nclaim = c\npaper = p\ncriterion = true\nvalue = frobnicate(1)'
 bad_case "expected ')'" "unbalanced parenthesis" $'[x]\nclaim = c\npaper = p\ncriterion = true\nvalue = (1 + 2'

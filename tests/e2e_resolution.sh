@@ -3,9 +3,13 @@
 # on a grid of μ from 0.01 to 300 in both geometries, the measured error of
 # ΔΓ against a much finer run (4 times the grid, at most 2^18 points: twice
 # the largest the estimate chooses, and an integrator tolerance 100 times
-# tighter) lies below the stage's resolution_error, plus the reference's own,
-# times κ = max|Γ1|, |Γ2| over ΔΓ (es_resolution_dgamma_bound: the estimate
-# bounds Γ's terms; ΔΓ is their difference). The dynamic
+# tighter) lies below the stage's dgamma_error_bound (what --accuracy asks
+# for: κ resolution_error's grid part + the Chebyshev part, κ bounding
+# max|Γ1|, |Γ2| over ΔΓ, es_resolution_dgamma_bound), plus the reference's
+# own resolution_error times κ measured on the samples (the estimate bounds
+# Γ's terms; ΔΓ is their difference). Each point also checks that the
+# stage's κ is at least the sampled one and, on a grid it chose, that the
+# bound is within --accuracy 1e-8 (up to the cap 2^17). The dynamic
 # geometry runs with l = 400 µm from μ = 30 on (at l = 20 µm the cycle's
 # x_max reaches l there, a refused premise); its Chebyshev part
 # (cheb_used, estimated by degree 2p) is in resolution_error too.
@@ -29,9 +33,10 @@ point() {
   local what="mu = $mu ($geo${extra:+, $extra}${nfix:+, -n $nfix})"
   bin/gamma -q --mu "$mu" $cfg --geometry "$geo" $extra ${nfix:+-n $nfix} -o "$tmp/a.h5" > "$tmp/a.out" 2> "$tmp/a.err" ||
     { nok "$what: gamma failed: $(head -c 300 "$tmp/a.err")"; return; }
-  local n c est dg
+  local n c est dg eb
   n=$(val n_used "$tmp/a.out") c=$(val cheb_used "$tmp/a.out") est=$(val resolution_error "$tmp/a.out")
-  dg=$(val dGamma "$tmp/a.out")
+  dg=$(val dGamma "$tmp/a.out") eb=$(val dgamma_error_bound "$tmp/a.out")
+  [ -n "$eb" ] || { nok "$what: gamma printed no dgamma_error_bound"; return; }
   local nr=$((4 * n)) cr=$c
   [ "$nr" -gt 262144 ] && nr=262144
   [ "$geo" = dynamic ] && cr=$((2 * c))
@@ -44,12 +49,15 @@ point() {
   # |ours - ref| <= |ours - true| + |ref - true|: the reference's own estimate
   # counts too (it is far below ours but at mu >= 200, where 2^18 steps of the
   # integrator leave Z's normalisation less accurate than 2^17 do)
-  awk -v a="$dg" -v b="$ref" -v e="$est" -v er="$er" -v m="$m" -v what="$what" -v n="$n" -v nr="$nr" 'BEGIN {
+  awk -v a="$dg" -v b="$ref" -v e="$est" -v eb="$eb" -v er="$er" -v m="$m" -v what="$what" -v n="$n" -v nr="$nr" \
+      -v chosen="${nfix:-1}" -v ks="$(bin/h5cols --attr kappa "$tmp/a.h5")" 'BEGIN {
     err = (a - b) / b; if (err < 0) err = -err
     kappa = m / a; if (kappa < 1) kappa = 1
-    bound = (e + er) * kappa
-    printf "%s - %s: n = %d, difference of dGamma %.2g to n = %d; estimates %.2g (ours) + %.2g (reference) x kappa %.3g = %.2g (ratio %.2g)\n",
-      (err <= bound ? "ok" : "not ok"), what, n, err, nr, e, er, kappa, bound, err / bound }'
+    bound = eb + er * kappa
+    kok = ks >= kappa * (1 - 1e-12) # the stage bounds max|Gi| from above
+    aok = chosen != 1 || eb <= 1e-8 || n >= 131072
+    printf "%s - %s: n = %d, difference of dGamma %.2g to n = %d; dgamma_error_bound %.2g (resolution_error %.2g) + %.2g (reference) x kappa %.3g (stage: %.3g) = %.2g (ratio %.2g)\n",
+      (err <= bound && aok && kok ? "ok" : "not ok"), what, n, err, nr, eb, e, er, kappa, ks, bound, err / bound }'
 }
 for mu in 0.01 0.1 1 3 10 30; do point frozen "$mu"; done
 for mu in 0.01 0.1 1 3 10 30; do point dynamic "$mu"; done

@@ -189,7 +189,7 @@ bad() { # words description manifest-text
   check "[ $rc -eq 2 ] && grep -q -- \"$1\" \"$tmp/bad.err\" && [ ! -e \"$tmp/bad.md\" ]" "zcompare $2: exit 2, names '$1', no report"
 }
 bad "needs both rtol= and atol=" "entry without tolerances" "csv gamma.csv#Gamma gamma:gamma_B.h5:/Gamma rtol=0"
-bad "was written by the gamma stage" "ours of the wrong stage" "csv gamma.csv#Gamma prc:gamma_B.h5:/Gamma rtol=0 atol=0"
+bad "was written by bin/gamma" "ours of the wrong stage" "csv gamma.csv#Gamma prc:gamma_B.h5:/Gamma rtol=0 atol=0"
 bad "has no dataset '/nope'" "missing dataset of ours" "csv gamma.csv#Gamma gamma:gamma_B.h5:/nope rtol=0 atol=0"
 printf 'csv gamma.csv#nocol gamma:gamma_B.h5:/Gamma rtol=0 atol=0\n' > "$tmp/m2"
 Z "$tmp/m2" > "$tmp/m2.out" 2>&1

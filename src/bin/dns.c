@@ -38,7 +38,8 @@ static const es_stage stage = {
         "\n"
         "Prints key = value lines on stdout: T_over_T0, final_dphi, sync_time,\n"
         "phase_model_sync_time, phase_model_final_dphi, T_over_T0_phase_model,\n"
-        "T_over_T0_self_exact, beats, n_used, cheb_used, resolution_error. With -o\n"
+        "T_over_T0_self_exact, beats, n_used, cheb_used, resolution_error (the\n"
+        "phase model's Gamma terms), dgamma_error_bound (its dGamma). With -o\n"
         "FILE writes an HDF5 file: /t, /dphi (per beat), /phase_model_t,\n"
         "/phase_model_dphi, the values as attributes and /parameters.",
     .examples = examples, .option_help = option_help,

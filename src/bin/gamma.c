@@ -44,7 +44,9 @@ static const es_stage stage = {
         "model_used, model_error_estimate; on a layer with --model auto also\n"
         "model_substrate, half-space or layer, and model_substrate_estimate, the\n"
         "estimated effect of the half-space on Gamma relative to dGamma), n_used,\n"
-        "cheb_used, resolution_error.\n"
+        "cheb_used, resolution_error (estimated relative error of Gamma's terms),\n"
+        "dgamma_error_bound (of dGamma: what --accuracy asks for; kappa =\n"
+        "max|Gamma_i|/dGamma times the grid's part).\n"
         "With -o FILE writes an HDF5 file: /dphi, /Gamma, /Gamma1, /Gamma2,\n"
         "/stable_roots, /unstable_roots, the values above as attributes and\n"
         "/parameters (the parameters used, with units).",

@@ -37,7 +37,9 @@ static const es_stage stage = {
         "prc) or are computed.\n"
         "\n"
         "Prints key = value lines on stdout: in_phase, anti_phase, intermediate,\n"
-        "multistable, agree_HX, agree_HF, n_used, cheb_used, resolution_error.\n"
+        "multistable, agree_HX, agree_HF, n_used, cheb_used, resolution_error (Gamma's\n"
+        "terms), dgamma_error_bound (dGamma's relative error at the scenes'\n"
+        "orientations, the probes of the resolution).\n"
         "With -o FILE writes an HDF5 file: /theta1, /theta2, /state, /n_stable,\n"
         "/dGamma, /dphi_star, /state_HX, /state_HF, /HX_in_minus_anti,\n"
         "/HF_in_minus_anti (--model: /model, /model_error) and /parameters.",

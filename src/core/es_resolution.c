@@ -95,12 +95,20 @@ es_status es_resolution_cycle_error(const es_limitcycle *lc, const es_prc *z, do
   return s;
 }
 
-double es_resolution_dgamma_bound(double est, const double *gamma1, const double *gamma2,
-                                  int n, double dGamma) {
-  double m = 0;
-  for (int i = 0; i < n; i++) m = fmax(m, fmax(fabs(gamma1[i]), fabs(gamma2[i])));
-  double kappa = dGamma > 0 ? m / dGamma : INFINITY;
-  return est * fmax(1.0, kappa);
+/* the bound |c_0| + 2 Σ_{m>=1} |c_m| of max |f| of the series (es_series_eval) */
+static double series_sup(const double *re, const double *im, int nm) {
+  double s = nm > 0 ? hypot(re[0], im[0]) : 0;
+  for (int m = 1; m < nm; m++) s += 2 * hypot(re[m], im[m]);
+  return s;
+}
+
+double es_resolution_dgamma_bound(double est, const double *re1, const double *im1,
+                                  const double *re2, const double *im2, int nm, double dGamma,
+                                  double *kappa) {
+  double m = fmax(series_sup(re1, im1, nm), series_sup(re2, im2, nm));
+  double k = dGamma > 0 ? fmax(1.0, m / dGamma) : INFINITY;
+  if (kappa) *kappa = k;
+  return est * k;
 }
 
 /* The factor (a power of 2, 2 to 8) by which n grows: in the geometric

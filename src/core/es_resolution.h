@@ -56,12 +56,16 @@ es_status es_resolution_choose_cycle(double mu, int n0, double rtol, double accu
                                      int want_z, es_limitcycle *lc, es_prc *z, double *est,
                                      es_err *err);
 /* The bound of ΔΓ's relative error from the estimate est of es_resolution_
- * cycle_error and Γ's two terms gamma1, gamma2 (n points): est times
- * κ = max(1, max|Γi| / dGamma). Where Γ's terms nearly cancel (μ → 0, where
- * the frozen Γ's odd part vanishes: κ = 100 at μ = 0.01) ΔΓ is that much less
- * accurate than the terms. */
-double es_resolution_dgamma_bound(double est, const double *gamma1, const double *gamma2,
-                                  int n, double dGamma);
+ * cycle_error and Γ's two terms, given as their series (es_series_eval:
+ * coefficients re1, im1 and re2, im2 of modes 0..nm-1): est times
+ * κ = max(1, max|Γi| / dGamma), with max|Γi| bounded by |c_0| + 2 Σ|c_m|
+ * (never below the sampled maximum; O(nm), where sampling costs O(nm n)).
+ * Where Γ's terms nearly cancel (μ → 0, where the frozen Γ's odd part
+ * vanishes: κ = 100 at μ = 0.01) ΔΓ is that much less accurate than the
+ * terms. *kappa (may be NULL) receives κ; INFINITY where dGamma <= 0. */
+double es_resolution_dgamma_bound(double est, const double *re1, const double *im1,
+                                  const double *re2, const double *im2, int nm, double dGamma,
+                                  double *kappa);
 
 /* What a caller may add to the search: check (may be NULL) sees the cycle
  * of the first grid before anything finer is computed (a premise that fails

@@ -422,10 +422,11 @@ static es_status open_file(es_h5 **out, const char *path, const char *schema, es
                    "expected output of %s",
                    path, cmd);
   } else if (strcmp(got, schema)) {
+    char writer[128];
     s = es_err_set(err, ES_EINVAL, fn,
-                   "-i/--input: '%s' was written by the %s stage, but this program needs "
-                   "the output of %s",
-                   path, got, cmd);
+                   "-i/--input: '%s' was written by %s, but this program needs the output "
+                   "of %s",
+                   path, es_cli_stage_command(got, writer, sizeof writer), cmd);
   } else if (read_long_attr(root, "schema_version", &sv) != ES_OK ||
              sv != ES_H5_SCHEMA_VERSION) {
     s = es_err_set(err, ES_EINVAL, fn,

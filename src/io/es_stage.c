@@ -131,6 +131,7 @@ void es_stage_print_values(const es_stage_value *v, size_t n) {
 int es_stage_run_begin(es_stage_run *r, const es_stage *st, int argc, char **argv) {
   memset(r, 0, sizeof *r);
   r->stage = st;
+  r->dgamma_bound = r->kappa = NAN;
   int rc = es_cli_start(&r->p, st, argc, argv);
   es_err_clear(&r->err);
   r->t0 = es_cli_clock();
@@ -143,17 +144,22 @@ es_status es_stage_run_output(es_stage_run *r) {
 }
 
 /* A grid or degree the estimate finds too coarse: a warning, an error
- * under --strict. */
-static es_status too_coarse(es_stage_run *r, const char *what, double est) {
+ * under --strict. quantity: what est is ("relative error": of Γ's terms). */
+static es_status too_coarse_for(es_stage_run *r, const char *what, const char *quantity,
+                                double est) {
   const es_params *p = &r->p;
   if (p->strict)
     return es_err_set(&r->err, ES_EINVAL, r->stage->prog,
-                      "%s is too coarse for --accuracy %g: estimated relative error %.2g "
-                      "(--strict)", what, p->accuracy, est);
+                      "%s is too coarse for --accuracy %g: estimated %s %.2g (--strict)", what,
+                      p->accuracy, quantity, est);
   if (!p->quiet)
-    fprintf(stderr, "%s: warning: %s is too coarse for --accuracy %g: estimated relative "
-            "error %.2g\n", es_cli_name(r->stage->prog), what, p->accuracy, est);
+    fprintf(stderr, "%s: warning: %s is too coarse for --accuracy %g: estimated %s %.2g\n",
+            es_cli_name(r->stage->prog), what, p->accuracy, quantity, est);
   return ES_OK;
+}
+
+static es_status too_coarse(es_stage_run *r, const char *what, double est) {
+  return too_coarse_for(r, what, "relative error", est);
 }
 
 /* A value of the input that a parameter file or the command line contradicts. */
@@ -275,8 +281,9 @@ es_status es_stage_run_cycle(es_stage_run *r) {
     snprintf(what, sizeof what, "-n %d", p->n);
   } else {
     es_resolution_hooks h = {search_check, search_progress, r};
-    s = es_resolution_choose_cycle_hooked(p->mu, p->n, p->rtol, p->accuracy, 1, &h, &r->lc,
-                                          &r->z, &r->grid_error, err);
+    double acc = r->grid_target > 0 ? r->grid_target : p->accuracy;
+    s = es_resolution_choose_cycle_hooked(p->mu, p->n, p->rtol, acc, 1, &h, &r->lc, &r->z,
+                                          &r->grid_error, err);
     if (s == ES_OK) p->n = r->lc.n;
     snprintf(what, sizeof what, "the largest grid n = %d", p->n);
   }
@@ -326,6 +333,11 @@ es_status es_stage_run_cheb(es_stage_run *r, const es_pair *g, int npairs) {
       es_gamma_workspace_free(b);
     }
     if (s != ES_OK) return es_err_chain(&r->err, fn);
+    /* |e(p)| <= |d| + |e(2p)| <= |d| + |e(p)|/2 where doubling the degree at
+     * least halves the error (spectral convergence): 2|d| bounds e(p). The
+     * difference d alone was measured at 0.96 of the error (mu = 10,
+     * dynamic, degree 8: tests/e2e_resolution.sh) */
+    worst *= 2;
     r->cheb_error = worst;
     if (worst <= p->accuracy || hi <= p->cheb) break;
     if (given) {
@@ -342,6 +354,63 @@ es_status es_stage_run_cheb(es_stage_run *r, const es_pair *g, int npairs) {
   return ES_OK;
 }
 
+/* κ and the bound of ΔΓ's relative error over the pairs g[] on the grid and
+ * degree chosen (one Γ per pair: microseconds frozen, a Chebyshev fit of M
+ * dynamic, a small part of what es_stage_run_cheb computes) */
+static es_status dgamma_bound(es_stage_run *r, const es_pair *g, int npairs) {
+  const es_params *p = &r->p;
+  double k = es_params_stiffness(p), kappa = 1;
+  es_status s = ES_OK;
+  for (int c = 0; s == ES_OK && c < npairs; c++) {
+    es_gamma_workspace *ws = NULL;
+    s = es_gamma_workspace_alloc(&ws, &r->lc, &r->z, p->cheb, &r->err);
+    if (s == ES_OK) s = es_gamma_compute(ws, &g[c], k, p->geometry, p->coupling_scale, &r->err);
+    if (s == ES_OK) {
+      const es_gamma_result *res = es_gamma_workspace_result(ws);
+      double kc;
+      es_resolution_dgamma_bound(1.0, res->g1re, res->g1im, res->g2re, res->g2im, res->nmodes,
+                                 res->dGamma, &kc);
+      kappa = fmax(kappa, kc);
+    }
+    es_gamma_workspace_free(ws);
+  }
+  if (s != ES_OK) return s;
+  r->kappa = kappa;
+  r->dgamma_bound = kappa * r->grid_error + r->cheb_error;
+  return ES_OK;
+}
+
+es_status es_stage_run_dgamma(es_stage_run *r, const es_pair *g, int npairs) {
+  const char *fn = "es_stage_run_dgamma";
+  es_params *p = &r->p;
+  if (npairs <= 0) return ES_OK;
+  es_status s = dgamma_bound(r, g, npairs);
+  /* the grid the stage chose may be refined; an explicit one is the user's */
+  int chosen = !p->input[0] && es_params_given(p, "n") <= 0;
+  for (int round = 0; s == ES_OK && chosen && round < 2 && r->dgamma_bound > p->accuracy &&
+                      isfinite(r->kappa) && r->lc.n < ES_RESOLUTION_MAX_N;
+       round++) {
+    double room = p->accuracy - r->cheb_error; /* what the grid may spend */
+    double target = (room > 0.5 * p->accuracy ? room : 0.5 * p->accuracy) / r->kappa;
+    if (!(target < r->grid_error)) break; /* (the degree, not the grid, is short) */
+    r->grid_target = target;
+    es_prc_free(&r->z);
+    es_limitcycle_free(&r->lc);
+    s = es_stage_run_cycle(r);
+    if (s == ES_OK) s = es_stage_run_cheb(r, g, npairs);
+    if (s == ES_OK) s = dgamma_bound(r, g, npairs);
+  }
+  if (s == ES_OK && r->dgamma_bound > p->accuracy) {
+    char what[ES_PATH_LEN + 96], q[64];
+    if (p->input[0]) snprintf(what, sizeof what, "the input '%s' (n = %d)", p->input, p->n);
+    else if (!chosen) snprintf(what, sizeof what, "-n %d", p->n);
+    else snprintf(what, sizeof what, "the grid n = %d", p->n);
+    snprintf(q, sizeof q, "error of dGamma (kappa %.3g)", r->kappa);
+    s = too_coarse_for(r, what, q, r->dgamma_bound);
+  }
+  return s == ES_OK ? ES_OK : es_err_chain(&r->err, fn);
+}
+
 es_status es_stage_run_resolution(es_stage_run *r) {
   const es_params *p = &r->p;
   double e = r->grid_error + r->cheb_error;
@@ -349,14 +418,21 @@ es_status es_stage_run_resolution(es_stage_run *r) {
   int grew_n = es_params_given(p, "n") <= 0 && p->n != ES_DEFAULT_N;
   int grew_c = es_params_given(p, "cheb") <= 0 && p->cheb != ES_DEFAULT_CHEB &&
                p->geometry != ES_GEOMETRY_FROZEN;
-  if (!p->quiet && (grew_n || grew_c))
+  if (!p->quiet && (grew_n || grew_c)) {
     fprintf(stderr, "%s: resolution: n = %d phase points, Chebyshev degree %d, estimated "
-            "relative error %.2g (--accuracy %g)\n", es_cli_name(r->stage->prog), p->n, p->cheb, e,
-            p->accuracy);
+            "relative error %.2g", es_cli_name(r->stage->prog), p->n, p->cheb, e);
+    if (!isnan(r->dgamma_bound))
+      fprintf(stderr, ", of dGamma %.2g (kappa %.3g)", r->dgamma_bound, r->kappa);
+    fprintf(stderr, " (--accuracy %g)\n", p->accuracy);
+  }
   es_status s = ES_OK;
   if (r->out) s = es_h5_attr_int(r->out, "/", "n_used", p->n, &r->err);
   if (s == ES_OK && r->out) s = es_h5_attr_int(r->out, "/", "cheb_used", p->cheb, &r->err);
   if (s == ES_OK && r->out) s = es_h5_attr_double(r->out, "/", "resolution_error", e, &r->err);
+  if (s == ES_OK && r->out && !isnan(r->dgamma_bound))
+    s = es_h5_attr_double(r->out, "/", "dgamma_error_bound", r->dgamma_bound, &r->err);
+  if (s == ES_OK && r->out && !isnan(r->kappa))
+    s = es_h5_attr_double(r->out, "/", "kappa", r->kappa, &r->err);
   return s;
 }
 
@@ -364,6 +440,7 @@ es_status es_stage_run_prepare(es_stage_run *r, const es_pair *probe, int nprobe
   if (nprobe > 0) r->premise = probe; /* checked on the search's first grid */
   es_status s = es_stage_run_cycle(r);
   if (s == ES_OK) s = es_stage_run_cheb(r, probe, nprobe);
+  if (s == ES_OK) s = es_stage_run_dgamma(r, probe, nprobe);
   if (s == ES_OK) s = es_stage_run_output(r);
   if (s == ES_OK) s = es_stage_run_resolution(r);
   return s;
@@ -398,6 +475,7 @@ void es_stage_run_print_resolution(const es_stage_run *r) {
   es_cli_print_int("n_used", r->p.n);
   es_cli_print_int("cheb_used", r->p.cheb);
   es_cli_print_double("resolution_error", r->grid_error + r->cheb_error);
+  if (!isnan(r->dgamma_bound)) es_cli_print_double("dgamma_error_bound", r->dgamma_bound);
 }
 
 void es_stage_dns_criterion(const es_params *p, es_dns_config *c) {

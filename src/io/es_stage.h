@@ -74,6 +74,12 @@ typedef struct {
   double T0_bare;   /* period of the bare cycle [1/ω] */
   double grid_error; /* estimated relative error from the phase grid (es_resolution) */
   double cheb_error; /* estimated relative error from the Chebyshev degree (0: frozen) */
+  /* What --accuracy asks for: the bound of ΔΓ's relative error over the
+   * probe pairs of es_stage_run_prepare, κ grid_error + cheb_error
+   * (es_resolution_dgamma_bound), and its κ; NAN before (and for stages
+   * without Γ). grid_target: the accuracy the grid search asks of Γ's terms
+   * (0: --accuracy itself; --accuracy / κ once κ is known). */
+  double dgamma_bound, kappa, grid_target;
   /* where set (es_stage_run_prepare: its first probe), the grid search of
    * es_stage_run_cycle refuses on its first grid a pair whose model is
    * undefined there (es_weak_report.undefined) */
@@ -106,22 +112,34 @@ es_status es_stage_run_limitcycle(es_stage_run *r, int with_z);
 es_status es_stage_run_grid_check(es_stage_run *r, const es_prc *z);
 /* The Chebyshev degree for the dynamic geometry: ΔΓ and the stable roots of
  * the n pairs g[] at degree p and 2p; unless --cheb was given p doubles (up
- * to 64) while their difference relative to ΔΓ exceeds --accuracy; an
+ * to 64) while twice their difference relative to ΔΓ (a bound of the error
+ * at p where doubling p at least halves it) exceeds --accuracy; an
  * explicit degree that is too low is warned about (ES_EINVAL under
  * --strict). Sets r->p.cheb and r->cheb_error (0 in the frozen geometry).
  * Errors of es_gamma_compute. */
 es_status es_stage_run_cheb(es_stage_run *r, const es_pair *g, int npairs);
+/* The bound of ΔΓ's relative error for the npairs pairs g[] (the largest
+ * over them) into r->dgamma_bound and r->kappa: κ r->grid_error +
+ * r->cheb_error from Γ at the grid and degree chosen. Where it exceeds
+ * --accuracy on a grid the stage chose (no -n, no -i), the grid search is
+ * run again asking (--accuracy - cheb_error) / κ of Γ's terms (at most
+ * twice, up to ES_RESOLUTION_MAX_N points) and the degree checked again;
+ * otherwise (an explicit grid, the cap) a warning (ES_EINVAL under
+ * --strict). Errors of the cycle, the degree and es_gamma_compute. */
+es_status es_stage_run_dgamma(es_stage_run *r, const es_pair *g, int npairs);
 /* Prints (unless -q) the resolution used on stderr and records it in the
- * output as root attributes n_used, cheb_used, resolution_error. */
+ * output as root attributes n_used, cheb_used, resolution_error (Γ's terms)
+ * and, once es_stage_run_dgamma ran, dgamma_error_bound and kappa. */
 es_status es_stage_run_resolution(es_stage_run *r);
 /* The opening of every stage built on Γ, in its order: the cycle
  * (es_stage_run_cycle: its parameters are the ones the output records), the
  * Chebyshev degree for the nprobe pairs probe[] (es_stage_run_cheb), the
- * output (es_stage_run_output) and the resolution record
+ * bound of ΔΓ's error for them, which may refine the grid
+ * (es_stage_run_dgamma), the output (es_stage_run_output) and the resolution record
  * (es_stage_run_resolution). The first failure is returned. */
 es_status es_stage_run_prepare(es_stage_run *r, const es_pair *probe, int nprobe);
 /* The resolution as result lines on stdout: n_used, cheb_used,
- * resolution_error. */
+ * resolution_error and (after es_stage_run_dgamma) dgamma_error_bound. */
 void es_stage_run_print_resolution(const es_stage_run *r);
 /* Commits the output file, if any (after the stage wrote its data). */
 es_status es_stage_run_commit(es_stage_run *r);
