@@ -19,14 +19,16 @@
 set -euo pipefail
 mode=$1
 here=$(dirname "$0")
-# the summary block: the headline count, the findings that differ, the paragraph
+# README's block: the section "Summary" of paper/claims.md (the headline count,
+# the findings that differ, one line a hypothesis, the multistability onset;
+# written by the md mode below) and the link to the whole table
 readme_block() {
-  awk '/^[0-9]+ claims: / { print; print "" }
-    /^Under H0, [0-9]+ of [0-9]+ findings differ/ { print; print "" }
-    /^\| multistable-onset-frozen \|/ { n = split($0, c, / \| /); b = c[5]; sub(/, /, " and ", b)
-      onset = "Beyond the paper (an own check, `paper/onset.conf`): in the frozen geometry multistability starts between μ = " b " (bisection of a 10° map at d/l = 2.5)." }
-    /^## Why it differs/ { on = 1; next } on && /^## / { on = 0 } on && $0 != "" { print }
-    END { if (onset != "") { print ""; print onset } }' "$1"
+  awk '/^## Summary$/ { on = 1; next } on && /^## / { on = 0 }
+    on { L[++n] = $0 }
+    END { a = 1; while (a <= n && L[a] == "") a++; b = n; while (b >= a && L[b] == "") b--
+      if (a > b) { print "hypreport.sh: " FILENAME " has no section Summary" > "/dev/stderr"; exit 2 }
+      for (i = a; i <= b; i++) print L[i]
+      print ""; print "Every claim with its value, criterion, reason and source: [paper/claims.md](paper/claims.md)." }' "$1"
 }
 case $mode in
   readme-block) readme_block "$2"; exit 0 ;;
@@ -147,6 +149,7 @@ md|tex)
         else if (l ~ /^finding[[:space:]]*=/) { f = l; sub(/^[^=]*=[[:space:]]*/, "", f); FD[cid] = f
           if (!(f in FSEEN)) { FSEEN[f] = 1; FL[++nf] = f } }
         else if (l ~ /^geometry[[:space:]]*=/) { g = l; sub(/^[^=]*=[[:space:]]*/, "", g); GEO[cid] = g }
+        else if (l ~ /^paper[[:space:]]*=/) { g = l; sub(/^[^=]*=[[:space:]]*/, "", g); PAPER[cid] = g }
       }
       while ((getline l < findings) > 0) {
         if (l ~ /^note[[:space:]]*=/) { sub(/^[^=]*=[[:space:]]*/, "", l); k = l; sub(/[[:space:]]*\|.*/, "", k)
@@ -171,6 +174,7 @@ md|tex)
       # the literal table: header and summary as bin/claims wrote them, the hypothesis columns added
       while ((getline l < lit) > 0) {
         if (l ~ /^\| id \| claim/) {
+          summary(); print "## Every claim\n"
           l = "| id | claim | geometry | paper | ours | verdict |"
           for (j = 2; j <= nh; j++) l = l " " CF[H[j], "title"] " |"
           print l " reason |"; getline l < lit
@@ -227,10 +231,54 @@ md|tex)
           print ""; l = saved }
         if (!intable) print l
       } }
+    # what a row measures: the clause of its reason after the first "; " (the first says
+    # how the criterion failed), up to the next "; " or ": "
+    function what(id,   r, p) { r = RZ["literal", id]; p = index(r, "; "); if (!p) return ""
+      r = substr(r, p + 2); if ((p = index(r, "; ")) > 0) r = substr(r, 1, p - 1)
+      if ((p = index(r, ": ")) > 0) r = substr(r, 1, p - 1)
+      return r }
+    # the section "Summary" (README quotes it: paper/hypreport.sh readme): the headline
+    # count, a table of the findings that differ, one line a hypothesis, the onset
+    function summary(   k, id, g, q, ng, j, m, f, h, fx, ns, n, own, a) {
+      count4("literal"); own = 0
+      for (k = 1; k <= ni; k++) if (KIND[ID[k]] == "own") own++
+      print "## Summary\n"
+      printf "**%d claims: %d reproduced, %d differ, %d not checkable%s** (the model as the paper writes it; %d own checks apart). A *differs* is a finding of the reproduction, not a failure of the build.\n\n", \
+        cr + cd + cx + cn, cr, cd, cn, cx ? ", " cx " refused (premise)" : "", own
+      # the rows that differ, grouped by finding and the value the paper gives
+      ng = 0
+      for (k = 1; k <= ni; k++) { id = ID[k]
+        if (KIND[id] == "own" || V["literal", id] != "differs") continue
+        f = FD[id]  # a variant row (id = an earlier row id + "-...") without a finding: that row finding
+        if (f == "") for (j = 1; j <= ng; j++) for (m = 1; m <= GN[j]; m++)
+          if (index(id, GR[j, m] "-") == 1) f = GF[j]
+        g = f SUBSEP PAPER[id]
+        if (!(g in GI)) { GI[g] = ++ng; GF[ng] = f; GP[ng] = PAPER[id]; GN[ng] = 0 }
+        q = GI[g]; GR[q, ++GN[q]] = id }
+      printf "%d of %d findings differ:\n\n| finding | the paper says | we find |\n|---|---|---|\n", nfd, nf
+      for (q = 1; q <= ng; q++) { c = ""
+        for (j = 1; j <= GN[q]; j++) { id = GR[q, j]; w = what(id)
+          if (w == "" && GN[q] > 1) w = GEO[id]
+          c = c (j > 1 ? "; " : "") O["literal", id] (w != "" ? " (" w ")" : "") }
+        printf "| %s | %s | %s |\n", ((q > 1 && GF[q] == GF[q - 1]) ? "" : esc(GF[q])), esc(GP[q]), esc(c) }
+      print "\nThe same ledger rerun under the declared readings of `paper/hypotheses.conf` (claims reproduced / differ / refused on a premise / not checkable; the simulations of Fig. 2 locked into the paper'"'"'s state / into another / not locked):"
+      for (j = 2; j <= nh; j++) { h = H[j]; fx = ""; count4(h)
+        for (k = 1; k <= ni; k++) { if (KIND[ID[k]] == "own") continue
+          if (V["literal", ID[k]] == "differs" && V[h, ID[k]] == "reproduced") fx = fx (fx != "" ? ", " : "") "`" ID[k] "`" }
+        printf "- **%s** (%s): %d / %d / %d / %d; runs %s; fixes %s\n", CF[h, "title"], SET[h] != "" ? SET[h] : "no change",
+          cr, cd, cx, cn, runcells(h), fx != "" ? fx : "none" }
+      ns = split(S["show"], show, " "); n = split(scan, sp, "\n"); c = ""
+      for (j = 1; j <= ns; j++) c = c (j > 1 ? "; " : "") "`" show[j] "` " ranges(show[j], "^reproduced$")
+      if (n > 0) printf "- **factor scan**, the interaction alone × f (`%s`, %d factors from %s to %s, `figures/claims-scan.png`), reproduced at: %s\n", S["key"], n, S["from"], S["to"], c
+      if (("literal", "multistable-onset-frozen") in O) { split(O["literal", "multistable-onset-frozen"], a, /, */)
+        printf "\nBeyond the paper (own check `multistable-onset-frozen`): in the frozen geometry multistability starts between μ = %s and %s (a bisection in μ, `paper/onset.sh`).\n", a[1], a[2] }
+      print "" }
     # the texts of the report, as NAME<TAB>TEXT (NAME+: a table row, cells TAB-separated)
     function tex_out(   j, q, i, n, a, h, l, ns) {
       printf "why\t%s\n", WHYF
       printf "findings-n\t%d\nfindings-differ-n\t%d\n", nf, nfd
+      # column counts of the tables of the report (hypotheses, shown claims of the scan)
+      printf "findings-nhyp\t%d\nscan-nshow\t%d\n", nh, split(S["show"], tmp_, " ")
       printf "findings-differ-list\t%s\nfindings-reproduced-list\t%s\n", FDL, FRL
       l = "findings-head+\tfinding\trows"
       for (j = 1; j <= nh; j++) { t = CF[H[j], "title"]; sub(/ .*/, "", t); l = l "\t" t }

@@ -47,6 +47,8 @@ noise-cv-raw1|test_noise|s/^# free cell, predicted CV 0\.00[0-9]+: raw ([0-9.]+)
 noise-cv-iso1|test_noise|s/^# free cell, predicted CV 0\.00[0-9]+: .*isochron ([0-9.]+) .*/\1/p
 noise-cv-pred2|test_noise|s/^# free cell, predicted CV (0\.0[1-9][0-9]*): raw .*/\1/p
 noise-cv-iso2|test_noise|s/^# free cell, predicted CV 0\.0[1-9][0-9]*: .*isochron ([0-9.]+) .*/\1/p
+en-iso-cos1|test_energy|s/^# isochronous limit: mu = 0\.01: c = [^,]+, cosine = ([^;]+);.*/\1/p
+en-iso-cos2|test_energy|s/^# isochronous limit: mu = 0\.01: .*; mu = 0\.02: cosine = ([^ ]+).*/\1/p
 '
 # a log number as TeX: 1.84e-15 -> $1.84\times10^{-15}$
 totex() {

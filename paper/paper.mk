@@ -1,7 +1,8 @@
 # paper/paper.mk, included by the top Makefile after figures/pipeline.mk (it
 # uses that file's DATA, PARAMS, PAPER, SCENES, MAP_DS, DATA_H5, FIGS, ES_BIN).
 #   make claims      the extra runs of the ledger into $(DATA)/claims/, then
-#                    paper/claims.md (bin/claims on paper/claims.conf)
+#                    paper/claims.md (bin/claims on paper/claims.conf), README's block and
+#                    doc/findings.md, energetics.md, noise.md (paper/docs/ filled in)
 #   make paper       paper/reproduction.pdf (pdflatex; paper/texdeps.sh installs
 #                    the Debian TeX packages as root); not part of `make all`
 #   make compare-zenodo ZENODO=dir, make zenodo-deposit: zenodo/zenodo.mk
@@ -132,7 +133,17 @@ paper/claims.md: paper/hypreport.sh $(HYP_CONF) paper/findings.conf $(CLAIMS_LIT
 	$(Q)paper/hypreport.sh md $(HYP_CONF) $(CLAIMS_LEDGER) $(CLAIMS_DATA) > $@.tmp.$$$$ && \
 	  mv $@.tmp.$$$$ $@ || { rm -f $@.tmp.$$$$; false; }
 	$(Q)paper/hypreport.sh readme $@ README.md
-claims: paper/claims.md $(CLAIMS_FIG)
+# The documents of doc/ whose numbers are results: their templates in paper/docs/
+# filled with the ledgers' numbers (paper/numbers.conf on the same data).
+CLAIMS_NUMBERS := $(CLAIMS_DATA)/numbers.tsv
+DOC_NUMBERED  := $(patsubst paper/docs/%,doc/%,$(wildcard paper/docs/*.md))
+$(CLAIMS_NUMBERS): $(ES_BIN)/claims $(CLAIMS_LEDGER) $(CLAIMS_OWN_LEDGER) paper/numbers.conf \
+                   $(DATA_H5) $(CLAIMS_H5) $(CLAIMS_OWN_H5)
+	$(Q)$(ES_BIN)/claims -q --data $(DATA) --numbers $@ $(CLAIMS_LEDGER) $(CLAIMS_OWN_LEDGER) \
+	  paper/numbers.conf
+$(DOC_NUMBERED): doc/%.md: paper/docs/%.md paper/docnumbers.sh $(CLAIMS_NUMBERS)
+	$(Q)paper/docnumbers.sh $(CLAIMS_NUMBERS) $< $@
+claims: paper/claims.md $(CLAIMS_FIG) $(DOC_NUMBERED)
 
 # ---- the report ---------------------------------------------------------------------------
 # paper/numbers.tex: every number of the text, from the data (bin/claims on
@@ -144,7 +155,7 @@ claims: paper/claims.md $(CLAIMS_FIG)
 # every number) and the speed/accuracy table (paper/mdtable.sh).
 TEST_LOGS     := $(BUILD)/test-logs
 PAPER_TESTS   := test_greens test_compliance test_limitcycle test_prc test_gamma test_dns \
-                 test_statemap test_noise
+                 test_statemap test_noise test_energy
 PAPER_TEST_LOGS := $(foreach t,$(PAPER_TESTS),$(TEST_LOGS)/$(t).log)
 TRADEOFF_MD   := paper/tradeoff-table.md
 PAPER_BUILD   := $(BUILD)/paper

@@ -311,6 +311,7 @@ C=(-q --data "$h")
 gen_case "-o the ledger itself" 2 "$h/L.conf" "-o" "$h/L.conf" "destroy the input" -- claims "${C[@]}" -o "$h/L.conf" "$h/L.conf"
 gen_case "--tsv a symbolic link to the ledger" 2 "$h/L.conf" "--tsv" "destroy the input" -- claims "${C[@]}" --tsv "$h/L.link" "$h/L.conf"
 gen_case "--tex a hard link to the ledger" 2 "$h/L.conf" "--tex" "destroy the input" -- claims "${C[@]}" --tex "$h/L.hard" "$h/L.conf"
+gen_case "--numbers the ledger itself" 2 "$h/L.conf" "--numbers" "destroy the input" -- claims "${C[@]}" --numbers "$h/L.conf" "$h/L.conf"
 gen_case "-o a data file the ledger reads" 2 "$h/gamma.h5" "-o" "gamma.h5" "destroy the input" -- claims "${C[@]}" -o "$h/gamma.h5" "$h/L.conf"
 gen_case "-o the manifest" 2 "$h/M" "-o" "$h/M" "destroy the input" -- zcompare --record "$h/rec" --data "$h" -o "$h/M" "$h/M"
 gen_case "-o a record file" 2 "$h/rec/g.csv" "-o" "g.csv" "destroy the input" -- zcompare --record "$h/rec" --data "$h" -o "$h/rec/g.csv" "$h/M"

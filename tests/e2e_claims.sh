@@ -297,10 +297,14 @@ check 'grep -q "^9 claims: 5 reproduced, 2 differ, 2 not checkable" "$tmp/hyp.md
 check 'grep -q "^H1 is H1 double; pass-approx holds at f = 1; ours 1.0605.$" "$tmp/hyp.md"' "the paragraph 'why it differs' is filled from the verdicts"
 printf 'x\n<!-- ledger:begin -->\nold\n<!-- ledger:end -->\ny\n' > "$tmp/README.md"
 paper/hypreport.sh readme "$tmp/hyp.md" "$tmp/README.md"
-check 'sed -n "/^<!-- ledger:begin -->$/,/^<!-- ledger:end -->$/p" "$tmp/README.md" | grep -qx "H1 is H1 double; pass-approx holds at f = 1; ours 1.0605." &&
-  sed -n "/^<!-- ledger:begin -->$/,/^<!-- ledger:end -->$/p" "$tmp/README.md" | grep -q "^9 claims: 5 reproduced" &&
+sed -n "/^<!-- ledger:begin -->$/,/^<!-- ledger:end -->$/p" "$tmp/README.md" > "$tmp/rblock"
+check 'grep -q "^\*\*9 claims: 5 reproduced, 2 differ, 2 not checkable\*\*" "$tmp/rblock" &&
+  grep -q "^| finding | the paper says | we find |$" "$tmp/rblock" &&
+  grep -q "^- \*\*H1 double\*\* (.coupling-scale = 2., .kprime = 0.5.): [0-9]* / [0-9]* / [0-9]* / [0-9]*; runs .*; fixes .fail-approx.$" "$tmp/rblock" &&
+  grep -q "^- \*\*factor scan\*\*, .*reproduced at: .pass-approx. 1" "$tmp/rblock" &&
+  grep -q "(paper/claims.md)" "$tmp/rblock" && [ "$(wc -l < "$tmp/rblock")" -le 27 ] &&
   [ "$(head -1 "$tmp/README.md")" = x ] && [ "$(tail -1 "$tmp/README.md")" = y ] && ! grep -qx old "$tmp/README.md"' \
-  "the headline, the findings and the paragraph go into README between its ledger markers"
+  "README's block between its ledger markers: the bold headline, the table of what differs, a line a hypothesis and the scan, the link ($(wc -l < "$tmp/rblock") lines)"
 printf 'x\n' > "$tmp/README2.md"
 paper/hypreport.sh readme "$tmp/hyp.md" "$tmp/README2.md" 2> "$tmp/rm.err"
 check '[ $? -eq 2 ] && grep -q "markers" "$tmp/rm.err" && [ "$(cat "$tmp/README2.md")" = x ]' "a README without the markers is an error, left alone"
@@ -341,5 +345,15 @@ else
       nok "README's summary between <!-- ledger:begin --> and <!-- ledger:end --> differs from the ledger's (run make claims); first differences:"
       diff "$tmp/readme-block" "$tmp/block" | head -6 | sed 's/^/#   /'
     fi
+    # the documents of doc/ whose numbers are the data's (paper/docs/ through docnumbers.sh)
+    $C -q --data data --numbers "$lc/numbers.tsv" "$ledger" paper/onset.conf paper/numbers.conf 2> "$tmp/num.err" ||
+      sed 's/^/#   /' "$tmp/num.err"
+    stale=""
+    for t in paper/docs/*.md; do
+      paper/docnumbers.sh "$lc/numbers.tsv" "$t" - > "$tmp/doc.md" 2> "$tmp/doc.err" &&
+        cmp -s "$tmp/doc.md" "doc/${t##*/}" || stale="$stale doc/${t##*/}"
+    done
+    if [ -z "$stale" ]; then ok "the numbers of $(ls paper/docs/*.md | sed 's|paper/docs/|doc/|' | tr '\n' ' ')are the data's (paper/docs/ filled by make claims)"
+    else nok "out of date with the data (run make claims):$stale $(head -2 "$tmp/doc.err")"; fi
   fi
 fi

@@ -1,11 +1,16 @@
 #!/usr/bin/env bash
-# make install into a staged tree (DESTDIR, with blanks in it): every program
-# as elastosync-NAME and no file with a bare stage name, the man pages under
-# the installed names, the pkg-config file builds examples/dgamma.c, which
-# prints bin/gamma's ΔΓ for scene A (and so does the README's block, run as
-# written); the core library links with GSL, -lm and OpenMP alone (no HDF5,
-# no cairo); make uninstall leaves no file, and with a two-word DESTDIR
-# deletes nothing outside it; a relative PREFIX is refused (doc/install.md).
+# make install into a staged tree: every program as elastosync-NAME and no
+# file with a bare stage name, the man pages and --help under the installed
+# names, the pkg-config file builds examples/dgamma.c, which prints bin/gamma's
+# ΔΓ for scene A; the core library links with GSL, -lm and OpenMP alone (no
+# HDF5, no cairo); make uninstall leaves no file, with blanks in DESTDIR
+# nothing beside it, and with a two-word DESTDIR deletes nothing outside it;
+# a relative PREFIX is refused (doc/install.md).
+# Two installs in all, both README blocks run as written (tests/e2e_readme.sh
+# leaves them to this test): the pkg-config block's tree, made by
+# `d=$(mktemp -d) && make install DESTDIR=$d`, is the one every check reads;
+# the install block (make programs, make install, make uninstall) runs with a
+# DESTDIR with blanks in it.
 # Assumes the programs are built (make check builds them first).
 set -u
 cd "$(dirname "$0")/.."
@@ -23,8 +28,29 @@ stages=$(ls src/bin/*.c | sed 's|src/bin/\(.*\)\.c|\1|' | grep -v '^sweep$')
 [ -x bin/sweep ] && stages="$stages sweep" # installed once make sweep built it
 all_stages=$(ls src/bin/*.c | sed 's|src/bin/\(.*\)\.c|\1|')
 
-if es_make -j2 install DESTDIR="$stage" PREFIX=$prefix > "$tmp/install.log" 2>&1; then ok "make install DESTDIR PREFIX=$prefix"
-else nok "make install: $(tail -5 "$tmp/install.log")"; fi
+# readme_block PATTERN: the first ```sh block of README.md with a line matching PATTERN
+readme_block() {
+  awk -v pat="$1" '/^```sh$/ { inb = 1; b = ""; hit = 0; next }
+       inb && /^```$/ { inb = 0; if (hit) { printf "%s", b; exit } next }
+       inb { b = b $0 "\n"; if ($0 ~ pat) hit = 1 }' README.md
+}
+# The README's pkg-config block, pasted: a staged install in $(mktemp -d),
+# pkg-config through PKG_CONFIG_SYSROOT_DIR, the example built and run
+# against it. mktemp makes its directory in this test's $tmp (TMPDIR); make
+# is the isolated es_make. Its tree is the one the checks below read.
+want=$(bin/gamma --scene A -q | grep '^dGamma = ')
+block=$(readme_block PKG_CONFIG_SYSROOT_DIR)
+stage=
+if [ -z "$block" ]; then nok "README.md has no sh block with PKG_CONFIG_SYSROOT_DIR"
+else
+  mkdir -p "$tmp/readme"
+  got=$(export TMPDIR="$tmp/readme" BUILD; export -f es_make; make() { es_make "$@"; }; export -f make
+        bash -e -c "$block" 2> "$tmp/readme.err" | tail -1)
+  stage=$(ls -d "$tmp/readme"/tmp.* 2>/dev/null | head -1)
+  if [ -n "$want" ] && [ "$got" = "$want" ]; then ok "README's install block, as written, builds and runs the example: $got"
+  else nok "README's block printed '$got' (want '$want'): $(tail -3 "$tmp/readme.err")"; fi
+fi
+[ -n "$stage" ] || stage=$tmp/none
 root=$stage$prefix
 
 missing=""
@@ -44,9 +70,10 @@ bare_names() {
     for s in $all_stages; do [ "$b" = "$s" ] || [ "$b" = "$s.1" ] && echo "$f"; done
   done
 }
-mapfile -t files < <(find "$stage" ! -type d)
+# (the tree less the example the block built into it)
+mapfile -t files < <(find "$stage" ! -type d ! -name dgamma)
 bare=$(bare_names "${files[@]}")
-if [ ${#files[@]} -gt 0 ] && [ -z "$bare" ]; then ok "none of the ${#files[@]} installed files has a bare stage name"
+if [ ${#files[@]} -gt 0 ] && [ -z "$bare" ]; then ok "make install DESTDIR=\$(mktemp -d): none of the ${#files[@]} installed files has a bare stage name"
 else nok "installed under a bare stage name: $(echo $bare)"; fi
 
 bad="" mentions=""
@@ -94,7 +121,6 @@ pc() { PKG_CONFIG_PATH=$root/lib/pkgconfig PKG_CONFIG_SYSROOT_DIR=$stage pkg-con
 flags=$(pc --cflags --libs elastosync)
 if [[ " $flags " == *" -lelastosync-core "*" -lgsl "* ]]; then ok "pkg-config --cflags --libs elastosync: $flags"
 else nok "pkg-config line lacks -lelastosync-core or -lgsl: '$flags'"; fi
-want=$(bin/gamma --scene A -q | grep '^dGamma = ')
 if cc -std=c11 -Wall -Wextra -Werror examples/dgamma.c $flags $san -o "$tmp/dgamma" 2> "$tmp/cc.log"; then
   ok "examples/dgamma.c builds with pkg-config, C11, no warnings"
 else nok "examples/dgamma.c does not build: $(head -5 "$tmp/cc.log")"; fi
@@ -117,23 +143,29 @@ if [ "$got" = "$want" ]; then ok "core-only build prints the same dGamma"; else 
 
 if es_make uninstall DESTDIR="$stage" PREFIX=$prefix > "$tmp/uninstall.log" 2>&1; then ok "make uninstall"
 else nok "make uninstall: $(tail -5 "$tmp/uninstall.log")"; fi
-left=$(find "$stage" ! -type d)
+left=$(find "$stage" ! -type d ! -name dgamma)
 if [ -z "$left" ]; then ok "uninstall leaves no file"; else nok "left after uninstall: $(echo $left)"; fi
 
-# A DESTDIR with blanks: every path quoted, nothing made beside it (no with/
-# and spaces/ in the checkout), uninstall removes it all (F2)
+# The README's install block as written (make programs; sudo make install;
+# sudo make uninstall), sudo as the command itself, with DESTDIR in the
+# environment: a DESTDIR with blanks, so every path must be quoted, nothing
+# made beside it (no with/ and spaces/ in the checkout), the same files as
+# above after its install and none after its uninstall (F2)
 blank="$tmp/st with spaces"
+block=$(readme_block '^sudo make install')
 before=$(ls -A)
-es_make install DESTDIR="$blank" PREFIX=$prefix > "$tmp/blank.log" 2>&1
-rc=$?
-n_blank=$(find "$blank" ! -type d 2>/dev/null | wc -l)
-if [ $rc -eq 0 ] && [ "$(ls -A)" = "$before" ] && [ ! -e "$tmp/st" ] && [ "$n_blank" -eq ${#files[@]} ]; then
-  ok "make install DESTDIR='\$tmp/st with spaces': its $n_blank files there, nothing beside it"
-else nok "install with blanks in DESTDIR: exit $rc, $n_blank files, new in the checkout: $(comm -13 <(echo "$before") <(ls -A))"; fi
-es_make uninstall DESTDIR="$blank" PREFIX=$prefix > "$tmp/blank.log" 2>&1
-left=$(find "$blank" ! -type d 2>/dev/null)
-if [ -z "$left" ]; then ok "make uninstall DESTDIR='\$tmp/st with spaces' leaves no file"
-else nok "left after uninstall with blanks: $(echo $left)"; fi
+if [ -z "$block" ]; then nok "README.md has no sh block with 'sudo make install'"
+else
+  (export DESTDIR="$blank" BUILD blank tmp; export -f es_make; make() { es_make "$@"; }; export -f make
+   sudo() { "$@" || return; [ "$2" != install ] || find "$blank" ! -type d > "$tmp/blank.files"; }; export -f sudo
+   bash -e -c "$block") > "$tmp/blank.log" 2>&1
+  rc=$?
+  n_blank=$(wc -l < "$tmp/blank.files" 2>/dev/null || echo 0)
+  left=$(find "$blank" ! -type d 2>/dev/null)
+  if [ $rc -eq 0 ] && [ "$(ls -A)" = "$before" ] && [ ! -e "$tmp/st" ] && [ "$n_blank" -eq ${#files[@]} ] && [ -z "$left" ]; then
+    ok "README's install block, as written, with DESTDIR='\$tmp/st with spaces': its $n_blank files there, nothing beside it, none left after its uninstall"
+  else nok "README's install block with blanks in DESTDIR: exit $rc, $n_blank files, left: $(echo $left), new in the checkout: $(comm -13 <(echo "$before") <(ls -A)); $(tail -3 "$tmp/blank.log")"; fi
+fi
 
 # DESTDIR of two words: the second word is not a tree of its own (F2)
 mkdir -p "$tmp/victim/p/bin" "$tmp/victim/p/share/man/man1"
@@ -153,25 +185,3 @@ for bad_prefix in relpfx "/opt/my app"; do
     ok "make install PREFIX='$bad_prefix' refused (exit $rc): $(grep -o 'PREFIX=.*' "$tmp/rel.log" | head -1)"
   else nok "make install PREFIX='$bad_prefix': exit $rc, $(tail -2 "$tmp/rel.log")"; rm -rf relpfx; fi
 done
-
-# The README's block, pasted: a staged install in $(mktemp -d), pkg-config
-# through PKG_CONFIG_SYSROOT_DIR, the example built and run against it.
-# mktemp makes its directory in this test's $tmp (TMPDIR); make is the
-# isolated es_make.
-block=$(awk '/^```sh$/ { n = 0; inb = 1; b = ""; next }
-             inb && /^```$/ { inb = 0; if (b ~ /PKG_CONFIG_SYSROOT_DIR/) { printf "%s", b; exit } next }
-             inb { b = b $0 "\n" }' README.md)
-if [ -z "$block" ]; then nok "README.md has no sh block with PKG_CONFIG_SYSROOT_DIR"
-else
-  mkdir -p "$tmp/readme"
-  got=$(export TMPDIR="$tmp/readme" BUILD; export -f es_make; make() { es_make "$@"; }; export -f make
-        bash -e -c "$block" 2> "$tmp/readme.err" | tail -1)
-  d=$(ls -d "$tmp/readme"/tmp.* 2>/dev/null | head -1)
-  mapfile -t rfiles < <([ -n "$d" ] && find "$d" ! -type d)
-  rbare=$(bare_names "${rfiles[@]}")
-  if [ -n "$want" ] && [ "$got" = "$want" ]; then ok "README's install block, as written, builds and runs the example: $got"
-  else nok "README's block printed '$got' (want '$want'): $(tail -3 "$tmp/readme.err")"; fi
-  if [ ${#rfiles[@]} -gt 0 ] && [ -z "$rbare" ] && [ -x "$d$prefix/bin/elastosync-gamma" ]; then
-    ok "make install DESTDIR=\$(mktemp -d): ${#rfiles[@]} files, none with a bare stage name"
-  else nok "README's staged tree: ${#rfiles[@]} files, bare names: $(echo $rbare)"; fi
-fi

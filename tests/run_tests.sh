@@ -45,8 +45,9 @@ ci=
 
 # Tests that must not run beside each other run one after the other:
 # e2e_sweep, e2e_slurm and e2e_readme run `make sweep` in this tree (two
-# makes building bin/sweep at once would race); e2e_readme and e2e_install
-# run `make install`, which writes the man pages and elastosync.pc in build/.
+# makes building bin/sweep at once would race); e2e_install runs `make
+# install` (both README install blocks), which writes the man pages and
+# elastosync.pc in build/, and e2e_readme `make all` of the reduced set.
 chain=" e2e_sweep e2e_slurm e2e_readme e2e_install "
 # Start order: the slowest first (measured), then the rest in summary order.
 slow=" e2e_sweep e2e_figures e2e_determinism e2e_zenodo e2e_bad_input e2e_install test_dns e2e_core e2e_claims e2e_trust e2e_greens e2e_noise "

@@ -35,6 +35,8 @@ static void usage(FILE *f) {
           "                            paper/reproduction.tex\n"
           "      --tsv FILE            one line a claim: id, verdict, ours, reason\n"
           "                            (tab-separated)\n"
+          "      --numbers FILE        one line a number of the ledgers: NAME<TAB>VALUE\n"
+          "                            (plain text, for paper/docnumbers.sh)\n"
           "      --eval EXPR           print the value of one expression (with the\n"
           "                            ledgers' aliases)\n"
           "      --tex-text FILE       lines 'NAME<TAB>TEXT' (paper/hypreport.sh tex) as\n"
@@ -150,11 +152,13 @@ int main(int argc, char **argv) {
                                      {"tex", required_argument, 0, 't'},
                                      {"eval", required_argument, 0, 'e'},
                                      {"tsv", required_argument, 0, 'T'},
+                                     {"numbers", required_argument, 0, 'N'},
                                      {"tex-text", required_argument, 0, 'X'},
                                      {"quiet", no_argument, 0, 'q'},
                                      {"help", no_argument, 0, 'h'},
                                      {0, 0, 0, 0}};
-  const char *data = "data", *md = NULL, *tex = NULL, *expr = NULL, *tsv = NULL, *text = NULL;
+  const char *data = "data", *md = NULL, *tex = NULL, *expr = NULL, *tsv = NULL, *text = NULL,
+             *nums = NULL;
   int quiet = 0, c;
   es_err err;
   es_err_clear(&err);
@@ -168,6 +172,7 @@ int main(int argc, char **argv) {
       case 't': tex = optarg; break;
       case 'e': expr = optarg; break;
       case 'T': tsv = optarg; break;
+      case 'N': nums = optarg; break;
       case 'X': text = optarg; break;
       case 'q': quiet = 1; break;
       case 'h': usage(stdout); return 0;
@@ -194,7 +199,8 @@ int main(int argc, char **argv) {
   if (s == ES_OK && md) s = write_atomic(md, "-o", es_claims_write_md, cl, &err);
   if (s == ES_OK && tex) s = write_atomic(tex, "--tex", es_claims_write_tex, cl, &err);
   if (s == ES_OK && tsv) s = write_atomic(tsv, "--tsv", es_claims_write_tsv, cl, &err);
-  if (s == ES_OK && !md && !tex && !tsv) s = es_claims_write_md(cl, stdout, &err);
+  if (s == ES_OK && nums) s = write_atomic(nums, "--numbers", es_claims_write_numbers, cl, &err);
+  if (s == ES_OK && !md && !tex && !tsv && !nums) s = es_claims_write_md(cl, stdout, &err);
   if (s == ES_OK && !quiet) {
     int cnt[ES_VERDICT_COUNT] = {0, 0, 0, 0}, n = 0, own = 0;
     for (int i = 0; i < es_claims_count(cl); i++) {

@@ -400,7 +400,8 @@ es_status es_stage_run_dgamma(es_stage_run *r, const es_pair *g, int npairs) {
     if (s == ES_OK) s = es_stage_run_cheb(r, g, npairs);
     if (s == ES_OK) s = dgamma_bound(r, g, npairs);
   }
-  if (s == ES_OK && r->dgamma_bound > p->accuracy) {
+  /* (a grid already warned about for Γ's terms is not warned about twice) */
+  if (s == ES_OK && r->dgamma_bound > p->accuracy && !(r->grid_error > p->accuracy)) {
     char what[ES_PATH_LEN + 96], q[64];
     if (p->input[0]) snprintf(what, sizeof what, "the input '%s' (n = %d)", p->input, p->n);
     else if (!chosen) snprintf(what, sizeof what, "-n %d", p->n);

@@ -1441,6 +1441,15 @@ es_status es_claims_write_tsv(const es_claims *c, FILE *f, es_err *err) {
   return written(f, "es_claims_write_tsv", err);
 }
 
+es_status es_claims_write_numbers(const es_claims *c, FILE *f, es_err *err) {
+  for (int i = 0; i < c->nnumbers; i++) {
+    fprintf(f, "%s\t", c->numbers[i].name);
+    for (const char *t = c->numbers[i].text; t && *t; t++) fputc(*t == '\t' || *t == '\n' ? ' ' : *t, f);
+    fputc('\n', f);
+  }
+  return written(f, "es_claims_write_numbers", err);
+}
+
 static void tex_row(FILE *f, const cl_claim *cl, const char *ours, const char *reason) {
   char text[4096];
   claim_text(cl, text, sizeof text);

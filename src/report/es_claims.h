@@ -68,6 +68,9 @@ es_status es_claims_write_md(const es_claims *c, FILE *f, es_err *err);
 /* One line a claim: id TAB verdict TAB ours TAB reason (tabs and line
  * breaks inside fields become spaces). */
 es_status es_claims_write_tsv(const es_claims *c, FILE *f, es_err *err);
+/* One line a number of the ledgers: name TAB value, formatted as for the
+ * Markdown table (plain text; for paper/docnumbers.sh and the docs). */
+es_status es_claims_write_numbers(const es_claims *c, FILE *f, es_err *err);
 /* \esdefval{name}{value} for numbers, \esdefclaim{id}{...} for claims. */
 es_status es_claims_write_tex(const es_claims *c, FILE *f, es_err *err);
 void es_claims_free(es_claims *c);
