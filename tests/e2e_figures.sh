@@ -100,14 +100,25 @@ check '[ $? -eq 3 ] && cmp -s "$tmp/a.pdf" "$tmp/keep.pdf"' \
 # an outer make's jobserver.
 unset MAKEFLAGS MFLAGS MAKELEVEL
 cp -r tests/params-small "$tmp/params"
-run_make() { make --no-print-directory -C "$root" PARAMS="$tmp/params" DATA="$tmp/run/data" \
+run_make() { command make --no-print-directory -C "$root" PARAMS="$tmp/params" DATA="$tmp/run/data" \
                FIGDIR="$tmp/run/figs" "$@"; }
 sums() { (cd "$tmp/run" && find . -type f | sort | xargs md5sum); }
+# The first build is README's first block as written (tests/e2e_readme.sh
+# leaves it to this test: one reduced pipeline in make check, not two), its
+# `make check` line left out (this test is part of that run); its make is
+# run_make with -j2, the stages side by side.
+block=$(awk '/^```sh$/ { inb = 1; b = ""; next }
+             inb && /^```$/ { inb = 0; if (b ~ /(^|\n)make all/ && b ~ /(^|\n)make check/) { printf "%s", b; exit } next }
+             inb { b = b $0 "\n" }' README.md | grep -v '^make check\([[:space:]]\|$\)')
 start=$(date +%s%N)
-run_make -j2 all > "$tmp/m1.out" 2>&1
-rc=$?
+if [ -z "$block" ]; then echo "no README block with make all and make check" > "$tmp/m1.out"; rc=1
+else
+  (export root tmp; export -f run_make; make() { run_make -j2 "$@"; }; export -f make
+   bash -e -c "$block") > "$tmp/m1.out" 2>&1
+  rc=$?
+fi
 secs=$(awk -v a="$start" -v b="$(date +%s%N)" 'BEGIN {printf "%.1f", (b - a) / 1e9}')
-check '[ $rc -eq 0 ]' "reduced pipeline: make -j2 all succeeds (${secs} s)"
+check '[ $rc -eq 0 ]' "reduced pipeline: README's block '$(head -1 <<< "$block" | cut -c1-20)…' as written, make -j2, succeeds (${secs} s)"
 [ $rc -eq 0 ] || sed 's/^/#   /' "$tmp/m1.out" | tail -20
 check '[ "$(ls "$tmp/run/figs" | sort | tr "\n" " ")" = "fig1.pdf fig1.png fig10.pdf fig10.png fig2.pdf fig2.png fig3.pdf fig3.png fig4.pdf fig4.png fig5.pdf fig5.png fig6.pdf fig6.png fig7.pdf fig7.png fig7_maps.pdf fig7_maps.png fig9.pdf fig9.png " ]' \
   "reduced pipeline: all twenty figure files"
