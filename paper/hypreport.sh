@@ -27,8 +27,9 @@ readme_block() {
     on { L[++n] = $0 }
     END { a = 1; while (a <= n && L[a] == "") a++; b = n; while (b >= a && L[b] == "") b--
       if (a > b) { print "hypreport.sh: " FILENAME " has no section Summary" > "/dev/stderr"; exit 2 }
-      for (i = a; i <= b; i++) print L[i]
-      print ""; print "Every claim with its value, criterion, reason and source: [paper/claims.md](paper/claims.md)." }' "$1"
+      # the link goes on the headline line (README stays one page)
+      print L[a] " Every claim with its value, criterion, reason and source: [paper/claims.md](paper/claims.md)."
+      for (i = a + 1; i <= b; i++) print L[i] }' "$1"
 }
 case $mode in
   readme-block) readme_block "$2"; exit 0 ;;
