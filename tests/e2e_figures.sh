@@ -119,6 +119,7 @@ else
 fi
 secs=$(awk -v a="$start" -v b="$(date +%s%N)" 'BEGIN {printf "%.1f", (b - a) / 1e9}')
 check '[ $rc -eq 0 ]' "reduced pipeline: README's block '$(head -1 <<< "$block" | cut -c1-20)…' as written, make -j2, succeeds (${secs} s)"
+ok "# SKIP README's first block: its 'make check' line is not run here (this test is part of make check)"
 [ $rc -eq 0 ] || sed 's/^/#   /' "$tmp/m1.out" | tail -20
 check '[ "$(ls "$tmp/run/figs" | sort | tr "\n" " ")" = "fig1.pdf fig1.png fig10.pdf fig10.png fig2.pdf fig2.png fig3.pdf fig3.png fig4.pdf fig4.png fig5.pdf fig5.png fig6.pdf fig6.png fig7.pdf fig7.png fig7_maps.pdf fig7_maps.png fig9.pdf fig9.png " ]' \
   "reduced pipeline: all twenty figure files"
