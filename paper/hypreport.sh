@@ -244,7 +244,7 @@ md|tex)
       count4("literal"); own = 0
       for (k = 1; k <= ni; k++) if (KIND[ID[k]] == "own") own++
       print "## Summary\n"
-      printf "**%d claims: %d reproduced, %d differ, %d not checkable%s** (the model as the paper writes it; %d own checks apart). A *differs* is a finding of the reproduction, not a failure of the build.\n\n", \
+      printf "**%d claims: %d reproduced, %d differ, %d not checkable%s** (the model as the paper writes it; %d own checks apart). A *differs* is a finding of the reproduction, not a failure of the build.\n", \
         cr + cd + cx + cn, cr, cd, cn, cx ? ", " cx " refused (premise)" : "", own
       # the rows that differ, grouped by finding and the value the paper gives
       ng = 0
@@ -272,7 +272,7 @@ md|tex)
       for (j = 1; j <= ns; j++) c = c (j > 1 ? "; " : "") "`" show[j] "` " ranges(show[j], "^reproduced$")
       if (n > 0) printf "- **factor scan**, the interaction alone × f (`%s`, %d factors from %s to %s, `figures/claims-scan.png`), reproduced at: %s\n", S["key"], n, S["from"], S["to"], c
       if (("literal", "multistable-onset-frozen") in O) { split(O["literal", "multistable-onset-frozen"], a, /, */)
-        printf "\nBeyond the paper (own check `multistable-onset-frozen`): in the frozen geometry multistability starts between μ = %s and %s (a bisection in μ, `paper/onset.sh`).\n", a[1], a[2] }
+        printf "- **beyond the paper** (own check `multistable-onset-frozen`): in the frozen geometry multistability starts between μ = %s and %s (a bisection in μ, `paper/onset.sh`)\n", a[1], a[2] }
       print "" }
     # the texts of the report, as NAME<TAB>TEXT (NAME+: a table row, cells TAB-separated)
     function tex_out(   j, q, i, n, a, h, l, ns) {
