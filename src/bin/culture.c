@@ -55,7 +55,7 @@ static const es_stage stage = {
         "largest_cluster, cells, steps (network: the tiers, their errors and the\n"
         "costs). With -o FILE writes an HDF5 file: /t, /phase (cells x saved times),\n"
         "/R, /psi, /omega, /frequency, /local_order, /cluster, /cells/*, the tiers\n"
-        "as attributes and /parameters. bin/culture-mpi (make culture-mpi) runs on\n"
+        "as attributes and /parameters. culture-mpi (built by make culture-mpi) runs on\n"
         "Open MPI ranks: the same bytes at any number of ranks and threads.",
     .examples = examples, .option_help = option_help,
     .extra_options = "      --checkpoint DIR      keep the state at each saved time in DIR; a rerun resumes\n",
